@@ -1,0 +1,517 @@
+//! Open lists: the only thing that differs between L\* and A\*.
+//!
+//! - [`BucketQueue`]: the L\* ring of doubly linked buckets over `f`, never sorted.
+//! - [`BinaryHeapQueue`]: a binary heap with a position index for decrease-key (the A\* default),
+//!   or with lazy deletion (duplicates are pushed and discarded when popped stale).
+
+use alloc::vec::Vec;
+
+use crate::space::NodeId;
+use crate::stats::Stats;
+
+const NIL: u32 = u32::MAX;
+/// Set in `prev` when the node is the head of its bucket; the low bits then hold the ring slot.
+const HEAD: u32 = 1 << 31;
+
+/// An open list keyed by `f`, as the search engine drives it.
+///
+/// The engine guarantees that a node is pushed only when it is not in the list, and that
+/// [`decrease`](OpenList::decrease) is called only for a node in the list with a key no larger than
+/// its current one.
+pub trait OpenList {
+    /// Empties the list and makes room for node ids below `nodes`. `f0` is the key of the start.
+    fn reset(&mut self, nodes: usize, f0: f64);
+    /// Inserts `node` with key `f`; `g` breaks ties where the list orders within a key.
+    fn push(&mut self, node: NodeId, f: f64, g: f64, stats: &mut Stats);
+    /// Lowers the key of a node that is in the list.
+    fn decrease(&mut self, node: NodeId, f: f64, g: f64, stats: &mut Stats);
+    /// Removes a node of the lowest key class, or `None` when the list is empty.
+    fn pop(&mut self, stats: &mut Stats) -> Option<NodeId>;
+    /// Entries currently held (duplicates included for a lazy heap).
+    fn len(&self) -> usize;
+    /// Whether no entry is held.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Bytes of per-node state this list keeps (for memory reports).
+    fn bytes_per_node(&self) -> usize;
+}
+
+/// The L\* open list: a ring of buckets ("sub-lists") of width `df` over `f`.
+///
+/// Each bucket is a doubly linked list threaded through two `u32` arrays indexed by node, so
+/// unlinking a node whose `g` improved is O(1). Inside a bucket, nodes are pushed and popped at the
+/// head (LIFO, as in the author's pseudocode). A bitmap of non-empty slots lets the scan jump over
+/// runs of empty buckets 64 at a time.
+///
+/// With `exact` set, a key is never placed in the bucket being emptied or an earlier one: a
+/// successor that float rounding would put there goes to the next bucket instead. This is the
+/// guard of DESIGN section 3; with a safe `df`, such a successor's true key already lies in a
+/// later bucket, so the guard only mends rounding.
+#[derive(Clone, Debug)]
+pub struct BucketQueue {
+    inv_df: f64,
+    f0: f64,
+    exact: bool,
+    heads: Vec<u32>,
+    occupied: Vec<u64>,
+    mask: u64,
+    /// Absolute index of the bucket being emptied.
+    cur: u64,
+    /// Lowest absolute bucket a push may use.
+    floor: u64,
+    open: usize,
+    prev: Vec<u32>,
+    next: Vec<u32>,
+}
+
+impl BucketQueue {
+    /// A queue of bucket width `df`, with a ring sized for keys spanning `span` above the current
+    /// bucket (it grows if needed). `exact` enables the rounding guard.
+    #[must_use]
+    pub fn new(df: f64, span: f64, exact: bool) -> Self {
+        let mut queue = Self {
+            inv_df: 1.0,
+            f0: 0.0,
+            exact,
+            heads: Vec::new(),
+            occupied: Vec::new(),
+            mask: 0,
+            cur: 0,
+            floor: 0,
+            open: 0,
+            prev: Vec::new(),
+            next: Vec::new(),
+        };
+        queue.configure(df, span, exact);
+        queue
+    }
+
+    /// Changes the bucket width and ring span; the queue must be reset before use.
+    pub fn configure(&mut self, df: f64, span: f64, exact: bool) {
+        self.inv_df = 1.0 / df;
+        self.exact = exact;
+        let buckets = span * self.inv_df;
+        let wanted = if buckets.is_finite() && buckets < f64::from(1u32 << 22) {
+            // Finite, non-negative and bounded, so truncation is the intended floor.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let b = buckets as usize;
+            b + 3
+        } else {
+            1 << 10
+        };
+        let len = wanted.next_power_of_two().max(64);
+        if len != self.heads.len() {
+            self.heads = alloc::vec![NIL; len];
+            self.occupied = alloc::vec![0; len / 64];
+            self.open = 0;
+        }
+        self.mask = len as u64 - 1;
+    }
+
+    /// Number of buckets in the ring.
+    #[must_use]
+    pub fn ring_len(&self) -> usize {
+        self.heads.len()
+    }
+
+    /// Absolute index of the bucket being emptied.
+    #[must_use]
+    pub fn current_bucket(&self) -> u64 {
+        self.cur
+    }
+
+    /// The absolute bucket a key maps to, before the rounding guard.
+    #[must_use]
+    pub fn bucket_of(&self, f: f64) -> u64 {
+        // `as` saturates: negative keys and NaN map to 0, huge keys to u64::MAX.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let b = ((f - self.f0) * self.inv_df) as u64;
+        b
+    }
+
+    #[inline]
+    fn slot(&self, bucket: u64) -> usize {
+        #[allow(clippy::cast_possible_truncation)]
+        let s = (bucket & self.mask) as usize;
+        s
+    }
+
+    #[inline]
+    fn link(&mut self, node: NodeId, bucket: u64) {
+        let slot = self.slot(bucket);
+        let head = self.heads[slot];
+        #[allow(clippy::cast_possible_truncation)]
+        let tag = HEAD | slot as u32;
+        self.prev[node as usize] = tag;
+        self.next[node as usize] = head;
+        if head == NIL {
+            self.occupied[slot >> 6] |= 1 << (slot & 63);
+        } else {
+            self.prev[head as usize] = node;
+        }
+        self.heads[slot] = node;
+    }
+
+    #[inline]
+    fn unlink(&mut self, node: NodeId) {
+        let prev = self.prev[node as usize];
+        let next = self.next[node as usize];
+        if prev & HEAD != 0 {
+            let slot = (prev & !HEAD) as usize;
+            self.heads[slot] = next;
+            if next == NIL {
+                self.occupied[slot >> 6] &= !(1 << (slot & 63));
+            } else {
+                self.prev[next as usize] = prev;
+            }
+        } else {
+            self.next[prev as usize] = next;
+            if next != NIL {
+                self.prev[next as usize] = prev;
+            }
+        }
+    }
+
+    #[inline]
+    fn place(&mut self, node: NodeId, f: f64, stats: &mut Stats) {
+        let bucket = self.bucket_of(f).max(self.floor);
+        if bucket - self.cur > self.mask {
+            self.grow(bucket - self.cur, stats);
+        }
+        self.link(node, bucket);
+    }
+
+    /// Resizes the ring so that `distance` buckets past the current one fit, re-linking every open
+    /// node into its slot of the larger ring.
+    #[cold]
+    fn grow(&mut self, distance: u64, stats: &mut Stats) {
+        stats.ring_growths += 1;
+        let old_len = self.heads.len();
+        let old_heads = core::mem::take(&mut self.heads);
+        let old_mask = self.mask;
+        #[allow(clippy::cast_possible_truncation)]
+        let new_len = usize::try_from(distance.saturating_add(1))
+            .unwrap_or(usize::MAX / 2)
+            .next_power_of_two()
+            .max(old_len * 2);
+        self.heads = alloc::vec![NIL; new_len];
+        self.occupied = alloc::vec![0; new_len / 64];
+        self.mask = new_len as u64 - 1;
+        let cur_slot = self.cur & old_mask;
+        for (slot, &head) in old_heads.iter().enumerate() {
+            let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & old_mask);
+            let mut node = head;
+            while node != NIL {
+                let following = self.next[node as usize];
+                self.link(node, bucket);
+                node = following;
+            }
+        }
+    }
+
+    /// Checks the ring's invariants; for tests. Returns a description of the first violation.
+    ///
+    /// # Errors
+    /// A message naming the broken invariant.
+    pub fn check_invariants(&self) -> Result<(), alloc::string::String> {
+        use alloc::format;
+        let mut count = 0;
+        for (slot, &head) in self.heads.iter().enumerate() {
+            let bit = self.occupied[slot >> 6] >> (slot & 63) & 1 == 1;
+            if bit != (head != NIL) {
+                return Err(format!("slot {slot}: bitmap says {bit}, head is {head}"));
+            }
+            let mut prev = HEAD | u32::try_from(slot).unwrap_or(0);
+            let mut node = head;
+            while node != NIL {
+                if self.prev[node as usize] != prev {
+                    return Err(format!("slot {slot}: node {node} has a wrong back link"));
+                }
+                count += 1;
+                if count > self.open {
+                    return Err(format!("more linked nodes than the {} open", self.open));
+                }
+                prev = node;
+                node = self.next[node as usize];
+            }
+        }
+        if count == self.open {
+            Ok(())
+        } else {
+            Err(format!("{count} linked nodes, {} open", self.open))
+        }
+    }
+
+    /// The absolute buckets of every linked node, for tests of the no-key-below-current rule.
+    #[must_use]
+    pub fn linked_buckets(&self) -> Vec<(NodeId, u64)> {
+        let cur_slot = self.cur & self.mask;
+        let mut out = Vec::new();
+        for (slot, &head) in self.heads.iter().enumerate() {
+            let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & self.mask);
+            let mut node = head;
+            while node != NIL {
+                out.push((node, bucket));
+                node = self.next[node as usize];
+            }
+        }
+        out
+    }
+
+    /// Offset from `from` to the next occupied slot, wrapping around the ring.
+    #[inline]
+    fn next_occupied(&self, from: usize) -> usize {
+        let words = self.occupied.len();
+        let mut word = from >> 6;
+        let mut bits = self.occupied[word] & (u64::MAX << (from & 63));
+        // The ring holds at least one node, so at most `words + 1` words are read.
+        for _ in 0..=words {
+            if bits != 0 {
+                let slot = (word << 6) | bits.trailing_zeros() as usize;
+                return (slot.wrapping_sub(from)) & (self.heads.len() - 1);
+            }
+            word = (word + 1) % words;
+            bits = self.occupied[word];
+        }
+        unreachable!("an open node is always linked")
+    }
+}
+
+impl OpenList for BucketQueue {
+    fn reset(&mut self, nodes: usize, f0: f64) {
+        if self.open > 0 {
+            for word in 0..self.occupied.len() {
+                let mut bits = self.occupied[word];
+                while bits != 0 {
+                    let slot = (word << 6) | bits.trailing_zeros() as usize;
+                    self.heads[slot] = NIL;
+                    bits &= bits - 1;
+                }
+                self.occupied[word] = 0;
+            }
+        }
+        if self.prev.len() < nodes {
+            self.prev.resize(nodes, NIL);
+            self.next.resize(nodes, NIL);
+        }
+        self.open = 0;
+        self.f0 = f0;
+        self.cur = 0;
+        self.floor = 0;
+    }
+
+    #[inline]
+    fn push(&mut self, node: NodeId, f: f64, _g: f64, stats: &mut Stats) {
+        stats.inserts += 1;
+        self.place(node, f, stats);
+        self.open += 1;
+    }
+
+    #[inline]
+    fn decrease(&mut self, node: NodeId, f: f64, _g: f64, stats: &mut Stats) {
+        stats.relinks += 1;
+        self.unlink(node);
+        self.place(node, f, stats);
+    }
+
+    #[inline]
+    fn pop(&mut self, stats: &mut Stats) -> Option<NodeId> {
+        if self.open == 0 {
+            return None;
+        }
+        let mut slot = self.slot(self.cur);
+        if self.heads[slot] == NIL {
+            let skip = self.next_occupied(slot);
+            stats.buckets_visited += skip as u64;
+            self.cur += skip as u64;
+            slot = self.slot(self.cur);
+        }
+        self.floor = self.cur + u64::from(self.exact);
+        let node = self.heads[slot];
+        let next = self.next[node as usize];
+        self.heads[slot] = next;
+        if next == NIL {
+            self.occupied[slot >> 6] &= !(1 << (slot & 63));
+        } else {
+            self.prev[next as usize] = self.prev[node as usize];
+        }
+        self.open -= 1;
+        stats.pops += 1;
+        Some(node)
+    }
+
+    fn len(&self) -> usize {
+        self.open
+    }
+
+    fn bytes_per_node(&self) -> usize {
+        2 * core::mem::size_of::<u32>()
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    f: f64,
+    g: f64,
+    node: NodeId,
+}
+
+impl Entry {
+    /// Heap order: lower `f` first; on equal `f`, higher `g` (closer to the goal) first.
+    #[inline]
+    #[allow(clippy::float_cmp)] // ties are exact by design
+    fn before(&self, other: &Self) -> bool {
+        self.f < other.f || (self.f == other.f && self.g > other.g)
+    }
+}
+
+/// A binary min-heap on `f` (ties broken towards higher `g`), for A\* and Dijkstra.
+///
+/// With `DECREASE_KEY`, a position index per node lets a node whose `g` improved move up in place.
+/// Without it, the improved node is pushed again and the stale entry is discarded when popped
+/// (lazy deletion; the engine recognises it because the node is then already closed).
+#[derive(Clone, Debug, Default)]
+pub struct BinaryHeapQueue<const DECREASE_KEY: bool> {
+    heap: Vec<Entry>,
+    pos: Vec<u32>,
+}
+
+/// The heap with a position index (decrease-key in place): the A\* default.
+pub type DecreaseKeyHeap = BinaryHeapQueue<true>;
+/// The heap with lazy deletion.
+pub type LazyHeap = BinaryHeapQueue<false>;
+
+impl<const DECREASE_KEY: bool> BinaryHeapQueue<DECREASE_KEY> {
+    /// An empty heap.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            heap: Vec::new(),
+            pos: Vec::new(),
+        }
+    }
+
+    #[inline]
+    fn set(&mut self, index: usize, entry: Entry) {
+        if DECREASE_KEY {
+            #[allow(clippy::cast_possible_truncation)]
+            let i = index as u32;
+            self.pos[entry.node as usize] = i;
+        }
+        self.heap[index] = entry;
+    }
+
+    #[inline]
+    fn sift_up(&mut self, mut index: usize, entry: Entry, stats: &mut Stats) {
+        while index > 0 {
+            let parent = (index - 1) / 2;
+            let above = self.heap[parent];
+            if !entry.before(&above) {
+                break;
+            }
+            self.set(index, above);
+            index = parent;
+            stats.sift_steps += 1;
+        }
+        self.set(index, entry);
+    }
+
+    #[inline]
+    fn sift_down(&mut self, mut index: usize, entry: Entry, stats: &mut Stats) {
+        let len = self.heap.len();
+        loop {
+            let left = 2 * index + 1;
+            if left >= len {
+                break;
+            }
+            let right = left + 1;
+            let child = if right < len && self.heap[right].before(&self.heap[left]) {
+                right
+            } else {
+                left
+            };
+            let below = self.heap[child];
+            if !below.before(&entry) {
+                break;
+            }
+            self.set(index, below);
+            index = child;
+            stats.sift_steps += 1;
+        }
+        self.set(index, entry);
+    }
+
+    /// Checks the heap order and the position index; for tests.
+    ///
+    /// # Errors
+    /// A message naming the broken invariant.
+    pub fn check_invariants(&self) -> Result<(), alloc::string::String> {
+        for i in 1..self.heap.len() {
+            if self.heap[i].before(&self.heap[(i - 1) / 2]) {
+                return Err(alloc::format!("entry {i} is before its parent"));
+            }
+        }
+        if DECREASE_KEY {
+            for (i, e) in self.heap.iter().enumerate() {
+                if self.pos[e.node as usize] as usize != i {
+                    return Err(alloc::format!("node {} has a wrong position", e.node));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<const DECREASE_KEY: bool> OpenList for BinaryHeapQueue<DECREASE_KEY> {
+    fn reset(&mut self, nodes: usize, _f0: f64) {
+        self.heap.clear();
+        if DECREASE_KEY && self.pos.len() < nodes {
+            self.pos.resize(nodes, 0);
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, node: NodeId, f: f64, g: f64, stats: &mut Stats) {
+        stats.inserts += 1;
+        let entry = Entry { f, g, node };
+        self.heap.push(entry);
+        self.sift_up(self.heap.len() - 1, entry, stats);
+    }
+
+    #[inline]
+    fn decrease(&mut self, node: NodeId, f: f64, g: f64, stats: &mut Stats) {
+        stats.relinks += 1;
+        let entry = Entry { f, g, node };
+        if DECREASE_KEY {
+            let index = self.pos[node as usize] as usize;
+            self.sift_up(index, entry, stats);
+        } else {
+            self.heap.push(entry);
+            self.sift_up(self.heap.len() - 1, entry, stats);
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self, stats: &mut Stats) -> Option<NodeId> {
+        let top = *self.heap.first()?;
+        let last = self.heap.pop()?;
+        if !self.heap.is_empty() {
+            self.sift_down(0, last, stats);
+        }
+        stats.pops += 1;
+        Some(top.node)
+    }
+
+    fn len(&self) -> usize {
+        self.heap.len()
+    }
+
+    fn bytes_per_node(&self) -> usize {
+        if DECREASE_KEY {
+            core::mem::size_of::<u32>()
+        } else {
+            0
+        }
+    }
+}

@@ -1,0 +1,711 @@
+//! The search engine shared by L\*, A\* and Dijkstra, and their configurations.
+
+use alloc::sync::Arc;
+use alloc::vec::Vec;
+use core::fmt;
+use core::sync::atomic::{AtomicBool, Ordering};
+
+use crate::queue::{BucketQueue, DecreaseKeyHeap, LazyHeap, OpenList};
+use crate::space::{NodeId, Space};
+use crate::stats::Stats;
+
+const NO_PARENT: u32 = u32::MAX;
+const UNSEEN: u32 = 0;
+const OPEN: u32 = 1;
+const CLOSED: u32 = 2;
+/// Open again after having been closed: its next expansion is a re-expansion.
+const REOPENED: u32 = 3;
+const STATE_BITS: u32 = 2;
+const STATE_MASK: u32 = (1 << STATE_BITS) - 1;
+/// Generations wrap below this, at which point the stamps are cleared once.
+const MAX_GENERATION: u32 = u32::MAX >> STATE_BITS;
+/// Expansions between two reads of the cancel flag.
+const CANCEL_POLL: u64 = 1024;
+
+/// A found path: node ids from start to goal, and its cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Path {
+    /// The nodes from start to goal, both included.
+    pub nodes: Vec<NodeId>,
+    /// The sum of the edge costs along `nodes`.
+    pub cost: f64,
+}
+
+/// Which limit stopped a search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    /// [`Limits::max_expansions`] was reached.
+    Expansions,
+    /// The [`Limits::cancel`] flag was set.
+    Cancelled,
+}
+
+/// How a search ended. A search cannot fail once it has started.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// A least-cost path (within the documented error bound for approximate L\*).
+    Found(Path),
+    /// The goal cannot be reached from the start.
+    Unreachable,
+    /// A limit stopped the search before it finished.
+    LimitReached(Limit),
+}
+
+/// The outcome of a search together with its counters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SearchResult {
+    /// How the search ended.
+    pub outcome: Outcome,
+    /// What it did.
+    pub stats: Stats,
+}
+
+impl SearchResult {
+    /// The path cost, if a path was found.
+    #[must_use]
+    pub fn cost(&self) -> Option<f64> {
+        self.path().map(|p| p.cost)
+    }
+
+    /// The path, if one was found.
+    #[must_use]
+    pub fn path(&self) -> Option<&Path> {
+        match &self.outcome {
+            Outcome::Found(path) => Some(path),
+            _ => None,
+        }
+    }
+
+    /// Whether a path was found.
+    #[must_use]
+    pub fn is_found(&self) -> bool {
+        matches!(self.outcome, Outcome::Found(_))
+    }
+}
+
+/// Why a search could not start. Each variant names the offending value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SearchError {
+    /// The L\* weight must lie in `[0, 1)`.
+    InvalidWeight(f64),
+    /// A bucket width must be a finite number `> 0`.
+    InvalidBucketWidth(f64),
+    /// An explicit exact bucket width exceeds the safe bound `(1 − w)·dg_min`; use
+    /// [`BucketWidth::Approximate`] to accept the error that brings.
+    BucketTooWide {
+        /// The requested width.
+        df: f64,
+        /// The largest width that keeps L\* exact for this space.
+        bound: f64,
+    },
+    /// L\* needs `dg_min > 0` and finite; the space reported this.
+    InvalidDgMin(f64),
+    /// The start or the goal is not a node of the space.
+    NodeOutOfRange {
+        /// The offending id.
+        node: NodeId,
+        /// Number of nodes of the space.
+        len: usize,
+    },
+    /// The space has `u32::MAX` nodes or more.
+    TooManyNodes(usize),
+}
+
+impl fmt::Display for SearchError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::InvalidWeight(w) => write!(f, "L* weight w = {w} is outside [0, 1)"),
+            Self::InvalidBucketWidth(df) => {
+                write!(f, "bucket width df = {df} is not a finite number > 0")
+            }
+            Self::BucketTooWide { df, bound } => write!(
+                f,
+                "bucket width df = {df} exceeds the exact bound (1 - w)*dg_min = {bound}; \
+                 ask for an approximate search to allow it"
+            ),
+            Self::InvalidDgMin(d) => write!(
+                f,
+                "L* needs a smallest edge cost dg_min > 0, but the space reports {d}"
+            ),
+            Self::NodeOutOfRange { node, len } => {
+                write!(f, "node {node} is out of range (the space has {len} nodes)")
+            }
+            Self::TooManyNodes(n) => write!(f, "{n} nodes exceed the u32 id range"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for SearchError {}
+
+/// Limits that stop a search early with [`Outcome::LimitReached`].
+#[derive(Clone, Debug, Default)]
+pub struct Limits {
+    /// Stop after this many expansions.
+    pub max_expansions: Option<u64>,
+    /// Stop when another thread sets this flag. It is read every 1,024 expansions, so a search
+    /// stops at most 1,024 expansions after the flag is set.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// Per-node search state, reused across searches through generation stamps.
+#[derive(Clone, Debug, Default)]
+struct NodeTable {
+    g: Vec<f64>,
+    parent: Vec<u32>,
+    /// `generation << STATE_BITS | state`; a stamp of an older generation means unseen.
+    stamp: Vec<u32>,
+    generation: u32,
+}
+
+impl NodeTable {
+    /// Starts a new search over `nodes` nodes in O(1) amortised: nothing is cleared unless the
+    /// generation counter wraps.
+    fn begin(&mut self, nodes: usize) {
+        if self.stamp.len() < nodes {
+            self.g.resize(nodes, f64::INFINITY);
+            self.parent.resize(nodes, NO_PARENT);
+            self.stamp.resize(nodes, 0);
+        }
+        self.generation += 1;
+        if self.generation > MAX_GENERATION {
+            self.stamp.fill(0);
+            self.generation = 1;
+        }
+    }
+
+    #[inline]
+    fn state(&self, node: NodeId) -> u32 {
+        let stamp = self.stamp[node as usize];
+        if stamp >> STATE_BITS == self.generation {
+            stamp & STATE_MASK
+        } else {
+            UNSEEN
+        }
+    }
+
+    #[inline]
+    fn set_state(&mut self, node: NodeId, state: u32) {
+        self.stamp[node as usize] = self.generation << STATE_BITS | state;
+    }
+
+    fn path_to(&self, goal: NodeId) -> Vec<NodeId> {
+        let mut nodes = Vec::new();
+        let mut node = goal;
+        while node != NO_PARENT {
+            nodes.push(node);
+            node = self.parent[node as usize];
+        }
+        nodes.reverse();
+        nodes
+    }
+}
+
+/// Search state reusable across queries, in the manner of `regex-automata`'s `Cache`.
+///
+/// A new query does not clear the per-node arrays: generation stamps tell stale entries from
+/// live ones, so 10,000 queries on one map pay for the nodes they touch, not for the map.
+/// Keep one `Scratch` per thread.
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    nodes: NodeTable,
+    buckets: Option<BucketQueue>,
+    heap: DecreaseKeyHeap,
+    lazy: LazyHeap,
+}
+
+impl Scratch {
+    /// Empty scratch state; it grows to the first space it is used on.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Bytes of per-node search state for an algorithm: `g` (8), parent (4), stamp (4), plus the
+    /// open list's own per-node arrays (L\*: 8; A\* decrease-key: 4; lazy: 0). Heap entries
+    /// (24 bytes per open node) and the L\* ring come on top and scale with the open list, not
+    /// with the map.
+    #[must_use]
+    pub fn bytes_per_node(algorithm: &Algorithm) -> usize {
+        let base = core::mem::size_of::<f64>() + 2 * core::mem::size_of::<u32>();
+        base + match algorithm {
+            Algorithm::LStar(_) => 2 * core::mem::size_of::<u32>(),
+            Algorithm::AStar(AStar { heap: HeapKind::Lazy }) => 0,
+            Algorithm::AStar(_) | Algorithm::Dijkstra(_) => core::mem::size_of::<u32>(),
+        }
+    }
+
+    /// The L\* bucket queue of the last L\* search, for inspection in tests.
+    #[must_use]
+    pub fn bucket_queue(&self) -> Option<&BucketQueue> {
+        self.buckets.as_ref()
+    }
+}
+
+/// A space whose heuristic is zero: what turns the engine into Dijkstra.
+struct Blind<'a, S>(&'a S);
+
+impl<S: Space> Space for Blind<'_, S> {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+    #[inline]
+    fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
+        self.0.for_each_successor(node, visit);
+    }
+    #[inline]
+    fn heuristic(&self, _: NodeId, _: NodeId) -> f64 {
+        0.0
+    }
+    fn dg_min(&self) -> f64 {
+        self.0.dg_min()
+    }
+}
+
+fn check_nodes<S: Space>(space: &S, start: NodeId, goal: NodeId) -> Result<(), SearchError> {
+    let len = space.len();
+    if len >= u32::MAX as usize {
+        return Err(SearchError::TooManyNodes(len));
+    }
+    for node in [start, goal] {
+        if node as usize >= len {
+            return Err(SearchError::NodeOutOfRange { node, len });
+        }
+    }
+    Ok(())
+}
+
+/// The one engine: best-first search on `f = g + w·h`, goal tested on extraction, with re-opening
+/// of closed nodes whose `g` improves (which a consistent heuristic with an exact open list never
+/// triggers beyond float rounding).
+fn run<S: Space, Q: OpenList>(
+    space: &S,
+    start: NodeId,
+    goal: NodeId,
+    w: f64,
+    table: &mut NodeTable,
+    open: &mut Q,
+    limits: &Limits,
+) -> SearchResult {
+    let mut stats = Stats::default();
+    let n = space.len();
+    table.begin(n);
+    let f0 = w * space.heuristic(start, goal);
+    open.reset(n, f0);
+    table.g[start as usize] = 0.0;
+    table.parent[start as usize] = NO_PARENT;
+    table.set_state(start, OPEN);
+    open.push(start, f0, 0.0, &mut stats);
+    let mut peak = 1usize;
+    let max_expansions = limits.max_expansions.unwrap_or(u64::MAX);
+    let cancel = limits.cancel.as_deref();
+
+    let outcome = loop {
+        let Some(node) = open.pop(&mut stats) else {
+            break Outcome::Unreachable;
+        };
+        let popped_state = table.state(node);
+        if popped_state == CLOSED {
+            stats.stale_pops += 1;
+            continue;
+        }
+        table.set_state(node, CLOSED);
+        if node == goal {
+            break Outcome::Found(Path {
+                nodes: table.path_to(goal),
+                cost: table.g[goal as usize],
+            });
+        }
+        if stats.expansions >= max_expansions {
+            break Outcome::LimitReached(Limit::Expansions);
+        }
+        if stats.expansions % CANCEL_POLL == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed))
+        {
+            break Outcome::LimitReached(Limit::Cancelled);
+        }
+        stats.expansions += 1;
+        if popped_state == REOPENED {
+            stats.reexpansions += 1;
+        }
+        let g_node = table.g[node as usize];
+        space.for_each_successor(node, |next, cost| {
+            stats.generated += 1;
+            debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
+            let g_next = g_node + cost;
+            let next_state = table.state(next);
+            if next_state != UNSEEN && g_next >= table.g[next as usize] {
+                return;
+            }
+            table.g[next as usize] = g_next;
+            table.parent[next as usize] = node;
+            let f_next = g_next + w * space.heuristic(next, goal);
+            match next_state {
+                OPEN | REOPENED => open.decrease(next, f_next, g_next, &mut stats),
+                CLOSED => {
+                    table.set_state(next, REOPENED);
+                    open.push(next, f_next, g_next, &mut stats);
+                }
+                _ => {
+                    table.set_state(next, OPEN);
+                    open.push(next, f_next, g_next, &mut stats);
+                }
+            }
+        });
+        peak = peak.max(open.len());
+    };
+    stats.peak_open = peak as u64;
+    SearchResult { outcome, stats }
+}
+
+/// How L\* chooses its bucket width `df`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BucketWidth {
+    /// `df = (1 − w)·dg_min`, the widest width that keeps the search exact.
+    Safe,
+    /// An explicit width; must not exceed `(1 − w)·dg_min`, or the search returns
+    /// [`SearchError::BucketTooWide`].
+    Exact(f64),
+    /// Any width `> 0`, accepting error. Nodes of one bucket are expanded in any order, so a node
+    /// may be expanded before its `g` is optimal and expanded again later (counted in
+    /// [`Stats::reexpansions`]). The returned cost `C` satisfies `C* ≤ C < C* + df`: when the goal
+    /// leaves bucket `b`, an open node on an optimal path has `f ≤ C*` and lies in bucket `b` or
+    /// later, so `C = f(goal) < C* + df`.
+    Approximate(f64),
+}
+
+/// L\*: best-first search whose open list is a ring of unsorted buckets of width `df` over
+/// `f = g + w·h` (Niewola & Podsędkowski, J. Intell. Robot. Syst. 91, 2018).
+///
+/// With a consistent heuristic and `df ≤ (1 − w)·dg_min`, every successor lands in a strictly
+/// later bucket than its parent, so every node of the lowest non-empty bucket already has its
+/// optimal `g`: the bucket is emptied in any order (LIFO here) and the result is exactly optimal,
+/// with float costs.
+///
+/// # Complexity
+/// O(1) per open-list operation; each empty bucket the scan passes costs O(1/64) thanks to a
+/// bitmap. Memory: 24 bytes per node (see [`Scratch::bytes_per_node`]).
+///
+/// # Example
+/// ```
+/// use lstar_core::{CsrGraph, LStar};
+///
+/// let graph = CsrGraph::from_edges(3, &[(0, 1, 0.5), (1, 2, 0.25), (0, 2, 1.0)]).unwrap();
+/// let result = LStar::new(0.5).unwrap().search(&graph, 0, 2).unwrap();
+/// assert_eq!(result.cost(), Some(0.75));
+/// assert_eq!(result.stats.reexpansions, 0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LStar {
+    w: f64,
+    width: BucketWidth,
+}
+
+impl Default for LStar {
+    fn default() -> Self {
+        Self {
+            w: Self::DEFAULT_W,
+            width: BucketWidth::Safe,
+        }
+    }
+}
+
+impl LStar {
+    /// The default heuristic weight, chosen by measurement (see BENCHMARKS.md): higher `w` means
+    /// fewer expansions but narrower buckets; past 0.9 the gain in expansions no longer pays for
+    /// the extra buckets on terrain.
+    pub const DEFAULT_W: f64 = 0.9;
+
+    /// L\* with weight `w` and the safe bucket width.
+    ///
+    /// # Errors
+    /// [`SearchError::InvalidWeight`] unless `0 ≤ w < 1`.
+    pub fn new(w: f64) -> Result<Self, SearchError> {
+        if (0.0..1.0).contains(&w) {
+            Ok(Self {
+                w,
+                width: BucketWidth::Safe,
+            })
+        } else {
+            Err(SearchError::InvalidWeight(w))
+        }
+    }
+
+    /// The same search with another bucket width rule.
+    ///
+    /// # Errors
+    /// [`SearchError::InvalidBucketWidth`] if an explicit width is not finite and `> 0`.
+    pub fn with_bucket_width(self, width: BucketWidth) -> Result<Self, SearchError> {
+        if let BucketWidth::Exact(df) | BucketWidth::Approximate(df) = width {
+            if !(df.is_finite() && df > 0.0) {
+                return Err(SearchError::InvalidBucketWidth(df));
+            }
+        }
+        Ok(Self { width, ..self })
+    }
+
+    /// The heuristic weight `w`.
+    #[must_use]
+    pub fn w(&self) -> f64 {
+        self.w
+    }
+
+    /// The bucket width rule.
+    #[must_use]
+    pub fn bucket_width(&self) -> BucketWidth {
+        self.width
+    }
+
+    /// The width this search uses on `space`, and whether it is exact.
+    ///
+    /// # Errors
+    /// [`SearchError::InvalidDgMin`] or [`SearchError::BucketTooWide`].
+    pub fn resolve_df<S: Space>(&self, space: &S) -> Result<(f64, bool), SearchError> {
+        let dg_min = space.dg_min();
+        if !(dg_min.is_finite() && dg_min > 0.0) {
+            return Err(SearchError::InvalidDgMin(dg_min));
+        }
+        let bound = (1.0 - self.w) * dg_min;
+        match self.width {
+            BucketWidth::Safe => Ok((bound, true)),
+            BucketWidth::Exact(df) if df <= bound => Ok((df, true)),
+            BucketWidth::Exact(df) => Err(SearchError::BucketTooWide { df, bound }),
+            BucketWidth::Approximate(df) => Ok((df, df <= bound)),
+        }
+    }
+
+    /// Searches with fresh scratch state and no limits.
+    ///
+    /// # Errors
+    /// See [`LStar::search_with`].
+    pub fn search<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+    ) -> Result<SearchResult, SearchError> {
+        self.search_with(space, start, goal, &mut Scratch::new(), &Limits::default())
+    }
+
+    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
+    ///
+    /// # Errors
+    /// [`SearchError`] if a node is out of range, or `dg_min` and the bucket width do not allow
+    /// the search.
+    pub fn search_with<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+        scratch: &mut Scratch,
+        limits: &Limits,
+    ) -> Result<SearchResult, SearchError> {
+        check_nodes(space, start, goal)?;
+        let (df, exact) = self.resolve_df(space)?;
+        // Open keys span at most (1 + w)·dg_max above the current bucket (DESIGN section 3).
+        let span = space.dg_max().map_or(0.0, |d| (1.0 + self.w) * d);
+        let queue = scratch
+            .buckets
+            .get_or_insert_with(|| BucketQueue::new(df, span, exact));
+        queue.configure(df, span, exact);
+        Ok(run(
+            space,
+            start,
+            goal,
+            self.w,
+            &mut scratch.nodes,
+            queue,
+            limits,
+        ))
+    }
+}
+
+/// Which binary heap A\* uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum HeapKind {
+    /// A position index per node and decrease-key in place: the default, measured faster on
+    /// terrain (see BENCHMARKS.md).
+    #[default]
+    DecreaseKey,
+    /// Duplicates pushed on improvement, stale entries discarded when popped.
+    Lazy,
+}
+
+/// A\*: best-first search on `f = g + h` with a binary-heap open list; ties go to higher `g`.
+///
+/// # Example
+/// ```
+/// use lstar_core::{AStar, CsrGraph};
+///
+/// let graph = CsrGraph::from_edges(3, &[(0, 1, 0.5), (1, 2, 0.25), (0, 2, 1.0)]).unwrap();
+/// assert_eq!(AStar::default().search(&graph, 0, 2).unwrap().cost(), Some(0.75));
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct AStar {
+    /// The heap variant.
+    pub heap: HeapKind,
+}
+
+impl AStar {
+    /// Searches with fresh scratch state and no limits.
+    ///
+    /// # Errors
+    /// [`SearchError::NodeOutOfRange`] or [`SearchError::TooManyNodes`].
+    pub fn search<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+    ) -> Result<SearchResult, SearchError> {
+        self.search_with(space, start, goal, &mut Scratch::new(), &Limits::default())
+    }
+
+    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
+    ///
+    /// # Errors
+    /// [`SearchError::NodeOutOfRange`] or [`SearchError::TooManyNodes`].
+    pub fn search_with<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+        scratch: &mut Scratch,
+        limits: &Limits,
+    ) -> Result<SearchResult, SearchError> {
+        check_nodes(space, start, goal)?;
+        Ok(match self.heap {
+            HeapKind::DecreaseKey => run(
+                space,
+                start,
+                goal,
+                1.0,
+                &mut scratch.nodes,
+                &mut scratch.heap,
+                limits,
+            ),
+            HeapKind::Lazy => run(
+                space,
+                start,
+                goal,
+                1.0,
+                &mut scratch.nodes,
+                &mut scratch.lazy,
+                limits,
+            ),
+        })
+    }
+}
+
+/// Dijkstra's algorithm: the engine with a zero heuristic and the decrease-key heap.
+///
+/// # Example
+/// ```
+/// use lstar_core::{CsrGraph, Dijkstra};
+///
+/// let graph = CsrGraph::from_edges(3, &[(0, 1, 0.5), (1, 2, 0.25), (0, 2, 1.0)]).unwrap();
+/// assert_eq!(Dijkstra.search(&graph, 0, 2).unwrap().cost(), Some(0.75));
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Dijkstra;
+
+impl Dijkstra {
+    /// Searches with fresh scratch state and no limits.
+    ///
+    /// # Errors
+    /// [`SearchError::NodeOutOfRange`] or [`SearchError::TooManyNodes`].
+    pub fn search<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+    ) -> Result<SearchResult, SearchError> {
+        self.search_with(space, start, goal, &mut Scratch::new(), &Limits::default())
+    }
+
+    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
+    ///
+    /// # Errors
+    /// [`SearchError::NodeOutOfRange`] or [`SearchError::TooManyNodes`].
+    pub fn search_with<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+        scratch: &mut Scratch,
+        limits: &Limits,
+    ) -> Result<SearchResult, SearchError> {
+        check_nodes(space, start, goal)?;
+        Ok(run(
+            &Blind(space),
+            start,
+            goal,
+            0.0,
+            &mut scratch.nodes,
+            &mut scratch.heap,
+            limits,
+        ))
+    }
+}
+
+/// One of the three searches, chosen at run time (for command lines and benchmarks).
+///
+/// # Example
+/// ```
+/// use lstar_core::{Algorithm, CsrGraph, Limits, Scratch};
+///
+/// let graph = CsrGraph::from_edges(2, &[(0, 1, 2.0)]).unwrap();
+/// let mut scratch = Scratch::new();
+/// for algorithm in Algorithm::all() {
+///     let result = algorithm.search_with(&graph, 0, 1, &mut scratch, &Limits::default()).unwrap();
+///     assert_eq!(result.cost(), Some(2.0), "{}", algorithm.name());
+/// }
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Algorithm {
+    /// L\*.
+    LStar(LStar),
+    /// A\*.
+    AStar(AStar),
+    /// Dijkstra.
+    Dijkstra(Dijkstra),
+}
+
+impl Algorithm {
+    /// The three searches with their defaults.
+    #[must_use]
+    pub fn all() -> [Self; 3] {
+        [
+            Self::LStar(LStar::default()),
+            Self::AStar(AStar::default()),
+            Self::Dijkstra(Dijkstra),
+        ]
+    }
+
+    /// A short lower-case name: `lstar`, `astar` or `dijkstra`.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::LStar(_) => "lstar",
+            Self::AStar(_) => "astar",
+            Self::Dijkstra(_) => "dijkstra",
+        }
+    }
+
+    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
+    ///
+    /// # Errors
+    /// As the chosen search.
+    pub fn search_with<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+        scratch: &mut Scratch,
+        limits: &Limits,
+    ) -> Result<SearchResult, SearchError> {
+        match self {
+            Self::LStar(a) => a.search_with(space, start, goal, scratch, limits),
+            Self::AStar(a) => a.search_with(space, start, goal, scratch, limits),
+            Self::Dijkstra(a) => a.search_with(space, start, goal, scratch, limits),
+        }
+    }
+}

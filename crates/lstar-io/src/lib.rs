@@ -1,0 +1,2 @@
+//! IO (placeholder).
+#![deny(missing_docs)]

@@ -1,0 +1,73 @@
+//! Errors of raster construction and cost-model parameters.
+
+use thiserror::Error;
+
+/// Why a raster, a cost model or a terrain space could not be built. Each variant names the field.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum TerrainError {
+    /// A raster needs at least one row and one column.
+    #[error("raster is empty ({width} x {height} cells)")]
+    Empty {
+        /// Columns.
+        width: usize,
+        /// Rows.
+        height: usize,
+    },
+    /// More cells than `u32` node ids can address.
+    #[error("raster of {width} x {height} cells exceeds the 2^32 - 1 cell limit")]
+    TooManyCells {
+        /// Columns.
+        width: usize,
+        /// Rows.
+        height: usize,
+    },
+    /// The data does not hold `width * height` cells.
+    #[error("raster data holds {actual} cells, expected {expected}")]
+    SizeMismatch {
+        /// `width * height`.
+        expected: usize,
+        /// Cells given.
+        actual: usize,
+    },
+    /// A rotated geotransform is not supported; warp the raster north-up first
+    /// (e.g. `gdalwarp`).
+    #[error("rotated geotransform (rotation terms {row_rotation}, {col_rotation}) is not supported; warp the raster north-up first")]
+    RotatedGeoTransform {
+        /// GDAL coefficient 2.
+        row_rotation: f64,
+        /// GDAL coefficient 4.
+        col_rotation: f64,
+    },
+    /// A cell size or origin is zero, negative where it must be positive, or not finite.
+    #[error("{field} = {value} is not a valid cell size or origin")]
+    InvalidCellSize {
+        /// Which field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A cost-model parameter is out of range.
+    #[error("{field} = {value} is invalid: expected {expected}")]
+    InvalidParameter {
+        /// Which parameter.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is accepted.
+        expected: &'static str,
+    },
+    /// Two rasters that must align do not.
+    #[error("{what} is {got_w} x {got_h} cells but the elevation raster is {want_w} x {want_h}")]
+    Misaligned {
+        /// Which raster.
+        what: &'static str,
+        /// Its columns.
+        got_w: usize,
+        /// Its rows.
+        got_h: usize,
+        /// Expected columns.
+        want_w: usize,
+        /// Expected rows.
+        want_h: usize,
+    },
+}
