@@ -96,10 +96,9 @@ impl fmt::Display for GraphError {
                 f,
                 "edge {edge}: node {node} is out of range (the graph has {nodes} nodes)"
             ),
-            Self::BadCost { edge, cost } => write!(
-                f,
-                "edge {edge}: cost {cost} is not a finite number >= 0"
-            ),
+            Self::BadCost { edge, cost } => {
+                write!(f, "edge {edge}: cost {cost} is not a finite number >= 0")
+            }
             Self::TooLarge => f.write_str("graph has more nodes or edges than u32 ids can address"),
         }
     }
@@ -110,6 +109,9 @@ impl std::error::Error for GraphError {}
 
 impl CsrGraph<ZeroHeuristic> {
     /// Builds a graph of `nodes` nodes from directed edges `(from, to, cost)`.
+    ///
+    /// Its `dg_min` is the smallest edge cost (1.0 for a graph without edges, where any positive
+    /// bound holds), and its `dg_max` the largest.
     ///
     /// # Errors
     /// [`GraphError`] if an edge names a missing node or has a negative, NaN or infinite cost.
@@ -123,7 +125,11 @@ impl CsrGraph<ZeroHeuristic> {
         for (i, &(from, to, cost)) in edges.iter().enumerate() {
             for node in [from, to] {
                 if node as usize >= nodes {
-                    return Err(GraphError::NodeOutOfRange { edge: i, node, nodes });
+                    return Err(GraphError::NodeOutOfRange {
+                        edge: i,
+                        node,
+                        nodes,
+                    });
                 }
             }
             if !(cost.is_finite() && cost >= 0.0) {
@@ -132,6 +138,10 @@ impl CsrGraph<ZeroHeuristic> {
             degree[from as usize + 1] += 1;
             dg_min = dg_min.min(cost);
             dg_max = dg_max.max(cost);
+        }
+        if edges.is_empty() {
+            // No edge: any positive bound holds vacuously. Infinity would make L* reject the graph.
+            dg_min = 1.0;
         }
         for i in 1..=nodes {
             degree[i] += degree[i - 1];

@@ -230,9 +230,34 @@ impl Scratch {
         let base = core::mem::size_of::<f64>() + 2 * core::mem::size_of::<u32>();
         base + match algorithm {
             Algorithm::LStar(_) => 2 * core::mem::size_of::<u32>(),
-            Algorithm::AStar(AStar { heap: HeapKind::Lazy }) => 0,
+            Algorithm::AStar(AStar {
+                heap: HeapKind::Lazy,
+            }) => 0,
             Algorithm::AStar(_) | Algorithm::Dijkstra(_) => core::mem::size_of::<u32>(),
         }
+    }
+
+    /// The generation after which the stamps are cleared and counting restarts at 1.
+    #[doc(hidden)]
+    pub const MAX_GENERATION: u32 = MAX_GENERATION;
+
+    /// The generation of the last search (0 before the first); for tests of the wrap-around.
+    #[doc(hidden)]
+    #[must_use]
+    pub fn generation(&self) -> u32 {
+        self.nodes.generation
+    }
+
+    /// Sets the generation counter (at most [`Scratch::MAX_GENERATION`]), so that tests can reach
+    /// the wrap-around without 2³⁰ searches. Results do not change: moving forward leaves every
+    /// stamp stale, and moving back clears them.
+    #[doc(hidden)]
+    pub fn force_generation(&mut self, generation: u32) {
+        let generation = generation.min(MAX_GENERATION);
+        if generation < self.nodes.generation {
+            self.nodes.stamp.fill(0);
+        }
+        self.nodes.generation = generation;
     }
 
     /// The L\* bucket queue of the last L\* search, for inspection in tests.

@@ -1,0 +1,407 @@
+//! Unit and model-based tests of the open lists: the L\* bucket ring and the binary heaps.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use lstar_core::queue::{BinaryHeapQueue, BucketQueue, OpenList};
+use lstar_core::Stats;
+use proptest::prelude::*;
+
+const DF: f64 = 0.25;
+const F0: f64 = 1.75;
+
+/// A key in the middle of absolute bucket `bucket` (away from the boundaries, so that rounding
+/// cannot move it).
+fn key(bucket: u64, frac: f64) -> f64 {
+    #[allow(clippy::cast_precision_loss)]
+    let b = bucket as f64;
+    F0 + (b + 0.05 + 0.9 * frac) * DF
+}
+
+fn assert_no_key_below_current(q: &BucketQueue) {
+    let cur = q.current_bucket();
+    for (node, bucket) in q.linked_buckets() {
+        assert!(
+            bucket >= cur,
+            "node {node} in bucket {bucket} < current {cur}"
+        );
+    }
+}
+
+#[test]
+fn bucket_of_matches_the_definition() {
+    let mut q = BucketQueue::new(DF, 10.0, true);
+    q.reset(4, F0);
+    for b in [0u64, 1, 2, 63, 64, 1000, 123_456] {
+        for frac in [0.0, 0.5, 1.0] {
+            assert_eq!(q.bucket_of(key(b, frac)), b);
+        }
+    }
+    // Below f0 and NaN saturate to bucket 0.
+    assert_eq!(q.bucket_of(F0 - 1.0), 0);
+    assert_eq!(q.bucket_of(f64::NAN), 0);
+}
+
+#[test]
+fn lifo_within_a_bucket_and_buckets_in_order() {
+    let mut q = BucketQueue::new(DF, 2.0, true);
+    let mut stats = Stats::default();
+    q.reset(10, F0);
+    q.push(0, key(0, 0.5), 0.0, &mut stats);
+    q.push(1, key(3, 0.1), 0.0, &mut stats);
+    q.push(2, key(3, 0.9), 0.0, &mut stats);
+    q.push(3, key(1, 0.5), 0.0, &mut stats);
+    q.check_invariants().unwrap();
+    assert_eq!(q.len(), 4);
+    assert_eq!(q.pop(&mut stats), Some(0));
+    assert_eq!(q.pop(&mut stats), Some(3));
+    assert_eq!(q.current_bucket(), 1);
+    // Same bucket: last in, first out.
+    assert_eq!(q.pop(&mut stats), Some(2));
+    assert_eq!(q.pop(&mut stats), Some(1));
+    assert_eq!(q.current_bucket(), 3);
+    assert_eq!(q.pop(&mut stats), None);
+    assert!(q.is_empty());
+    assert_eq!(stats.inserts, 4);
+    assert_eq!(stats.pops, 4);
+    // The scan moved from bucket 0 to 1, then to 3.
+    assert_eq!(stats.buckets_visited, 3);
+    q.check_invariants().unwrap();
+}
+
+#[test]
+fn exact_guard_never_links_into_the_current_bucket() {
+    let mut stats = Stats::default();
+    for exact in [true, false] {
+        let mut q = BucketQueue::new(DF, 2.0, exact);
+        q.reset(10, F0);
+        q.push(0, key(5, 0.5), 0.0, &mut stats);
+        assert_eq!(q.pop(&mut stats), Some(0));
+        assert_eq!(q.current_bucket(), 5);
+        // A successor whose key rounds into the current bucket (or even below it).
+        q.push(1, key(5, 0.9), 0.0, &mut stats);
+        q.push(2, key(4, 0.9), 0.0, &mut stats);
+        let buckets: BTreeMap<u32, u64> = q.linked_buckets().into_iter().collect();
+        let expected = if exact { 6 } else { 5 };
+        assert_eq!(buckets[&1], expected, "exact = {exact}");
+        assert_eq!(buckets[&2], expected, "exact = {exact}");
+        assert_no_key_below_current(&q);
+        q.check_invariants().unwrap();
+    }
+}
+
+#[test]
+fn decrease_unlinks_and_relinks() {
+    let mut q = BucketQueue::new(DF, 5.0, true);
+    let mut stats = Stats::default();
+    q.reset(8, F0);
+    for node in 0..6 {
+        q.push(node, key(10, f64::from(node) / 6.0), 0.0, &mut stats);
+    }
+    q.push(6, key(0, 0.0), 0.0, &mut stats);
+    assert_eq!(q.pop(&mut stats), Some(6));
+    // Unlink from the middle, the head and the tail of bucket 10's list.
+    q.decrease(2, key(3, 0.5), 0.0, &mut stats);
+    q.check_invariants().unwrap();
+    q.decrease(5, key(4, 0.5), 0.0, &mut stats); // the head (last pushed)
+    q.check_invariants().unwrap();
+    q.decrease(0, key(4, 0.6), 0.0, &mut stats); // the tail (first pushed)
+    q.check_invariants().unwrap();
+    // A decrease within the same bucket keeps it there.
+    q.decrease(3, key(10, 0.0), 0.0, &mut stats);
+    q.check_invariants().unwrap();
+    assert_eq!(stats.relinks, 4);
+    assert_eq!(q.len(), 6);
+    let buckets: BTreeMap<u32, u64> = q.linked_buckets().into_iter().collect();
+    assert_eq!(
+        buckets,
+        BTreeMap::from([(0, 4), (1, 10), (2, 3), (3, 10), (4, 10), (5, 4)])
+    );
+    assert_eq!(q.pop(&mut stats), Some(2));
+    let next_two: BTreeSet<u32> = [q.pop(&mut stats).unwrap(), q.pop(&mut stats).unwrap()].into();
+    assert_eq!(next_two, BTreeSet::from([0, 5]));
+    let rest: BTreeSet<u32> = (0..3).map(|_| q.pop(&mut stats).unwrap()).collect();
+    assert_eq!(rest, BTreeSet::from([1, 3, 4]));
+    assert_eq!(q.pop(&mut stats), None);
+}
+
+#[test]
+fn ring_wraps_around_many_times() {
+    // Span 10·df: a 64-slot ring. Keys advance by up to 12 buckets per step over ~40 ring lengths.
+    let mut q = BucketQueue::new(DF, 10.0 * DF, true);
+    assert_eq!(q.ring_len(), 64);
+    let mut stats = Stats::default();
+    q.reset(64, F0);
+    let mut bucket = 0u64;
+    let mut in_queue: BTreeMap<u32, u64> = BTreeMap::new();
+    for node in 0..16u32 {
+        let b = u64::from(node % 12);
+        q.push(node, key(b, 0.5), 0.0, &mut stats);
+        in_queue.insert(node, b);
+    }
+    let mut popped = 0u64;
+    while popped < 40 * 64 {
+        let node = q.pop(&mut stats).unwrap();
+        let b = in_queue.remove(&node).unwrap();
+        assert!(b >= bucket, "popped bucket {b} after {bucket}");
+        assert_eq!(b, *in_queue.values().chain([&b]).min().unwrap());
+        assert_eq!(q.current_bucket(), b);
+        bucket = b;
+        // Re-insert it 1..=12 buckets later.
+        let later = b + 1 + (popped * 7 % 12);
+        q.push(node, key(later, 0.3), 0.0, &mut stats);
+        in_queue.insert(node, later);
+        popped += 1;
+        assert_no_key_below_current(&q);
+    }
+    q.check_invariants().unwrap();
+    assert!(bucket > 10 * 64, "the ring wrapped only to bucket {bucket}");
+    assert_eq!(stats.ring_growths, 0);
+    assert_eq!(q.ring_len(), 64);
+}
+
+#[test]
+fn ring_grows_when_a_key_falls_beyond_it() {
+    let mut q = BucketQueue::new(DF, 0.0, true);
+    let mut stats = Stats::default();
+    q.reset(16, F0);
+    assert_eq!(q.ring_len(), 64);
+    q.push(0, key(3, 0.5), 0.0, &mut stats);
+    q.push(1, key(40, 0.5), 0.0, &mut stats);
+    assert_eq!(q.pop(&mut stats), Some(0));
+    // 3 + 63 is the farthest bucket that fits; 3 + 64 does not.
+    q.push(2, key(66, 0.5), 0.0, &mut stats);
+    assert_eq!(stats.ring_growths, 0);
+    q.push(3, key(67, 0.5), 0.0, &mut stats);
+    assert_eq!(stats.ring_growths, 1);
+    assert_eq!(q.ring_len(), 128);
+    q.check_invariants().unwrap();
+    // Far beyond: one growth straight to the needed size.
+    q.push(4, key(3 + 5000, 0.5), 0.0, &mut stats);
+    assert_eq!(stats.ring_growths, 2);
+    assert!(q.ring_len() > 5000);
+    q.check_invariants().unwrap();
+    let buckets: BTreeMap<u32, u64> = q.linked_buckets().into_iter().collect();
+    assert_eq!(
+        buckets,
+        BTreeMap::from([(1, 40), (2, 66), (3, 67), (4, 5003)])
+    );
+    let order: Vec<u32> = std::iter::from_fn(|| q.pop(&mut stats)).collect();
+    assert_eq!(order, vec![1, 2, 3, 4]);
+    // A reset and reconfigure with a span shrinks it again.
+    q.configure(DF, 0.0, true);
+    q.reset(16, F0);
+    assert_eq!(q.ring_len(), 64);
+    q.check_invariants().unwrap();
+}
+
+#[test]
+fn reset_discards_open_nodes() {
+    let mut q = BucketQueue::new(DF, 1.0, true);
+    let mut stats = Stats::default();
+    q.reset(8, F0);
+    for node in 0..8 {
+        q.push(node, key(u64::from(node) * 3, 0.5), 0.0, &mut stats);
+    }
+    q.reset(8, 0.0);
+    assert!(q.is_empty());
+    q.check_invariants().unwrap();
+    assert!(q.linked_buckets().is_empty());
+    assert_eq!(q.pop(&mut stats), None);
+}
+
+#[derive(Clone, Debug)]
+enum Op {
+    /// Push a node not in the queue, `offset` buckets after the current one.
+    Push {
+        pick: u32,
+        offset: u64,
+        frac: f64,
+    },
+    /// Lower the key of a node in the queue, to somewhere between the current bucket and its key.
+    Decrease {
+        pick: u32,
+        frac: f64,
+    },
+    Pop,
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    prop_oneof![
+        4 => (any::<u32>(), prop_oneof![0u64..8, 0u64..70, 0u64..400], 0.0f64..1.0)
+            .prop_map(|(pick, offset, frac)| Op::Push { pick, offset, frac }),
+        2 => (any::<u32>(), 0.0f64..1.0).prop_map(|(pick, frac)| Op::Decrease { pick, frac }),
+        3 => Just(Op::Pop),
+    ]
+}
+
+const NODES: u32 = 48;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// The ring against a model: bucket → set of nodes.
+    #[test]
+    fn bucket_queue_matches_model(exact: bool, span in 0.0f64..20.0, ops in prop::collection::vec(op(), 1..300)) {
+        let mut q = BucketQueue::new(DF, span, exact);
+        let mut stats = Stats::default();
+        q.reset(NODES as usize, F0);
+        let mut model: BTreeMap<u64, BTreeSet<u32>> = BTreeMap::new();
+        let mut where_is: BTreeMap<u32, (u64, f64)> = BTreeMap::new();
+        // Lowest bucket a key may be linked to: the current one, or the next once popping began
+        // with the guard on.
+        let mut floor = 0u64;
+        for op in ops {
+            match op {
+                Op::Push { pick, offset, frac } => {
+                    let free: Vec<u32> = (0..NODES).filter(|n| !where_is.contains_key(n)).collect();
+                    if free.is_empty() { continue; }
+                    let node = free[pick as usize % free.len()];
+                    let f = key(q.current_bucket() + offset, frac);
+                    let b = q.bucket_of(f).max(floor);
+                    q.push(node, f, 0.0, &mut stats);
+                    model.entry(b).or_default().insert(node);
+                    where_is.insert(node, (b, f));
+                }
+                Op::Decrease { pick, frac } => {
+                    if where_is.is_empty() { continue; }
+                    let (&node, &(old_b, old_f)) = where_is.iter().nth(pick as usize % where_is.len()).unwrap();
+                    let lowest = key(q.current_bucket(), 0.0);
+                    let f = lowest + (old_f - lowest).max(0.0) * frac;
+                    let b = q.bucket_of(f).max(floor);
+                    q.decrease(node, f, 0.0, &mut stats);
+                    model.get_mut(&old_b).unwrap().remove(&node);
+                    if model[&old_b].is_empty() { model.remove(&old_b); }
+                    model.entry(b).or_default().insert(node);
+                    where_is.insert(node, (b, f));
+                }
+                Op::Pop => {
+                    let got = q.pop(&mut stats);
+                    match model.first_entry() {
+                        None => prop_assert_eq!(got, None),
+                        Some(mut entry) => {
+                            let b = *entry.key();
+                            let node = got.expect("model has nodes");
+                            prop_assert!(entry.get_mut().remove(&node), "popped {} not in lowest bucket {}", node, b);
+                            if entry.get().is_empty() { entry.remove(); }
+                            prop_assert_eq!(q.current_bucket(), b);
+                            where_is.remove(&node);
+                            floor = b + u64::from(exact);
+                        }
+                    }
+                }
+            }
+            q.check_invariants().map_err(TestCaseError::fail)?;
+            prop_assert_eq!(q.len(), where_is.len());
+            let linked: BTreeMap<u32, u64> = q.linked_buckets().into_iter().collect();
+            let expected: BTreeMap<u32, u64> = where_is.iter().map(|(&n, &(b, _))| (n, b)).collect();
+            prop_assert_eq!(linked, expected);
+            let cur = q.current_bucket();
+            prop_assert!(q.linked_buckets().iter().all(|&(_, b)| b >= cur));
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+enum HeapOp {
+    Push { pick: u32, f: f64, g: f64 },
+    Decrease { pick: u32, frac: f64 },
+    Pop,
+}
+
+fn heap_op() -> impl Strategy<Value = HeapOp> {
+    prop_oneof![
+        4 => (any::<u32>(), prop_oneof![0.0f64..100.0, (0u32..10).prop_map(f64::from)], 0.0f64..10.0)
+            .prop_map(|(pick, f, g)| HeapOp::Push { pick, f, g }),
+        2 => (any::<u32>(), 0.0f64..1.0).prop_map(|(pick, frac)| HeapOp::Decrease { pick, frac }),
+        3 => Just(HeapOp::Pop),
+    ]
+}
+
+/// Drives a heap with a model of its entries (live and, for the lazy heap, stale); checks order
+/// and invariants after every step.
+fn heap_model<const DK: bool>(ops: &[HeapOp]) -> Result<(), TestCaseError> {
+    let mut heap = BinaryHeapQueue::<DK>::new();
+    let mut stats = Stats::default();
+    heap.reset(NODES as usize, 0.0);
+    // Nodes in the list (the engine's "open"), with their current key.
+    let mut live: BTreeMap<u32, (f64, f64)> = BTreeMap::new();
+    // Every entry the heap holds: (node, f).
+    let mut entries: Vec<(u32, f64)> = Vec::new();
+    for op in ops {
+        match *op {
+            HeapOp::Push { pick, f, g } => {
+                let free: Vec<u32> = (0..NODES).filter(|n| !live.contains_key(n)).collect();
+                if free.is_empty() {
+                    continue;
+                }
+                let node = free[pick as usize % free.len()];
+                heap.push(node, f, g, &mut stats);
+                live.insert(node, (f, g));
+                entries.push((node, f));
+            }
+            HeapOp::Decrease { pick, frac } => {
+                if live.is_empty() {
+                    continue;
+                }
+                let (&node, &(f, g)) = live.iter().nth(pick as usize % live.len()).unwrap();
+                let nf = f * frac;
+                heap.decrease(node, nf, g, &mut stats);
+                live.insert(node, (nf, g));
+                if DK {
+                    entries.retain(|e| e.0 != node);
+                }
+                entries.push((node, nf));
+            }
+            HeapOp::Pop => {
+                let got = heap.pop(&mut stats);
+                if entries.is_empty() {
+                    prop_assert_eq!(got, None);
+                    continue;
+                }
+                let node = got.unwrap();
+                let min = entries.iter().map(|e| e.1).fold(f64::INFINITY, f64::min);
+                #[allow(clippy::float_cmp)]
+                let at = entries.iter().position(|e| e.0 == node && e.1 == min);
+                prop_assert!(
+                    at.is_some(),
+                    "popped node {} has no entry at the minimum {}",
+                    node,
+                    min
+                );
+                entries.swap_remove(at.unwrap());
+                live.remove(&node);
+            }
+        }
+        heap.check_invariants().map_err(TestCaseError::fail)?;
+        prop_assert_eq!(heap.len(), entries.len());
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn decrease_key_heap_matches_model(ops in prop::collection::vec(heap_op(), 1..300)) {
+        heap_model::<true>(&ops)?;
+    }
+
+    #[test]
+    fn lazy_heap_matches_model(ops in prop::collection::vec(heap_op(), 1..300)) {
+        heap_model::<false>(&ops)?;
+    }
+}
+
+#[test]
+fn heap_breaks_ties_towards_higher_g() {
+    let mut heap = BinaryHeapQueue::<true>::new();
+    let mut stats = Stats::default();
+    heap.reset(4, 0.0);
+    heap.push(0, 5.0, 1.0, &mut stats);
+    heap.push(1, 5.0, 3.0, &mut stats);
+    heap.push(2, 5.0, 2.0, &mut stats);
+    heap.push(3, 4.0, 0.0, &mut stats);
+    let order: Vec<u32> = std::iter::from_fn(|| heap.pop(&mut stats)).collect();
+    assert_eq!(order, vec![3, 1, 2, 0]);
+    assert!(stats.sift_steps > 0);
+}
