@@ -70,4 +70,15 @@ pub enum TerrainError {
         /// Expected rows.
         want_h: usize,
     },
+    /// A path given to [`PathMetrics::compute`](crate::PathMetrics::compute) has a node out of
+    /// range, or two consecutive nodes that are not an accepted move.
+    #[error("path step {index} ({from} -> {to}) is not an accepted move of this terrain")]
+    InvalidPath {
+        /// Index of the offending node in the path.
+        index: usize,
+        /// The node before it.
+        from: u32,
+        /// The node itself.
+        to: u32,
+    },
 }

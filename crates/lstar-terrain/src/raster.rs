@@ -2,6 +2,36 @@
 
 use crate::error::TerrainError;
 
+/// Metres per degree of latitude at geodetic latitude `lat_deg` on the WGS 84 ellipsoid.
+///
+/// The usual series (e.g. the NGA / USGS tables):
+/// `111132.92 − 559.82·cos 2φ + 1.175·cos 4φ − 0.0023·cos 6φ`. Accurate to about a centimetre
+/// per degree.
+///
+/// ```
+/// let m = lstar_terrain::metres_per_degree_lat(45.0);
+/// assert!((m - 111_131.75).abs() < 0.1);
+/// ```
+#[must_use]
+pub fn metres_per_degree_lat(lat_deg: f64) -> f64 {
+    let p = lat_deg.to_radians();
+    111_132.92 - 559.82 * (2.0 * p).cos() + 1.175 * (4.0 * p).cos() - 0.0023 * (6.0 * p).cos()
+}
+
+/// Metres per degree of longitude at geodetic latitude `lat_deg` on the WGS 84 ellipsoid.
+///
+/// The usual series: `111412.84·cos φ − 93.5·cos 3φ + 0.118·cos 5φ`. Zero at the poles.
+///
+/// ```
+/// let m = lstar_terrain::metres_per_degree_lon(45.0);
+/// assert!((m - 78_846.8).abs() < 0.1);
+/// ```
+#[must_use]
+pub fn metres_per_degree_lon(lat_deg: f64) -> f64 {
+    let p = lat_deg.to_radians();
+    111_412.84 * p.cos() - 93.5 * (3.0 * p).cos() + 0.118 * (5.0 * p).cos()
+}
+
 /// An affine, north-up geotransform: map coordinates of the top-left corner of cell (0, 0) and
 /// the size of a pixel in map units.
 ///
@@ -64,7 +94,14 @@ impl GeoTransform {
     /// GDAL's six coefficients.
     #[must_use]
     pub fn to_gdal(&self) -> [f64; 6] {
-        [self.origin_x, self.pixel_x, 0.0, self.origin_y, 0.0, self.pixel_y]
+        [
+            self.origin_x,
+            self.pixel_x,
+            0.0,
+            self.origin_y,
+            0.0,
+            self.pixel_y,
+        ]
     }
 
     /// Checks that the pixel sizes are finite and non-zero and the origin finite.
@@ -316,6 +353,56 @@ impl<T> Raster<T> {
         // Inside the raster, so both are non-negative and below usize::MAX.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         inside.then_some((c as usize, r as usize))
+    }
+
+    /// Map y (latitude, for a geographic raster) of the centre of row `row`. Fractional rows are
+    /// allowed: `row + 0.5` is the edge between two rows.
+    #[must_use]
+    pub fn row_center_y(&self, row: f64) -> f64 {
+        self.geotransform.origin_y + (row + 0.5) * self.geotransform.pixel_y
+    }
+
+    /// The metric size `(dx, dy)` in metres of the cells of row `row` (fractional rows allowed).
+    ///
+    /// - Projected (or unknown) CRS: `(|pixel_x|, |pixel_y|)`, the same for every row; map units
+    ///   are taken to be metres.
+    /// - Geographic CRS ([`Crs::geographic`]): the pixel sizes in degrees times
+    ///   [`metres_per_degree_lon`] and [`metres_per_degree_lat`] at the latitude of the row
+    ///   centre, [`Raster::row_center_y`].
+    ///
+    /// ```
+    /// use lstar_terrain::{Crs, GeoTransform, Raster};
+    ///
+    /// // One SRTM3 tile: 3 arc-second cells, north-west corner at 45N 72W.
+    /// let step = 1.0 / 1200.0;
+    /// let gt = GeoTransform { origin_x: -72.0 - step / 2.0, origin_y: 45.0 + step / 2.0,
+    ///                         pixel_x: step, pixel_y: -step };
+    /// let dem = Raster::filled(1201, 1201, 0.0f32).unwrap()
+    ///     .with_geotransform(gt).unwrap().with_crs(Crs::wgs84());
+    /// let (dx, dy) = dem.metric_cell_size(600.0); // latitude 44.5
+    /// assert!((dy - 92.60).abs() < 0.01 && (dx - 66.27).abs() < 0.01, "{dx} {dy}");
+    /// ```
+    #[must_use]
+    pub fn metric_cell_size(&self, row: f64) -> (f64, f64) {
+        let gt = &self.geotransform;
+        if self.crs.geographic {
+            let lat = self.row_center_y(row);
+            (
+                gt.pixel_x.abs() * metres_per_degree_lon(lat),
+                gt.pixel_y.abs() * metres_per_degree_lat(lat),
+            )
+        } else {
+            (gt.pixel_x.abs(), gt.pixel_y.abs())
+        }
+    }
+
+    /// [`Raster::metric_cell_size`] for every row, north to south.
+    #[must_use]
+    pub fn metric_cell_sizes(&self) -> Vec<(f64, f64)> {
+        #[allow(clippy::cast_precision_loss)]
+        (0..self.height)
+            .map(|r| self.metric_cell_size(r as f64))
+            .collect()
     }
 
     /// Applies `f` to every cell, keeping the georeferencing.

@@ -1,0 +1,826 @@
+//! [`TerrainSpace`]: a raster, a neighbourhood and a cost model, as a [`Space`] to search.
+
+#![allow(clippy::many_single_char_names)] // grid arithmetic: (c, r), (a, b, d), z
+
+use std::borrow::Cow;
+
+use lstar_core::{NodeId, Space};
+
+use crate::cost::{base_cost, CostModel, DsUnits, Length, RoughnessSource};
+use crate::error::TerrainError;
+use crate::neighbourhood::{side_cells, Corners, Neighbourhood, OFFSETS};
+use crate::raster::Raster;
+
+/// Division by a fixed `u32` through one 64×64→128-bit multiply (Lemire, Kaser & Kurz, "Faster
+/// remainder by direct computation", 2019): with `m = ⌈2⁶⁴/d⌉`, `⌊n/d⌋ = ⌊m·n / 2⁶⁴⌋` for every
+/// 32-bit `n` and `d ≥ 2`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FastDiv {
+    d: u32,
+    /// Zero for `d = 1`.
+    m: u64,
+}
+
+impl FastDiv {
+    pub(crate) fn new(d: u32) -> Self {
+        assert!(d > 0, "division by zero");
+        let m = if d == 1 {
+            0
+        } else {
+            u64::MAX / u64::from(d) + 1
+        };
+        Self { d, m }
+    }
+
+    /// `(n % d, n / d)`.
+    #[inline]
+    pub(crate) fn divmod(self, n: u32) -> (u32, u32) {
+        // The high half of a 128-bit product of a u64 and a u32 below 2^64 fits 32 bits.
+        #[allow(clippy::cast_possible_truncation)]
+        let q = if self.m == 0 {
+            n
+        } else {
+            ((u128::from(self.m) * u128::from(n)) >> 64) as u32
+        };
+        (n - q * self.d, q)
+    }
+}
+
+/// Options of a [`TerrainSpace`] beyond the neighbourhood and the cost model.
+#[derive(Clone, Debug, Default)]
+pub struct TerrainOptions {
+    /// When a diagonal or knight move may pass beside obstacles. Default: no corner cutting.
+    pub corners: Corners,
+    /// Extra obstacles: `true` marks a blocked cell. Must have the elevation raster's width and
+    /// height (its georeferencing is not compared).
+    pub obstacles: Option<Raster<bool>>,
+}
+
+/// The heuristic's planar part, with the smallest move lengths over all rows.
+#[derive(Clone, Copy, Debug)]
+enum Heuristic {
+    /// `a·dc + b·dr`.
+    Manhattan { a: f64, b: f64 },
+    /// `a·dc + b·dr + e·min(dc, dr)` with `e = d − a − b ≤ 0`.
+    Octile { a: f64, b: f64, e: f64 },
+    /// `c·sqrt((a·dc)² + (b·dr)²)`.
+    Euclid { a: f64, b: f64, c: f64 },
+}
+
+/// Move counts of a terrain, for `lstar info`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct MoveCounts {
+    pub(crate) obstacles: u64,
+    pub(crate) candidates: u64,
+    pub(crate) forbidden: u64,
+}
+
+/// A terrain as a search space: node `row·width + col` per cell, edges the moves of a
+/// [`Neighbourhood`] that the [`CostModel`] accepts, with their costs.
+///
+/// - **Obstacles**: cells whose height is not finite (nodata), cells marked in
+///   [`TerrainOptions::obstacles`], and cells above the roughness limit. They have no moves and
+///   no move enters them.
+/// - **Moves**: in the raster, into a free cell, past free side cells as [`Corners`] asks, and
+///   accepted by the slope rule. Everything but the cost is decided once when the space is
+///   built and kept as one 16-bit mask per cell, so that
+///   [`for_each_successor`](Space::for_each_successor) only computes costs.
+/// - **Lengths**: `ds` per direction from [`DsUnits`]. On a geographic raster the cell size is
+///   evaluated at the mid-latitude of the two cell centres, so a move and its reverse have the
+///   same length.
+/// - **Heuristic**: the grid distance with the *smallest* orthogonal and diagonal lengths over
+///   all rows (Manhattan for 4 neighbours, octile for 8, Euclidean scaled so that no move is
+///   shorter than it for 16), plus the cost of the height still to climb or descend to the goal
+///   (see [`CostModel`]). Consistent, so L\* and A\* are exact.
+///
+/// The space borrows or owns the elevation raster ([`Cow`]), so a caller can keep the raster for
+/// writing output: [`TerrainSpace::new`] borrows, [`TerrainSpace::owned`] owns.
+///
+/// Memory: 2 bytes per cell (move masks) plus 1 bit (free cells), plus 4 bytes with a roughness
+/// term, on top of the heights.
+///
+/// # Example
+/// ```
+/// use lstar_core::{AStar, LStar, Space};
+/// use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
+///
+/// // A 3 × 3 unit-cell grid with a wall of 5 m in the middle column, except at the bottom.
+/// let dem = Raster::new(3, 3, vec![0.0f32, 5.0, 0.0,
+///                                  0.0, 5.0, 0.0,
+///                                  0.0, 0.5, 0.0]).unwrap();
+/// let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
+/// let (start, goal) = (space.node(0, 0).unwrap(), space.node(2, 0).unwrap());
+/// let found = LStar::default().search(&space, start, goal).unwrap();
+/// let path = found.path().unwrap();
+/// assert_eq!(path.nodes.len(), 5); // down, through (1, 2), and back up
+/// assert_eq!(space.cell(path.nodes[2]), (1, 2));
+/// assert_eq!(AStar::default().search(&space, start, goal).unwrap().cost(), Some(path.cost));
+/// assert_eq!(space.dg_min(), 1.0);
+/// ```
+#[derive(Clone, Debug)]
+pub struct TerrainSpace<'a> {
+    raster: Cow<'a, Raster<f32>>,
+    model: CostModel,
+    neighbourhood: Neighbourhood,
+    corners: Corners,
+    width: usize,
+    height: usize,
+    div: FastDiv,
+    offsets: [isize; 16],
+    /// Bit `d` set: direction `d` is an accepted move.
+    moves: Vec<u16>,
+    /// Free cells, one bit each.
+    free: Vec<u64>,
+    /// Roughness per cell when the model has a roughness term, else empty.
+    rough: Vec<f32>,
+    /// Planar lengths: 16 per row (geographic) or 16 in all (`uniform`); `∞` where the move
+    /// would leave the raster.
+    ds: Vec<f64>,
+    uniform: bool,
+    heuristic: Heuristic,
+    climb_in_heuristic: bool,
+    up: f64,
+    down: f64,
+    vs: f64,
+    k: f64,
+    dg_min: f64,
+    dg_max: Option<f64>,
+    counts: MoveCounts,
+}
+
+/// The planar length of each direction from a row: 16 per table row.
+fn ds_table(raster: &Raster<f32>, units: DsUnits) -> Result<(Vec<f64>, bool), TerrainError> {
+    let height = raster.height();
+    let uniform = units == DsUnits::Paper || !raster.crs.geographic;
+    let rows = if uniform { 1 } else { height };
+    let mut table = vec![f64::INFINITY; rows * 16];
+    for r in 0..rows {
+        if !uniform {
+            #[allow(clippy::cast_precision_loss)]
+            let lat = raster.row_center_y(r as f64);
+            if !(lat > -90.0 && lat < 90.0) {
+                return Err(TerrainError::InvalidParameter {
+                    field: "latitude of a row centre",
+                    value: lat,
+                    expected: "strictly between -90 and 90 degrees",
+                });
+            }
+        }
+        for (d, &(dc, dr)) in OFFSETS.iter().enumerate() {
+            if !uniform {
+                #[allow(clippy::cast_possible_wrap, clippy::cast_possible_truncation)]
+                let to = r as i64 + i64::from(dr);
+                #[allow(clippy::cast_possible_wrap)]
+                if to < 0 || to >= height as i64 {
+                    continue;
+                }
+            }
+            let ds = match units {
+                DsUnits::Paper => match (dc.abs(), dr.abs()) {
+                    (1, 0) | (0, 1) => DsUnits::PAPER_ORTHOGONAL,
+                    (1, 1) => DsUnits::PAPER_DIAGONAL,
+                    _ => DsUnits::PAPER_KNIGHT,
+                },
+                DsUnits::Metric => {
+                    // Cell size at the mid-latitude of the two centres.
+                    #[allow(clippy::cast_precision_loss)]
+                    let (sx, sy) = raster.metric_cell_size(r as f64 + f64::from(dr) / 2.0);
+                    let x = f64::from(dc.abs()) * sx;
+                    let y = f64::from(dr.abs()) * sy;
+                    if dr == 0 {
+                        x
+                    } else if dc == 0 {
+                        y
+                    } else {
+                        (x * x + y * y).sqrt()
+                    }
+                }
+            };
+            if !(ds.is_finite() && ds > 0.0) {
+                return Err(TerrainError::InvalidParameter {
+                    field: "cell size",
+                    value: ds,
+                    expected: "a finite length > 0 (check pixel sizes and latitudes)",
+                });
+            }
+            table[r * 16 + d] = ds;
+        }
+    }
+    Ok((table, uniform))
+}
+
+fn bit(bits: &[u64], i: usize) -> bool {
+    bits[i >> 6] >> (i & 63) & 1 == 1
+}
+
+impl<'a> TerrainSpace<'a> {
+    /// A space over a borrowed raster with default options (no corner cutting, no mask).
+    ///
+    /// # Errors
+    /// As [`TerrainSpace::with_options`].
+    pub fn new(
+        raster: &'a Raster<f32>,
+        neighbourhood: Neighbourhood,
+        model: CostModel,
+    ) -> Result<Self, TerrainError> {
+        Self::with_options(
+            Cow::Borrowed(raster),
+            neighbourhood,
+            model,
+            &TerrainOptions::default(),
+        )
+    }
+
+    /// A space over a borrowed or owned raster.
+    ///
+    /// # Complexity
+    /// O(cells × neighbours) time, once: every move's legality is decided here.
+    ///
+    /// # Errors
+    /// - [`TerrainError::InvalidParameter`] if the model does not validate, a cell size is zero
+    ///   or not finite, a latitude is outside (−90, 90), or a roughness raster has a negative
+    ///   value;
+    /// - [`TerrainError::Misaligned`] if the obstacle mask or the roughness raster is not the
+    ///   size of the elevation raster.
+    #[allow(clippy::too_many_lines)] // one linear recipe: validate, tabulate, decide moves
+    pub fn with_options(
+        raster: Cow<'a, Raster<f32>>,
+        neighbourhood: Neighbourhood,
+        model: CostModel,
+        options: &TerrainOptions,
+    ) -> Result<Self, TerrainError> {
+        model.validate()?;
+        let (width, height) = (raster.width(), raster.height());
+        let cells = raster.len();
+        let aligned = |what: &'static str, w: usize, h: usize| {
+            if (w, h) == (width, height) {
+                Ok(())
+            } else {
+                Err(TerrainError::Misaligned {
+                    what,
+                    got_w: w,
+                    got_h: h,
+                    want_w: width,
+                    want_h: height,
+                })
+            }
+        };
+        if let Some(mask) = &options.obstacles {
+            aligned("obstacle mask", mask.width(), mask.height())?;
+        }
+        let (ds, uniform) = ds_table(&raster, model.ds)?;
+        let z = raster.data();
+        let vs = model.vertical_scale;
+
+        // Roughness per cell.
+        let rough: Vec<f32> = match model.roughness.as_ref().map(|r| &r.source) {
+            None => Vec::new(),
+            Some(RoughnessSource::Raster(r)) => {
+                aligned("roughness raster", r.width(), r.height())?;
+                if let Some(&bad) = r.data().iter().find(|v| **v < 0.0) {
+                    return Err(TerrainError::InvalidParameter {
+                        field: "roughness raster",
+                        value: f64::from(bad),
+                        expected: "values >= 0 (NaN marks an obstacle)",
+                    });
+                }
+                r.data().to_vec()
+            }
+            Some(RoughnessSource::Relief) => relief(z, width, height, vs),
+        };
+        let rough_limit = model.roughness.as_ref().and_then(|r| r.limit);
+
+        // Free cells.
+        let mut free = vec![0u64; cells.div_ceil(64)];
+        let mut counts = MoveCounts::default();
+        let (mut zmin, mut zmax) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut m_min = f64::INFINITY;
+        let mut m_max: f64 = 1.0;
+        let k = model.roughness.as_ref().map_or(0.0, |r| r.k);
+        for (i, &h) in z.iter().enumerate() {
+            let mut ok = h.is_finite() && !options.obstacles.as_ref().is_some_and(|m| m.data()[i]);
+            if ok && !rough.is_empty() {
+                let r = f64::from(rough[i]);
+                ok = r.is_finite() && rough_limit.map_or(true, |l| r <= l);
+                if ok {
+                    let m = 1.0 + k * r;
+                    m_min = m_min.min(m);
+                    m_max = m_max.max(m);
+                }
+            }
+            if ok {
+                free[i >> 6] |= 1 << (i & 63);
+                zmin = zmin.min(f64::from(h));
+                zmax = zmax.max(f64::from(h));
+            } else {
+                counts.obstacles += 1;
+            }
+        }
+        if !m_min.is_finite() {
+            m_min = 1.0;
+        }
+
+        // Accepted moves.
+        let mut offsets = [0isize; 16];
+        for (o, &(dc, dr)) in offsets.iter_mut().zip(OFFSETS.iter()) {
+            #[allow(clippy::cast_possible_wrap)]
+            let w = width as isize;
+            *o = dc as isize + dr as isize * w;
+        }
+        let grid = Grid {
+            width,
+            height,
+            z,
+            free: &free,
+            ds: &ds,
+            uniform,
+            offsets,
+        };
+        let moves = grid.moves(neighbourhood, options.corners, &model, &mut counts);
+
+        // Bounds and heuristic.
+        let (heuristic, shortest, longest) = grid.heuristic(neighbourhood);
+        let dg_min = if shortest.is_finite() {
+            shortest * m_min
+        } else {
+            1.0
+        };
+        let relief = if zmax >= zmin {
+            vs * (zmax - zmin)
+        } else {
+            0.0
+        };
+        let dg_max =
+            Some(model.max_cost(longest, relief, m_max)).filter(|v| v.is_finite() && *v > 0.0);
+
+        Ok(Self {
+            up: model.up_weight,
+            down: model.down_weight,
+            vs,
+            k,
+            climb_in_heuristic: model.up_weight > 0.0 || model.down_weight > 0.0,
+            #[allow(clippy::cast_possible_truncation)]
+            div: FastDiv::new(width as u32),
+            raster,
+            model,
+            neighbourhood,
+            corners: options.corners,
+            width,
+            height,
+            offsets,
+            moves,
+            free,
+            rough,
+            ds,
+            uniform,
+            heuristic,
+            dg_min,
+            dg_max,
+            counts,
+        })
+    }
+
+    /// The elevation raster.
+    #[must_use]
+    pub fn raster(&self) -> &Raster<f32> {
+        &self.raster
+    }
+
+    /// Gives the raster back (borrowed or owned, as it came).
+    #[must_use]
+    pub fn into_raster(self) -> Cow<'a, Raster<f32>> {
+        self.raster
+    }
+
+    /// The cost model.
+    #[must_use]
+    pub fn model(&self) -> &CostModel {
+        &self.model
+    }
+
+    /// The neighbourhood.
+    #[must_use]
+    pub fn neighbourhood(&self) -> Neighbourhood {
+        self.neighbourhood
+    }
+
+    /// The corner rule.
+    #[must_use]
+    pub fn corners(&self) -> Corners {
+        self.corners
+    }
+
+    /// Columns.
+    #[must_use]
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Rows.
+    #[must_use]
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The node of cell (`col`, `row`), if inside: `row·width + col`.
+    #[must_use]
+    pub fn node(&self, col: usize, row: usize) -> Option<NodeId> {
+        // Raster::new guarantees that every index fits u32.
+        #[allow(clippy::cast_possible_truncation)]
+        self.raster.index(col, row).map(|i| i as NodeId)
+    }
+
+    /// The (`col`, `row`) of a node.
+    ///
+    /// # Panics
+    /// Never for a node `< len()`; a larger id gives a row beyond the raster.
+    #[must_use]
+    pub fn cell(&self, node: NodeId) -> (usize, usize) {
+        let (c, r) = self.div.divmod(node);
+        (c as usize, r as usize)
+    }
+
+    /// Whether cell (`col`, `row`) is inside and not an obstacle.
+    #[must_use]
+    pub fn is_free(&self, col: usize, row: usize) -> bool {
+        self.raster
+            .index(col, row)
+            .is_some_and(|i| bit(&self.free, i))
+    }
+
+    /// Whether a node is not an obstacle.
+    #[must_use]
+    pub fn is_free_node(&self, node: NodeId) -> bool {
+        (node as usize) < self.moves.len() && bit(&self.free, node as usize)
+    }
+
+    /// The roughness of a node, when the model has a roughness term.
+    #[must_use]
+    pub fn roughness(&self, node: NodeId) -> Option<f64> {
+        self.rough.get(node as usize).map(|&r| f64::from(r))
+    }
+
+    /// The height of a node.
+    #[must_use]
+    pub fn z(&self, node: NodeId) -> f32 {
+        self.raster.data()[node as usize]
+    }
+
+    /// The direction index of the move `from → to`, if it is one of the neighbourhood's.
+    fn direction(&self, from: NodeId, to: NodeId) -> Option<usize> {
+        if from as usize >= self.moves.len() || to as usize >= self.moves.len() {
+            return None;
+        }
+        let (c0, r0) = self.div.divmod(from);
+        let (c1, r1) = self.div.divmod(to);
+        #[allow(clippy::cast_possible_wrap)]
+        let delta = (c1 as i32 - c0 as i32, r1 as i32 - r0 as i32);
+        OFFSETS[..self.neighbourhood.len()]
+            .iter()
+            .position(|&o| o == delta)
+    }
+
+    /// The planar length `ds` and scaled height change `dh` of the move `from → to`, if it is
+    /// a move of the neighbourhood inside the raster (accepted or not).
+    #[must_use]
+    pub fn move_geometry(&self, from: NodeId, to: NodeId) -> Option<(f64, f64)> {
+        let d = self.direction(from, to)?;
+        let ds = self.ds_of(from, d);
+        let z = self.raster.data();
+        let dh = self.vs * (f64::from(z[to as usize]) - f64::from(z[from as usize]));
+        Some((ds, dh))
+    }
+
+    fn ds_of(&self, from: NodeId, d: usize) -> f64 {
+        if self.uniform {
+            self.ds[d]
+        } else {
+            self.ds[self.div.divmod(from).1 as usize * 16 + d]
+        }
+    }
+
+    /// The cost of the move `from → to`, or `None` if it is not an accepted move. Equal, to the
+    /// bit, to the cost [`for_each_successor`](Space::for_each_successor) reports.
+    #[must_use]
+    pub fn move_cost(&self, from: NodeId, to: NodeId) -> Option<f64> {
+        let d = self.direction(from, to)?;
+        if self.moves[from as usize] >> d & 1 == 0 {
+            return None;
+        }
+        let (ds, dh) = self.move_geometry(from, to)?;
+        self.model
+            .move_cost(ds, dh, self.roughness(to).unwrap_or(0.0))
+    }
+
+    /// The accepted moves of a node as a bit mask over [`Neighbourhood::offsets`].
+    #[must_use]
+    pub fn move_mask(&self, node: NodeId) -> u16 {
+        self.moves.get(node as usize).copied().unwrap_or(0)
+    }
+
+    pub(crate) fn counts(&self) -> MoveCounts {
+        self.counts
+    }
+
+    #[allow(clippy::inline_always)] // the hot loop of every search
+    #[inline(always)]
+    fn expand<F: FnMut(NodeId, f64), const SURFACE: bool, const ROUGH: bool>(
+        &self,
+        node: NodeId,
+        mut visit: F,
+    ) {
+        let i = node as usize;
+        let mut bits = self.moves[i];
+        if bits == 0 {
+            return;
+        }
+        let z = self.raster.data();
+        let z0 = f64::from(z[i]);
+        let base = if self.uniform {
+            0
+        } else {
+            self.div.divmod(node).1 as usize * 16
+        };
+        let ds: &[f64; 16] = self.ds[base..base + 16].try_into().expect("16 lengths");
+        let (up, down, vs) = (self.up, self.down, self.vs);
+        while bits != 0 {
+            let d = bits.trailing_zeros() as usize & 15;
+            bits &= bits - 1;
+            let j = i.wrapping_add_signed(self.offsets[d]);
+            let dh = vs * (f64::from(z[j]) - z0);
+            let mut cost = base_cost::<SURFACE>(ds[d], dh, up, down);
+            if ROUGH {
+                cost *= 1.0 + self.k * f64::from(self.rough[j]);
+            }
+            // j < len() < u32::MAX.
+            #[allow(clippy::cast_possible_truncation)]
+            visit(j as NodeId, cost);
+        }
+    }
+}
+
+impl TerrainSpace<'static> {
+    /// A space that owns its raster, with default options.
+    ///
+    /// # Errors
+    /// As [`TerrainSpace::with_options`].
+    pub fn owned(
+        raster: Raster<f32>,
+        neighbourhood: Neighbourhood,
+        model: CostModel,
+    ) -> Result<Self, TerrainError> {
+        Self::with_options(
+            Cow::Owned(raster),
+            neighbourhood,
+            model,
+            &TerrainOptions::default(),
+        )
+    }
+}
+
+/// What deciding the moves needs.
+struct Grid<'g> {
+    width: usize,
+    height: usize,
+    z: &'g [f32],
+    free: &'g [u64],
+    ds: &'g [f64],
+    uniform: bool,
+    offsets: [isize; 16],
+}
+
+impl Grid<'_> {
+    /// The accepted-move mask of every cell, counting candidates and forbidden moves.
+    fn moves(
+        &self,
+        neighbourhood: Neighbourhood,
+        corners: Corners,
+        model: &CostModel,
+        counts: &mut MoveCounts,
+    ) -> Vec<u16> {
+        let (width, height, free, z) = (self.width, self.height, self.free, self.z);
+        let vs = model.vertical_scale;
+        let sides: Vec<Option<[isize; 2]>> = (0..16)
+            .map(|d| {
+                side_cells(d).map(|cells| {
+                    #[allow(clippy::cast_possible_wrap)]
+                    cells.map(|(sc, sr)| sc as isize + sr as isize * width as isize)
+                })
+            })
+            .collect();
+        let dirs = &OFFSETS[..neighbourhood.len()];
+        let mut moves = vec![0u16; z.len()];
+        #[allow(clippy::cast_possible_wrap)]
+        let (wi, hi) = (width as i64, height as i64);
+        for r in 0..height {
+            let row_ds = &self.ds[if self.uniform { 0 } else { r * 16 }..][..16];
+            for c in 0..width {
+                let i = r * width + c;
+                if !bit(free, i) {
+                    continue;
+                }
+                let z0 = f64::from(z[i]);
+                let mut bits = 0u16;
+                #[allow(clippy::cast_possible_wrap)]
+                let (ci, ri) = (c as i64, r as i64);
+                for (d, &(dc, dr)) in dirs.iter().enumerate() {
+                    let (tc, tr) = (ci + i64::from(dc), ri + i64::from(dr));
+                    if tc < 0 || tr < 0 || tc >= wi || tr >= hi {
+                        continue;
+                    }
+                    let j = i.wrapping_add_signed(self.offsets[d]);
+                    if !bit(free, j) {
+                        continue;
+                    }
+                    if let Some(side) = sides[d] {
+                        let a = bit(free, i.wrapping_add_signed(side[0]));
+                        let b = bit(free, i.wrapping_add_signed(side[1]));
+                        let pass = match corners {
+                            Corners::NoCutting => a && b,
+                            Corners::AllowCutting => a || b,
+                            Corners::Ignore => true,
+                        };
+                        if !pass {
+                            continue;
+                        }
+                    }
+                    counts.candidates += 1;
+                    let dh = vs * (f64::from(z[j]) - z0);
+                    if model.accepts(row_ds[d], dh) {
+                        bits |= 1 << d;
+                    } else {
+                        counts.forbidden += 1;
+                    }
+                }
+                moves[i] = bits;
+            }
+        }
+        moves
+    }
+
+    /// The planar part of the heuristic and the shortest and longest move.
+    fn heuristic(&self, neighbourhood: Neighbourhood) -> (Heuristic, f64, f64) {
+        let ds = self.ds;
+        let n_dirs = neighbourhood.len();
+        let dirs_min = |range: core::ops::Range<usize>| {
+            ds.chunks_exact(16)
+                .flat_map(|row| row[range.clone()].iter().copied())
+                .filter(|v| v.is_finite())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut a = dirs_min(0..1).min(dirs_min(2..3));
+        let mut b = dirs_min(1..2).min(dirs_min(3..4));
+        if !a.is_finite() {
+            a = if b.is_finite() { b } else { 1.0 };
+        }
+        if !b.is_finite() {
+            b = a;
+        }
+        let shortest = dirs_min(0..n_dirs);
+        let longest = ds
+            .chunks_exact(16)
+            .flat_map(|row| row[..n_dirs].iter().copied())
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        let heuristic = match neighbourhood {
+            Neighbourhood::Four => Heuristic::Manhattan { a, b },
+            Neighbourhood::Eight => {
+                let mut d = dirs_min(4..8);
+                if !d.is_finite() {
+                    d = a + b;
+                }
+                // Keep the formula a lower bound: d ≤ a + b, and a, b ≤ d.
+                let d = d.min(a + b);
+                let (a, b) = (a.min(d), b.min(d));
+                Heuristic::Octile { a, b, e: d - a - b }
+            }
+            Neighbourhood::Sixteen => {
+                // The largest c with c·(Euclidean length in the smallest cell sizes) below
+                // every move's length.
+                let mut c: f64 = 1.0;
+                for (d, &(dc, dr)) in OFFSETS.iter().enumerate() {
+                    let len = dirs_min(d..d + 1);
+                    if len.is_finite() {
+                        let x = a * f64::from(dc);
+                        let y = b * f64::from(dr);
+                        c = c.min(len / (x * x + y * y).sqrt());
+                    }
+                }
+                Heuristic::Euclid { a, b, c }
+            }
+        };
+        (heuristic, shortest, longest)
+    }
+}
+
+/// Local relief `vs·(max − min)` of the finite heights in each 3×3 window.
+fn relief(z: &[f32], width: usize, height: usize, vs: f64) -> Vec<f32> {
+    let mut out = vec![f32::NAN; z.len()];
+    for r in 0..height {
+        for c in 0..width {
+            if !z[r * width + c].is_finite() {
+                continue;
+            }
+            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+            for rr in r.saturating_sub(1)..(r + 2).min(height) {
+                for cc in c.saturating_sub(1)..(c + 2).min(width) {
+                    let v = z[rr * width + cc];
+                    if v.is_finite() {
+                        lo = lo.min(v);
+                        hi = hi.max(v);
+                    }
+                }
+            }
+            #[allow(clippy::cast_possible_truncation)]
+            {
+                out[r * width + c] = (vs * (f64::from(hi) - f64::from(lo))) as f32;
+            }
+        }
+    }
+    out
+}
+
+impl Space for TerrainSpace<'_> {
+    fn len(&self) -> usize {
+        self.moves.len()
+    }
+
+    #[inline]
+    fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
+        match (self.model.length, self.rough.is_empty()) {
+            (Length::Planar, true) => self.expand::<F, false, false>(node, visit),
+            (Length::Planar, false) => self.expand::<F, false, true>(node, visit),
+            (Length::Surface, true) => self.expand::<F, true, false>(node, visit),
+            (Length::Surface, false) => self.expand::<F, true, true>(node, visit),
+        }
+    }
+
+    #[inline]
+    fn heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
+        let (c1, r1) = self.div.divmod(node);
+        let (c2, r2) = self.div.divmod(goal);
+        let dc = f64::from(c1.abs_diff(c2));
+        let dr = f64::from(r1.abs_diff(r2));
+        let planar = match self.heuristic {
+            Heuristic::Manhattan { a, b } => a * dc + b * dr,
+            Heuristic::Octile { a, b, e } => a * dc + b * dr + e * dc.min(dr),
+            Heuristic::Euclid { a, b, c } => {
+                let (x, y) = (a * dc, b * dr);
+                c * (x * x + y * y).sqrt()
+            }
+        };
+        if self.climb_in_heuristic {
+            let z = self.raster.data();
+            let dz = self.vs * (f64::from(z[goal as usize]) - f64::from(z[node as usize]));
+            // f64::max ignores NaN, so an obstacle goal adds nothing.
+            planar + self.up * dz.max(0.0) + self.down * (-dz).max(0.0)
+        } else {
+            planar
+        }
+    }
+
+    fn dg_min(&self) -> f64 {
+        self.dg_min
+    }
+
+    fn dg_max(&self) -> Option<f64> {
+        self.dg_max
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_div_matches_division() {
+        for d in [
+            1u32,
+            2,
+            3,
+            7,
+            10,
+            1201,
+            4096,
+            65_535,
+            1 << 20,
+            u32::MAX - 1,
+            u32::MAX,
+        ] {
+            let f = FastDiv::new(d);
+            for n in [
+                0u32,
+                1,
+                2,
+                d - 1,
+                d,
+                d.wrapping_add(1),
+                12_345_678,
+                u32::MAX - 1,
+                u32::MAX,
+            ] {
+                assert_eq!(f.divmod(n), (n % d, n / d), "{n} / {d}");
+            }
+        }
+    }
+}
