@@ -1,2 +1,182 @@
-//! IO (placeholder).
+//! # lstar-io
+//!
+//! Readers and writers for the lstar path planner.
+//!
+//! **Readers** fill a [`lstar_terrain::Raster<f32>`] (NaN = nodata) with the georeferencing the
+//! format carries:
+//!
+//! | format | extension | module |
+//! |---|---|---|
+//! | Moving AI grid | `.map` (+ `.scen` scenarios) | [`movingai`] |
+//! | ESRI ASCII grid | `.asc` (+ `.prj`) | [`asc`] |
+//! | GeoTIFF | `.tif`, `.tiff` | [`geotiff`] |
+//! | SRTM | `.hgt` | [`hgt`] |
+//! | NumPy array | `.npy` | [`npy`] |
+//! | PNG heightmap | `.png` | [`pngheight`] |
+//!
+//! NaN and infinite heights in a file become nodata (NaN), as do cells equal to the file's
+//! declared nodata value; `Raster::nodata` keeps that declared value.
+//!
+//! Every reader has a byte-level entry point (`parse`/`from_bytes`) that needs no file, and
+//! checks a header's claimed size against the cell budget ([`ReadOptions::max_cells`]) and the
+//! size of the input **before** allocating.
+//!
+//! **Writers** take plain data ([`PathExport`]) so they do not depend on a cost model: GeoJSON
+//! and CSV paths (with readers back), and PNG/SVG pictures ([`render`]).
+//!
+//! # Example
+//! ```
+//! use lstar_io::movingai::MovingAiMap;
+//!
+//! let map = MovingAiMap::parse(b"type octile\nheight 2\nwidth 3\nmap\n..@\nG.T\n").unwrap();
+//! assert_eq!((map.width, map.height), (3, 2));
+//! let raster = map.to_raster().unwrap();
+//! assert!(raster.get(2, 0).unwrap().is_nan()); // '@' is blocked
+//! assert_eq!(raster.get(0, 1), Some(&0.0)); // 'G' is passable
+//! ```
 #![deny(missing_docs)]
+#![warn(clippy::pedantic)]
+#![allow(
+    clippy::module_name_repetitions,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::doc_markdown,
+    clippy::single_match_else,
+    // Nodata is matched exactly, as GDAL does.
+    clippy::float_cmp,
+    // Numeric casts are deliberate: f64 -> f32 heights, pixel geometry. Sizes from untrusted
+    // headers are converted with `try_from` and checked arithmetic instead.
+    clippy::cast_possible_truncation,
+    clippy::cast_precision_loss,
+    clippy::cast_sign_loss
+)]
+
+pub mod asc;
+mod error;
+pub mod export;
+pub mod geotiff;
+pub mod hgt;
+pub mod movingai;
+pub mod npy;
+pub mod pngheight;
+pub mod render;
+mod util;
+
+use std::path::Path;
+
+pub use error::{IoError, NO_PATH};
+pub use export::{
+    read_csv_path, read_geojson_path, write_csv_path, write_geojson_path, PathExport,
+    PathProperties, StepRecord,
+};
+pub use lstar_terrain::{Crs, GeoTransform, Raster};
+pub use movingai::{find_scen_map, MovingAiMap, ScenEntry, Scenario};
+pub use render::{render_png, render_svg, write_png, write_svg, RenderInput, RenderOptions};
+
+/// A raster file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Moving AI `.map` grid: passable cells read as 0.0, blocked as NaN.
+    MovingAi,
+    /// ESRI ASCII grid (`.asc`), with an optional `.prj` beside it.
+    EsriAscii,
+    /// GeoTIFF (`.tif`, `.tiff`).
+    GeoTiff,
+    /// SRTM `.hgt` tile.
+    Hgt,
+    /// NumPy `.npy` 2-D array.
+    Npy,
+    /// PNG grayscale heightmap.
+    Png,
+}
+
+impl Format {
+    /// The format named by a path's extension (case-insensitive), if any.
+    ///
+    /// ```
+    /// use lstar_io::Format;
+    /// assert_eq!(Format::from_path("dem/N44W072.HGT".as_ref()), Some(Format::Hgt));
+    /// assert_eq!(Format::from_path("a.tiff".as_ref()), Some(Format::GeoTiff));
+    /// assert_eq!(Format::from_path("a.txt".as_ref()), None);
+    /// ```
+    #[must_use]
+    pub fn from_path(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        Some(match ext.as_str() {
+            "map" => Self::MovingAi,
+            "asc" => Self::EsriAscii,
+            "tif" | "tiff" => Self::GeoTiff,
+            "hgt" => Self::Hgt,
+            "npy" => Self::Npy,
+            "png" => Self::Png,
+            _ => return None,
+        })
+    }
+}
+
+/// How to read a raster.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReadOptions {
+    /// The format; `None` to judge it by the extension.
+    pub format: Option<Format>,
+    /// Cell budget: a file claiming more cells is refused before anything is allocated.
+    /// Default [`ReadOptions::DEFAULT_MAX_CELLS`] (2²⁸ ≈ 268 M cells, 1 GiB of `f32`).
+    pub max_cells: u64,
+    /// Cell size for formats without georeferencing (`.npy`, PNG, Moving AI). Default 1.
+    pub cell_size: Option<f64>,
+    /// Multiplier from stored values to heights for PNG heightmaps (and `.npy`). Default 1.
+    pub vertical_scale: f64,
+}
+
+impl ReadOptions {
+    /// 2²⁸ cells.
+    pub const DEFAULT_MAX_CELLS: u64 = 1 << 28;
+
+    /// The cell size to use where the file has none.
+    #[must_use]
+    pub fn cell_size_or_default(&self) -> f64 {
+        self.cell_size.unwrap_or(1.0)
+    }
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        Self {
+            format: None,
+            max_cells: Self::DEFAULT_MAX_CELLS,
+            cell_size: None,
+            vertical_scale: 1.0,
+        }
+    }
+}
+
+/// Reads a raster, choosing the reader by [`ReadOptions::format`] or else by extension.
+///
+/// # Errors
+/// [`IoError::UnknownFormat`] if no format is given and the extension is unknown; otherwise
+/// whatever the chosen reader reports, naming `path`.
+pub fn read_raster(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
+    let format = options
+        .format
+        .or_else(|| Format::from_path(path))
+        .ok_or_else(|| IoError::UnknownFormat {
+            path: path.to_path_buf(),
+        })?;
+    match format {
+        Format::MovingAi => {
+            let map = movingai::MovingAiMap::read(path, options.max_cells)?;
+            let mut raster = map.to_raster().map_err(|e| e.with_path(path))?;
+            if let Some(size) = options.cell_size {
+                raster = raster
+                    .with_geotransform(GeoTransform::unit(size))
+                    .map_err(|e| IoError::raster(e).with_path(path))?;
+            }
+            Ok(raster)
+        }
+        Format::EsriAscii => asc::read(path, options),
+        Format::GeoTiff => geotiff::read(path, options),
+        Format::Hgt => hgt::read(path, options),
+        Format::Npy => npy::read(path, options),
+        Format::Png => pngheight::read(path, options),
+    }
+}

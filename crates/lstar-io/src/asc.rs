@@ -1,0 +1,319 @@
+//! ESRI ASCII grids (`.asc`), with the CRS from a `.prj` beside them.
+//!
+//! Header keys (case-insensitive, any order): `ncols`, `nrows`, `xllcorner` or `xllcenter`,
+//! `yllcorner` or `yllcenter`, `cellsize` or `dx` + `dy`, optional `nodata_value`. Then
+//! `nrows × ncols` numbers, row 0 north. Cells equal to `nodata_value`, and non-finite values,
+//! read as NaN.
+//!
+//! **CRS.** From `NAME.prj` if present: WKT starting with `GEOGCS`/`GEOGCRS` is geographic;
+//! an `AUTHORITY["EPSG","code"]` (or WKT2 `ID["EPSG",code]`) directly inside the outermost node
+//! gives the EPSG code. **Without a `.prj`** the reader guesses: if the whole extent lies within
+//! longitude −180…360 and latitude −90…90 and the cell size is below 1, the raster is taken as
+//! geographic (degrees), with no EPSG code. This matches the shipped
+//! `jacksboro_fault_dem.asc` (3″ cells in Tennessee); a projected grid in metres would have to be
+//! tiny and near the false origin to be mistaken for degrees.
+
+use std::path::Path;
+
+use lstar_terrain::{Crs, GeoTransform, Raster};
+
+use crate::error::check_cells;
+use crate::util::{finite_or_nan, read_file};
+use crate::{IoError, ReadOptions};
+
+/// Parses the bytes of an `.asc` file; `prj` is the text of the `.prj` beside it, if any.
+///
+/// # Errors
+/// [`IoError::Malformed`] naming the header field or the line of a bad value,
+/// [`IoError::Truncated`] if fewer values than `nrows × ncols` follow,
+/// [`IoError::TooLarge`] if the header claims more cells than the budget or the file can hold,
+/// [`IoError::Raster`] for a zero or non-finite cell size.
+#[allow(clippy::too_many_lines)]
+pub fn parse(
+    bytes: &[u8],
+    prj: Option<&str>,
+    options: &ReadOptions,
+) -> Result<Raster<f32>, IoError> {
+    let mut pos = 0usize;
+    let mut line_no = 1usize;
+    let (mut ncols, mut nrows) = (None::<u64>, None::<u64>);
+    let (mut xll, mut yll) = (None::<(f64, bool)>, None::<(f64, bool)>);
+    let (mut cellsize, mut dx, mut dy, mut nodata) = (None, None, None, None);
+    // Header: lines whose first word is a key.
+    loop {
+        let rest = bytes.get(pos..).unwrap_or_default();
+        let end = rest
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(rest.len(), |p| p + 1);
+        let line = String::from_utf8_lossy(&rest[..end]);
+        let mut words = line.split_whitespace();
+        let Some(key) = words.next() else {
+            if end == 0 {
+                break;
+            }
+            pos += end;
+            line_no += 1;
+            continue;
+        };
+        let key_lc = key.to_ascii_lowercase();
+        if !key_lc.starts_with(|c: char| c.is_ascii_alphabetic())
+            || key_lc == "nan"
+            || key_lc.starts_with("inf")
+        {
+            break; // first data line
+        }
+        let value = words.next().unwrap_or("");
+        let at = || format!("line {line_no}, header field {key_lc}");
+        let float = || -> Result<f64, IoError> {
+            value
+                .parse::<f64>()
+                .map_err(|_| IoError::malformed(at(), "a number", value))
+        };
+        let int = || -> Result<u64, IoError> {
+            value
+                .parse::<u64>()
+                .map_err(|_| IoError::malformed(at(), "a positive integer", value))
+        };
+        match key_lc.as_str() {
+            "ncols" => ncols = Some(int()?),
+            "nrows" => nrows = Some(int()?),
+            "xllcorner" => xll = Some((float()?, false)),
+            "xllcenter" => xll = Some((float()?, true)),
+            "yllcorner" => yll = Some((float()?, false)),
+            "yllcenter" => yll = Some((float()?, true)),
+            "cellsize" => cellsize = Some(float()?),
+            "dx" => dx = Some(float()?),
+            "dy" => dy = Some(float()?),
+            "nodata_value" => nodata = Some(float()?),
+            _ => return Err(IoError::malformed(
+                format!("line {line_no}"),
+                "a header key (ncols, nrows, xllcorner, yllcorner, cellsize, nodata_value) or data",
+                key,
+            )),
+        }
+        pos += end;
+        line_no += 1;
+    }
+    let missing = |f: &str| {
+        IoError::malformed(
+            format!("header field {f}"),
+            "the field to be present",
+            "none",
+        )
+    };
+    let ncols = ncols.ok_or_else(|| missing("ncols"))?;
+    let nrows = nrows.ok_or_else(|| missing("nrows"))?;
+    let (x0, x_center) = xll.ok_or_else(|| missing("xllcorner"))?;
+    let (y0, y_center) = yll.ok_or_else(|| missing("yllcorner"))?;
+    let (px, py) = match (cellsize, dx, dy) {
+        (Some(c), _, _) => (c, c),
+        (None, Some(x), Some(y)) => (x, y),
+        (None, Some(x), None) => (x, x),
+        _ => return Err(missing("cellsize")),
+    };
+    for (field, v) in [("cellsize", px), ("dy", py)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(IoError::malformed(
+                format!("header field {field}"),
+                "a positive cell size",
+                v.to_string(),
+            ));
+        }
+    }
+    let data = bytes.get(pos..).unwrap_or_default();
+    // Each value takes at least one character and one separator (the last needs none).
+    let cells = check_cells(ncols, nrows, options.max_cells, data.len() as u64 + 1, 2, 1)?;
+    let (w, h) = (
+        usize::try_from(ncols).unwrap_or(usize::MAX),
+        usize::try_from(nrows).unwrap_or(usize::MAX),
+    );
+    let rows_f = crate::util::f64_of(h);
+    let origin_x = if x_center { x0 - px / 2.0 } else { x0 };
+    let origin_y = if y_center {
+        y0 - py / 2.0 + rows_f * py
+    } else {
+        y0 + rows_f * py
+    };
+    let mut values = Vec::with_capacity(cells);
+    let nodata32 = nodata.map(|v| v as f32);
+    let mut line = line_no;
+    let mut i = 0usize;
+    while i < data.len() {
+        let b = data[i];
+        if b.is_ascii_whitespace() {
+            if b == b'\n' {
+                line += 1;
+            }
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < data.len() && !data[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        let token = &data[start..i];
+        if values.len() == cells {
+            return Err(IoError::malformed(
+                format!("line {line}"),
+                format!("only {cells} values ({w} x {h})"),
+                format!("more: {}", String::from_utf8_lossy(token)),
+            ));
+        }
+        let v: f64 = std::str::from_utf8(token)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(|| {
+                IoError::malformed(
+                    format!("line {line}, value {}", values.len() + 1),
+                    "a number",
+                    String::from_utf8_lossy(token),
+                )
+            })?;
+        #[allow(clippy::cast_possible_truncation)]
+        let v32 = v as f32;
+        let is_nodata = nodata.is_some_and(|nd| v == nd) || nodata32.is_some_and(|nd| v32 == nd);
+        values.push(if is_nodata {
+            f32::NAN
+        } else {
+            finite_or_nan(v32)
+        });
+    }
+    if values.len() < cells {
+        return Err(IoError::truncated(
+            format!("data section ({w} x {h} values)"),
+            cells as u64,
+            values.len() as u64,
+        ));
+    }
+    let crs = match prj {
+        Some(text) => crs_from_wkt(text),
+        None => {
+            let x1 = origin_x + crate::util::f64_of(w) * px;
+            let geographic = px < 1.0
+                && py < 1.0
+                && origin_x >= -180.0
+                && x1 <= 360.0
+                && y0 >= -90.0
+                && origin_y <= 90.0;
+            Crs {
+                epsg: None,
+                wkt: None,
+                geographic,
+            }
+        }
+    };
+    let raster = Raster::new(w, h, values)
+        .and_then(|r| {
+            r.with_geotransform(GeoTransform {
+                origin_x,
+                origin_y,
+                pixel_x: px,
+                pixel_y: -py,
+            })
+        })
+        .map_err(IoError::raster)?;
+    let mut raster = raster.with_crs(crs);
+    raster.nodata = nodata;
+    Ok(raster)
+}
+
+/// Reads an `.asc` file and the `.prj` beside it (same stem), if any.
+///
+/// # Errors
+/// [`IoError::Io`] if a file cannot be read; else as [`parse`], naming `path`.
+pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
+    let bytes = read_file(path)?;
+    let prj_path = ["prj", "PRJ"]
+        .iter()
+        .map(|ext| path.with_extension(ext))
+        .find(|p| p.is_file());
+    let prj = match prj_path {
+        Some(p) => Some(String::from_utf8_lossy(&read_file(&p)?).into_owned()),
+        None => None,
+    };
+    parse(&bytes, prj.as_deref(), options).map_err(|e| e.with_path(path))
+}
+
+/// The CRS described by a WKT string (WKT1 or WKT2).
+///
+/// Geographic if the outermost node is `GEOGCS`, `GEOGCRS` or `GEODCRS`; the EPSG code is an
+/// `AUTHORITY["EPSG","code"]` or `ID["EPSG",code]` directly inside the outermost node (not one of
+/// a nested datum or unit). Text that is not WKT is kept as `wkt` with no code.
+///
+/// ```
+/// let crs = lstar_io::asc::crs_from_wkt(r#"GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563,AUTHORITY["EPSG","7030"]],AUTHORITY["EPSG","6326"]],AUTHORITY["EPSG","4326"]]"#);
+/// assert_eq!(crs.epsg, Some(4326));
+/// assert!(crs.geographic);
+/// ```
+#[must_use]
+pub fn crs_from_wkt(wkt: &str) -> Crs {
+    let text = wkt.trim().trim_start_matches('\u{feff}');
+    let head: String = text
+        .chars()
+        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+        .collect::<String>()
+        .to_ascii_uppercase();
+    let geographic = matches!(
+        head.as_str(),
+        "GEOGCS" | "GEOGCRS" | "GEODCRS" | "GEOGRAPHICCRS"
+    );
+    Crs {
+        epsg: top_level_epsg(text),
+        wkt: (!text.is_empty()).then(|| text.to_owned()),
+        geographic,
+    }
+}
+
+/// The EPSG code in an `AUTHORITY`/`ID` node at depth 1 of a WKT string.
+fn top_level_epsg(text: &str) -> Option<u32> {
+    let bytes = text.as_bytes();
+    let mut depth = 0usize;
+    let mut in_string = false;
+    let mut found = None;
+    let mut i = 0usize;
+    while i < bytes.len() {
+        let b = bytes[i];
+        if in_string {
+            if b == b'"' {
+                in_string = false;
+            }
+        } else {
+            match b {
+                b'"' => in_string = true,
+                b'[' | b'(' => depth += 1,
+                b']' | b')' => depth = depth.saturating_sub(1),
+                _ if depth == 1 && b.is_ascii_alphabetic() => {
+                    let word_end = bytes[i..]
+                        .iter()
+                        .position(|c| !c.is_ascii_alphabetic())
+                        .map_or(bytes.len(), |p| i + p);
+                    let word = text[i..word_end].to_ascii_uppercase();
+                    if (word == "AUTHORITY" || word == "ID") && word_end < bytes.len() {
+                        let inner = &text[word_end..];
+                        if let Some(code) = parse_authority(inner) {
+                            found = Some(code);
+                        }
+                    }
+                    i = word_end;
+                    continue;
+                }
+                _ => {}
+            }
+        }
+        i += 1;
+    }
+    found
+}
+
+/// From `["EPSG","4326"]` or `["EPSG",4326]`.
+fn parse_authority(inner: &str) -> Option<u32> {
+    let inner = inner.trim_start().strip_prefix(['[', '('])?;
+    let close = inner.find([']', ')'])?;
+    let mut parts = inner[..close].split(',');
+    let name = parts.next()?.trim().trim_matches('"');
+    if !name.eq_ignore_ascii_case("EPSG") {
+        return None;
+    }
+    parts.next()?.trim().trim_matches('"').parse().ok()
+}

@@ -1,0 +1,289 @@
+//! NumPy `.npy` arrays (format versions 1–3): 2-D, C order, little- or big-endian
+//! `f4`, `f8`, `i1`, `u1`, `i2`, `u2`, `i4`, `u4`.
+//!
+//! Row 0 is the first (north) row. Non-finite values read as NaN. There is no georeferencing:
+//! the cell size is [`ReadOptions::cell_size`] (default 1), origin (0, 0), and heights are
+//! multiplied by [`ReadOptions::vertical_scale`]. Fortran-order arrays are refused (save with
+//! `np.save(f, np.ascontiguousarray(a))`).
+
+use std::path::Path;
+
+use lstar_terrain::{GeoTransform, Raster};
+
+use crate::error::check_cells;
+use crate::util::{finite_or_nan, read_file};
+use crate::{IoError, ReadOptions};
+
+/// The dtype of an array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Dtype {
+    F4,
+    F8,
+    I1,
+    U1,
+    I2,
+    U2,
+    I4,
+    U4,
+}
+
+impl Dtype {
+    fn size(self) -> usize {
+        match self {
+            Self::I1 | Self::U1 => 1,
+            Self::I2 | Self::U2 => 2,
+            Self::F4 | Self::I4 | Self::U4 => 4,
+            Self::F8 => 8,
+        }
+    }
+}
+
+/// Finds `'key':` in a Python dict literal and returns the text after it.
+fn after_key<'a>(header: &'a str, key: &str) -> Option<&'a str> {
+    for quote in ['\'', '"'] {
+        let pat = format!("{quote}{key}{quote}");
+        if let Some(p) = header.find(&pat) {
+            let rest = header[p + pat.len()..].trim_start();
+            return rest.strip_prefix(':').map(str::trim_start);
+        }
+    }
+    None
+}
+
+/// Parses the bytes of an `.npy` file.
+///
+/// # Errors
+/// [`IoError::Malformed`] naming the header field (magic, version, `descr`, `shape`, …),
+/// [`IoError::Unsupported`] for Fortran order, a dtype outside the list above, or a shape that is
+/// not 2-D, [`IoError::Truncated`] if the data is short, [`IoError::TooLarge`] beyond the budget.
+#[allow(clippy::too_many_lines)]
+pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
+    if bytes.get(..6) != Some(b"\x93NUMPY".as_slice()) {
+        return Err(IoError::malformed(
+            "magic (bytes 0-5)",
+            "\\x93NUMPY",
+            String::from_utf8_lossy(bytes.get(..6).unwrap_or(bytes)),
+        ));
+    }
+    let major = *bytes
+        .get(6)
+        .ok_or_else(|| IoError::truncated("version", 8, bytes.len() as u64))?;
+    let (header_len, header_start) = match major {
+        1 => {
+            let b = bytes
+                .get(8..10)
+                .ok_or_else(|| IoError::truncated("header length", 10, bytes.len() as u64))?;
+            (usize::from(u16::from_le_bytes([b[0], b[1]])), 10usize)
+        }
+        2 | 3 => {
+            let b = bytes
+                .get(8..12)
+                .ok_or_else(|| IoError::truncated("header length", 12, bytes.len() as u64))?;
+            let len = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+            (usize::try_from(len).unwrap_or(usize::MAX), 12usize)
+        }
+        v => {
+            return Err(IoError::malformed(
+                "version (byte 6)",
+                "major version 1, 2 or 3",
+                v.to_string(),
+            ))
+        }
+    };
+    let data_start = header_start.saturating_add(header_len);
+    let header_bytes = bytes
+        .get(header_start..data_start)
+        .ok_or_else(|| IoError::truncated("header", data_start as u64, bytes.len() as u64))?;
+    let header = String::from_utf8_lossy(header_bytes);
+    // descr
+    let descr_text = after_key(&header, "descr")
+        .ok_or_else(|| IoError::malformed("header field descr", "a 'descr' entry", &*header))?;
+    let quote = descr_text
+        .chars()
+        .next()
+        .filter(|c| *c == '\'' || *c == '"')
+        .ok_or_else(|| {
+            IoError::malformed(
+                "header field descr",
+                "a quoted dtype string like '<f4'",
+                descr_text,
+            )
+        })?;
+    let descr = descr_text[1..]
+        .split(quote)
+        .next()
+        .ok_or_else(|| IoError::malformed("header field descr", "a closing quote", descr_text))?;
+    let (endian, code) = match descr.as_bytes().first() {
+        Some(b'<' | b'>' | b'|' | b'=') => (descr.as_bytes()[0], &descr[1..]),
+        _ => (b'=', descr),
+    };
+    let big_endian = endian == b'>';
+    let dtype = match code {
+        "f4" => Dtype::F4,
+        "f8" => Dtype::F8,
+        "i1" | "b" => Dtype::I1,
+        "u1" | "B" => Dtype::U1,
+        "i2" => Dtype::I2,
+        "u2" => Dtype::U2,
+        "i4" => Dtype::I4,
+        "u4" => Dtype::U4,
+        _ => {
+            return Err(IoError::unsupported(
+                format!("dtype {descr:?}"),
+                "convert the array to float32, float64, int8/16/32 or uint8/16/32",
+            ))
+        }
+    };
+    // fortran_order
+    let fortran = after_key(&header, "fortran_order").ok_or_else(|| {
+        IoError::malformed(
+            "header field fortran_order",
+            "a 'fortran_order' entry",
+            &*header,
+        )
+    })?;
+    if fortran.starts_with("True") {
+        return Err(IoError::unsupported(
+            "Fortran-order array",
+            "save a C-order copy: np.save(path, np.ascontiguousarray(a))",
+        ));
+    } else if !fortran.starts_with("False") {
+        return Err(IoError::malformed(
+            "header field fortran_order",
+            "True or False",
+            fortran,
+        ));
+    }
+    // shape
+    let shape_text = after_key(&header, "shape")
+        .ok_or_else(|| IoError::malformed("header field shape", "a 'shape' entry", &*header))?;
+    let inner = shape_text
+        .strip_prefix('(')
+        .and_then(|s| s.split(')').next())
+        .ok_or_else(|| {
+            IoError::malformed(
+                "header field shape",
+                "a tuple like (rows, cols)",
+                shape_text,
+            )
+        })?;
+    let dims: Vec<u64> = inner
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| s.trim_end_matches('L').parse::<u64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| IoError::malformed("header field shape", "non-negative integers", inner))?;
+    let [rows, cols] = dims[..] else {
+        return Err(IoError::unsupported(
+            format!("{}-D array (shape ({inner}))", dims.len()),
+            "pass a 2-D array of shape (rows, cols)",
+        ));
+    };
+    let data = bytes.get(data_start..).unwrap_or_default();
+    let size = dtype.size();
+    let cells = check_cells(
+        cols,
+        rows,
+        options.max_cells,
+        data.len() as u64,
+        size as u64,
+        1,
+    )?;
+    let scale = options.vertical_scale;
+    let unscaled = scale == 1.0;
+    #[allow(clippy::cast_possible_truncation)]
+    let convert = |v: f64| -> f32 {
+        if unscaled {
+            finite_or_nan(v as f32)
+        } else {
+            finite_or_nan((v * scale) as f32)
+        }
+    };
+    let chunks = data.chunks_exact(size).take(cells);
+    let values: Vec<f32> = match dtype {
+        Dtype::F4 => chunks
+            .map(|c| {
+                let b = [c[0], c[1], c[2], c[3]];
+                let v = if big_endian {
+                    f32::from_be_bytes(b)
+                } else {
+                    f32::from_le_bytes(b)
+                };
+                if unscaled {
+                    finite_or_nan(v)
+                } else {
+                    convert(f64::from(v))
+                }
+            })
+            .collect(),
+        Dtype::F8 => chunks
+            .map(|c| {
+                let b = [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]];
+                convert(if big_endian {
+                    f64::from_be_bytes(b)
+                } else {
+                    f64::from_le_bytes(b)
+                })
+            })
+            .collect(),
+        Dtype::I1 => chunks
+            .map(|c| convert(f64::from(i8::from_ne_bytes([c[0]]))))
+            .collect(),
+        Dtype::U1 => chunks.map(|c| convert(f64::from(c[0]))).collect(),
+        Dtype::I2 => chunks
+            .map(|c| {
+                let b = [c[0], c[1]];
+                convert(f64::from(if big_endian {
+                    i16::from_be_bytes(b)
+                } else {
+                    i16::from_le_bytes(b)
+                }))
+            })
+            .collect(),
+        Dtype::U2 => chunks
+            .map(|c| {
+                let b = [c[0], c[1]];
+                convert(f64::from(if big_endian {
+                    u16::from_be_bytes(b)
+                } else {
+                    u16::from_le_bytes(b)
+                }))
+            })
+            .collect(),
+        Dtype::I4 => chunks
+            .map(|c| {
+                let b = [c[0], c[1], c[2], c[3]];
+                convert(f64::from(if big_endian {
+                    i32::from_be_bytes(b)
+                } else {
+                    i32::from_le_bytes(b)
+                }))
+            })
+            .collect(),
+        Dtype::U4 => chunks
+            .map(|c| {
+                let b = [c[0], c[1], c[2], c[3]];
+                convert(f64::from(if big_endian {
+                    u32::from_be_bytes(b)
+                } else {
+                    u32::from_le_bytes(b)
+                }))
+            })
+            .collect(),
+    };
+    let w = usize::try_from(cols).unwrap_or(usize::MAX);
+    let h = usize::try_from(rows).unwrap_or(usize::MAX);
+    Raster::new(w, h, values)
+        .and_then(|r| r.with_geotransform(GeoTransform::unit(options.cell_size_or_default())))
+        .map_err(IoError::raster)
+}
+
+/// Reads an `.npy` file.
+///
+/// # Errors
+/// [`IoError::Io`], or as [`parse`] naming `path`.
+pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
+    let bytes = read_file(path)?;
+    parse(&bytes, options).map_err(|e| e.with_path(path))
+}
