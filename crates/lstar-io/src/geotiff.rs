@@ -389,23 +389,43 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
     let (cw, ch) = (cw as usize, ch as usize);
     let across = wu.div_ceil(cw);
     let down = hu.div_ceil(ch);
+    let predictor = dec
+        .find_tag_unsigned::<u16>(Tag::Predictor)
+        .map_err(tiff_err)?
+        .unwrap_or(1);
     let mut out = vec![f32::NAN; cells];
     let mut placer = Placer {
         out: &mut out,
         width: wu,
         nodata,
     };
-    for ty in 0..down {
-        for tx in 0..across {
-            let index = ty * across + tx;
-            let index_u32 = u32::try_from(index).map_err(|_| {
-                IoError::malformed("chunk count", "fewer than 2^32 chunks", index.to_string())
-            })?;
-            let (x0, y0) = (tx * cw, ty * ch);
-            let dw = cw.min(wu - x0);
-            let dh = ch.min(hu - y0);
-            let chunk = dec.read_chunk(index_u32).map_err(tiff_err)?;
-            placer.place(&chunk, x0, y0, dw, dh)?;
+    if predictor == 2 && sample_format == 3 {
+        // tiff 0.9 refuses the horizontal predictor on floats; libtiff (and so GDAL) applies it
+        // to the raw 32/64-bit words. Decode those chunks here.
+        let layout = ManualLayout {
+            compression,
+            bits,
+            cw,
+            ch,
+            across,
+            down,
+            wu,
+            hu,
+        };
+        manual_float_chunks(&mut dec, bytes, &layout, &mut placer)?;
+    } else {
+        for ty in 0..down {
+            for tx in 0..across {
+                let index = ty * across + tx;
+                let index_u32 = u32::try_from(index).map_err(|_| {
+                    IoError::malformed("chunk count", "fewer than 2^32 chunks", index.to_string())
+                })?;
+                let (x0, y0) = (tx * cw, ty * ch);
+                let dw = cw.min(wu - x0);
+                let dh = ch.min(hu - y0);
+                let chunk = dec.read_chunk(index_u32).map_err(tiff_err)?;
+                placer.place(&chunk, x0, y0, dw, dh)?;
+            }
         }
     }
     let gt = geo
@@ -417,6 +437,200 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
         .with_crs(geo.crs);
     raster.nodata = nodata;
     Ok(raster)
+}
+
+/// Chunk geometry for the manual decoder.
+struct ManualLayout {
+    compression: u16,
+    bits: u16,
+    cw: usize,
+    ch: usize,
+    across: usize,
+    down: usize,
+    wu: usize,
+    hu: usize,
+}
+
+/// Decompresses one chunk into exactly `expected` bytes (or fewer if the data ends early).
+fn decompress(compression: u16, data: &[u8], expected: usize) -> Result<Vec<u8>, IoError> {
+    use std::io::Read as _;
+    let mut out = vec![0u8; expected];
+    let produced = match compression {
+        1 => {
+            let n = data.len().min(expected);
+            out[..n].copy_from_slice(&data[..n]);
+            n
+        }
+        5 => {
+            let mut lzw = weezl::decode::Decoder::with_tiff_size_switch(weezl::BitOrder::Msb, 8);
+            let (mut read, mut written) = (0usize, 0usize);
+            while written < expected {
+                let r = lzw.decode_bytes(&data[read..], &mut out[written..]);
+                read += r.consumed_in;
+                written += r.consumed_out;
+                match r.status {
+                    Ok(weezl::LzwStatus::Ok) if r.consumed_in + r.consumed_out > 0 => {}
+                    Ok(_) => break,
+                    Err(e) => {
+                        return Err(IoError::malformed(
+                            "LZW chunk",
+                            "valid LZW data",
+                            e.to_string(),
+                        ))
+                    }
+                }
+            }
+            written
+        }
+        8 | 32946 => {
+            let mut z = flate2::read::ZlibDecoder::new(data).take(expected as u64);
+            let mut buf = Vec::with_capacity(expected);
+            z.read_to_end(&mut buf).map_err(|e| {
+                IoError::malformed("deflate chunk", "valid zlib data", e.to_string())
+            })?;
+            let n = buf.len();
+            out[..n].copy_from_slice(&buf);
+            n
+        }
+        32773 => {
+            let (mut i, mut o) = (0usize, 0usize);
+            while i < data.len() && o < expected {
+                let n = i8::from_ne_bytes([data[i]]);
+                i += 1;
+                if n >= 0 {
+                    let len = (n as usize + 1).min(expected - o).min(data.len() - i);
+                    out[o..o + len].copy_from_slice(&data[i..i + len]);
+                    i += len;
+                    o += len;
+                } else if n != -128 {
+                    let len = ((1 - i32::from(n)) as usize).min(expected - o);
+                    let Some(&b) = data.get(i) else { break };
+                    out[o..o + len].fill(b);
+                    i += 1;
+                    o += len;
+                }
+            }
+            o
+        }
+        other => {
+            return Err(IoError::unsupported(
+                format!("compression {other}"),
+                "re-encode with DEFLATE or LZW",
+            ))
+        }
+    };
+    if produced < expected {
+        return Err(IoError::truncated(
+            "compressed chunk",
+            expected as u64,
+            produced as u64,
+        ));
+    }
+    Ok(out)
+}
+
+fn manual_float_chunks<R: std::io::Read + std::io::Seek>(
+    dec: &mut Decoder<R>,
+    bytes: &[u8],
+    l: &ManualLayout,
+    placer: &mut Placer<'_>,
+) -> Result<(), IoError> {
+    let tiled = matches!(dec.get_chunk_type(), ChunkType::Tile);
+    let (off_tag, count_tag) = if tiled {
+        (Tag::TileOffsets, Tag::TileByteCounts)
+    } else {
+        (Tag::StripOffsets, Tag::StripByteCounts)
+    };
+    let offsets = dec.get_tag_u64_vec(off_tag).map_err(tiff_err)?;
+    let counts = dec.get_tag_u64_vec(count_tag).map_err(tiff_err)?;
+    let n = l.across * l.down;
+    if offsets.len() < n || counts.len() < n {
+        return Err(IoError::malformed(
+            "tags 273/279 or 324/325 (chunk offsets)",
+            format!("{n} chunk offsets and byte counts"),
+            format!("{} and {}", offsets.len(), counts.len()),
+        ));
+    }
+    let big = bytes.starts_with(b"MM");
+    let word = usize::from(l.bits / 8);
+    for ty in 0..l.down {
+        for tx in 0..l.across {
+            let i = ty * l.across + tx;
+            let (x0, y0) = (tx * l.cw, ty * l.ch);
+            let dw = l.cw.min(l.wu - x0);
+            let dh = l.ch.min(l.hu - y0);
+            // Tiles are stored padded; strips hold just their rows.
+            let (row_len, rows) = if tiled { (l.cw, l.ch) } else { (l.cw, dh) };
+            let expected = row_len * rows * word;
+            let start = usize::try_from(offsets[i]).unwrap_or(usize::MAX);
+            let len = usize::try_from(counts[i]).unwrap_or(usize::MAX);
+            let data = bytes.get(start..start.saturating_add(len)).ok_or_else(|| {
+                IoError::truncated(
+                    format!("chunk {i}"),
+                    offsets[i].saturating_add(counts[i]),
+                    bytes.len() as u64,
+                )
+            })?;
+            let raw = decompress(l.compression, data, expected)?;
+            let result = if word == 4 {
+                let mut v: Vec<u32> = raw
+                    .chunks_exact(4)
+                    .map(|c| {
+                        let b = [c[0], c[1], c[2], c[3]];
+                        if big {
+                            u32::from_be_bytes(b)
+                        } else {
+                            u32::from_le_bytes(b)
+                        }
+                    })
+                    .collect();
+                for row in v.chunks_exact_mut(row_len) {
+                    for k in 1..row.len() {
+                        row[k] = row[k].wrapping_add(row[k - 1]);
+                    }
+                }
+                DecodingResult::F32(
+                    crop(&v, row_len, dw, dh)
+                        .into_iter()
+                        .map(f32::from_bits)
+                        .collect(),
+                )
+            } else {
+                let mut v: Vec<u64> = raw
+                    .chunks_exact(8)
+                    .map(|c| {
+                        let b = [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]];
+                        if big {
+                            u64::from_be_bytes(b)
+                        } else {
+                            u64::from_le_bytes(b)
+                        }
+                    })
+                    .collect();
+                for row in v.chunks_exact_mut(row_len) {
+                    for k in 1..row.len() {
+                        row[k] = row[k].wrapping_add(row[k - 1]);
+                    }
+                }
+                DecodingResult::F64(
+                    crop(&v, row_len, dw, dh)
+                        .into_iter()
+                        .map(f64::from_bits)
+                        .collect(),
+                )
+            };
+            placer.place(&result, x0, y0, dw, dh)?;
+        }
+    }
+    Ok(())
+}
+
+/// The top-left `dw × dh` of rows of `row_len`.
+fn crop<T: Copy>(v: &[T], row_len: usize, dw: usize, dh: usize) -> Vec<T> {
+    v.chunks(row_len)
+        .take(dh)
+        .flat_map(|r| r.iter().take(dw).copied())
+        .collect()
 }
 
 /// Reads a GeoTIFF file.

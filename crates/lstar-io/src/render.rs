@@ -351,7 +351,7 @@ fn frame(input: &RenderInput<'_>, opts: &RenderOptions) -> Frame {
     let (ow, oh, up, down) = layout(w, h, opts);
     let scale = up as f32 / down as f32;
     let big = ow.max(oh) as f32;
-    let mut rad = (big / 320.0).max(1.6);
+    let mut rad = (big / 320.0).max(1.6).max(scale * 0.07);
     if scale >= 3.0 {
         rad = rad.min(scale * 0.2).max(1.6);
     }
