@@ -1,1 +1,10 @@
-fn main() {}
+//! The `lstar` binary. See `lstar --help`.
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let cli = lstar_cli::cli::Cli::parse();
+    ExitCode::from(lstar_cli::run(&cli).code())
+}

@@ -1,0 +1,287 @@
+//! Command-line flags (clap derive). This is the only module that knows about clap: it turns flags
+//! into the plain configs of [`crate::config`].
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::exit::EXIT_CODES_HELP;
+
+/// Least-cost, slope-limited path planning over terrain with the L* search.
+#[derive(Debug, Parser)]
+#[command(name = "lstar", version, about, after_help = EXIT_CODES_HELP)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+    /// No progress bars.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// Refuse rasters with more cells than this (protects against accidental giant allocations).
+    #[arg(long, global = true, default_value_t = 1 << 28, value_name = "N")]
+    pub max_cells: u64,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Plan on the embedded real DEM (Jacksboro fault, USGS) and write a picture and GeoJSON.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Demo(DemoArgs),
+    /// Plan a least-cost path on a map or DEM.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Plan(Box<PlanArgs>),
+    /// Run Moving AI scenarios and check every optimal length.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Scen(ScenArgs),
+    /// Reproduce the founding paper's list-access experiment, then scale it up.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Bench(BenchArgs),
+    /// Describe a map: size, CRS, elevation range, and what the slope rule forbids.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Info(InfoArgs),
+}
+
+/// The search algorithm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AlgorithmArg {
+    /// L*: bucket-queue A*, exact (the default).
+    Lstar,
+    /// A* with a binary heap.
+    Astar,
+    /// Dijkstra.
+    Dijkstra,
+}
+
+/// Horizontal units of moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum UnitsArg {
+    /// Metres from the raster's cell size (degrees converted by latitude).
+    Metric,
+    /// The founding paper's units: 10 per orthogonal move, 14 per diagonal.
+    Paper,
+}
+
+/// The input format, when the extension does not tell it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// Moving AI `.map`.
+    Map,
+    /// ESRI ASCII grid `.asc`.
+    Asc,
+    /// GeoTIFF.
+    Tif,
+    /// SRTM `.hgt`.
+    Hgt,
+    /// NumPy `.npy`.
+    Npy,
+    /// PNG heightmap.
+    Png,
+}
+
+/// Flags that describe the terrain and the cost model, shared by `plan`, `info` and `demo`.
+#[derive(Clone, Debug, Args)]
+pub struct ModelArgs {
+    /// Neighbours per cell: 4, 8 or 16.
+    #[arg(long, default_value_t = 8, value_parser = parse_connectivity)]
+    pub connectivity: u8,
+    /// Largest uphill slope dh/ds allowed.
+    #[arg(long, default_value_t = 0.85, value_name = "S")]
+    pub max_slope: f64,
+    /// Largest downhill slope -dh/ds allowed (default: --max-slope).
+    #[arg(long, value_name = "S")]
+    pub max_downhill: Option<f64>,
+    /// Turn the slope rule off: every move between free cells is allowed.
+    #[arg(long)]
+    pub no_slope_limit: bool,
+    /// Extra cost per metre climbed.
+    #[arg(long, value_name = "K")]
+    pub uphill_weight: Option<f64>,
+    /// Extra cost per metre descended.
+    #[arg(long, value_name = "K")]
+    pub downhill_weight: Option<f64>,
+    /// Horizontal units.
+    #[arg(long, value_enum, default_value_t = UnitsArg::Metric)]
+    pub units: UnitsArg,
+    /// Use the 3-D surface length sqrt(ds² + dh²) instead of the planar length.
+    #[arg(long)]
+    pub surface: bool,
+    /// Multiply move costs by 1 + K·roughness (local 3×3 relief) of the cell entered.
+    #[arg(long, value_name = "K")]
+    pub roughness: Option<f64>,
+    /// Multiply height differences by this factor.
+    #[arg(long, default_value_t = 1.0, value_name = "F")]
+    pub vertical_scale: f64,
+    /// Allow diagonals that cut the corner of a blocked cell.
+    #[arg(long)]
+    pub corner_cutting: bool,
+    /// Cell size in metres, for formats without georeferencing.
+    #[arg(long, value_name = "M")]
+    pub cell_size: Option<f64>,
+    /// Input format (default: from the extension).
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
+}
+
+/// Flags that choose and tune the search.
+#[derive(Clone, Debug, Args)]
+pub struct SearchArgs {
+    /// The search algorithm.
+    #[arg(long, value_enum, default_value_t = AlgorithmArg::Lstar)]
+    pub algorithm: AlgorithmArg,
+    /// L* heuristic weight w in [0, 1).
+    #[arg(long, value_name = "W")]
+    pub w: Option<f64>,
+    /// L* bucket width; must not exceed (1 - w)·dg_min unless --approximate.
+    #[arg(long, value_name = "DF")]
+    pub df: Option<f64>,
+    /// Allow a bucket width wider than the exact bound (cost error below df).
+    #[arg(long)]
+    pub approximate: bool,
+    /// Stop after this many expansions (exit 1).
+    #[arg(long, value_name = "N")]
+    pub max_expansions: Option<u64>,
+}
+
+/// `lstar demo`.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Directory for lstar-demo.png and lstar-demo.geojson.
+    #[arg(long, default_value = ".")]
+    pub out: PathBuf,
+    /// Slope limit of the demo's rover, up and down. At this DEM's 92 m cells the founding
+    /// paper's 0.85 forbids no move at all, so the demo uses a limit that shapes the route and
+    /// reports the 0.85 plan beside it.
+    #[arg(long, default_value_t = DEMO_MAX_SLOPE, value_name = "S")]
+    pub max_slope: f64,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// The search.
+    #[command(flatten)]
+    pub search: SearchArgs,
+}
+
+/// The demo's slope limit.
+pub const DEMO_MAX_SLOPE: f64 = 0.25;
+
+/// `lstar plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// The map or DEM.
+    pub map: PathBuf,
+    /// Start cell as COL,ROW.
+    #[arg(
+        long,
+        value_name = "C,R",
+        conflicts_with = "from_xy",
+        required_unless_present = "from_xy"
+    )]
+    pub from: Option<String>,
+    /// Goal cell as COL,ROW.
+    #[arg(
+        long,
+        value_name = "C,R",
+        conflicts_with = "to_xy",
+        required_unless_present = "to_xy"
+    )]
+    pub to: Option<String>,
+    /// Start in map coordinates X,Y (lon,lat or projected).
+    #[arg(long, value_name = "X,Y")]
+    pub from_xy: Option<String>,
+    /// Goal in map coordinates X,Y.
+    #[arg(long, value_name = "X,Y")]
+    pub to_xy: Option<String>,
+    /// The terrain and cost model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The search.
+    #[command(flatten)]
+    pub search: SearchArgs,
+    /// Write the path as a GeoJSON Feature.
+    #[arg(long, value_name = "F")]
+    pub geojson: Option<PathBuf>,
+    /// Write the path as CSV, one row per step.
+    #[arg(long, value_name = "F")]
+    pub csv: Option<PathBuf>,
+    /// Render terrain, expanded cells and path to PNG.
+    #[arg(long, value_name = "F")]
+    pub png: Option<PathBuf>,
+    /// Render the same to SVG.
+    #[arg(long, value_name = "F")]
+    pub svg: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `lstar scen`.
+#[derive(Debug, Args)]
+pub struct ScenArgs {
+    /// `.scen` files, or directories searched for them.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Where the `.map` files are (default: beside each `.scen`, or a sibling `maps` tree).
+    #[arg(long, value_name = "DIR")]
+    pub maps: Option<PathBuf>,
+    /// The search.
+    #[arg(long, value_enum, default_value_t = AlgorithmArg::Lstar)]
+    pub algorithm: AlgorithmArg,
+    /// Run every algorithm in turn and report them side by side.
+    #[arg(long)]
+    pub all_algorithms: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Largest accepted |length − optimum|, on top of the printed precision.
+    #[arg(long, default_value_t = 1e-4, value_name = "E")]
+    pub tolerance: f64,
+    /// Print a JSON summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `lstar bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// A small run, for CI.
+    #[arg(long)]
+    pub quick: bool,
+    /// Largest grid side of the scaling part (default 8192; --quick: 256).
+    #[arg(long, value_name = "N")]
+    pub max_side: Option<usize>,
+    /// Repetitions per measurement; the median is reported.
+    #[arg(long, default_value_t = 3, value_name = "N")]
+    pub repeat: usize,
+    /// Seed of the generated terrain.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Directory for bench.csv, bench-accesses.svg and bench-time.svg.
+    #[arg(long, default_value = "bench-out")]
+    pub out: PathBuf,
+    /// Print the rows as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `lstar info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// The map or DEM.
+    pub map: PathBuf,
+    /// The terrain and cost model the forbidden shares are computed under.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_connectivity(text: &str) -> Result<u8, String> {
+    match text {
+        "4" => Ok(4),
+        "8" => Ok(8),
+        "16" => Ok(16),
+        _ => Err(format!("expected 4, 8 or 16, got {text:?}")),
+    }
+}

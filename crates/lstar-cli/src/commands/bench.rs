@@ -1,0 +1,430 @@
+//! `lstar bench`: the founding paper's list-access experiment (Table III, Figure 1), then the
+//! same measurement on grids up to 8192² and beyond.
+//!
+//! All terrain here is *generated* (seeded fractal relief with lakes, see
+//! [`crate::generate`]). Each grid is searched corner to corner by A\* and L\* without the slope
+//! rule, and by A\* and L\* with it. Times are medians of `--repeat` runs; counts are exact.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use lstar_core::{AStar, Algorithm, LStar, Limits, NodeId, Scratch, Stats};
+use lstar_terrain::{reachable, CostModel, Neighbourhood, Raster, TerrainSpace};
+use serde_json::json;
+
+use crate::cli::{BenchArgs, Cli};
+use crate::commands::scen::median_sorted;
+use crate::exit::Exit;
+use crate::generate::{fractal, FractalSpec};
+use crate::output::write_atomic;
+use crate::{interrupt, progress};
+
+/// One measured configuration.
+#[derive(Clone, Debug)]
+pub struct Row {
+    /// `paper` (paper units, 5²..50²) or `scale` (metric, 64²..).
+    pub part: &'static str,
+    /// Grid side.
+    pub side: usize,
+    /// Cells.
+    pub cells: usize,
+    /// `astar` or `lstar`.
+    pub algorithm: &'static str,
+    /// Whether the slope rule is on.
+    pub slopes: bool,
+    /// Path cost, if found.
+    pub cost: Option<f64>,
+    /// Search counters.
+    pub stats: Stats,
+    /// Median search time, ms.
+    pub time_ms: f64,
+    /// Bytes of search state per cell.
+    pub bytes_per_cell: usize,
+}
+
+impl Row {
+    /// Nanoseconds per expansion.
+    pub fn ns_per_expansion(&self) -> f64 {
+        #[allow(clippy::cast_precision_loss)]
+        let e = self.stats.expansions.max(1) as f64;
+        self.time_ms * 1e6 / e
+    }
+
+    fn label(&self) -> String {
+        format!(
+            "{}{}",
+            if self.algorithm == "lstar" {
+                "L*"
+            } else {
+                "A*"
+            },
+            if self.slopes { " + slopes" } else { "" }
+        )
+    }
+}
+
+/// A start near the top-left corner and the reachable cell nearest the bottom-right corner.
+fn corner_query(space: &TerrainSpace<'_>) -> Option<(NodeId, NodeId)> {
+    let (w, h) = (space.width(), space.height());
+    let start =
+        (0..w.min(h)).find_map(|i| space.is_free(i, i).then(|| space.node(i, i)).flatten())?;
+    let reach = reachable(space, start);
+    // Walk anti-diagonal shells outward from the far corner.
+    for shell in 0..(w + h) {
+        for dc in 0..=shell {
+            let dr = shell - dc;
+            if dc < w && dr < h {
+                let (c, r) = (w - 1 - dc, h - 1 - dr);
+                if let Some(node) = space.node(c, r) {
+                    if reach[node as usize] {
+                        return Some((start, node));
+                    }
+                }
+            }
+        }
+    }
+    None
+}
+
+fn measure(
+    space: &TerrainSpace<'_>,
+    algorithm: &Algorithm,
+    query: (NodeId, NodeId),
+    repeat: usize,
+    scratch: &mut Scratch,
+) -> Result<(Option<f64>, Stats, f64)> {
+    let limits = Limits {
+        max_expansions: None,
+        cancel: Some(interrupt::flag()),
+    };
+    let mut times = Vec::with_capacity(repeat);
+    let mut last = None;
+    for _ in 0..repeat.max(1) {
+        let t = Instant::now();
+        let result = algorithm.search_with(space, query.0, query.1, scratch, &limits)?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        if interrupt::interrupted() {
+            bail!("interrupted");
+        }
+        last = Some(result);
+    }
+    times.sort_unstable_by(f64::total_cmp);
+    let result = last.context("no run")?;
+    Ok((result.cost(), result.stats, median_sorted(&times)))
+}
+
+/// The paper part: grids of 5² to 50² in paper units (10/14), heights 0..100 as cell weights,
+/// about 10 % obstacles.
+fn paper_raster(side: usize, seed: u64) -> Result<Raster<f32>> {
+    let spec = FractalSpec {
+        lake_share: 0.1,
+        ..FractalSpec::square(side, seed)
+    };
+    let raster = fractal(&spec).map_err(anyhow::Error::msg)?;
+    // Heights to 0..100: steep enough in 10/14 units that the 0.85 rule bites.
+    Ok(raster.map(|&z| z / 20.0))
+}
+
+fn run_grid(
+    part: &'static str,
+    raster: &Raster<f32>,
+    paper: bool,
+    repeat: usize,
+    rows: &mut Vec<Row>,
+) -> Result<()> {
+    let base = if paper {
+        CostModel::paper()
+    } else {
+        CostModel::slope_rule()
+    };
+    let lstar = Algorithm::LStar(LStar::default());
+    let astar = Algorithm::AStar(AStar::default());
+    let mut scratch = Scratch::new();
+    for slopes in [false, true] {
+        let model = if slopes {
+            base.clone()
+        } else {
+            base.clone().without_slope_limit()
+        };
+        let space = TerrainSpace::new(raster, Neighbourhood::Eight, model)?;
+        let Some(query) = corner_query(&space) else {
+            continue;
+        };
+        for algorithm in [&astar, &lstar] {
+            let (cost, stats, time_ms) = measure(&space, algorithm, query, repeat, &mut scratch)?;
+            rows.push(Row {
+                part,
+                side: raster.width(),
+                cells: raster.len(),
+                algorithm: algorithm.name(),
+                slopes,
+                cost,
+                stats,
+                time_ms,
+                bytes_per_cell: Scratch::bytes_per_node(algorithm),
+            });
+        }
+        // Same space, same query: the two must agree.
+        let n = rows.len();
+        if let (Some(a), Some(b)) = (rows[n - 2].cost, rows[n - 1].cost) {
+            if (a - b).abs() > 1e-9 * a.abs().max(1.0) {
+                bail!(
+                    "A* and L* disagree on a {}² grid: {a} vs {b}",
+                    raster.width()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// CSV of all rows.
+pub fn to_csv(rows: &[Row]) -> String {
+    let mut out = String::from(
+        "part,side,cells,algorithm,slopes,found,cost,expansions,list_accesses,inserts,relinks,pops,sift_steps,buckets_visited,time_ms,ns_per_expansion,accesses_per_cell,bytes_per_cell\n",
+    );
+    for r in rows {
+        let s = &r.stats;
+        #[allow(clippy::cast_precision_loss)]
+        let per_cell = s.list_accesses() as f64 / r.cells as f64;
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.4},{:.2},{:.4},{}",
+            r.part,
+            r.side,
+            r.cells,
+            r.algorithm,
+            r.slopes,
+            r.cost.is_some(),
+            r.cost.map_or_else(String::new, |c| format!("{c:.6}")),
+            s.expansions,
+            s.list_accesses(),
+            s.inserts,
+            s.relinks,
+            s.pops,
+            s.sift_steps,
+            s.buckets_visited,
+            r.time_ms,
+            r.ns_per_expansion(),
+            per_cell,
+            r.bytes_per_cell
+        );
+    }
+    out
+}
+
+/// A log–log line plot as SVG: one series per label, x and y taken from each row.
+pub fn plot_svg(rows: &[Row], title: &str, y_label: &str, y: impl Fn(&Row) -> f64) -> String {
+    const W: f64 = 720.0;
+    const H: f64 = 440.0;
+    const L: f64 = 80.0;
+    const R: f64 = 170.0;
+    const T: f64 = 40.0;
+    const B: f64 = 60.0;
+    let points: Vec<(String, f64, f64)> = rows
+        .iter()
+        .filter_map(|r| {
+            #[allow(clippy::cast_precision_loss)]
+            let x = r.cells as f64;
+            let v = y(r);
+            (v > 0.0 && v.is_finite()).then(|| (r.label(), x.log10(), v.log10()))
+        })
+        .collect();
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{title}</text>\n",
+        W / 2.0
+    );
+    if points.is_empty() {
+        svg.push_str("</svg>\n");
+        return svg;
+    }
+    let (x0, x1) = points
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let (y0, y1) = points
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.2), b.max(p.2)));
+    let (x0, x1) = (x0.floor(), x1.ceil().max(x0.floor() + 1.0));
+    let (y0, y1) = (y0.floor(), y1.ceil().max(y0.floor() + 1.0));
+    let px = |x: f64| L + (x - x0) / (x1 - x0) * (W - L - R);
+    let py = |y: f64| H - B - (y - y0) / (y1 - y0) * (H - T - B);
+    let _ = writeln!(
+        svg,
+        "<rect x=\"{L}\" y=\"{T}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>",
+        W - L - R,
+        H - T - B
+    );
+    #[allow(clippy::cast_possible_truncation)]
+    for e in (x0 as i32)..=(x1 as i32) {
+        let x = px(f64::from(e));
+        let _ = writeln!(svg, "<line x1=\"{x}\" y1=\"{T}\" x2=\"{x}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">1e{e}</text>", H - B, H - B + 16.0);
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    for e in (y0 as i32)..=(y1 as i32) {
+        let y = py(f64::from(e));
+        let _ = writeln!(svg, "<line x1=\"{L}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{}\" text-anchor=\"end\">1e{e}</text>", W - R, L - 6.0, y + 4.0);
+    }
+    let _ = writeln!(
+        svg,
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cells (nodes)</text>",
+        (L + W - R) / 2.0,
+        H - 18.0
+    );
+    let _ = writeln!(
+        svg,
+        "<text transform=\"translate(18,{}) rotate(-90)\" text-anchor=\"middle\">{y_label}</text>",
+        (T + H - B) / 2.0
+    );
+    let colours = ["#d62728", "#1f77b4", "#ff7f0e", "#2ca02c"];
+    let mut labels: Vec<String> = points.iter().map(|p| p.0.clone()).collect();
+    labels.dedup();
+    labels.sort();
+    labels.dedup();
+    for (i, label) in labels.iter().enumerate() {
+        let colour = colours[i % colours.len()];
+        let series: Vec<String> = points
+            .iter()
+            .filter(|p| &p.0 == label)
+            .map(|p| format!("{:.1},{:.1}", px(p.1), py(p.2)))
+            .collect();
+        let _ = writeln!(
+            svg,
+            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>",
+            series.join(" ")
+        );
+        for p in &series {
+            let (cx, cy) = p.split_once(',').unwrap_or(("0", "0"));
+            let _ = writeln!(
+                svg,
+                "<circle cx=\"{cx}\" cy=\"{cy}\" r=\"3\" fill=\"{colour}\"/>"
+            );
+        }
+        #[allow(clippy::cast_precision_loss)]
+        let ly = T + 16.0 + 20.0 * i as f64;
+        let _ = writeln!(svg, "<line x1=\"{}\" y1=\"{ly}\" x2=\"{}\" y2=\"{ly}\" stroke=\"{colour}\" stroke-width=\"2\"/><text x=\"{}\" y=\"{}\">{label}</text>", W - R + 12.0, W - R + 36.0, W - R + 42.0, ly + 4.0);
+    }
+    svg.push_str("</svg>\n");
+    svg
+}
+
+fn print_table(rows: &[Row]) {
+    println!(
+        "{:<6} {:>6} {:>10} {:<12} {:>12} {:>14} {:>10} {:>9} {:>10}",
+        "part",
+        "side",
+        "cells",
+        "search",
+        "expansions",
+        "list accesses",
+        "time ms",
+        "ns/exp",
+        "acc/cell"
+    );
+    for r in rows {
+        #[allow(clippy::cast_precision_loss)]
+        let per_cell = r.stats.list_accesses() as f64 / r.cells as f64;
+        println!(
+            "{:<6} {:>6} {:>10} {:<12} {:>12} {:>14} {:>10.3} {:>9.1} {:>10.3}",
+            r.part,
+            r.side,
+            r.cells,
+            r.label(),
+            r.stats.expansions,
+            r.stats.list_accesses(),
+            r.time_ms,
+            r.ns_per_expansion(),
+            per_cell
+        );
+    }
+}
+
+/// Runs `lstar bench`.
+///
+/// # Errors
+/// An output directory that cannot be written, or A\* and L\* disagreeing.
+pub fn run(args: &BenchArgs, cli: &Cli) -> Result<Exit> {
+    interrupt::flag();
+    let max_side = args.max_side.unwrap_or(if args.quick { 256 } else { 8192 });
+    let paper_sides: Vec<usize> = (1..=10).map(|i| 5 * i).collect();
+    let mut scale_sides = Vec::new();
+    let mut side = 64;
+    while side <= max_side {
+        scale_sides.push(side);
+        side *= 2;
+    }
+    let repeat = if args.quick { 1 } else { args.repeat.max(1) };
+    let bar = progress::bar(
+        (paper_sides.len() + scale_sides.len()) as u64,
+        "bench",
+        cli.quiet,
+    );
+    let mut rows = Vec::new();
+    for &side in &paper_sides {
+        let raster = paper_raster(side, args.seed)?;
+        run_grid("paper", &raster, true, repeat.max(5), &mut rows)?;
+        bar.inc(1);
+    }
+    for &side in &scale_sides {
+        if u64::try_from(side * side).unwrap_or(u64::MAX) > cli.max_cells {
+            bail!("a {side}² grid exceeds --max-cells {}", cli.max_cells);
+        }
+        let raster = fractal(&FractalSpec::square(side, args.seed)).map_err(anyhow::Error::msg)?;
+        run_grid("scale", &raster, false, repeat, &mut rows)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let out: &Path = &args.out;
+    write_atomic(&out.join("bench.csv"), to_csv(&rows).as_bytes())?;
+    let paper_rows: Vec<Row> = rows.iter().filter(|r| r.part == "paper").cloned().collect();
+    #[allow(clippy::cast_precision_loss)]
+    let accesses = plot_svg(
+        &paper_rows,
+        "List accesses, founding paper's grids (generated terrain)",
+        "list accesses",
+        |r| r.stats.list_accesses() as f64,
+    );
+    write_atomic(&out.join("bench-accesses.svg"), accesses.as_bytes())?;
+    #[allow(clippy::cast_precision_loss)]
+    let all_accesses = plot_svg(
+        &rows,
+        "List accesses per cell (generated terrain)",
+        "list accesses / cell",
+        |r| r.stats.list_accesses() as f64 / r.cells as f64,
+    );
+    write_atomic(
+        &out.join("bench-accesses-per-cell.svg"),
+        all_accesses.as_bytes(),
+    )?;
+    let scale_rows: Vec<Row> = rows.iter().filter(|r| r.part == "scale").cloned().collect();
+    let time = plot_svg(
+        &scale_rows,
+        "Time per expansion (generated terrain)",
+        "ns per expansion",
+        Row::ns_per_expansion,
+    );
+    write_atomic(&out.join("bench-time.svg"), time.as_bytes())?;
+    if args.json {
+        let items: Vec<_> = rows
+            .iter()
+            .map(|r| {
+                json!({"part": r.part, "side": r.side, "cells": r.cells, "algorithm": r.algorithm,
+                       "slopes": r.slopes, "cost": r.cost, "expansions": r.stats.expansions,
+                       "list_accesses": r.stats.list_accesses(), "time_ms": r.time_ms,
+                       "ns_per_expansion": r.ns_per_expansion(), "bytes_per_cell": r.bytes_per_cell})
+            })
+            .collect();
+        println!("{}", json!(items));
+    } else {
+        println!("Generated terrain (seed {}), corner-to-corner queries, medians of {repeat} runs (paper part: {}).", args.seed, repeat.max(5));
+        print_table(&rows);
+        println!(
+            "wrote {}/bench.csv, bench-accesses.svg, bench-accesses-per-cell.svg, bench-time.svg",
+            out.display()
+        );
+    }
+    Ok(Exit::Ok)
+}

@@ -1,0 +1,104 @@
+//! `lstar info`: what a map is, and what the slope rule forbids on it.
+
+use anyhow::Result;
+use lstar_terrain::{Raster, TerrainInfo, TerrainSpace};
+use serde_json::{json, Value};
+
+use crate::cli::{Cli, InfoArgs};
+use crate::commands::plan::{load, space_of};
+use crate::config::ModelConfig;
+use crate::exit::Exit;
+
+/// The facts `info` reports, as JSON.
+pub fn describe(raster: &Raster<f32>, space: &TerrainSpace<'_>) -> Value {
+    let (mut min, mut max, mut nodata) = (f64::INFINITY, f64::NEG_INFINITY, 0u64);
+    for &v in raster.data() {
+        if v.is_finite() {
+            min = min.min(f64::from(v));
+            max = max.max(f64::from(v));
+        } else {
+            nodata += 1;
+        }
+    }
+    let info = TerrainInfo::of(space);
+    // Free cells the slope rule leaves with no move out at all.
+    let stranded = (0..raster.len())
+        .filter(|&i| {
+            let (c, r) = raster.cell_of(i);
+            space.is_free(c, r) && space.move_mask(u32::try_from(i).unwrap_or(0)) == 0
+        })
+        .count() as u64;
+    let gt = raster.geotransform;
+    #[allow(clippy::cast_precision_loss)]
+    let cells = raster.len() as f64;
+    #[allow(clippy::cast_precision_loss)]
+    let stranded_share = stranded as f64 / cells;
+    json!({
+        "width": raster.width(),
+        "height": raster.height(),
+        "cells": raster.len(),
+        "cell_size": [gt.pixel_x.abs(), gt.pixel_y.abs()],
+        "geographic": raster.crs.geographic,
+        "origin": [gt.origin_x, gt.origin_y],
+        "crs": raster.crs.label(),
+        "epsg": raster.crs.epsg,
+        "nodata_value": raster.nodata,
+        "min": min.is_finite().then_some(min),
+        "max": max.is_finite().then_some(max),
+        "nodata_cells": nodata,
+        "obstacle_cells": info.obstacles,
+        "obstacle_share": info.obstacle_share(),
+        "candidate_moves": info.candidate_moves,
+        "forbidden_moves": info.forbidden_moves,
+        "forbidden_move_share": info.forbidden_share(),
+        "stranded_cells": stranded,
+        "stranded_cell_share": stranded_share,
+        "bytes_per_cell_search_state": lstar_core::Scratch::bytes_per_node(&lstar_core::Algorithm::LStar(lstar_core::LStar::default())),
+    })
+}
+
+/// Runs `lstar info`.
+///
+/// # Errors
+/// Bad flags or an unreadable map.
+pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
+    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let raster = load(&args.map, &model, cli.quiet)?;
+    let space = space_of(&raster, &model)?;
+    let value = describe(&raster, &space);
+    if args.json {
+        println!("{value}");
+    } else {
+        let v = &value;
+        println!("{}", args.map.display());
+        println!(
+            "  size        {} x {} cells ({} cells)",
+            v["width"], v["height"], v["cells"]
+        );
+        println!(
+            "  cell size   {} x {} ({})",
+            v["cell_size"][0],
+            v["cell_size"][1],
+            if raster.crs.geographic {
+                "degrees"
+            } else {
+                "map units"
+            }
+        );
+        println!("  crs         {}", raster.crs.label());
+        println!("  elevation   {} .. {}", v["min"], v["max"]);
+        println!("  nodata      {} cells", v["nodata_cells"]);
+        println!(
+            "  slope rule  forbids {:.2} % of {} candidate moves; {:.2} % of cells are obstacles, {:.2} % are stranded (no allowed move out)",
+            100.0 * info_f(v, "forbidden_move_share"),
+            v["candidate_moves"],
+            100.0 * info_f(v, "obstacle_share"),
+            100.0 * info_f(v, "stranded_cell_share"),
+        );
+    }
+    Ok(Exit::Ok)
+}
+
+fn info_f(v: &Value, key: &str) -> f64 {
+    v[key].as_f64().unwrap_or(0.0)
+}

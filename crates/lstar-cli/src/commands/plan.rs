@@ -1,0 +1,431 @@
+//! `lstar plan`: one least-cost path on a map or DEM, with summaries and exports.
+
+use std::borrow::Cow;
+use std::cell::RefCell;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use lstar_core::{Limit, NodeId, Outcome, Scratch, Space, Stats};
+use lstar_io::{PathExport, PathProperties, RenderInput, RenderOptions, StepRecord};
+use lstar_terrain::{reachable, PathMetrics, Raster, TerrainSpace};
+use serde_json::{json, Value};
+
+use crate::cli::{Cli, PlanArgs};
+use crate::config::{parse_pair, ModelConfig, SearchConfig};
+use crate::exit::Exit;
+use crate::interrupt;
+use crate::output::write_atomic;
+use crate::progress;
+
+/// Where to write the results of a plan.
+#[derive(Clone, Debug, Default)]
+pub struct Outputs {
+    /// GeoJSON Feature of the path.
+    pub geojson: Option<PathBuf>,
+    /// CSV, one row per step.
+    pub csv: Option<PathBuf>,
+    /// PNG render.
+    pub png: Option<PathBuf>,
+    /// SVG render.
+    pub svg: Option<PathBuf>,
+}
+
+impl Outputs {
+    fn wants_render(&self) -> bool {
+        self.png.is_some() || self.svg.is_some()
+    }
+}
+
+/// What a plan produced.
+#[derive(Debug)]
+pub struct PlanReport {
+    /// How the search ended.
+    pub outcome: Outcome,
+    /// The search counters.
+    pub stats: Stats,
+    /// Metrics of the path, if found.
+    pub metrics: Option<PathMetrics>,
+    /// The search alone, in milliseconds.
+    pub search_ms: f64,
+    /// The algorithm's name.
+    pub algorithm: &'static str,
+    /// Start and goal cells.
+    pub from: (usize, usize),
+    /// Goal cell.
+    pub to: (usize, usize),
+}
+
+impl PlanReport {
+    /// The exit status this outcome maps to.
+    pub fn exit(&self) -> Exit {
+        match self.outcome {
+            Outcome::Found(_) => Exit::Ok,
+            Outcome::LimitReached(Limit::Cancelled) => Exit::Interrupted,
+            Outcome::Unreachable | Outcome::LimitReached(Limit::Expansions) => Exit::NoPath,
+        }
+    }
+
+    /// The stable JSON object of `plan --json`.
+    pub fn to_json(&self, space: &TerrainSpace<'_>) -> Value {
+        let m = self.metrics.as_ref();
+        let path: Vec<[usize; 2]> = self
+            .outcome_path()
+            .iter()
+            .map(|&n| {
+                let (c, r) = space.cell(n);
+                [c, r]
+            })
+            .collect();
+        let s = &self.stats;
+        json!({
+            "found": m.is_some(),
+            "outcome": match self.outcome {
+                Outcome::Found(_) => "found",
+                Outcome::Unreachable => "unreachable",
+                Outcome::LimitReached(Limit::Expansions) => "max_expansions",
+                Outcome::LimitReached(Limit::Cancelled) => "cancelled",
+            },
+            "cost": m.map(|m| m.cost),
+            "length": m.map(|m| m.planar_length),
+            "surface_length": m.map(|m| m.surface_length),
+            "ascent": m.map(|m| m.ascent),
+            "descent": m.map(|m| m.descent),
+            "max_slope": m.map(|m| m.max_slope),
+            "expanded": s.expansions,
+            "list_accesses": s.list_accesses(),
+            "stats": stats_json(s),
+            "path": path,
+            "from": [self.from.0, self.from.1],
+            "to": [self.to.0, self.to.1],
+            "algorithm": self.algorithm,
+            "search_ms": self.search_ms,
+        })
+    }
+
+    fn outcome_path(&self) -> &[NodeId] {
+        match &self.outcome {
+            Outcome::Found(p) => &p.nodes,
+            _ => &[],
+        }
+    }
+}
+
+/// Every counter of [`Stats`], by name.
+pub fn stats_json(s: &Stats) -> Value {
+    json!({
+        "expansions": s.expansions,
+        "generated": s.generated,
+        "inserts": s.inserts,
+        "relinks": s.relinks,
+        "pops": s.pops,
+        "stale_pops": s.stale_pops,
+        "sift_steps": s.sift_steps,
+        "buckets_visited": s.buckets_visited,
+        "reexpansions": s.reexpansions,
+        "peak_open": s.peak_open,
+        "ring_growths": s.ring_growths,
+        "list_accesses": s.list_accesses(),
+    })
+}
+
+/// A space wrapper that records which nodes were expanded, for pictures.
+struct Recording<'s, S> {
+    inner: &'s S,
+    expanded: RefCell<Vec<bool>>,
+}
+
+impl<S: Space> Space for Recording<'_, S> {
+    fn len(&self) -> usize {
+        self.inner.len()
+    }
+    fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
+        self.expanded.borrow_mut()[node as usize] = true;
+        self.inner.for_each_successor(node, visit);
+    }
+    fn heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
+        self.inner.heuristic(node, goal)
+    }
+    fn dg_min(&self) -> f64 {
+        self.inner.dg_min()
+    }
+    fn dg_max(&self) -> Option<f64> {
+        self.inner.dg_max()
+    }
+}
+
+/// Checks that a cell is inside the raster and free; `what` is "start" or "goal".
+///
+/// # Errors
+/// A message saying which cell, and whether it is outside or an obstacle.
+pub fn check_cell(space: &TerrainSpace<'_>, what: &str, cell: (usize, usize)) -> Result<NodeId> {
+    let Some(node) = space.node(cell.0, cell.1) else {
+        bail!(
+            "{what} cell ({}, {}) is outside the {} x {} raster (columns 0..{}, rows 0..{})",
+            cell.0,
+            cell.1,
+            space.width(),
+            space.height(),
+            space.width(),
+            space.height()
+        );
+    };
+    if !space.is_free(cell.0, cell.1) {
+        bail!(
+            "{what} cell ({}, {}) is an obstacle (nodata, blocked or masked); choose a free cell",
+            cell.0,
+            cell.1
+        );
+    }
+    Ok(node)
+}
+
+/// Plans from `from` to `to` on `space` and writes the requested outputs.
+///
+/// # Errors
+/// Bad start or goal, or an output that cannot be written.
+pub fn plan(
+    space: &TerrainSpace<'_>,
+    search: &SearchConfig,
+    from: (usize, usize),
+    to: (usize, usize),
+    outputs: &Outputs,
+) -> Result<PlanReport> {
+    let start = check_cell(space, "start", from)?;
+    let goal = check_cell(space, "goal", to)?;
+    let mut scratch = Scratch::new();
+    let algorithm = search.algorithm;
+    let (result, search_ms, expanded) = if outputs.wants_render() {
+        let recording = Recording {
+            inner: space,
+            expanded: RefCell::new(vec![false; space.len()]),
+        };
+        let t = Instant::now();
+        let result =
+            algorithm.search_with(&recording, start, goal, &mut scratch, &search.limits)?;
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        (result, ms, Some(recording.expanded.into_inner()))
+    } else {
+        let t = Instant::now();
+        let result = algorithm.search_with(space, start, goal, &mut scratch, &search.limits)?;
+        (result, t.elapsed().as_secs_f64() * 1e3, None)
+    };
+    let metrics = match &result.outcome {
+        Outcome::Found(path) => Some(PathMetrics::compute(space, &path.nodes)?),
+        _ => None,
+    };
+    let report = PlanReport {
+        outcome: result.outcome,
+        stats: result.stats,
+        metrics,
+        search_ms,
+        algorithm: algorithm.name(),
+        from,
+        to,
+    };
+    if report.exit() == Exit::Interrupted || interrupt::interrupted() {
+        // No partial output after Ctrl-C.
+        return Ok(PlanReport {
+            outcome: Outcome::LimitReached(Limit::Cancelled),
+            ..report
+        });
+    }
+    write_outputs(space, &report, expanded.as_deref(), outputs, start)?;
+    Ok(report)
+}
+
+fn export_of(metrics: &PathMetrics, report: &PlanReport) -> PathExport {
+    let steps: Vec<StepRecord> = metrics
+        .steps
+        .iter()
+        .map(|s| StepRecord {
+            col: s.col,
+            row: s.row,
+            x: s.x,
+            y: s.y,
+            z: s.z,
+            slope: s.slope,
+            cumulative_cost: s.cost,
+        })
+        .collect();
+    PathExport {
+        cells: steps.iter().map(|s| (s.col, s.row)).collect(),
+        steps,
+        properties: PathProperties {
+            cost: metrics.cost,
+            planar_length: metrics.planar_length,
+            surface_length: metrics.surface_length,
+            ascent: metrics.ascent,
+            descent: metrics.descent,
+            max_slope: metrics.max_slope,
+            algorithm: report.algorithm.to_owned(),
+            expansions: report.stats.expansions,
+        },
+    }
+}
+
+fn write_outputs(
+    space: &TerrainSpace<'_>,
+    report: &PlanReport,
+    expanded: Option<&[bool]>,
+    outputs: &Outputs,
+    start: NodeId,
+) -> Result<()> {
+    let raster = space.raster();
+    let export = report.metrics.as_ref().map(|m| export_of(m, report));
+    match &export {
+        Some(export) => {
+            if let Some(file) = &outputs.geojson {
+                let value = lstar_io::export::to_geojson(export, &raster.crs);
+                write_atomic(file, serde_json::to_string_pretty(&value)?.as_bytes())?;
+            }
+            if let Some(file) = &outputs.csv {
+                write_atomic(file, lstar_io::export::to_csv(&export.steps).as_bytes())?;
+            }
+        }
+        None => {
+            for file in outputs.geojson.iter().chain(&outputs.csv) {
+                eprintln!("lstar: no path, so {} was not written", file.display());
+            }
+        }
+    }
+    if outputs.wants_render() {
+        let reach = reachable(space, start);
+        let unreachable: Vec<bool> = (0..space.len())
+            .map(|i| {
+                let (c, r) = space.cell(u32::try_from(i).unwrap_or(u32::MAX));
+                space.is_free(c, r) && !reach[i]
+            })
+            .collect();
+        let cells = export.as_ref().map(|e| e.cells.clone()).unwrap_or_default();
+        let input = RenderInput {
+            raster,
+            path: &cells,
+            expanded,
+            unreachable: Some(&unreachable),
+        };
+        let options = RenderOptions::default();
+        if let Some(file) = &outputs.png {
+            write_atomic(file, &lstar_io::render_png(&input, &options)?)?;
+        }
+        if let Some(file) = &outputs.svg {
+            write_atomic(file, lstar_io::render_svg(&input, &options)?.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+/// Reads a raster with a spinner.
+///
+/// # Errors
+/// The reader's error, naming the file.
+pub fn load(path: &Path, model: &ModelConfig, quiet: bool) -> Result<Raster<f32>> {
+    let spinner = progress::spinner(&format!("loading {}", path.display()), quiet);
+    let raster = lstar_io::read_raster(path, &model.read);
+    spinner.finish_and_clear();
+    Ok(raster?)
+}
+
+/// Builds the search space of a raster.
+///
+/// # Errors
+/// Invalid model parameters for this raster.
+pub fn space_of<'r>(raster: &'r Raster<f32>, model: &ModelConfig) -> Result<TerrainSpace<'r>> {
+    Ok(TerrainSpace::with_options(
+        Cow::Borrowed(raster),
+        model.neighbourhood,
+        model.model.clone(),
+        &model.options,
+    )?)
+}
+
+fn cell_of_xy(raster: &Raster<f32>, flag: &str, text: &str) -> Result<(usize, usize)> {
+    let (x, y): (f64, f64) = parse_pair(flag, text)?;
+    raster.map_to_cell(x, y).with_context(|| {
+        let gt = raster.geotransform;
+        #[allow(clippy::cast_precision_loss)]
+        let (x1, y1) = (
+            gt.origin_x + raster.width() as f64 * gt.pixel_x,
+            gt.origin_y + raster.height() as f64 * gt.pixel_y,
+        );
+        format!(
+            "{flag} {text}: the point is outside the raster, which spans x {} .. {x1}, y {y1} .. {}",
+            gt.origin_x, gt.origin_y
+        )
+    })
+}
+
+/// Prints a human summary of a plan.
+pub fn print_summary(report: &PlanReport, label: &str) {
+    let s = &report.stats;
+    match (&report.outcome, &report.metrics) {
+        (Outcome::Found(path), Some(m)) => {
+            println!(
+                "{label}: path of {} cells from ({}, {}) to ({}, {})",
+                path.nodes.len(),
+                report.from.0,
+                report.from.1,
+                report.to.0,
+                report.to.1
+            );
+            println!(
+                "  cost {:.3}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
+                m.cost, m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
+            );
+        }
+        (Outcome::Unreachable, _) => println!(
+            "{label}: no path: the goal cannot be reached from the start under this cost model"
+        ),
+        (Outcome::LimitReached(Limit::Expansions), _) => {
+            println!("{label}: no path: stopped at --max-expansions");
+        }
+        _ => println!("{label}: interrupted"),
+    }
+    #[allow(clippy::cast_precision_loss)]
+    let rate = s.expansions as f64 / (report.search_ms / 1e3).max(1e-9) / 1e6;
+    println!(
+        "  {}: {} expansions, {} list accesses, {:.2} ms ({rate:.1} M expansions/s)",
+        report.algorithm,
+        s.expansions,
+        s.list_accesses(),
+        report.search_ms
+    );
+}
+
+/// Runs `lstar plan`.
+///
+/// # Errors
+/// Bad flags, unreadable input, bad start or goal, unwritable outputs.
+pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
+    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let search = SearchConfig::from_args(&args.search, Some(interrupt::flag()))?;
+    let raster = load(&args.map, &model, cli.quiet)?;
+    let from = match (&args.from, &args.from_xy) {
+        (Some(text), _) => parse_pair("--from", text)?,
+        (None, Some(text)) => cell_of_xy(&raster, "--from-xy", text)?,
+        (None, None) => bail!("give the start with --from C,R or --from-xy X,Y"),
+    };
+    let to = match (&args.to, &args.to_xy) {
+        (Some(text), _) => parse_pair("--to", text)?,
+        (None, Some(text)) => cell_of_xy(&raster, "--to-xy", text)?,
+        (None, None) => bail!("give the goal with --to C,R or --to-xy X,Y"),
+    };
+    let space = space_of(&raster, &model)?;
+    let outputs = Outputs {
+        geojson: args.geojson.clone(),
+        csv: args.csv.clone(),
+        png: args.png.clone(),
+        svg: args.svg.clone(),
+    };
+    let report = plan(&space, &search, from, to, &outputs)?;
+    if report.exit() == Exit::Interrupted {
+        eprintln!("lstar: interrupted");
+        return Ok(Exit::Interrupted);
+    }
+    if args.json {
+        println!("{}", report.to_json(&space));
+    } else {
+        print_summary(&report, &args.map.display().to_string());
+    }
+    Ok(report.exit())
+}

@@ -1,0 +1,356 @@
+//! `lstar scen`: run Moving AI scenarios and check every optimal length.
+//!
+//! Each map is searched with 8 neighbours, moves of 1 and √2 and no corner cutting, the
+//! benchmark's own rules. A length matches when `|cost − optimum|` is within the printed precision
+//! of the optimum (half a unit of its last printed decimal) plus `--tolerance`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use lstar_core::{Algorithm, Limits, Scratch};
+use lstar_io::{find_scen_map, MovingAiMap, Scenario};
+use lstar_terrain::{CostModel, Neighbourhood, TerrainSpace};
+use rayon::prelude::*;
+use serde_json::{json, Value};
+
+use crate::cli::{Cli, ScenArgs};
+use crate::config::algorithm;
+use crate::exit::Exit;
+use crate::{interrupt, progress};
+
+/// Results of one algorithm on one scenario file.
+#[derive(Clone, Debug)]
+pub struct MapResult {
+    /// The scenario file.
+    pub scen: PathBuf,
+    /// The map it ran on.
+    pub map: PathBuf,
+    /// Problems run.
+    pub queries: usize,
+    /// Problems whose cost differs from the optimum beyond the tolerance.
+    pub mismatches: usize,
+    /// Largest |cost − optimum|.
+    pub max_abs_error: f64,
+    /// Microseconds per query, in file order.
+    pub times_us: Vec<f64>,
+    /// Expansions over all queries.
+    pub expansions: u64,
+    /// The first mismatch, described.
+    pub first_mismatch: Option<String>,
+}
+
+/// Half a unit of the last decimal `x` is printed with (its shortest round-trip form).
+pub fn printed_precision(x: f64) -> f64 {
+    let text = format!("{x}");
+    let decimals = text.split_once('.').map_or(0, |(_, frac)| frac.len());
+    0.5 * 10f64.powi(-i32::try_from(decimals).unwrap_or(15))
+}
+
+/// Runs one scenario file with one algorithm.
+///
+/// # Errors
+/// A missing or broken map, or a problem that lies outside the map or on a blocked cell.
+pub fn run_file(
+    scen: &Path,
+    maps: Option<&Path>,
+    algo: &Algorithm,
+    tolerance: f64,
+    max_cells: u64,
+) -> Result<MapResult> {
+    let scenario = Scenario::read(scen)?;
+    let map_path = find_scen_map(scen, maps)?;
+    let map = MovingAiMap::read(&map_path, max_cells)?;
+    let raster = map.to_raster()?;
+    let space = TerrainSpace::new(&raster, Neighbourhood::Eight, CostModel::distance())?;
+    let mut scratch = Scratch::new();
+    let limits = Limits {
+        max_expansions: None,
+        cancel: Some(interrupt::flag()),
+    };
+    let mut result = MapResult {
+        scen: scen.to_path_buf(),
+        map: map_path.clone(),
+        queries: 0,
+        mismatches: 0,
+        max_abs_error: 0.0,
+        times_us: Vec::with_capacity(scenario.entries.len()),
+        expansions: 0,
+        first_mismatch: None,
+    };
+    for (i, entry) in scenario.entries.iter().enumerate() {
+        if interrupt::interrupted() {
+            break;
+        }
+        let line = i + 2; // the version line comes first
+        let node = |what: &str, (x, y): (usize, usize)| -> Result<u32> {
+            let node = space.node(x, y).with_context(|| {
+                format!(
+                    "{}: line {line}: {what} ({x}, {y}) is outside the {} x {} map {}",
+                    scen.display(),
+                    map.width,
+                    map.height,
+                    map_path.display()
+                )
+            })?;
+            if !space.is_free(x, y) {
+                bail!(
+                    "{}: line {line}: {what} ({x}, {y}) is a blocked cell of {}",
+                    scen.display(),
+                    map_path.display()
+                );
+            }
+            Ok(node)
+        };
+        let (start, goal) = (node("start", entry.start)?, node("goal", entry.goal)?);
+        let t = Instant::now();
+        let found = algo.search_with(&space, start, goal, &mut scratch, &limits)?;
+        result.times_us.push(t.elapsed().as_secs_f64() * 1e6);
+        result.queries += 1;
+        result.expansions += found.stats.expansions;
+        let cost = found.cost().unwrap_or(f64::INFINITY);
+        let error = (cost - entry.optimal_length).abs();
+        result.max_abs_error = result.max_abs_error.max(error);
+        if error > printed_precision(entry.optimal_length) + tolerance {
+            result.mismatches += 1;
+            if result.first_mismatch.is_none() {
+                result.first_mismatch = Some(format!(
+                    "line {line}: ({}, {}) -> ({}, {}): {} gives {cost}, optimum {}",
+                    entry.start.0,
+                    entry.start.1,
+                    entry.goal.0,
+                    entry.goal.1,
+                    algo.name(),
+                    entry.optimal_length
+                ));
+            }
+        }
+    }
+    Ok(result)
+}
+
+/// Totals over several maps.
+#[derive(Clone, Debug, Default)]
+pub struct Summary {
+    /// Problems run.
+    pub queries: usize,
+    /// Mismatches.
+    pub mismatches: usize,
+    /// Largest |cost − optimum|.
+    pub max_abs_error: f64,
+    /// Mean µs per query.
+    pub mean_us: f64,
+    /// Median µs per query.
+    pub median_us: f64,
+    /// Expansions per second of search time.
+    pub expansions_per_s: f64,
+}
+
+fn summarize<'a>(results: impl IntoIterator<Item = &'a MapResult>) -> Summary {
+    let mut times = Vec::new();
+    let mut s = Summary::default();
+    let mut expansions = 0u64;
+    for r in results {
+        s.queries += r.queries;
+        s.mismatches += r.mismatches;
+        s.max_abs_error = s.max_abs_error.max(r.max_abs_error);
+        times.extend_from_slice(&r.times_us);
+        expansions += r.expansions;
+    }
+    if !times.is_empty() {
+        let total: f64 = times.iter().sum();
+        #[allow(clippy::cast_precision_loss)]
+        {
+            s.mean_us = total / times.len() as f64;
+            s.expansions_per_s = expansions as f64 / (total / 1e6).max(1e-12);
+        }
+        times.sort_unstable_by(f64::total_cmp);
+        s.median_us = median_sorted(&times);
+    }
+    s
+}
+
+/// The median of sorted values (0 for none).
+pub fn median_sorted(sorted: &[f64]) -> f64 {
+    match sorted.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => sorted[n / 2],
+        n => (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0,
+    }
+}
+
+fn summary_json(s: &Summary) -> Value {
+    json!({
+        "queries": s.queries,
+        "mismatches": s.mismatches,
+        "max_abs_error": s.max_abs_error,
+        "mean_us": s.mean_us,
+        "median_us": s.median_us,
+        "expansions_per_s": s.expansions_per_s,
+    })
+}
+
+/// Every `.scen` file named, directories searched recursively, sorted.
+///
+/// # Errors
+/// An input that does not exist.
+pub fn collect_scen_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
+        for entry in
+            std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?
+        {
+            let path = entry?.path();
+            if path.is_dir() {
+                walk(&path, out)?;
+            } else if path.extension().is_some_and(|e| e == "scen") {
+                out.push(path);
+            }
+        }
+        Ok(())
+    }
+    let mut files = Vec::new();
+    for input in inputs {
+        if input.is_dir() {
+            walk(input, &mut files)?;
+        } else if input.is_file() {
+            files.push(input.clone());
+        } else {
+            bail!("{}: no such file or directory", input.display());
+        }
+    }
+    files.sort();
+    if files.is_empty() {
+        bail!("no .scen file found in the inputs");
+    }
+    Ok(files)
+}
+
+/// Runs `lstar scen`.
+///
+/// # Errors
+/// Bad inputs, missing maps.
+#[allow(clippy::too_many_lines)] // flag checks, the parallel run, then the report
+pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
+    let files = collect_scen_files(&args.inputs)?;
+    let algorithms: Vec<Algorithm> = if args.all_algorithms {
+        Algorithm::all().to_vec()
+    } else {
+        vec![algorithm(args.algorithm, None, None, false)?]
+    };
+    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        bail!(
+            "--tolerance {}: expected a finite number >= 0",
+            args.tolerance
+        );
+    }
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(jobs) = args.jobs {
+        if jobs == 0 {
+            bail!("--jobs 0: expected at least 1");
+        }
+        builder = builder.num_threads(jobs);
+    }
+    let pool = builder.build().context("cannot start worker threads")?;
+    interrupt::flag();
+    let mut by_algorithm = Vec::new();
+    for algo in &algorithms {
+        let bar = progress::bar(files.len() as u64, algo.name(), cli.quiet);
+        let results: Vec<Result<MapResult>> = pool.install(|| {
+            files
+                .par_iter()
+                .map(|f| {
+                    let r = run_file(f, args.maps.as_deref(), algo, args.tolerance, cli.max_cells);
+                    bar.inc(1);
+                    r
+                })
+                .collect()
+        });
+        bar.finish_and_clear();
+        if interrupt::interrupted() {
+            eprintln!("lstar: interrupted");
+            return Ok(Exit::Interrupted);
+        }
+        let results: Vec<MapResult> = results.into_iter().collect::<Result<_>>()?;
+        by_algorithm.push((*algo, results));
+    }
+    let tolerance_note = format!(
+        "|cost - optimum| <= printed precision of the optimum + {}",
+        args.tolerance
+    );
+    let mut any_mismatch = false;
+    let mut json_rows = Vec::new();
+    for (algo, results) in &by_algorithm {
+        let total = summarize(results);
+        any_mismatch |= total.mismatches > 0;
+        if !args.json {
+            println!(
+                "{} ({} maps; match when {tolerance_note})",
+                algo.name(),
+                results.len()
+            );
+            for r in results {
+                let s = summarize([r]);
+                let name = r
+                    .scen
+                    .file_name()
+                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+                println!(
+                    "  {name:<32} {:>6} queries {:>4} mismatches  max err {:.2e}  mean {:>9.1} µs  median {:>9.1} µs  {:>7.1} M exp/s",
+                    s.queries, s.mismatches, s.max_abs_error, s.mean_us, s.median_us, s.expansions_per_s / 1e6
+                );
+                if let Some(m) = &r.first_mismatch {
+                    println!("    first mismatch: {m}");
+                }
+            }
+            println!(
+                "  total: {} queries, {} mismatches, max abs error {:.2e}, mean {:.1} µs, median {:.1} µs, {:.1} M expansions/s",
+                total.queries, total.mismatches, total.max_abs_error, total.mean_us, total.median_us, total.expansions_per_s / 1e6
+            );
+        }
+        let per_map: Vec<Value> = results
+            .iter()
+            .map(|r| {
+                let mut v = summary_json(&summarize([r]));
+                v["scen"] = json!(r.scen.display().to_string());
+                v["map"] = json!(r.map.display().to_string());
+                v
+            })
+            .collect();
+        let mut v = summary_json(&total);
+        v["algorithm"] = json!(algo.name());
+        v["per_map"] = json!(per_map);
+        json_rows.push(v);
+    }
+    if args.json {
+        let mut top = json_rows[0].clone();
+        top["tolerance"] = json!(tolerance_note);
+        if json_rows.len() > 1 {
+            top["by_algorithm"] = json!(json_rows);
+        }
+        println!("{top}");
+    }
+    Ok(if any_mismatch {
+        Exit::Mismatch
+    } else {
+        Exit::Ok
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn printed_precision_follows_the_decimals() {
+        assert!((printed_precision(1.0) - 0.5).abs() < 1e-15);
+        assert!((printed_precision(12.34) - 0.005).abs() < 1e-15);
+        assert!((printed_precision(0.414_213_56) - 5e-9).abs() < 1e-20);
+    }
+
+    #[test]
+    fn median_of_even_and_odd() {
+        assert!((median_sorted(&[1.0, 2.0, 10.0]) - 2.0).abs() < 1e-15);
+        assert!((median_sorted(&[1.0, 2.0, 3.0, 10.0]) - 2.5).abs() < 1e-15);
+        assert!(median_sorted(&[]).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,47 @@
+//! # lstar-cli
+//!
+//! The `lstar` command: `demo`, `plan`, `scen`, `bench` and `info`. Flags are parsed in
+//! [`cli`], validated into the plain configs of [`config`], and each subcommand lives in
+//! [`commands`]. Exit codes are in [`exit::Exit`].
+#![deny(missing_docs)]
+#![warn(clippy::pedantic)]
+// Doc comments double as `--help` text, where backticks would show.
+#![allow(
+    clippy::module_name_repetitions,
+    clippy::must_use_candidate,
+    clippy::doc_markdown
+)]
+
+pub mod cli;
+pub mod commands;
+pub mod config;
+pub mod exit;
+pub mod generate;
+pub mod interrupt;
+pub mod output;
+pub mod progress;
+
+use cli::{Cli, Command};
+use exit::Exit;
+
+/// Runs a parsed command line, printing errors to stderr, and returns the exit status.
+pub fn run(cli: &Cli) -> Exit {
+    let result = match &cli.command {
+        Command::Demo(args) => commands::demo::run(args, cli),
+        Command::Plan(args) => commands::plan::run(args, cli),
+        Command::Scen(args) => commands::scen::run(args, cli),
+        Command::Bench(args) => commands::bench::run(args, cli),
+        Command::Info(args) => commands::info::run(args, cli),
+    };
+    match result {
+        Ok(exit) => exit,
+        Err(err) => {
+            if interrupt::interrupted() {
+                eprintln!("lstar: interrupted");
+                return Exit::Interrupted;
+            }
+            eprintln!("lstar: error: {err:#}");
+            Exit::Error
+        }
+    }
+}
