@@ -61,8 +61,8 @@ pub struct BucketQueue {
     /// Lowest absolute bucket a push may use.
     floor: u64,
     open: usize,
-    prev: Vec<u32>,
-    next: Vec<u32>,
+    /// `[prev, next]` per node, side by side so that a relink touches one cache line.
+    links: Vec<[u32; 2]>,
 }
 
 impl BucketQueue {
@@ -80,8 +80,7 @@ impl BucketQueue {
             cur: 0,
             floor: 0,
             open: 0,
-            prev: Vec::new(),
-            next: Vec::new(),
+            links: Vec::new(),
         };
         queue.configure(df, span, exact);
         queue
@@ -143,32 +142,30 @@ impl BucketQueue {
         let head = self.heads[slot];
         #[allow(clippy::cast_possible_truncation)]
         let tag = HEAD | slot as u32;
-        self.prev[node as usize] = tag;
-        self.next[node as usize] = head;
+        self.links[node as usize] = [tag, head];
         if head == NIL {
             self.occupied[slot >> 6] |= 1 << (slot & 63);
         } else {
-            self.prev[head as usize] = node;
+            self.links[head as usize][0] = node;
         }
         self.heads[slot] = node;
     }
 
     #[inline]
     fn unlink(&mut self, node: NodeId) {
-        let prev = self.prev[node as usize];
-        let next = self.next[node as usize];
+        let [prev, next] = self.links[node as usize];
         if prev & HEAD != 0 {
             let slot = (prev & !HEAD) as usize;
             self.heads[slot] = next;
             if next == NIL {
                 self.occupied[slot >> 6] &= !(1 << (slot & 63));
             } else {
-                self.prev[next as usize] = prev;
+                self.links[next as usize][0] = prev;
             }
         } else {
-            self.next[prev as usize] = next;
+            self.links[prev as usize][1] = next;
             if next != NIL {
-                self.prev[next as usize] = prev;
+                self.links[next as usize][0] = prev;
             }
         }
     }
@@ -203,7 +200,7 @@ impl BucketQueue {
             let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & old_mask);
             let mut node = head;
             while node != NIL {
-                let following = self.next[node as usize];
+                let following = self.links[node as usize][1];
                 self.link(node, bucket);
                 node = following;
             }
@@ -225,7 +222,7 @@ impl BucketQueue {
             let mut prev = HEAD | u32::try_from(slot).unwrap_or(0);
             let mut node = head;
             while node != NIL {
-                if self.prev[node as usize] != prev {
+                if self.links[node as usize][0] != prev {
                     return Err(format!("slot {slot}: node {node} has a wrong back link"));
                 }
                 count += 1;
@@ -233,7 +230,7 @@ impl BucketQueue {
                     return Err(format!("more linked nodes than the {} open", self.open));
                 }
                 prev = node;
-                node = self.next[node as usize];
+                node = self.links[node as usize][1];
             }
         }
         if count == self.open {
@@ -253,7 +250,7 @@ impl BucketQueue {
             let mut node = head;
             while node != NIL {
                 out.push((node, bucket));
-                node = self.next[node as usize];
+                node = self.links[node as usize][1];
             }
         }
         out
@@ -291,9 +288,8 @@ impl OpenList for BucketQueue {
                 self.occupied[word] = 0;
             }
         }
-        if self.prev.len() < nodes {
-            self.prev.resize(nodes, NIL);
-            self.next.resize(nodes, NIL);
+        if self.links.len() < nodes {
+            self.links.resize(nodes, [NIL, NIL]);
         }
         self.open = 0;
         self.f0 = f0;
@@ -329,12 +325,12 @@ impl OpenList for BucketQueue {
         }
         self.floor = self.cur + u64::from(self.exact);
         let node = self.heads[slot];
-        let next = self.next[node as usize];
+        let next = self.links[node as usize][1];
         self.heads[slot] = next;
         if next == NIL {
             self.occupied[slot >> 6] &= !(1 << (slot & 63));
         } else {
-            self.prev[next as usize] = self.prev[node as usize];
+            self.links[next as usize][0] = self.links[node as usize][0];
         }
         self.open -= 1;
         stats.pops += 1;

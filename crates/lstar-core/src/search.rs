@@ -148,13 +148,27 @@ pub struct Limits {
     pub cancel: Option<Arc<AtomicBool>>,
 }
 
-/// Per-node search state, reused across searches through generation stamps.
+/// The state of one node: 16 bytes, so that the stamp test and `g` share one cache line.
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    g: f64,
+    parent: u32,
+    /// `generation << STATE_BITS | state`; a stamp of an older generation means unseen.
+    stamp: u32,
+}
+
+const FRESH: Slot = Slot {
+    g: f64::INFINITY,
+    parent: NO_PARENT,
+    stamp: 0,
+};
+
+/// Per-node search state, reused across searches through generation stamps. An array of
+/// 16-byte structs rather than three arrays: a successor test reads one cache line, not two
+/// (measured in BENCHMARKS.md).
 #[derive(Clone, Debug, Default)]
 struct NodeTable {
-    g: Vec<f64>,
-    parent: Vec<u32>,
-    /// `generation << STATE_BITS | state`; a stamp of an older generation means unseen.
-    stamp: Vec<u32>,
+    slots: Vec<Slot>,
     generation: u32,
 }
 
@@ -162,31 +176,44 @@ impl NodeTable {
     /// Starts a new search over `nodes` nodes in O(1) amortised: nothing is cleared unless the
     /// generation counter wraps.
     fn begin(&mut self, nodes: usize) {
-        if self.stamp.len() < nodes {
-            self.g.resize(nodes, f64::INFINITY);
-            self.parent.resize(nodes, NO_PARENT);
-            self.stamp.resize(nodes, 0);
+        if self.slots.len() < nodes {
+            self.slots.resize(nodes, FRESH);
         }
         self.generation += 1;
         if self.generation > MAX_GENERATION {
-            self.stamp.fill(0);
+            self.clear_stamps();
             self.generation = 1;
         }
     }
 
+    fn clear_stamps(&mut self) {
+        for slot in &mut self.slots {
+            slot.stamp = 0;
+        }
+    }
+
     #[inline]
-    fn state(&self, node: NodeId) -> u32 {
-        let stamp = self.stamp[node as usize];
-        if stamp >> STATE_BITS == self.generation {
-            stamp & STATE_MASK
+    fn state_of(&self, slot: Slot) -> u32 {
+        if slot.stamp >> STATE_BITS == self.generation {
+            slot.stamp & STATE_MASK
         } else {
             UNSEEN
         }
     }
 
     #[inline]
+    fn state(&self, node: NodeId) -> u32 {
+        self.state_of(self.slots[node as usize])
+    }
+
+    #[inline]
+    fn stamp(&self, state: u32) -> u32 {
+        self.generation << STATE_BITS | state
+    }
+
+    #[inline]
     fn set_state(&mut self, node: NodeId, state: u32) {
-        self.stamp[node as usize] = self.generation << STATE_BITS | state;
+        self.slots[node as usize].stamp = self.stamp(state);
     }
 
     fn path_to(&self, goal: NodeId) -> Vec<NodeId> {
@@ -194,7 +221,7 @@ impl NodeTable {
         let mut node = goal;
         while node != NO_PARENT {
             nodes.push(node);
-            node = self.parent[node as usize];
+            node = self.slots[node as usize].parent;
         }
         nodes.reverse();
         nodes
@@ -221,8 +248,9 @@ impl Scratch {
         Self::default()
     }
 
-    /// Bytes of per-node search state for an algorithm: `g` (8), parent (4), stamp (4), plus the
-    /// open list's own per-node arrays (L\*: 8; A\* decrease-key: 4; lazy: 0). Heap entries
+    /// Bytes of per-node search state for an algorithm: `g` (8), parent (4) and stamp (4) in one
+    /// 16-byte slot, plus the open list's own per-node arrays (L\*: 8 for the `prev`/`next` bucket
+    /// links; A\* decrease-key: 4 for the heap position; lazy: 0). Heap entries
     /// (24 bytes per open node) and the L\* ring come on top and scale with the open list, not
     /// with the map.
     #[must_use]
@@ -255,7 +283,7 @@ impl Scratch {
     pub fn force_generation(&mut self, generation: u32) {
         let generation = generation.min(MAX_GENERATION);
         if generation < self.nodes.generation {
-            self.nodes.stamp.fill(0);
+            self.nodes.clear_stamps();
         }
         self.nodes.generation = generation;
     }
@@ -317,9 +345,11 @@ fn run<S: Space, Q: OpenList>(
     table.begin(n);
     let f0 = w * space.heuristic(start, goal);
     open.reset(n, f0);
-    table.g[start as usize] = 0.0;
-    table.parent[start as usize] = NO_PARENT;
-    table.set_state(start, OPEN);
+    table.slots[start as usize] = Slot {
+        g: 0.0,
+        parent: NO_PARENT,
+        stamp: table.stamp(OPEN),
+    };
     open.push(start, f0, 0.0, &mut stats);
     let mut peak = 1usize;
     let max_expansions = limits.max_expansions.unwrap_or(u64::MAX);
@@ -338,7 +368,7 @@ fn run<S: Space, Q: OpenList>(
         if node == goal {
             break Outcome::Found(Path {
                 nodes: table.path_to(goal),
-                cost: table.g[goal as usize],
+                cost: table.slots[goal as usize].g,
             });
         }
         if stats.expansions >= max_expansions {
@@ -352,28 +382,31 @@ fn run<S: Space, Q: OpenList>(
         if popped_state == REOPENED {
             stats.reexpansions += 1;
         }
-        let g_node = table.g[node as usize];
+        let g_node = table.slots[node as usize].g;
         space.for_each_successor(node, |next, cost| {
             stats.generated += 1;
             debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
             let g_next = g_node + cost;
-            let next_state = table.state(next);
-            if next_state != UNSEEN && g_next >= table.g[next as usize] {
+            let slot = table.slots[next as usize];
+            let next_state = table.state_of(slot);
+            if next_state != UNSEEN && g_next >= slot.g {
                 return;
             }
-            table.g[next as usize] = g_next;
-            table.parent[next as usize] = node;
+            let new_state = match next_state {
+                OPEN | REOPENED => next_state,
+                CLOSED => REOPENED,
+                _ => OPEN,
+            };
+            table.slots[next as usize] = Slot {
+                g: g_next,
+                parent: node,
+                stamp: table.stamp(new_state),
+            };
             let f_next = g_next + w * space.heuristic(next, goal);
-            match next_state {
-                OPEN | REOPENED => open.decrease(next, f_next, g_next, &mut stats),
-                CLOSED => {
-                    table.set_state(next, REOPENED);
-                    open.push(next, f_next, g_next, &mut stats);
-                }
-                _ => {
-                    table.set_state(next, OPEN);
-                    open.push(next, f_next, g_next, &mut stats);
-                }
+            if next_state == OPEN || next_state == REOPENED {
+                open.decrease(next, f_next, g_next, &mut stats);
+            } else {
+                open.push(next, f_next, g_next, &mut stats);
             }
         });
         peak = peak.max(open.len());
@@ -435,10 +468,14 @@ impl Default for LStar {
 }
 
 impl LStar {
-    /// The default heuristic weight, chosen by measurement (see BENCHMARKS.md): higher `w` means
-    /// fewer expansions but narrower buckets; past 0.9 the gain in expansions no longer pays for
-    /// the extra buckets on terrain.
-    pub const DEFAULT_W: f64 = 0.9;
+    /// The default heuristic weight, chosen by measurement (see BENCHMARKS.md, "Search core").
+    ///
+    /// A higher `w` means fewer expansions but narrower buckets (`df = (1 − w)·dg_min`) and a
+    /// larger ring (`(1 + w)/(1 − w)·dg_max/dg_min` buckets). On the 2048×2048 bench, instruction
+    /// counts are flat up to 0.8 and fall above it (0.9: 1.86 G, 0.95: 1.82 G, 0.99: 1.79 G),
+    /// while wall-clock differences stay within the noise; 0.95 takes most of that gain with a
+    /// ring five times smaller than 0.99 needs.
+    pub const DEFAULT_W: f64 = 0.95;
 
     /// L\* with weight `w` and the safe bucket width.
     ///
@@ -547,8 +584,9 @@ impl LStar {
 /// Which binary heap A\* uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum HeapKind {
-    /// A position index per node and decrease-key in place: the default, measured faster on
-    /// terrain (see BENCHMARKS.md).
+    /// A position index per node and decrease-key in place: the default, measured faster than
+    /// [`HeapKind::Lazy`] on the 2048×2048 bench (about 11 % fewer instructions and 10 % less
+    /// time; see BENCHMARKS.md).
     #[default]
     DecreaseKey,
     /// Duplicates pushed on improvement, stale entries discarded when popped.
