@@ -437,3 +437,91 @@ fn format_from_path_and_override() {
         "{e}"
     );
 }
+
+/// A float32 GeoTIFF written with the `tiff` encoder and arbitrary GeoTIFF tags.
+fn tiff_with_tags(w: u32, h: u32, tags: &[(u16, Vec<f64>)], keys: &[u16]) -> Vec<u8> {
+    use tiff::encoder::{colortype::Gray32Float, TiffEncoder};
+    use tiff::tags::Tag;
+    let mut out = std::io::Cursor::new(Vec::new());
+    let mut enc = TiffEncoder::new(&mut out).unwrap();
+    let mut img = enc.new_image::<Gray32Float>(w, h).unwrap();
+    for (code, values) in tags {
+        img.encoder()
+            .write_tag(Tag::Unknown(*code), &values[..])
+            .unwrap();
+    }
+    if !keys.is_empty() {
+        img.encoder().write_tag(Tag::Unknown(34735), keys).unwrap();
+    }
+    let data: Vec<f32> = (0..w * h).map(|i| i as f32 * 0.5).collect();
+    img.write_data(&data).unwrap();
+    out.into_inner()
+}
+
+#[test]
+fn geotiff_model_transformation_pixel_is_point_and_rotation() {
+    let m = vec![
+        10.0, 0.0, 0.0, 1000.0, 0.0, -20.0, 0.0, 5000.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+    ];
+    let keys = [1, 1, 0, 3, 1024, 0, 1, 1, 1025, 0, 1, 1, 3072, 0, 1, 32632];
+    let r = geotiff::parse(&tiff_with_tags(4, 3, &[(34264, m.clone())], &keys), &opts()).unwrap();
+    assert_eq!(
+        r.geotransform.to_gdal(),
+        [1000.0, 10.0, 0.0, 5000.0, 0.0, -20.0]
+    );
+    assert_eq!((r.crs.epsg, r.crs.geographic), (Some(32632), false));
+    assert_eq!(r.get(3, 2), Some(&5.5));
+    // PixelIsPoint: the tie point is a cell centre, so the corner is half a cell up-left.
+    let keys = [1, 1, 0, 3, 1024, 0, 1, 2, 1025, 0, 1, 2, 2048, 0, 1, 4326];
+    let tags = [
+        (33550, vec![0.5, 0.25, 0.0]),
+        (33922, vec![0.0, 0.0, 0.0, 7.0, 46.0, 0.0]),
+    ];
+    let r = geotiff::parse(&tiff_with_tags(4, 3, &tags, &keys), &opts()).unwrap();
+    assert_eq!(
+        r.geotransform.to_gdal(),
+        [6.75, 0.5, 0.0, 46.125, 0.0, -0.25]
+    );
+    assert_eq!((r.crs.epsg, r.crs.geographic), (Some(4326), true));
+    // Rotation is refused.
+    let mut rot = m;
+    rot[1] = 0.5;
+    let e = geotiff::parse(&tiff_with_tags(4, 3, &[(34264, rot)], &[]), &opts()).unwrap_err();
+    assert!(e.to_string().contains("rotated"), "{e}");
+    // Several tie points (GCPs) are refused.
+    let tags = [(33550, vec![1.0, 1.0, 0.0]), (33922, vec![0.0; 12])];
+    assert!(matches!(
+        geotiff::parse(&tiff_with_tags(2, 2, &tags, &[]), &opts()),
+        Err(IoError::Unsupported { .. })
+    ));
+    // No georeferencing: unit cells.
+    let r = geotiff::parse(&tiff_with_tags(2, 2, &[], &[]), &opts()).unwrap();
+    assert_eq!(r.geotransform.pixel_x, 1.0);
+    assert!(r.crs.is_unknown());
+}
+
+#[test]
+fn geotiff_lying_size_does_not_allocate() {
+    // Patch the ImageWidth/ImageLength of a valid file to 10^9: refused before decoding.
+    let mut bytes = tiff_with_tags(2, 2, &[], &[]);
+    let ifd = u32::from_le_bytes([bytes[4], bytes[5], bytes[6], bytes[7]]) as usize;
+    let n = u16::from_le_bytes([bytes[ifd], bytes[ifd + 1]]) as usize;
+    for k in 0..n {
+        let e = ifd + 2 + 12 * k;
+        let tag = u16::from_le_bytes([bytes[e], bytes[e + 1]]);
+        if tag == 256 || tag == 257 {
+            // Rewrite as LONG 1_000_000_000.
+            bytes[e + 2..e + 4].copy_from_slice(&4u16.to_le_bytes());
+            bytes[e + 4..e + 8].copy_from_slice(&1u32.to_le_bytes());
+            bytes[e + 8..e + 12].copy_from_slice(&1_000_000_000u32.to_le_bytes());
+        }
+    }
+    let e = geotiff::parse(&bytes, &ReadOptions::default()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            IoError::TooLarge { .. } | IoError::Truncated { .. } | IoError::Tiff { .. }
+        ),
+        "{e}"
+    );
+}

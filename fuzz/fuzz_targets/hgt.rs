@@ -1,0 +1,15 @@
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+use lstar_io::ReadOptions;
+
+fn opts() -> ReadOptions {
+    ReadOptions {
+        max_cells: 1 << 20,
+        ..ReadOptions::default()
+    }
+}
+
+fuzz_target!(|data: &[u8]| {
+    let _ = lstar_io::hgt::parse(data, (44, -72), &opts());
+    let _ = lstar_io::hgt::corner_from_name(&String::from_utf8_lossy(data));
+});
