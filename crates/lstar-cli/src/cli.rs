@@ -26,10 +26,10 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Plan on the embedded real DEM (Jacksboro fault, USGS) and write a picture and GeoJSON.
-    #[command(after_help = EXIT_CODES_HELP)]
+    #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Demo(DemoArgs),
     /// Plan a least-cost path on a map or DEM.
-    #[command(after_help = EXIT_CODES_HELP)]
+    #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Plan(Box<PlanArgs>),
     /// Run Moving AI scenarios and check every optimal length.
     #[command(after_help = EXIT_CODES_HELP)]
@@ -38,7 +38,7 @@ pub enum Command {
     #[command(after_help = EXIT_CODES_HELP)]
     Bench(BenchArgs),
     /// Describe a map: size, CRS, elevation range, and what the slope rule forbids.
-    #[command(after_help = EXIT_CODES_HELP)]
+    #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Info(InfoArgs),
 }
 
@@ -187,10 +187,10 @@ pub struct PlanArgs {
     )]
     pub to: Option<String>,
     /// Start in map coordinates X,Y (lon,lat or projected).
-    #[arg(long, value_name = "X,Y")]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub from_xy: Option<String>,
     /// Goal in map coordinates X,Y.
-    #[arg(long, value_name = "X,Y")]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub to_xy: Option<String>,
     /// The terrain and cost model.
     #[command(flatten)]

@@ -40,8 +40,24 @@ pub fn run(cli: &Cli) -> Exit {
                 eprintln!("lstar: interrupted");
                 return Exit::Interrupted;
             }
-            eprintln!("lstar: error: {err:#}");
+            eprintln!("lstar: error: {}", describe(&err));
             Exit::Error
         }
     }
+}
+
+/// The error and its causes joined by ": ", skipping a cause whose text the message before it
+/// already shows (the readers' errors print their source, which `{:#}` would repeat).
+fn describe(err: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if !out.contains(&text) {
+            if !out.is_empty() {
+                out.push_str(": ");
+            }
+            out.push_str(&text);
+        }
+    }
+    out
 }

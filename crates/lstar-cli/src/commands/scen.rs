@@ -2,7 +2,9 @@
 //!
 //! Each map is searched with 8 neighbours, moves of 1 and √2 and no corner cutting, the
 //! benchmark's own rules. A length matches when `|cost − optimum|` is within the printed precision
-//! of the optimum (half a unit of its last printed decimal) plus `--tolerance`.
+//! of the optimum (half a unit of its last printed decimal) plus `--tolerance`. An optimum of 0
+//! between distinct cells (173 problems of the `dao` set) marks a problem with no path: it matches
+//! when the search finds none.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -108,10 +110,19 @@ pub fn run_file(
         result.times_us.push(t.elapsed().as_secs_f64() * 1e6);
         result.queries += 1;
         result.expansions += found.stats.expansions;
-        let cost = found.cost().unwrap_or(f64::INFINITY);
-        let error = (cost - entry.optimal_length).abs();
-        result.max_abs_error = result.max_abs_error.max(error);
-        if error > printed_precision(entry.optimal_length) + tolerance {
+        let expects_no_path = entry.optimal_length <= 0.0 && entry.start != entry.goal;
+        let cost = found.cost();
+        let matches = match (cost, expects_no_path) {
+            (None, true) => true,
+            (Some(cost), false) => {
+                let error = (cost - entry.optimal_length).abs();
+                result.max_abs_error = result.max_abs_error.max(error);
+                error <= printed_precision(entry.optimal_length) + tolerance
+            }
+            _ => false,
+        };
+        let cost = cost.unwrap_or(f64::INFINITY);
+        if !matches {
             result.mismatches += 1;
             if result.first_mismatch.is_none() {
                 result.first_mismatch = Some(format!(
