@@ -115,16 +115,20 @@ fn measure(
     Ok((result.cost(), result.stats, median_sorted(&times)))
 }
 
-/// The paper part: grids of 5² to 50² in paper units (10/14), heights 0..100 as cell weights,
-/// about 10 % obstacles.
+/// The paper part: grids of 5² to 50² in paper units (10 per orthogonal move), about 10 %
+/// obstacles, and heights (the paper's cell weights) scaled so that the 0.85 rule forbids about
+/// 15 % of the orthogonal moves.
 fn paper_raster(side: usize, seed: u64) -> Result<Raster<f32>> {
     let spec = FractalSpec {
         lake_share: 0.1,
+        steep_share: 0.15,
         ..FractalSpec::square(side, seed)
     };
     let raster = fractal(&spec).map_err(anyhow::Error::msg)?;
-    // Heights to 0..100: steep enough in 10/14 units that the 0.85 rule bites.
-    Ok(raster.map(|&z| z / 20.0))
+    // The generator tuned its metric cell size to the limit; rescale heights to 10-unit moves.
+    #[allow(clippy::cast_possible_truncation)]
+    let to_paper = (10.0 / raster.geotransform.pixel_x) as f32;
+    Ok(raster.map(|&z| z * to_paper))
 }
 
 fn run_grid(
