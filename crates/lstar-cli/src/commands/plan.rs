@@ -1,7 +1,6 @@
 //! `lstar plan`: one least-cost path on a map or DEM, with summaries and exports.
 
 use std::borrow::Cow;
-use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -129,31 +128,6 @@ pub fn stats_json(s: &Stats) -> Value {
     })
 }
 
-/// A space wrapper that records which nodes were expanded, for pictures.
-struct Recording<'s, S> {
-    inner: &'s S,
-    expanded: RefCell<Vec<bool>>,
-}
-
-impl<S: Space> Space for Recording<'_, S> {
-    fn len(&self) -> usize {
-        self.inner.len()
-    }
-    fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
-        self.expanded.borrow_mut()[node as usize] = true;
-        self.inner.for_each_successor(node, visit);
-    }
-    fn heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
-        self.inner.heuristic(node, goal)
-    }
-    fn dg_min(&self) -> f64 {
-        self.inner.dg_min()
-    }
-    fn dg_max(&self) -> Option<f64> {
-        self.inner.dg_max()
-    }
-}
-
 /// Checks that a cell is inside the raster and free; `what` is "start" or "goal".
 ///
 /// # Errors
@@ -195,21 +169,14 @@ pub fn plan(
     let goal = check_cell(space, "goal", to)?;
     let mut scratch = Scratch::new();
     let algorithm = search.algorithm;
-    let (result, search_ms, expanded) = if outputs.wants_render() {
-        let recording = Recording {
-            inner: space,
-            expanded: RefCell::new(vec![false; space.len()]),
-        };
-        let t = Instant::now();
-        let result =
-            algorithm.search_with(&recording, start, goal, &mut scratch, &search.limits)?;
-        let ms = t.elapsed().as_secs_f64() * 1e3;
-        (result, ms, Some(recording.expanded.into_inner()))
-    } else {
-        let t = Instant::now();
-        let result = algorithm.search_with(space, start, goal, &mut scratch, &search.limits)?;
-        (result, t.elapsed().as_secs_f64() * 1e3, None)
-    };
+    let t = Instant::now();
+    let result = algorithm.search_with(space, start, goal, &mut scratch, &search.limits)?;
+    let search_ms = t.elapsed().as_secs_f64() * 1e3;
+    let expanded: Option<Vec<bool>> = outputs.wants_render().then(|| {
+        (0..space.len())
+            .map(|i| scratch.expanded(u32::try_from(i).unwrap_or(u32::MAX)))
+            .collect()
+    });
     let metrics = match &result.outcome {
         Outcome::Found(path) => Some(PathMetrics::compute(space, &path.nodes)?),
         _ => None,
