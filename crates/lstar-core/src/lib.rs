@@ -36,6 +36,7 @@
 extern crate alloc;
 
 mod graph;
+pub mod mem;
 pub mod queue;
 mod search;
 mod space;

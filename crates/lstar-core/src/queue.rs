@@ -29,6 +29,11 @@ pub trait OpenList {
     fn pop(&mut self, stats: &mut Stats) -> Option<NodeId>;
     /// Entries currently held (duplicates included for a lazy heap).
     fn len(&self) -> usize;
+    /// The node [`pop`](OpenList::pop) would return now, if cheap to tell; only a hint (pushes
+    /// may change it), used to prefetch. The default is `None`.
+    fn peek(&self) -> Option<NodeId> {
+        None
+    }
     /// Whether no entry is held.
     fn is_empty(&self) -> bool {
         self.len() == 0
@@ -129,6 +134,24 @@ impl BucketQueue {
         b
     }
 
+    /// [`bucket_of`](Self::bucket_of) for the hot path: the same bucket for every key below
+    /// 2⁶³ buckets (beyond, it saturates at 2⁶³ instead of `u64::MAX`; either is far beyond any
+    /// ring, so both end in [`grow`](Self::grow) alike). Three instructions instead of the dozen
+    /// a saturating `f64 → u64` conversion takes on x86-64.
+    #[inline]
+    fn fast_bucket(&self, f: f64) -> u64 {
+        /// The largest `f64` below 2⁶³.
+        const LIMIT: f64 = 9_223_372_036_854_774_784.0;
+        let k = (f - self.f0) * self.inv_df;
+        // `>` and `<` are false for NaN, so NaN maps to 0 as in `bucket_of`.
+        let k = if k > 0.0 { k } else { 0.0 };
+        let k = if k < LIMIT { k } else { LIMIT };
+        // SAFETY: `k` is finite and in [0, 2⁶³), so it is representable as an i64 after
+        // truncation, as `to_int_unchecked` requires.
+        let b = unsafe { k.to_int_unchecked::<i64>() };
+        b.unsigned_abs()
+    }
+
     #[inline]
     fn slot(&self, bucket: u64) -> usize {
         #[allow(clippy::cast_possible_truncation)]
@@ -170,9 +193,10 @@ impl BucketQueue {
         }
     }
 
-    #[inline]
+    #[allow(clippy::inline_always)] // measured: 1.427 → 1.410 G Ir on the bench (BENCHMARKS.md)
+    #[inline(always)]
     fn place(&mut self, node: NodeId, f: f64, stats: &mut Stats) {
-        let bucket = self.bucket_of(f).max(self.floor);
+        let bucket = self.fast_bucket(f).max(self.floor);
         if bucket - self.cur > self.mask {
             self.grow(bucket - self.cur, stats);
         }
@@ -182,6 +206,7 @@ impl BucketQueue {
     /// Resizes the ring so that `distance` buckets past the current one fit, re-linking every open
     /// node into its slot of the larger ring.
     #[cold]
+    #[inline(never)]
     fn grow(&mut self, distance: u64, stats: &mut Stats) {
         stats.ring_growths += 1;
         let old_len = self.heads.len();
@@ -288,9 +313,7 @@ impl OpenList for BucketQueue {
                 self.occupied[word] = 0;
             }
         }
-        if self.links.len() < nodes {
-            self.links.resize(nodes, [NIL, NIL]);
-        }
+        crate::mem::grow_to(&mut self.links, nodes, [NIL, NIL]);
         self.open = 0;
         self.f0 = f0;
         self.cur = 0;
@@ -339,6 +362,14 @@ impl OpenList for BucketQueue {
 
     fn len(&self) -> usize {
         self.open
+    }
+
+    #[inline]
+    fn peek(&self) -> Option<NodeId> {
+        // The current bucket only: successors never land in it (exact mode), so its head is
+        // the next pop unless it is empty.
+        let head = self.heads[self.slot(self.cur)];
+        (head != NIL).then_some(head)
     }
 
     fn bytes_per_node(&self) -> usize {
@@ -462,8 +493,8 @@ impl<const DECREASE_KEY: bool> BinaryHeapQueue<DECREASE_KEY> {
 impl<const DECREASE_KEY: bool> OpenList for BinaryHeapQueue<DECREASE_KEY> {
     fn reset(&mut self, nodes: usize, _f0: f64) {
         self.heap.clear();
-        if DECREASE_KEY && self.pos.len() < nodes {
-            self.pos.resize(nodes, 0);
+        if DECREASE_KEY {
+            crate::mem::grow_to(&mut self.pos, nodes, 0);
         }
     }
 
@@ -501,6 +532,11 @@ impl<const DECREASE_KEY: bool> OpenList for BinaryHeapQueue<DECREASE_KEY> {
 
     fn len(&self) -> usize {
         self.heap.len()
+    }
+
+    #[inline]
+    fn peek(&self) -> Option<NodeId> {
+        self.heap.first().map(|e| e.node)
     }
 
     fn bytes_per_node(&self) -> usize {

@@ -176,9 +176,7 @@ impl NodeTable {
     /// Starts a new search over `nodes` nodes in O(1) amortised: nothing is cleared unless the
     /// generation counter wraps.
     fn begin(&mut self, nodes: usize) {
-        if self.slots.len() < nodes {
-            self.slots.resize(nodes, FRESH);
-        }
+        crate::mem::grow_to(&mut self.slots, nodes, FRESH);
         self.generation += 1;
         if self.generation > MAX_GENERATION {
             self.clear_stamps();
@@ -192,28 +190,12 @@ impl NodeTable {
         }
     }
 
-    #[inline]
-    fn state_of(&self, slot: Slot) -> u32 {
-        if slot.stamp >> STATE_BITS == self.generation {
-            slot.stamp & STATE_MASK
-        } else {
-            UNSEEN
-        }
-    }
-
-    #[inline]
+    /// The state of `node` in the current generation (`UNSEEN` for an id beyond the table).
     fn state(&self, node: NodeId) -> u32 {
-        self.state_of(self.slots[node as usize])
-    }
-
-    #[inline]
-    fn stamp(&self, state: u32) -> u32 {
-        self.generation << STATE_BITS | state
-    }
-
-    #[inline]
-    fn set_state(&mut self, node: NodeId, state: u32) {
-        self.slots[node as usize].stamp = self.stamp(state);
+        match self.slots.get(node as usize) {
+            Some(slot) if slot.stamp >> STATE_BITS == self.generation => slot.stamp & STATE_MASK,
+            _ => UNSEEN,
+        }
     }
 
     fn path_to(&self, goal: NodeId) -> Vec<NodeId> {
@@ -265,6 +247,33 @@ impl Scratch {
         }
     }
 
+    /// Whether `node` was closed (taken out of the open list) by the most recent search run on
+    /// this scratch, whatever its algorithm: the nodes it expanded, plus the goal when a path was
+    /// found. A node closed and later re-opened counts as expanded. `false` for ids the search
+    /// did not reach or that are beyond its space, and before any search.
+    ///
+    /// O(1) and allocation-free, so a caller can tint expanded cells without wrapping its space.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{CsrGraph, LStar, Limits, Scratch};
+    ///
+    /// // 0 → 1 → 2, and a dead end 0 → 3 that costs too much to be worth expanding.
+    /// let graph = CsrGraph::from_edges(4, &[(0, 1, 1.0), (1, 2, 1.0), (0, 3, 9.0)]).unwrap();
+    /// let mut scratch = Scratch::new();
+    /// assert!(!scratch.expanded(0));
+    /// let found = LStar::default()
+    ///     .search_with(&graph, 0, 2, &mut scratch, &Limits::default())
+    ///     .unwrap();
+    /// assert_eq!(found.cost(), Some(2.0));
+    /// let expanded: Vec<bool> = (0..5).map(|n| scratch.expanded(n)).collect();
+    /// assert_eq!(expanded, [true, true, true, false, false]); // goal included; 4 is out of range
+    /// ```
+    #[must_use]
+    pub fn expanded(&self, node: NodeId) -> bool {
+        matches!(self.nodes.state(node), CLOSED | REOPENED)
+    }
+
     /// The generation after which the stamps are cleared and counting restarts at 1.
     #[doc(hidden)]
     pub const MAX_GENERATION: u32 = MAX_GENERATION;
@@ -310,6 +319,14 @@ impl<S: Space> Space for Blind<'_, S> {
     fn heuristic(&self, _: NodeId, _: NodeId) -> f64 {
         0.0
     }
+    #[inline]
+    fn heuristic_to(&self, _: NodeId) -> impl Fn(NodeId) -> f64 + '_ {
+        |_| 0.0
+    }
+    #[inline]
+    fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, touch: F) {
+        self.0.prefetch_successors(node, touch);
+    }
     fn dg_min(&self) -> f64 {
         self.0.dg_min()
     }
@@ -331,6 +348,11 @@ fn check_nodes<S: Space>(space: &S, start: NodeId, goal: NodeId) -> Result<(), S
 /// The one engine: best-first search on `f = g + w·h`, goal tested on extraction, with re-opening
 /// of closed nodes whose `g` improves (which a consistent heuristic with an exact open list never
 /// triggers beyond float rounding).
+///
+/// The successor loop is the hot path of every search (BENCHMARKS.md, "Search core"): it reads
+/// one 16-byte slot, tests its stamp and `g` against register-held values, and counts edges in a
+/// local; the open list and the heuristic are touched only for improved successors.
+#[allow(clippy::too_many_lines)]
 fn run<S: Space, Q: OpenList>(
     space: &S,
     start: NodeId,
@@ -343,67 +365,94 @@ fn run<S: Space, Q: OpenList>(
     let mut stats = Stats::default();
     let n = space.len();
     table.begin(n);
-    let f0 = w * space.heuristic(start, goal);
+    let heuristic = space.heuristic_to(goal);
+    let f0 = w * heuristic(start);
     open.reset(n, f0);
-    table.slots[start as usize] = Slot {
+    // Stamps of this generation are `live | state`; any other stamp means unseen.
+    let live = table.generation << STATE_BITS;
+    let slots = &mut table.slots[..n];
+    slots[start as usize] = Slot {
         g: 0.0,
         parent: NO_PARENT,
-        stamp: table.stamp(OPEN),
+        stamp: live | OPEN,
     };
     open.push(start, f0, 0.0, &mut stats);
     let mut peak = 1usize;
     let max_expansions = limits.max_expansions.unwrap_or(u64::MAX);
     let cancel = limits.cancel.as_deref();
+    // The limits are looked at only when `expansions` reaches this value: the next multiple of
+    // the cancel poll, or the expansion limit if lower (same semantics as testing both each time).
+    let mut checkpoint = 0u64;
+    let mut generated = 0u64;
 
     let outcome = loop {
         let Some(node) = open.pop(&mut stats) else {
             break Outcome::Unreachable;
         };
-        let popped_state = table.state(node);
+        // Start fetching what the next expansion will read while this one runs: on large maps
+        // the frontier is far larger than the caches, and memory latency dominates.
+        if let Some(ahead) = open.peek() {
+            crate::mem::prefetch(slots, ahead as usize);
+            space.prefetch_successors(ahead, |id| crate::mem::prefetch(slots, id as usize));
+        }
+        let slot = &mut slots[node as usize];
+        let popped_state = if slot.stamp & !STATE_MASK == live {
+            slot.stamp & STATE_MASK
+        } else {
+            UNSEEN
+        };
         if popped_state == CLOSED {
             stats.stale_pops += 1;
             continue;
         }
-        table.set_state(node, CLOSED);
+        slot.stamp = live | CLOSED;
+        let g_node = slot.g;
         if node == goal {
             break Outcome::Found(Path {
                 nodes: table.path_to(goal),
-                cost: table.slots[goal as usize].g,
+                cost: g_node,
             });
         }
-        if stats.expansions >= max_expansions {
-            break Outcome::LimitReached(Limit::Expansions);
-        }
-        if stats.expansions % CANCEL_POLL == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed))
-        {
-            break Outcome::LimitReached(Limit::Cancelled);
+        if stats.expansions == checkpoint {
+            if stats.expansions >= max_expansions {
+                break Outcome::LimitReached(Limit::Expansions);
+            }
+            if stats.expansions % CANCEL_POLL == 0
+                && cancel.is_some_and(|c| c.load(Ordering::Relaxed))
+            {
+                break Outcome::LimitReached(Limit::Cancelled);
+            }
+            checkpoint = (stats.expansions / CANCEL_POLL + 1)
+                .saturating_mul(CANCEL_POLL)
+                .min(max_expansions);
         }
         stats.expansions += 1;
         if popped_state == REOPENED {
             stats.reexpansions += 1;
         }
-        let g_node = table.slots[node as usize].g;
         space.for_each_successor(node, |next, cost| {
-            stats.generated += 1;
+            generated += 1;
             debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
             let g_next = g_node + cost;
-            let slot = table.slots[next as usize];
-            let next_state = table.state_of(slot);
-            if next_state != UNSEEN && g_next >= slot.g {
+            // Bounds-checked: the one guard against a space that breaks its id contract.
+            let slot = &mut slots[next as usize];
+            let seen = slot.stamp & !STATE_MASK == live;
+            if seen && g_next >= slot.g {
                 return;
             }
-            let new_state = match next_state {
-                OPEN | REOPENED => next_state,
-                CLOSED => REOPENED,
-                _ => OPEN,
+            let old_state = slot.stamp & STATE_MASK;
+            let (new_state, in_open) = match (seen, old_state) {
+                (false, _) => (OPEN, false),
+                (true, CLOSED) => (REOPENED, false),
+                (true, s) => (s, true),
             };
-            table.slots[next as usize] = Slot {
+            *slot = Slot {
                 g: g_next,
                 parent: node,
-                stamp: table.stamp(new_state),
+                stamp: live | new_state,
             };
-            let f_next = g_next + w * space.heuristic(next, goal);
-            if next_state == OPEN || next_state == REOPENED {
+            let f_next = g_next + w * heuristic(next);
+            if in_open {
                 open.decrease(next, f_next, g_next, &mut stats);
             } else {
                 open.push(next, f_next, g_next, &mut stats);
@@ -411,6 +460,7 @@ fn run<S: Space, Q: OpenList>(
         });
         peak = peak.max(open.len());
     };
+    stats.generated = generated;
     stats.peak_open = peak as u64;
     SearchResult { outcome, stats }
 }

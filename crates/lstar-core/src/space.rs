@@ -54,6 +54,82 @@ pub trait Space {
     /// An admissible, consistent estimate of the cost from `node` to `goal`. Zero is always valid.
     fn heuristic(&self, node: NodeId, goal: NodeId) -> f64;
 
+    /// The heuristic towards one fixed `goal`, as a function of the node: what the searches call,
+    /// once per improved successor.
+    ///
+    /// The default calls [`heuristic`](Space::heuristic). Override it when part of the work
+    /// depends on the goal alone (its coordinates, its height), so that it is done once per search
+    /// instead of once per call. The function must return exactly (to the bit) what
+    /// `heuristic(node, goal)` returns, so that every entry point of the crate finds the same
+    /// paths.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{NodeId, Space};
+    ///
+    /// /// A row of cells; the goal's column is looked up once per search.
+    /// struct Row { cols: Vec<f64> }
+    /// impl Space for Row {
+    ///     fn len(&self) -> usize { self.cols.len() }
+    ///     fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
+    ///         if (node as usize) + 1 < self.cols.len() { visit(node + 1, 1.0); }
+    ///     }
+    ///     fn heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
+    ///         (self.cols[goal as usize] - self.cols[node as usize]).abs()
+    ///     }
+    ///     fn heuristic_to(&self, goal: NodeId) -> impl Fn(NodeId) -> f64 + '_ {
+    ///         let x = self.cols[goal as usize];
+    ///         move |node| (x - self.cols[node as usize]).abs()
+    ///     }
+    ///     fn dg_min(&self) -> f64 { 1.0 }
+    /// }
+    ///
+    /// let row = Row { cols: (0..10).map(f64::from).collect() };
+    /// assert_eq!(row.heuristic_to(9)(2), row.heuristic(2, 9));
+    /// let found = lstar_core::LStar::default().search(&row, 0, 9).unwrap();
+    /// assert_eq!(found.cost(), Some(9.0));
+    /// ```
+    fn heuristic_to(&self, goal: NodeId) -> impl Fn(NodeId) -> f64 + '_ {
+        move |node| self.heuristic(node, goal)
+    }
+
+    /// Called by the searches one expansion ahead of expanding `node`: start fetching whatever
+    /// [`for_each_successor`](Space::for_each_successor) will read for `node` (with
+    /// [`mem::prefetch`](crate::mem::prefetch)), and call `touch` with the ids its successors
+    /// will probably have, so that the search prefetches its own state for them. Only a hint:
+    /// the ids may be wrong or out of range, and the default does nothing.
+    ///
+    /// On large maps a best-first search jumps along a long frontier, and waiting for memory
+    /// dominates its time; this hook lets that wait overlap the previous expansion.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{mem, NodeId, Space};
+    ///
+    /// /// A ring of `n` nodes, each joined to the next.
+    /// struct Ring { cost: Vec<f64> }
+    /// impl Space for Ring {
+    ///     fn len(&self) -> usize { self.cost.len() }
+    ///     fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
+    ///         let next = (node as usize + 1) % self.cost.len();
+    ///         visit(next as NodeId, self.cost[node as usize]);
+    ///     }
+    ///     fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, mut touch: F) {
+    ///         mem::prefetch(&self.cost, node as usize);
+    ///         touch((node as usize + 1) as NodeId); // may be out of range: only a hint
+    ///     }
+    ///     fn heuristic(&self, _: NodeId, _: NodeId) -> f64 { 0.0 }
+    ///     fn dg_min(&self) -> f64 { 1.0 }
+    /// }
+    ///
+    /// let ring = Ring { cost: vec![1.0; 8] };
+    /// assert_eq!(lstar_core::LStar::default().search(&ring, 0, 7).unwrap().cost(), Some(7.0));
+    /// ```
+    #[inline]
+    fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, touch: F) {
+        let _ = (node, touch);
+    }
+
     /// The smallest cost any edge can have; must be `> 0` for L\*.
     fn dg_min(&self) -> f64;
 
@@ -73,6 +149,12 @@ impl<S: Space + ?Sized> Space for &S {
     }
     fn heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
         (**self).heuristic(node, goal)
+    }
+    fn heuristic_to(&self, goal: NodeId) -> impl Fn(NodeId) -> f64 + '_ {
+        (**self).heuristic_to(goal)
+    }
+    fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, touch: F) {
+        (**self).prefetch_successors(node, touch);
     }
     fn dg_min(&self) -> f64 {
         (**self).dg_min()

@@ -1,12 +1,25 @@
 //! Expansions per second of L*, A* and Dijkstra on a generated (not real) smooth DEM.
 //!
-//! `cargo run --release -p lstar-terrain --example terrain_speed -- [size] [neighbours]`
-//! (defaults: 4096 and 8). The terrain is a seeded sum of sines on 10 m cells, labelled
-//! generated.
+//! `cargo run --release -p lstar-terrain --example terrain_speed -- [size] [neighbours] [slope]
+//! [algorithms] [repeats]`
+//!
+//! - `size`: side of the square DEM (default 4096);
+//! - `neighbours`: 4, 8 or 16 (default 8);
+//! - `slope`: `default` for [`CostModel::slope_rule`] as it is (limits 0.85), or a number for a
+//!   symmetric slope limit (default `0.3`, a hillier test);
+//! - `algorithms`: a comma-separated subset of `lstar,astar,dijkstra,scan` (default all of them;
+//!   `scan` enumerates every node's successors once, without searching);
+//! - `repeats`: searches per algorithm on one reused `Scratch` (default 3). The first search of
+//!   the first algorithm also pays for allocating and faulting in the per-node state; the
+//!   median of the later ones is the warm figure (a single repeat reports the cold one).
+//!
+//! `LSTAR_W=<w>` sets the L\* weight (default `LStar::DEFAULT_W`).
+//!
+//! The terrain is a seeded sum of sines on 10 m cells, labelled generated.
 
 use std::time::Instant;
 
-use lstar_core::{AStar, Dijkstra, LStar, Limits, Scratch, Space};
+use lstar_core::{AStar, Dijkstra, LStar, Limits, Scratch, SearchResult, Space};
 use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainSpace};
 
 fn main() {
@@ -15,6 +28,17 @@ fn main() {
     let nb = args.next().map_or(Neighbourhood::Eight, |s| {
         Neighbourhood::from_count(s.parse().expect("neighbours")).expect("4, 8 or 16")
     });
+    let slope = args.next().unwrap_or_else(|| "0.3".into());
+    let model = if slope == "default" {
+        CostModel::slope_rule()
+    } else {
+        let s: f64 = slope.parse().expect("slope limit");
+        CostModel::slope_rule().with_slope_limit(s, s).unwrap()
+    };
+    let which = args
+        .next()
+        .unwrap_or_else(|| "scan,lstar,astar,dijkstra".into());
+    let repeats: usize = args.next().map_or(3, |s| s.parse().expect("repeats"));
     let mut z = Vec::with_capacity(n * n);
     for r in 0..n {
         for c in 0..n {
@@ -30,60 +54,79 @@ fn main() {
         .with_geotransform(GeoTransform::unit(10.0))
         .unwrap();
     let t = Instant::now();
-    let space = TerrainSpace::new(
-        &dem,
-        nb,
-        CostModel::slope_rule().with_slope_limit(0.3, 0.3).unwrap(),
-    )
-    .unwrap();
+    let space = TerrainSpace::new(&dem, nb, model).unwrap();
     println!(
-        "{n}x{n}, {nb:?}: space built in {:.2} s",
+        "{n}x{n}, {nb:?}, slope {slope}: space built in {:.2} s",
         t.elapsed().as_secs_f64()
     );
-    // The space alone: every successor of every node, with its heuristic.
-    let t = Instant::now();
-    let mut sum = 0.0;
-    let mut edges = 0u64;
-    let goal_probe = space.node(n - 1, n - 1).unwrap();
-    for node in 0..space.len() as u32 {
-        space.for_each_successor(node, |next, cost| {
-            sum += cost + space.heuristic(next, goal_probe);
-            edges += 1;
-        });
-    }
-    let secs = t.elapsed().as_secs_f64();
-    println!(
-        "   space: {} nodes, {edges} edges in {secs:.2} s = {:.1} M nodes/s (checksum {sum:.3e})",
-        space.len(),
-        space.len() as f64 / secs / 1e6
-    );
-    let t = Instant::now();
-    let mut sum = 0.0;
-    for node in 0..space.len() as u32 {
-        space.for_each_successor(node, |_, cost| sum += cost);
-    }
-    let secs = t.elapsed().as_secs_f64();
-    println!(
-        "   successors only: {:.1} M nodes/s (checksum {sum:.3e})",
-        space.len() as f64 / secs / 1e6
-    );
-    let (start, goal) = (space.node(0, 0).unwrap(), space.node(n - 1, n - 1).unwrap());
-    let mut scratch = Scratch::new();
-    let limits = Limits::default();
-    for (name, run) in [("lstar", 0), ("astar", 1), ("dijkstra", 2)] {
+    if which.split(',').any(|w| w == "scan") {
+        // The space alone: every successor of every node, with its heuristic.
         let t = Instant::now();
-        let result = match run {
-            0 => LStar::default().search_with(&space, start, goal, &mut scratch, &limits),
-            1 => AStar::default().search_with(&space, start, goal, &mut scratch, &limits),
-            _ => Dijkstra.search_with(&space, start, goal, &mut scratch, &limits),
+        let mut sum = 0.0;
+        let mut edges = 0u64;
+        let goal_probe = space.node(n - 1, n - 1).unwrap();
+        let h = space.heuristic_to(goal_probe);
+        for node in 0..space.len() as u32 {
+            space.for_each_successor(node, |next, cost| {
+                sum += cost + h(next);
+                edges += 1;
+            });
         }
-        .unwrap();
         let secs = t.elapsed().as_secs_f64();
         println!(
-            "{name:>8}: cost {:?}, {} expansions in {secs:.2} s = {:.1} M/s",
+            "   space: {} nodes, {edges} edges in {secs:.2} s = {:.1} M nodes/s (checksum {sum:.3e})",
+            space.len(),
+            space.len() as f64 / secs / 1e6
+        );
+        let t = Instant::now();
+        let mut sum = 0.0;
+        for node in 0..space.len() as u32 {
+            space.for_each_successor(node, |_, cost| sum += cost);
+        }
+        let secs = t.elapsed().as_secs_f64();
+        println!(
+            "   successors only: {:.1} M nodes/s (checksum {sum:.3e})",
+            space.len() as f64 / secs / 1e6
+        );
+    }
+    let (start, goal) = (space.node(0, 0).unwrap(), space.node(n - 1, n - 1).unwrap());
+    let lstar = std::env::var("LSTAR_W").map_or(LStar::default(), |w| {
+        LStar::new(w.parse().expect("LSTAR_W=<number>")).expect("0 <= w < 1")
+    });
+    let mut scratch = Scratch::new();
+    let limits = Limits::default();
+    for name in ["lstar", "astar", "dijkstra"] {
+        if !which.split(',').any(|w| w == name) {
+            continue;
+        }
+        let mut times = Vec::new();
+        let mut last: Option<SearchResult> = None;
+        for _ in 0..repeats.max(1) {
+            let t = Instant::now();
+            let result = match name {
+                "lstar" => lstar.search_with(&space, start, goal, &mut scratch, &limits),
+                "astar" => AStar::default().search_with(&space, start, goal, &mut scratch, &limits),
+                _ => Dijkstra.search_with(&space, start, goal, &mut scratch, &limits),
+            }
+            .unwrap();
+            times.push(t.elapsed().as_secs_f64());
+            last = Some(result);
+        }
+        let result = last.expect("one search");
+        let cold = times[0];
+        let mut warm = times[1.min(times.len() - 1)..].to_vec();
+        warm.sort_by(f64::total_cmp);
+        let median = warm[warm.len() / 2];
+        let e = result.stats.expansions as f64;
+        println!(
+            "{name:>8}: cost {:?}, {} expansions, first {cold:.3} s, median of the rest {median:.3} s \
+             = {:.1} M/s ({} reexpansions, {} list accesses, peak open {})",
             result.cost(),
             result.stats.expansions,
-            result.stats.expansions as f64 / secs / 1e6
+            e / median / 1e6,
+            result.stats.reexpansions,
+            result.stats.list_accesses(),
+            result.stats.peak_open,
         );
     }
 }

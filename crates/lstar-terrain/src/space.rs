@@ -522,6 +522,31 @@ impl<'a> TerrainSpace<'a> {
         self.counts
     }
 
+    /// The heuristic from `node` to a goal at (`c2`, `r2`) with height `zg` (unscaled, as
+    /// stored; NaN for an obstacle goal), one formula for [`Space::heuristic`] and
+    /// [`Space::heuristic_to`] so that both give the same bits.
+    #[inline]
+    fn heuristic_from(&self, node: NodeId, c2: u32, r2: u32, zg: f64) -> f64 {
+        let (c1, r1) = self.div.divmod(node);
+        let dc = f64::from(c1.abs_diff(c2));
+        let dr = f64::from(r1.abs_diff(r2));
+        let planar = match self.heuristic {
+            Heuristic::Manhattan { a, b } => a * dc + b * dr,
+            Heuristic::Octile { a, b, e } => a * dc + b * dr + e * dc.min(dr),
+            Heuristic::Euclid { a, b, c } => {
+                let (x, y) = (a * dc, b * dr);
+                c * (x * x + y * y).sqrt()
+            }
+        };
+        if self.climb_in_heuristic {
+            let dz = self.vs * (zg - f64::from(self.raster.data()[node as usize]));
+            // f64::max ignores NaN, so an obstacle goal adds nothing.
+            planar + self.up * dz.max(0.0) + self.down * (-dz).max(0.0)
+        } else {
+            planar
+        }
+    }
+
     #[allow(clippy::inline_always)] // the hot loop of every search
     #[inline(always)]
     fn expand<F: FnMut(NodeId, f64), const SURFACE: bool, const ROUGH: bool>(
@@ -535,7 +560,10 @@ impl<'a> TerrainSpace<'a> {
             return;
         }
         let z = self.raster.data();
-        let z0 = f64::from(z[i]);
+        // SAFETY (here and for `z[j]`, `rough[j]` below): `moves.len() == z.len()` (both one
+        // entry per cell, and neither changes after construction), so the indexing of
+        // `moves[i]` above proved `i < z.len()`.
+        let z0 = f64::from(unsafe { *z.get_unchecked(i) });
         let base = if self.uniform {
             0
         } else {
@@ -547,10 +575,14 @@ impl<'a> TerrainSpace<'a> {
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
             let j = i.wrapping_add_signed(self.offsets[d]);
-            let dh = vs * (f64::from(z[j]) - z0);
+            // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
+            // inside the raster, and `j` is that cell's index, so `j < z.len()`; `rough`, when
+            // not empty, has one entry per cell too (checked aligned, or computed from `z`).
+            let zj = unsafe { *z.get_unchecked(j) };
+            let dh = vs * (f64::from(zj) - z0);
             let mut cost = base_cost::<SURFACE>(ds[d], dh, up, down);
             if ROUGH {
-                cost *= 1.0 + self.k * f64::from(self.rough[j]);
+                cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
             }
             // j < len() < u32::MAX.
             #[allow(clippy::cast_possible_truncation)]
@@ -609,7 +641,9 @@ impl Grid<'_> {
             })
             .collect();
         let dirs = &OFFSETS[..neighbourhood.len()];
-        let mut moves = vec![0u16; z.len()];
+        let mut moves = Vec::with_capacity(z.len());
+        lstar_core::mem::advise_huge_pages(&moves);
+        moves.resize(z.len(), 0u16);
         #[allow(clippy::cast_possible_wrap)]
         let (wi, hi) = (width as i64, height as i64);
         for r in 0..height {
@@ -757,28 +791,51 @@ impl Space for TerrainSpace<'_> {
 
     #[inline]
     fn heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
-        let (c1, r1) = self.div.divmod(node);
         let (c2, r2) = self.div.divmod(goal);
-        let dc = f64::from(c1.abs_diff(c2));
-        let dr = f64::from(r1.abs_diff(r2));
-        let planar = match self.heuristic {
-            Heuristic::Manhattan { a, b } => a * dc + b * dr,
-            Heuristic::Octile { a, b, e } => a * dc + b * dr + e * dc.min(dr),
-            Heuristic::Euclid { a, b, c } => {
-                let (x, y) = (a * dc, b * dr);
-                c * (x * x + y * y).sqrt()
-            }
-        };
-        if self.climb_in_heuristic {
-            let z = self.raster.data();
-            let dz = self.vs * (f64::from(z[goal as usize]) - f64::from(z[node as usize]));
-            // f64::max ignores NaN, so an obstacle goal adds nothing.
-            planar + self.up * dz.max(0.0) + self.down * (-dz).max(0.0)
+        let zg = if self.climb_in_heuristic {
+            f64::from(self.raster.data()[goal as usize])
         } else {
-            planar
-        }
+            0.0
+        };
+        self.heuristic_from(node, c2, r2, zg)
     }
 
+    /// The goal's column, row and height are looked up once per search.
+    #[inline]
+    fn heuristic_to(&self, goal: NodeId) -> impl Fn(NodeId) -> f64 + '_ {
+        let (c2, r2) = self.div.divmod(goal);
+        // An out-of-range goal gets NaN, which the climb term ignores (f64::max).
+        let zg = self
+            .raster
+            .data()
+            .get(goal as usize)
+            .map_or(f64::NAN, |&z| f64::from(z));
+        move |node| self.heuristic_from(node, c2, r2, zg)
+    }
+
+    /// Fetches the move mask and the heights the expansion of `node` reads, and lets the search
+    /// fetch its state for the cells around it: the ends of each row of the neighbourhood.
+    #[inline]
+    fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, mut touch: F) {
+        let i = node as usize;
+        lstar_core::mem::prefetch(&self.moves, i);
+        let z = self.raster.data();
+        let reach: usize = if self.neighbourhood == Neighbourhood::Sixteen {
+            2
+        } else {
+            1
+        };
+        let w = self.width;
+        for k in 0..=2 * reach {
+            // Wrapping: ids beyond the raster are harmless hints.
+            let row = (i + k * w).wrapping_sub(reach * w);
+            for j in [row.wrapping_sub(reach), row.wrapping_add(reach)] {
+                lstar_core::mem::prefetch(z, j);
+                #[allow(clippy::cast_possible_truncation)]
+                touch(j as NodeId);
+            }
+        }
+    }
     fn dg_min(&self) -> f64 {
         self.dg_min
     }

@@ -1,0 +1,97 @@
+//! Memory for per-node arrays: huge pages on Linux.
+//!
+//! A search over a large map touches its per-node arrays (the node slots, the bucket links, and
+//! a terrain's heights and move masks) along a frontier that crosses many rows: with 4 KiB pages,
+//! each expansion lands on pages of its own, and the TLB misses cost more than the search's
+//! instructions (BENCHMARKS.md, "Terrain hot loop"). Transparent huge pages (2 MiB) remove most of
+//! those misses. Kernels configured with `transparent_hugepage=madvise` (a common default) give
+//! them only to memory marked with `madvise(MADV_HUGEPAGE)`, which is what
+//! [`advise_huge_pages`] does; it is a no-op elsewhere, and the pages are ordinary ones if the
+//! kernel has no huge page to give.
+
+use alloc::vec::Vec;
+
+/// Arrays smaller than this are left alone: they fit a few huge pages' worth of TLB entries
+/// anyway.
+const MIN_BYTES: usize = 4 << 20;
+
+/// Asks the kernel to back the spare and used capacity of `buf` with transparent huge pages.
+///
+/// Call it on a freshly reserved, still untouched buffer (before filling it), so that the pages
+/// are huge as they are first touched; pages already touched are only merged later, if at all, by
+/// the kernel's background scanner. Buffers under 4 MiB are ignored. Only an advice: it never
+/// fails and changes no value.
+///
+/// # Example
+/// ```
+/// let mut heights: Vec<f32> = Vec::with_capacity(1 << 22);
+/// lstar_core::mem::advise_huge_pages(&heights);
+/// heights.resize(1 << 22, 0.0); // first touch: huge pages where the kernel has them
+/// assert_eq!(heights.len(), 1 << 22);
+/// ```
+pub fn advise_huge_pages<T>(buf: &Vec<T>) {
+    let bytes = buf.capacity().saturating_mul(core::mem::size_of::<T>());
+    if bytes < MIN_BYTES {
+        return;
+    }
+    #[cfg(all(feature = "std", target_os = "linux"))]
+    {
+        const PAGE: usize = 4096;
+        let start = buf.as_ptr() as usize;
+        let first = start.next_multiple_of(PAGE);
+        let end = (start + bytes) & !(PAGE - 1);
+        if end > first {
+            // SAFETY: `[first, end)` lies inside the allocation of `buf` (page-rounded inwards),
+            // which stays mapped for the call; MADV_HUGEPAGE is advice only and changes neither
+            // the contents nor the validity of the memory. The result is ignored on purpose: a
+            // kernel without THP answers EINVAL and nothing changes.
+            unsafe {
+                libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+}
+
+/// Grows `v` to `len` elements of `value` (never shrinks), advising huge pages for a new
+/// allocation before it is first written.
+pub(crate) fn grow_to<T: Clone>(v: &mut Vec<T>, len: usize, value: T) {
+    if v.len() >= len {
+        return;
+    }
+    if v.capacity() < len {
+        let mut fresh = Vec::with_capacity(len);
+        advise_huge_pages(&fresh);
+        fresh.extend_from_slice(v);
+        *v = fresh;
+    }
+    v.resize(len, value);
+}
+
+/// Hints the processor to fetch the cache line holding `data[index]` into all cache levels, so
+/// that a later read does not wait for memory. Does nothing when `index` is out of range, or on
+/// targets other than x86-64 (where no prefetch instruction is used). Never changes a value.
+///
+/// The searches call it on the next node to be expanded, one expansion ahead (see
+/// [`Space::prefetch_successors`](crate::Space::prefetch_successors)).
+///
+/// # Example
+/// ```
+/// let heights = vec![0.0f32; 1000];
+/// lstar_core::mem::prefetch(&heights, 640);
+/// lstar_core::mem::prefetch(&heights, 5000); // out of range: nothing happens
+/// ```
+#[inline(always)]
+#[allow(clippy::inline_always)] // one instruction, in the innermost loops
+pub fn prefetch<T>(data: &[T], index: usize) {
+    if index < data.len() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: a prefetch never faults and has no architectural effect; the address is
+        // inside `data` anyway. (`_mm_prefetch` is a safe function on recent compilers, hence
+        // the allowance.)
+        #[allow(unused_unsafe)]
+        unsafe {
+            use core::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+            _mm_prefetch::<_MM_HINT_T0>(data.as_ptr().add(index).cast::<i8>());
+        }
+    }
+}
