@@ -65,6 +65,7 @@ def main():
     print("|---|---:|---:|---:|---:|")
     print(f"| lstar L* (Corners::Ignore, CostModel::distance) | {ours['lstar_ms']:.1f} | "
           f"{ours['cost']:.6f} | {ours['steps']} | – |")
+    print(f"| lstar A* (same space) | {ours['astar_ms']:.1f} | {ours['cost']:.6f} | {ours['steps']} | 0 |")
     print(f"| skimage MCP_Geometric.find_costs + traceback | {t_mcp * 1e3:.1f} | {cost_mcp:.6f} | "
           f"{len(path) - 1} | {cost_mcp - ours['cost']:+.2e} |")
     print(f"| skimage route_through_array (geometric) | {t_rta * 1e3:.1f} | {cost_rta:.6f} | "

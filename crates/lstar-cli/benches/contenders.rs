@@ -53,6 +53,9 @@ use rayon::prelude::*;
 const S: f64 = 1e6;
 /// Seed of every generated DEM.
 const SEED: u64 = 0x00C0_FFEE;
+/// A first run longer than this (seconds) is followed by two more runs only; the median of the
+/// three then includes the first.
+const SLOW_RUN_S: f64 = 10.0;
 /// Seed of the random queries.
 const QUERY_SEED: u64 = 0x51DE_B15E;
 
@@ -169,7 +172,36 @@ fn machine() -> String {
         .ok()
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
         .unwrap_or_default();
-    format!("nproc = {nproc}, \"{cpu}\", {mem:.0} GiB RAM, {date}")
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .arg("-C")
+            .arg(env!("CARGO_MANIFEST_DIR"))
+            .args(args)
+            .output()
+            .ok()
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+            .unwrap_or_default()
+    };
+    let rev = git(&["rev-parse", "--short", "HEAD"]);
+    let dirty = git(&[
+        "status",
+        "--porcelain",
+        "--",
+        "../lstar-core",
+        "../lstar-terrain",
+    ]);
+    let rev = if dirty.is_empty() {
+        rev
+    } else {
+        format!("{rev} + uncommitted lstar-core/lstar-terrain changes")
+    };
+    let load = std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().map(str::to_owned))
+        .unwrap_or_default();
+    format!(
+        "nproc = {nproc}, \"{cpu}\", {mem:.0} GiB RAM, {date}, load {load} at start, tree {rev}"
+    )
 }
 
 fn status_mem_total() -> f64 {
@@ -447,8 +479,13 @@ fn measure(
         .collect();
     let cold = t.elapsed().as_secs_f64();
     let peak = status_kib("VmHWM:");
+    // A contender that takes over 10 s once gets two more runs, and the median counts the first.
+    let slow = cold > SLOW_RUN_S;
     let mut times = Vec::with_capacity(repeat);
-    for _ in 0..repeat {
+    if slow {
+        times.push(cold);
+    }
+    for _ in 0..if slow { 2 } else { repeat } {
         let t = Instant::now();
         for (q, first) in queries.iter().zip(&results) {
             let again = run_query(c, space, *q, &mut scratch);
@@ -504,6 +541,13 @@ fn check_agreement(label: &str, all: &[Measured]) {
 
 // ---------------------------------------------------------------------------------------------
 // Output
+
+fn is_dijkstra(c: Contender) -> bool {
+    matches!(
+        c,
+        Contender::PfDijkstra | Contender::Ours(Algorithm::Dijkstra(_))
+    )
+}
 
 fn fmt_int(n: u64) -> String {
     let s = n.to_string();
@@ -617,8 +661,9 @@ fn w1(opts: &Opts) {
     out(&format!(
         "Slope rule (0.85 up/down, cost ds + 1·climb), 8 neighbours, no corner cutting. \
          pathfinding gets fixed-point costs, S = {S:.0e}: edges ceil(cost·S), heuristic floor(h·S). \
-         Time: median of {} warm runs (scratch reused); cold = first run, scratch allocated. \
-         Peak: rise of VmHWM over the resident size before the contender (its search state), \
+         Time: median of {} warm runs (scratch reused); cold = first run, scratch allocated; a \
+         contender whose first run exceeds {SLOW_RUN_S} s gets 2 more runs and the median of the 3. \
+         Dijkstra (both) runs only the corner query on maps above 2²² cells. Peak: rise of VmHWM over the resident size before the contender (its search state), \
          one process, VmHWM reset through /proc/self/clear_refs.\n",
         opts.repeat
     ));
@@ -647,8 +692,12 @@ fn w1(opts: &Opts) {
             (format!("corner ({sc},{sr})→({gc},{gr})"), vec![corner]),
             (format!("{} random pairs", pairs.len()), pairs),
         ] {
+            // Dijkstra settles most of the map per query: on the large maps it runs on the corner
+            // query only (its expansion count is known from it), to keep the run within reach.
+            let with_dijkstra = queries.len() == 1 || space.len() <= 1 << 22;
             let all: Vec<Measured> = contenders
                 .iter()
+                .filter(|c| with_dijkstra || !is_dijkstra(**c))
                 .map(|&c| measure(c, &space, &queries, opts.repeat))
                 .collect();
             check_agreement(&format!("{} {qlabel}", map.label), &all);
@@ -679,17 +728,16 @@ fn w1(opts: &Opts) {
                     cost
                 ));
             }
-            let t = |i: usize| all[i].median;
-            let _ = writeln!(
-                ratios,
-                "- {} / {qlabel}: L* is {:.2}× faster than our A*, {:.2}× than our Dijkstra, \
-                 {:.2}× than pathfinding::astar, {:.2}× than pathfinding::dijkstra",
-                map.label,
-                t(1) / t(0),
-                t(2) / t(0),
-                t(3) / t(0),
-                t(4) / t(0)
-            );
+            let _ = write!(ratios, "- {} / {qlabel}: L* is", map.label);
+            for m in &all[1..] {
+                let _ = write!(
+                    ratios,
+                    " {:.2}× faster than {};",
+                    m.median / all[0].median,
+                    m.contender.name()
+                );
+            }
+            ratios.push('\n');
         }
     }
     out(&format!(
@@ -931,7 +979,13 @@ fn w4(opts: &Opts) {
         "| contender | mode | threads | median s | queries/s | expansions | speed-up vs 1 thread |",
     );
     out("|---|---|---:|---:|---:|---:|---:|");
-    for c in [Contender::lstar(), Contender::astar()] {
+    // A* doubles the run time of the full run: L* only there.
+    let contenders: &[Contender] = if opts.quick {
+        &[Contender::lstar(), Contender::astar()]
+    } else {
+        &[Contender::lstar()]
+    };
+    for &c in contenders {
         let mut scratch = Scratch::new();
         let t = Instant::now();
         let seq: Vec<QueryResult> = queries
@@ -1079,7 +1133,7 @@ fn ours_on(
     model: CostModel,
     q: (NodeId, NodeId),
     repeat: usize,
-) -> (f64, usize, f64) {
+) -> (f64, usize, f64, f64) {
     let options = TerrainOptions {
         corners,
         obstacles: None,
@@ -1092,8 +1146,10 @@ fn ours_on(
     )
     .expect("space");
     let m = measure(Contender::lstar(), &space, &[q], repeat);
+    let a = measure(Contender::astar(), &space, &[q], repeat);
+    check_agreement("export", &[m.clone(), a.clone()]);
     let r = &m.results[0];
-    (r.cost.expect("path"), r.steps, m.median)
+    (r.cost.expect("path"), r.steps, m.median, a.median)
 }
 
 fn export(opts: &Opts, dir: &Path) {
@@ -1165,10 +1221,11 @@ fn export(opts: &Opts, dir: &Path) {
         q,
         r,
     );
-    let entry = |(cost, steps, t): (f64, usize, f64)| {
+    let entry = |(cost, steps, t, ta): (f64, usize, f64, f64)| {
         format!(
-            "{{\"cost\": {cost:?}, \"steps\": {steps}, \"lstar_ms\": {:.3}}}",
-            t * 1e3
+            "{{\"cost\": {cost:?}, \"steps\": {steps}, \"lstar_ms\": {:.3}, \"astar_ms\": {:.3}}}",
+            t * 1e3,
+            ta * 1e3
         )
     };
     let json = format!(
