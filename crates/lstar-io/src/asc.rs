@@ -18,7 +18,7 @@ use std::path::Path;
 use lstar_terrain::{Crs, GeoTransform, Raster};
 
 use crate::error::check_cells;
-use crate::util::{finite_or_nan, read_file};
+use crate::util::{finite_or_nan, read_file, read_file_within};
 use crate::{IoError, ReadOptions};
 
 /// Parses the bytes of an `.asc` file; `prj` is the text of the `.prj` beside it, if any.
@@ -180,11 +180,13 @@ pub fn parse(
         });
     }
     if values.len() < cells {
-        return Err(IoError::truncated(
-            format!("data section ({w} x {h} values)"),
-            cells as u64,
-            values.len() as u64,
-        ));
+        return Err(IoError::Truncated {
+            path: std::path::PathBuf::from(crate::NO_PATH),
+            at: format!("data section ({w} x {h} values)"),
+            expected: cells as u64,
+            actual: values.len() as u64,
+            unit: "values",
+        });
     }
     let crs = match prj {
         Some(text) => crs_from_wkt(text),
@@ -223,7 +225,7 @@ pub fn parse(
 /// # Errors
 /// [`IoError::Io`] if a file cannot be read; else as [`parse`], naming `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
-    let bytes = read_file(path)?;
+    let bytes = read_file_within(path, options.max_cells, 64, "ESRI ASCII")?;
     let prj_path = ["prj", "PRJ"]
         .iter()
         .map(|ext| path.with_extension(ext))

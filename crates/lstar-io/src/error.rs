@@ -39,16 +39,18 @@ pub enum IoError {
         found: String,
     },
     /// The file ends before the data its header announces.
-    #[error("{}: truncated: {at} needs at least {expected} bytes but only {actual} are present", path.display())]
+    #[error("{}: truncated: {at} needs at least {expected} {unit} but only {actual} are present", path.display())]
     Truncated {
         /// The file.
         path: PathBuf,
         /// Which part of the file.
         at: String,
-        /// Bytes needed.
+        /// Bytes (or values) needed.
         expected: u64,
-        /// Bytes present.
+        /// Bytes (or values) present.
         actual: u64,
+        /// What is counted: `bytes`, or `values` for a text format.
+        unit: &'static str,
     },
     /// The header claims more cells than the cell budget allows. Nothing was allocated. Raise [`crate::ReadOptions::max_cells`] if the file is genuine.
     #[error("{}: {width} x {height} cells exceeds {limit}", path.display())]
@@ -61,6 +63,22 @@ pub enum IoError {
         height: u64,
         /// Which limit (the cell budget).
         limit: String,
+    },
+    /// The file is larger than any file of its format within the cell budget can be, so it was
+    /// refused before being read (this also bounds what a device or pipe can make a reader
+    /// load). Raise [`crate::ReadOptions::max_cells`] if the file is genuine.
+    #[error("{}: {bytes} bytes is more than a {format} file within the cell budget of {max_cells} cells can take (at most {limit} bytes); nothing was loaded: raise the cell budget (--max-cells) if the file is genuine", path.display())]
+    FileTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its size in bytes (or the bytes read before giving up, for a pipe or device).
+        bytes: u64,
+        /// The largest size accepted.
+        limit: u64,
+        /// The cell budget the limit was derived from.
+        max_cells: u64,
+        /// The format's name.
+        format: &'static str,
     },
     /// A valid file using a feature this reader does not support.
     #[error("{}: unsupported {feature}: {hint}", path.display())]
@@ -143,6 +161,7 @@ impl IoError {
             | Self::Malformed { path, .. }
             | Self::Truncated { path, .. }
             | Self::TooLarge { path, .. }
+            | Self::FileTooLarge { path, .. }
             | Self::Unsupported { path, .. }
             | Self::UnknownFormat { path }
             | Self::Tiff { path, .. }
@@ -162,6 +181,7 @@ impl IoError {
             | Self::Malformed { path, .. }
             | Self::Truncated { path, .. }
             | Self::TooLarge { path, .. }
+            | Self::FileTooLarge { path, .. }
             | Self::Unsupported { path, .. }
             | Self::UnknownFormat { path }
             | Self::Tiff { path, .. }
@@ -193,6 +213,7 @@ impl IoError {
             at: at.into(),
             expected,
             actual,
+            unit: "bytes",
         }
     }
 
@@ -271,6 +292,7 @@ pub(crate) fn check_cells(
             at: format!("the data of {width} x {height} cells"),
             expected: u64::try_from(min_bytes).unwrap_or(u64::MAX),
             actual: available,
+            unit: "bytes",
         });
     }
     if width == 0 || height == 0 {

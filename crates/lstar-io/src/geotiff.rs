@@ -24,7 +24,7 @@ use tiff::decoder::{ChunkType, Decoder, DecodingResult, Limits};
 use tiff::tags::Tag;
 
 use crate::error::{check_cells, NO_PATH};
-use crate::util::{finite_or_nan, read_file};
+use crate::util::{finite_or_nan, read_file_within};
 use crate::{IoError, ReadOptions};
 
 fn tiff_err(source: tiff::TiffError) -> IoError {
@@ -638,6 +638,6 @@ fn crop<T: Copy>(v: &[T], row_len: usize, dw: usize, dh: usize) -> Vec<T> {
 /// # Errors
 /// [`IoError::Io`], or as [`parse`] naming `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
-    let bytes = read_file(path)?;
+    let bytes = read_file_within(path, options.max_cells, 16, "GeoTIFF")?;
     parse(&bytes, options).map_err(|e| e.with_path(path))
 }

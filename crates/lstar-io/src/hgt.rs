@@ -10,7 +10,7 @@ use std::path::Path;
 use lstar_terrain::{Crs, GeoTransform, Raster};
 
 use crate::error::check_cells;
-use crate::util::{f64_of, read_file};
+use crate::util::{f64_of, read_file_within};
 use crate::{IoError, ReadOptions};
 
 /// The void value of SRTM tiles.
@@ -133,6 +133,6 @@ pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> 
             limit: format!("the cell budget of {} cells", options.max_cells),
         });
     }
-    let bytes = read_file(path)?;
+    let bytes = read_file_within(path, options.max_cells, 2, "SRTM .hgt")?;
     parse(&bytes, corner, options).map_err(|e| e.with_path(path))
 }

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use lstar_terrain::Raster;
 
 use crate::error::check_cells;
-use crate::util::read_file;
+use crate::util::{read_file, read_file_within};
 use crate::IoError;
 
 /// A Moving AI grid: `passable[y * width + x]`, (0, 0) top-left.
@@ -174,7 +174,7 @@ impl MovingAiMap {
     /// # Errors
     /// [`IoError::Io`] if the file cannot be read, else as [`MovingAiMap::parse`], naming `path`.
     pub fn read(path: &Path, max_cells: u64) -> Result<Self, IoError> {
-        let bytes = read_file(path)?;
+        let bytes = read_file_within(path, max_cells, 4, "Moving AI .map")?;
         Self::parse_with_budget(&bytes, max_cells).map_err(|e| e.with_path(path))
     }
 
@@ -410,13 +410,17 @@ pub fn find_scen_map(scen_path: &Path, maps_dir: Option<&Path>) -> Result<PathBu
             if let Some(found) = try_names(&extra, &mut searched) {
                 return Ok(found);
             }
-            names.extend(extra);
+            if !names.contains(&extra[0]) {
+                names.extend(extra);
+            }
         }
         let relative = scen_dir.join(column_path);
         if relative.is_file() {
             return Ok(relative);
         }
-        searched.push(relative);
+        if !searched.contains(&relative) {
+            searched.push(relative);
+        }
     }
     Err(IoError::MapNotFound {
         scen: scen_path.to_path_buf(),

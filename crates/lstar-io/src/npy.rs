@@ -11,7 +11,7 @@ use std::path::Path;
 use lstar_terrain::{GeoTransform, Raster};
 
 use crate::error::check_cells;
-use crate::util::{finite_or_nan, read_file};
+use crate::util::{finite_or_nan, read_file_within};
 use crate::{IoError, ReadOptions};
 
 /// The dtype of an array.
@@ -284,6 +284,6 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
 /// # Errors
 /// [`IoError::Io`], or as [`parse`] naming `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
-    let bytes = read_file(path)?;
+    let bytes = read_file_within(path, options.max_cells, 8, ".npy")?;
     parse(&bytes, options).map_err(|e| e.with_path(path))
 }

@@ -10,7 +10,7 @@ use lstar_terrain::{GeoTransform, Raster};
 use png::{BitDepth, ColorType, Transformations};
 
 use crate::error::{check_cells, NO_PATH};
-use crate::util::{finite_or_nan, read_file};
+use crate::util::{finite_or_nan, read_file_within};
 use crate::{IoError, ReadOptions};
 
 fn png_err(e: &impl std::fmt::Display) -> IoError {
@@ -136,6 +136,6 @@ use std::io::Cursor;
 /// # Errors
 /// [`IoError::Io`], or as [`parse`] naming `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
-    let bytes = read_file(path)?;
+    let bytes = read_file_within(path, options.max_cells, 8, "PNG")?;
     parse(&bytes, options).map_err(|e| e.with_path(path))
 }

@@ -9,6 +9,44 @@ pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, IoError> {
     std::fs::read(path).map_err(|e| IoError::io(path, e))
 }
 
+/// Bytes a file may have beyond `bytes_per_cell` per budgeted cell: headers, metadata, tags.
+const FILE_SLACK: u64 = 64 << 20;
+
+/// Reads a whole raster file, refusing one larger than `max_cells·bytes_per_cell + 64 MiB`
+/// (a generous bound on any `format` file within the cell budget) before reading it, and
+/// reading at most that much from a pipe or device whose size is unknown.
+pub(crate) fn read_file_within(
+    path: &Path,
+    max_cells: u64,
+    bytes_per_cell: u64,
+    format: &'static str,
+) -> Result<Vec<u8>, IoError> {
+    use std::io::Read;
+    let limit = max_cells
+        .saturating_mul(bytes_per_cell)
+        .saturating_add(FILE_SLACK);
+    let too_large = |bytes: u64| IoError::FileTooLarge {
+        path: path.to_path_buf(),
+        bytes,
+        limit,
+        max_cells,
+        format,
+    };
+    let file = std::fs::File::open(path).map_err(|e| IoError::io(path, e))?;
+    let len = file.metadata().map_err(|e| IoError::io(path, e))?.len();
+    if len > limit {
+        return Err(too_large(len));
+    }
+    let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| IoError::io(path, e))?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
 /// Writes a whole file, naming it in the error.
 pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     std::fs::write(path, bytes).map_err(|e| IoError::io(path, e))

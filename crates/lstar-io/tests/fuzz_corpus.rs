@@ -44,6 +44,8 @@ fn run(target: &str, data: &[u8]) {
             let _ = lstar_io::export::parse_geojson_path(data);
             let _ = lstar_io::export::parse_csv_path(data);
         }
+        // Needs the searches: replayed by crates/lstar-cli/tests/robustness.rs.
+        "plan" => {}
         other => panic!("unknown fuzz target directory {other}"),
     }
 }
