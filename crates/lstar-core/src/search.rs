@@ -521,11 +521,12 @@ impl LStar {
     /// The default heuristic weight, chosen by measurement (see BENCHMARKS.md, "Search core").
     ///
     /// A higher `w` means fewer expansions but narrower buckets (`df = (1 − w)·dg_min`) and a
-    /// larger ring (`(1 + w)/(1 − w)·dg_max/dg_min` buckets). On the 2048×2048 bench, instruction
-    /// counts are flat up to 0.8 and fall above it (0.9: 1.86 G, 0.95: 1.82 G, 0.99: 1.79 G),
-    /// while wall-clock differences stay within the noise; 0.95 takes most of that gain with a
-    /// ring five times smaller than 0.99 needs.
-    pub const DEFAULT_W: f64 = 0.95;
+    /// larger ring (`(1 + w)/(1 − w)·dg_max/dg_min` buckets). On the 2048×2048 bench the query's
+    /// instruction count is lowest at 0.99 (0.95: 1.434 G, 0.99: 1.409 G, 0.999: 1.453 G). On a
+    /// generated 4096×4096 DEM with the default slope rule, 0.99 halves the expansions of 0.95
+    /// (1.56 M instead of 3.07 M, as the climb term makes `h` strong) and runs fastest
+    /// (0.999 expands 1.20 M nodes but scans more empty buckets and was not faster).
+    pub const DEFAULT_W: f64 = 0.99;
 
     /// L\* with weight `w` and the safe bucket width.
     ///

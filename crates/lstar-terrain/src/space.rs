@@ -549,11 +549,7 @@ impl<'a> TerrainSpace<'a> {
 
     #[allow(clippy::inline_always)] // the hot loop of every search
     #[inline(always)]
-    fn expand<F: FnMut(NodeId, f64), const SURFACE: bool, const ROUGH: bool>(
-        &self,
-        node: NodeId,
-        mut visit: F,
-    ) {
+    fn expand<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
         let i = node as usize;
         let mut bits = self.moves[i];
         if bits == 0 {
@@ -571,6 +567,10 @@ impl<'a> TerrainSpace<'a> {
         };
         let ds: &[f64; 16] = self.ds[base..base + 16].try_into().expect("16 lengths");
         let (up, down, vs) = (self.up, self.down, self.vs);
+        // Tested per move rather than by one loop per variant: `visit` (the search's successor
+        // test) then has a single call site and is inlined; the branches always go the same way.
+        let surface = self.model.length == Length::Surface;
+        let rough = !self.rough.is_empty();
         while bits != 0 {
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
@@ -580,8 +580,12 @@ impl<'a> TerrainSpace<'a> {
             // not empty, has one entry per cell too (checked aligned, or computed from `z`).
             let zj = unsafe { *z.get_unchecked(j) };
             let dh = vs * (f64::from(zj) - z0);
-            let mut cost = base_cost::<SURFACE>(ds[d], dh, up, down);
-            if ROUGH {
+            let mut cost = if surface {
+                base_cost::<true>(ds[d], dh, up, down)
+            } else {
+                base_cost::<false>(ds[d], dh, up, down)
+            };
+            if rough {
                 cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
             }
             // j < len() < u32::MAX.
@@ -781,12 +785,7 @@ impl Space for TerrainSpace<'_> {
 
     #[inline]
     fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
-        match (self.model.length, self.rough.is_empty()) {
-            (Length::Planar, true) => self.expand::<F, false, false>(node, visit),
-            (Length::Planar, false) => self.expand::<F, false, true>(node, visit),
-            (Length::Surface, true) => self.expand::<F, true, false>(node, visit),
-            (Length::Surface, false) => self.expand::<F, true, true>(node, visit),
-        }
+        self.expand(node, visit);
     }
 
     #[inline]
@@ -820,22 +819,26 @@ impl Space for TerrainSpace<'_> {
         let i = node as usize;
         lstar_core::mem::prefetch(&self.moves, i);
         let z = self.raster.data();
-        let reach: usize = if self.neighbourhood == Neighbourhood::Sixteen {
-            2
-        } else {
-            1
-        };
         let w = self.width;
-        for k in 0..=2 * reach {
-            // Wrapping: ids beyond the raster are harmless hints.
-            let row = (i + k * w).wrapping_sub(reach * w);
-            for j in [row.wrapping_sub(reach), row.wrapping_add(reach)] {
+        // Wrapping: ids beyond the raster are harmless hints.
+        let mut row = |centre: usize, reach: usize| {
+            for j in [centre.wrapping_sub(reach), centre.wrapping_add(reach)] {
                 lstar_core::mem::prefetch(z, j);
                 #[allow(clippy::cast_possible_truncation)]
                 touch(j as NodeId);
             }
+        };
+        if self.neighbourhood == Neighbourhood::Sixteen {
+            for k in 0..5 {
+                row((i + k * w).wrapping_sub(2 * w), 2);
+            }
+        } else {
+            row(i.wrapping_sub(w), 1);
+            row(i, 1);
+            row(i.wrapping_add(w), 1);
         }
     }
+
     fn dg_min(&self) -> f64 {
         self.dg_min
     }
