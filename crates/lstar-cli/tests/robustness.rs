@@ -1187,7 +1187,11 @@ fn replay_plan_fuzz_corpus_and_regressions() {
             continue;
         };
         for f in files.flatten() {
+            let t = Instant::now();
             plan_check::check(&std::fs::read(f.path()).unwrap());
+            if std::env::var_os("ROBUST_PLAN_TIMES").is_some() {
+                println!("{:.6} {}", t.elapsed().as_secs_f64(), f.path().display());
+            }
             n += 1;
         }
     }
