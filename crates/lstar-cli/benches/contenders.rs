@@ -128,6 +128,33 @@ fn trim_heap() {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn trim_heap() {}
 
+/// CPU time consumed by the calling thread, seconds (`CLOCK_THREAD_CPUTIME_ID`).
+#[cfg(target_os = "linux")]
+fn thread_cpu_s() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: a valid clock id and a valid, writable timespec (64-bit Linux layout).
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc == 0 {
+        ts.sec as f64 + ts.nsec as f64 * 1e-9
+    } else {
+        f64::NAN
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn thread_cpu_s() -> f64 {
+    f64::NAN
+}
+
 fn status_kib(field: &str) -> u64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
@@ -436,6 +463,9 @@ struct Measured {
     contender: Contender,
     /// Median wall time of the warm runs, seconds.
     median: f64,
+    /// Median CPU time of the same runs (this thread only), seconds: less sensitive than wall
+    /// time to other processes on a loaded machine.
+    cpu: f64,
     /// The first run (scratch allocated), seconds.
     cold: f64,
     results: Vec<QueryResult>,
@@ -473,30 +503,37 @@ fn measure(
     let mut scratch = Scratch::new();
     let base = reset_peak();
     let t = Instant::now();
+    let cpu0 = thread_cpu_s();
     let results: Vec<QueryResult> = queries
         .iter()
         .map(|&q| run_query(c, space, q, &mut scratch))
         .collect();
+    let cold_cpu = thread_cpu_s() - cpu0;
     let cold = t.elapsed().as_secs_f64();
     let peak = status_kib("VmHWM:");
     // A contender that takes over 10 s once gets two more runs, and the median counts the first.
     let slow = cold > SLOW_RUN_S;
     let mut times = Vec::with_capacity(repeat);
+    let mut cpu = Vec::with_capacity(repeat);
     if slow {
         times.push(cold);
+        cpu.push(cold_cpu);
     }
     for _ in 0..if slow { 2 } else { repeat } {
         let t = Instant::now();
+        let cpu0 = thread_cpu_s();
         for (q, first) in queries.iter().zip(&results) {
             let again = run_query(c, space, *q, &mut scratch);
             assert_eq!(&again, first, "{} is not deterministic", c.name());
         }
+        cpu.push(thread_cpu_s() - cpu0);
         times.push(t.elapsed().as_secs_f64());
     }
     drop(scratch);
     Measured {
         contender: c,
         median: median(&mut times),
+        cpu: median(&mut cpu),
         cold,
         results,
         peak_delta: peak.saturating_sub(base),
@@ -641,7 +678,7 @@ fn w1_maps(opts: &Opts) -> Vec<Terrain> {
     let sides: &[(usize, usize)] = if opts.quick {
         &[(128, 5), (256, 5)]
     } else {
-        &[(1024, 20), (4096, 20), (8192, 5)]
+        &[(1024, 20), (4096, 20), (8192, 3)]
     };
     for &(side, pairs) in sides {
         maps.push(Terrain {
@@ -663,12 +700,12 @@ fn w1(opts: &Opts) {
          pathfinding gets fixed-point costs, S = {S:.0e}: edges ceil(cost·S), heuristic floor(h·S). \
          Time: median of {} warm runs (scratch reused); cold = first run, scratch allocated; a \
          contender whose first run exceeds {SLOW_RUN_S} s gets 2 more runs and the median of the 3. \
-         Dijkstra (both) runs only the corner query on maps above 2²² cells. Peak: rise of VmHWM over the resident size before the contender (its search state), \
+         Dijkstra (both) runs only the corner query on maps above 2²² cells, and not at all above 2²⁴. Peak: rise of VmHWM over the resident size before the contender (its search state), \
          one process, VmHWM reset through /proc/self/clear_refs.\n",
         opts.repeat
     ));
-    out("| map | cells | query | contender | median ms | cold ms | expansions | M exp/s | list accesses | peak MiB | cost |");
-    out("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|");
+    out("| map | cells | query | contender | median ms | CPU ms | cold ms | expansions | M exp/s (CPU) | list accesses | peak MiB | cost |");
+    out("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     let contenders = [
         Contender::lstar(),
         Contender::astar(),
@@ -694,7 +731,8 @@ fn w1(opts: &Opts) {
         ] {
             // Dijkstra settles most of the map per query: on the large maps it runs on the corner
             // query only (its expansion count is known from it), to keep the run within reach.
-            let with_dijkstra = queries.len() == 1 || space.len() <= 1 << 22;
+            let with_dijkstra =
+                (queries.len() == 1 && space.len() <= 1 << 24) || space.len() <= 1 << 22;
             let all: Vec<Measured> = contenders
                 .iter()
                 .filter(|c| with_dijkstra || !is_dijkstra(**c))
@@ -714,15 +752,16 @@ fn w1(opts: &Opts) {
                 };
                 let la = m.list_accesses();
                 out(&format!(
-                    "| {} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {:.0} | {} |",
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {:.0} | {} |",
                     map.label,
                     fmt_int(space.len() as u64),
                     qlabel,
                     m.contender.name(),
                     fmt_ms(m.median),
+                    fmt_ms(m.cpu),
                     fmt_ms(m.cold),
                     fmt_int(m.expansions()),
-                    m.expansions() as f64 / m.median / 1e6,
+                    m.expansions() as f64 / m.cpu / 1e6,
                     if la == 0 { "–".into() } else { fmt_int(la) },
                     mib(m.peak_delta),
                     cost
@@ -732,8 +771,9 @@ fn w1(opts: &Opts) {
             for m in &all[1..] {
                 let _ = write!(
                     ratios,
-                    " {:.2}× faster than {};",
+                    " {:.2}× ({:.2}× CPU) faster than {};",
                     m.median / all[0].median,
+                    m.cpu / all[0].cpu,
                     m.contender.name()
                 );
             }
@@ -741,7 +781,7 @@ fn w1(opts: &Opts) {
         }
     }
     out(&format!(
-        "\nRatios (median time of the contender / L*):\n\n{ratios}"
+        "\nRatios (median wall time, and CPU time, of the contender / L*'s):\n\n{ratios}"
     ));
 }
 
@@ -896,12 +936,14 @@ fn w3(opts: &Opts) {
     header("W3 scaling", &command(opts, "w3"));
     out(&format!(
         "Generated fractal DEMs (seed {SEED:#x}), slope rule, 8 neighbours, corner-to-corner query. \
-         Median of {} warm runs. Peak: rise of VmHWM over the resident size before the search \
-         (scratch allocated in the cold run), per cell.\n",
-        opts.repeat
+         Median of {} warm runs (up to 30 on small maps: {} × 10⁶ / cells), wall and CPU time of \
+         the searching thread; the scaling column uses CPU time, less disturbed by other \
+         processes. Peak: rise of VmHWM over the resident size before the search (scratch \
+         allocated in the cold run), per cell.\n",
+        opts.repeat, opts.repeat
     ));
-    out("| cells | side | contender | median ms | expansions | ns/expansion | list accesses/expansion | peak B/cell | vs 10⁵ |");
-    out("|---:|---:|---|---:|---:|---:|---:|---:|---:|");
+    out("| cells | side | contender | median ms | CPU ms | expansions | ns/expansion | CPU ns/expansion | list accesses/expansion | peak B/cell | CPU ns/exp vs 10⁵ |");
+    out("|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     let sides: &[usize] = if opts.quick {
         &[100, 316, 1000]
     } else {
@@ -916,23 +958,28 @@ fn w3(opts: &Opts) {
             continue;
         };
         drop(reach);
+        // Small maps get more runs (up to 30), so that each size is timed for a similar while.
+        let repeat = (opts.repeat * 1_000_000 / space.len().max(1)).clamp(opts.repeat, 30);
         let all: Vec<Measured> = [Contender::lstar(), Contender::astar()]
             .iter()
-            .map(|&c| measure(c, &space, &[q], opts.repeat))
+            .map(|&c| measure(c, &space, &[q], repeat))
             .collect();
         check_agreement(&format!("W3 {side}²"), &all);
         for (i, m) in all.iter().enumerate() {
             let e = m.expansions().max(1) as f64;
-            let ns = m.median * 1e9 / e;
+            let ns_wall = m.median * 1e9 / e;
+            let ns = m.cpu * 1e9 / e;
             if side == 316 {
                 reference[i] = Some(ns);
             }
             out(&format!(
-                "| {} | {side} | {} | {} | {} | {:.1} | {:.2} | {:.1} | {} |",
+                "| {} | {side} | {} | {} | {} | {} | {:.1} | {:.1} | {:.2} | {:.1} | {} |",
                 fmt_int(space.len() as u64),
                 m.contender.name(),
                 fmt_ms(m.median),
+                fmt_ms(m.cpu),
                 fmt_int(m.expansions()),
+                ns_wall,
                 ns,
                 m.list_accesses() as f64 / e,
                 m.peak_delta as f64 * 1024.0 / space.len() as f64,
