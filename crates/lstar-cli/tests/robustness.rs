@@ -562,6 +562,35 @@ fn unreachable_goal_exits_1_with_a_no_path_message() {
     assert_eq!(v["found"], false);
 }
 
+#[test]
+fn unwritable_output_is_an_error_naming_it() {
+    let dir = tempdir();
+    let f = wall_map(dir.path());
+    // Under /proc nothing can be created, even by root.
+    for flag in ["--geojson", "--csv", "--png", "--svg"] {
+        let out = format!("/proc/no-such-dir/out{}", flag.trim_start_matches('-'));
+        let r = run([
+            "plan",
+            f.to_str().unwrap(),
+            "--from",
+            "0,0",
+            "--to",
+            "1,1",
+            flag,
+            &out,
+        ]);
+        assert_eq!(r.code, 2, "{flag}: {}", r.stderr);
+        assert!(
+            r.stderr.starts_with(&format!(
+                "lstar: error: cannot write {out}: No such file or directory"
+            )),
+            "{flag}: {}",
+            r.stderr
+        );
+    }
+    assert_eq!(leftovers(dir.path(), &["wall.map"]), Vec::<String>::new());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Parameters
 
