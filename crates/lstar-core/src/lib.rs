@@ -27,7 +27,9 @@
 //!   does not touch.
 //! - Every result carries [`Stats`]; [`Stats::list_accesses`] is the founding paper's measure.
 //!
-//! The crate has no dependency. Without its default `std` feature it is `no_std + alloc`.
+//! Its one dependency is `libc` on Linux with the default `std` feature, for
+//! `madvise(MADV_HUGEPAGE)` (see [`mem`]). Without `std` it is `no_std + alloc`, with no
+//! dependency at all.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]
