@@ -336,6 +336,17 @@ fn geotiff_unsupported_sample_format_and_compression() {
     assert_error(&plan(&multi, &[]), &multi, &["SampleFormat 3, 16 bits"]);
 }
 
+#[test]
+fn geotiff_lzw_stream_without_end_code_is_an_error_not_a_panic() {
+    // Found by the `geotiff` fuzz target: tiff 0.9.1's LZW reader asserts on it.
+    let regression = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fuzz/regressions/geotiff/lzw-no-end-code-panic.tif");
+    let dir = tempdir();
+    let f = write(dir.path(), "lzw.tif", std::fs::read(regression).unwrap());
+    let r = plan(&f, &[]);
+    assert_error(&r, &f, &[]);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Scenario files
 

@@ -399,9 +399,11 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
         width: wu,
         nodata,
     };
-    if predictor == 2 && sample_format == 3 {
+    if (predictor == 2 && sample_format == 3) || compression == 5 {
         // tiff 0.9 refuses the horizontal predictor on floats; libtiff (and so GDAL) applies it
-        // to the raw 32/64-bit words. Decode those chunks here.
+        // to the raw 32/64-bit words. And tiff 0.9.1's LZW reader panics on some LZW streams
+        // that end without an end code (an `assert_eq!` in `LZWReader::read`, found by the
+        // `geotiff` fuzz target, fuzz/regressions/geotiff/). Decode those chunks here.
         let layout = ManualLayout {
             compression,
             bits,
@@ -412,7 +414,13 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             wu,
             hu,
         };
-        manual_float_chunks(&mut dec, bytes, &layout, &mut placer)?;
+        manual_chunks(
+            &mut dec,
+            bytes,
+            &layout,
+            (sample_format, predictor),
+            &mut placer,
+        )?;
     } else {
         for ty in 0..down {
             for tx in 0..across {
@@ -529,10 +537,11 @@ fn decompress(compression: u16, data: &[u8], expected: usize) -> Result<Vec<u8>,
     Ok(out)
 }
 
-fn manual_float_chunks<R: std::io::Read + std::io::Seek>(
+fn manual_chunks<R: std::io::Read + std::io::Seek>(
     dec: &mut Decoder<R>,
     bytes: &[u8],
     l: &ManualLayout,
+    format: (u16, u16),
     placer: &mut Placer<'_>,
 ) -> Result<(), IoError> {
     let tiled = matches!(dec.get_chunk_type(), ChunkType::Tile);
@@ -572,57 +581,90 @@ fn manual_float_chunks<R: std::io::Read + std::io::Seek>(
                 )
             })?;
             let raw = decompress(l.compression, data, expected)?;
-            let result = if word == 4 {
-                let mut v: Vec<u32> = raw
-                    .chunks_exact(4)
-                    .map(|c| {
-                        let b = [c[0], c[1], c[2], c[3]];
-                        if big {
-                            u32::from_be_bytes(b)
-                        } else {
-                            u32::from_le_bytes(b)
-                        }
-                    })
-                    .collect();
-                for row in v.chunks_exact_mut(row_len) {
-                    for k in 1..row.len() {
-                        row[k] = row[k].wrapping_add(row[k - 1]);
-                    }
-                }
-                DecodingResult::F32(
-                    crop(&v, row_len, dw, dh)
-                        .into_iter()
-                        .map(f32::from_bits)
-                        .collect(),
-                )
-            } else {
-                let mut v: Vec<u64> = raw
-                    .chunks_exact(8)
-                    .map(|c| {
-                        let b = [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]];
-                        if big {
-                            u64::from_be_bytes(b)
-                        } else {
-                            u64::from_le_bytes(b)
-                        }
-                    })
-                    .collect();
-                for row in v.chunks_exact_mut(row_len) {
-                    for k in 1..row.len() {
-                        row[k] = row[k].wrapping_add(row[k - 1]);
-                    }
-                }
-                DecodingResult::F64(
-                    crop(&v, row_len, dw, dh)
-                        .into_iter()
-                        .map(f64::from_bits)
-                        .collect(),
-                )
-            };
+            let result = decode_raw(raw, big, l.bits, format, row_len, (dw, dh))?;
             placer.place(&result, x0, y0, dw, dh)?;
         }
     }
     Ok(())
+}
+
+/// Turns the decompressed bytes of one chunk (rows of `row_len` samples of `bits`, in the
+/// file's byte order) into samples, undoing the predictor (`format` = (SampleFormat,
+/// Predictor)), cropped to `dw × dh`.
+#[allow(clippy::cast_possible_wrap)] // signed samples are stored as two's complement
+fn decode_raw(
+    mut raw: Vec<u8>,
+    big: bool,
+    bits: u16,
+    format: (u16, u16),
+    row_len: usize,
+    (dw, dh): (usize, usize),
+) -> Result<DecodingResult, IoError> {
+    let (sample_format, predictor) = format;
+    let word = usize::from(bits / 8);
+    let mut big = big;
+    if predictor == 3 {
+        // Floating-point predictor: per row, bytes differenced, then stored as byte planes
+        // (most significant first).
+        let row_bytes = row_len * word;
+        for row in raw.chunks_exact_mut(row_bytes) {
+            for k in 1..row.len() {
+                row[k] = row[k].wrapping_add(row[k - 1]);
+            }
+            let planes = row.to_vec();
+            for i in 0..row_len {
+                for b in 0..word {
+                    row[i * word + b] = planes[b * row_len + i];
+                }
+            }
+        }
+        big = true;
+    } else if predictor != 1 && predictor != 2 {
+        return Err(IoError::unsupported(
+            format!("predictor {predictor}"),
+            "re-encode with gdal_translate -co PREDICTOR=1 (or 2, 3)",
+        ));
+    }
+    let mut v: Vec<u64> = raw
+        .chunks_exact(word)
+        .map(|c| {
+            let fold = |acc: u64, b: &u8| acc << 8 | u64::from(*b);
+            if big {
+                c.iter().fold(0, fold)
+            } else {
+                c.iter().rev().fold(0, fold)
+            }
+        })
+        .collect();
+    if predictor == 2 {
+        let mask = if word == 8 {
+            u64::MAX
+        } else {
+            (1u64 << (8 * word)) - 1
+        };
+        for row in v.chunks_exact_mut(row_len) {
+            for k in 1..row.len() {
+                row[k] = row[k].wrapping_add(row[k - 1]) & mask;
+            }
+        }
+    }
+    let v = crop(&v, row_len, dw, dh);
+    Ok(match (sample_format, bits) {
+        (1, 8) => DecodingResult::U8(v.iter().map(|&x| x as u8).collect()),
+        (2, 8) => DecodingResult::I8(v.iter().map(|&x| x as u8 as i8).collect()),
+        (1, 16) => DecodingResult::U16(v.iter().map(|&x| x as u16).collect()),
+        (2, 16) => DecodingResult::I16(v.iter().map(|&x| x as u16 as i16).collect()),
+        (1, 32) => DecodingResult::U32(v.iter().map(|&x| x as u32).collect()),
+        (2, 32) => DecodingResult::I32(v.iter().map(|&x| x as u32 as i32).collect()),
+        (3, 32) => DecodingResult::F32(v.iter().map(|&x| f32::from_bits(x as u32)).collect()),
+        (3, 64) => DecodingResult::F64(v.into_iter().map(f64::from_bits).collect()),
+        _ => {
+            return Err(IoError::unsupported(
+                format!("sample type (SampleFormat {sample_format}, {bits} bits)"),
+                "convert to Int16, UInt16, Int32 or Float32: gdal_translate -ot Float32",
+            ))
+        }
+    })
 }
 
 /// The top-left `dw × dh` of rows of `row_len`.
