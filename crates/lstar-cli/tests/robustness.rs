@@ -344,7 +344,7 @@ fn geotiff_lzw_stream_without_end_code_is_an_error_not_a_panic() {
     let dir = tempdir();
     let f = write(dir.path(), "lzw.tif", std::fs::read(regression).unwrap());
     let r = plan(&f, &[]);
-    assert_error(&r, &f, &[]);
+    assert_error(&r, &f, &["truncated: a chunk, once decompressed, needs at least"]);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -529,7 +529,7 @@ fn decompress(compression: u16, data: &[u8], expected: usize) -> Result<Vec<u8>,
     };
     if produced < expected {
         return Err(IoError::truncated(
-            "compressed chunk",
+            "a chunk, once decompressed,",
             expected as u64,
             produced as u64,
         ));
