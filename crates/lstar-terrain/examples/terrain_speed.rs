@@ -13,7 +13,8 @@
 //!   the first algorithm also pays for allocating and faulting in the per-node state; the
 //!   median of the later ones is the warm figure (a single repeat reports the cold one).
 //!
-//! `LSTAR_W=<w>` sets the L\* weight (default `LStar::DEFAULT_W`).
+//! `LSTAR_W=<w>` sets the L\* weight (default `LStar::DEFAULT_W`). The heights are allocated on
+//! huge pages (`lstar_core::mem::advise_huge_pages`) unless `LSTAR_SMALL_PAGES` is set.
 //!
 //! The terrain is a seeded sum of sines on 10 m cells, labelled generated.
 
@@ -40,6 +41,11 @@ fn main() {
         .unwrap_or_else(|| "scan,lstar,astar,dijkstra".into());
     let repeats: usize = args.next().map_or(3, |s| s.parse().expect("repeats"));
     let mut z = Vec::with_capacity(n * n);
+    // The heights are the caller's memory: ask for huge pages before filling them, as the
+    // search state does (LSTAR_SMALL_PAGES=1 to compare without).
+    if std::env::var_os("LSTAR_SMALL_PAGES").is_none() {
+        lstar_core::mem::advise_huge_pages(&z);
+    }
     for r in 0..n {
         for c in 0..n {
             let (x, y) = (c as f64 * 10.0, r as f64 * 10.0);
