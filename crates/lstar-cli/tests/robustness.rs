@@ -344,7 +344,11 @@ fn geotiff_lzw_stream_without_end_code_is_an_error_not_a_panic() {
     let dir = tempdir();
     let f = write(dir.path(), "lzw.tif", std::fs::read(regression).unwrap());
     let r = plan(&f, &[]);
-    assert_error(&r, &f, &["truncated: a chunk, once decompressed, needs at least"]);
+    assert_error(
+        &r,
+        &f,
+        &["truncated: a chunk, once decompressed, needs at least"],
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -856,6 +860,24 @@ fn map_above_max_cells_is_refused_before_allocation() {
         &r,
         &path,
         &["3600000128 bytes is more than a .npy file within the cell budget of 1000000 cells can take", "--max-cells"],
+    );
+    // A device of unknown size is read only up to the same limit.
+    let r = run([
+        "--max-cells",
+        "1000",
+        "plan",
+        "/dev/zero",
+        "--format",
+        "npy",
+        "--from",
+        "0,0",
+        "--to",
+        "1,1",
+    ]);
+    assert_error(
+        &r,
+        Path::new("/dev/zero"),
+        &["bytes is more than a .npy file within the cell budget of 1000 cells can take"],
     );
 }
 
