@@ -27,9 +27,10 @@
 //!   does not touch.
 //! - Every result carries [`Stats`]; [`Stats::list_accesses`] is the founding paper's measure.
 //!
-//! Its one dependency is `libc` on Linux with the default `std` feature, for
-//! `madvise(MADV_HUGEPAGE)` (see [`mem`]). Without `std` it is `no_std + alloc`, with no
-//! dependency at all.
+//! Features: `std` (default) implements `std::error::Error`; without it the crate is
+//! `no_std + alloc`. `huge-pages` asks Linux for transparent huge pages for the per-node arrays
+//! (`madvise`, see [`mem`]) and brings the crate's only dependency, `libc`. The `lstar` command
+//! enables it.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]

@@ -1,4 +1,4 @@
-//! Memory for per-node arrays: huge pages on Linux.
+//! Memory for per-node arrays: huge pages on Linux (with the `huge-pages` feature), prefetching.
 //!
 //! A search over a large map touches its per-node arrays (the node slots, the bucket links, and
 //! a terrain's heights and move masks) along a frontier that crosses many rows: with 4 KiB pages,
@@ -6,13 +6,14 @@
 //! instructions (BENCHMARKS.md, "Terrain hot loop"). Transparent huge pages (2 MiB) remove most of
 //! those misses. Kernels configured with `transparent_hugepage=madvise` (a common default) give
 //! them only to memory marked with `madvise(MADV_HUGEPAGE)`, which is what
-//! [`advise_huge_pages`] does; it is a no-op elsewhere, and the pages are ordinary ones if the
+//! [`advise_huge_pages`] does with the `huge-pages` feature; it is a no-op without it, elsewhere, and the pages are ordinary ones if the
 //! kernel has no huge page to give.
 
 use alloc::vec::Vec;
 
 /// Arrays smaller than this are left alone: they fit a few huge pages' worth of TLB entries
 /// anyway.
+#[cfg(all(feature = "huge-pages", target_os = "linux"))]
 const MIN_BYTES: usize = 4 << 20;
 
 /// Asks the kernel to back the spare and used capacity of `buf` with transparent huge pages.
@@ -30,17 +31,14 @@ const MIN_BYTES: usize = 4 << 20;
 /// assert_eq!(heights.len(), 1 << 22);
 /// ```
 pub fn advise_huge_pages<T>(buf: &Vec<T>) {
-    let bytes = buf.capacity().saturating_mul(core::mem::size_of::<T>());
-    if bytes < MIN_BYTES {
-        return;
-    }
-    #[cfg(all(feature = "std", target_os = "linux"))]
+    #[cfg(all(feature = "huge-pages", target_os = "linux"))]
     {
         const PAGE: usize = 4096;
+        let bytes = buf.capacity().saturating_mul(core::mem::size_of::<T>());
         let start = buf.as_ptr() as usize;
         let first = start.next_multiple_of(PAGE);
         let end = (start + bytes) & !(PAGE - 1);
-        if end > first {
+        if bytes >= MIN_BYTES && end > first {
             // SAFETY: `[first, end)` lies inside the allocation of `buf` (page-rounded inwards),
             // which stays mapped for the call; MADV_HUGEPAGE is advice only and changes neither
             // the contents nor the validity of the memory. The result is ignored on purpose: a
@@ -50,6 +48,8 @@ pub fn advise_huge_pages<T>(buf: &Vec<T>) {
             }
         }
     }
+    #[cfg(not(all(feature = "huge-pages", target_os = "linux")))]
+    let _ = buf;
 }
 
 /// Grows `v` to `len` elements of `value` (never shrinks), advising huge pages for a new
