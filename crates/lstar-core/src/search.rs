@@ -491,7 +491,12 @@ pub enum BucketWidth {
 ///
 /// # Complexity
 /// O(1) per open-list operation; each empty bucket the scan passes costs O(1/64) thanks to a
-/// bitmap. Memory: 24 bytes per node (see [`Scratch::bytes_per_node`]).
+/// bitmap. Memory: 24 bytes per node (see [`Scratch::bytes_per_node`]), plus the bucket ring:
+/// about 4.1 bytes × `(1 + w)/(1 − w) · dg_max/dg_min` buckets, since open keys span at most
+/// `(1 + w)·dg_max` and buckets are `(1 − w)·dg_min` wide. On terrain and grids that ratio is
+/// small (≈ 282 buckets for Moving AI maps at the default `w`), but on a graph whose edge costs
+/// span six orders of magnitude it reaches 2·10⁸ buckets (≈ 800 MB) at `w = 0.99`: choose a
+/// smaller `w` there (`w = 0.5` needs 3·10⁶).
 ///
 /// # Example
 /// ```
