@@ -66,21 +66,44 @@ impl Row {
 }
 
 /// A start near the top-left corner and the reachable cell nearest the bottom-right corner.
+///
+/// Candidate starts walk down the diagonal until one's component (under the model's move rule)
+/// reaches within a quarter of the side of the far corner, so that a start the slope rule walls in
+/// does not make a trivial query.
 fn corner_query(space: &TerrainSpace<'_>) -> Option<(NodeId, NodeId)> {
     let (w, h) = (space.width(), space.height());
-    let start =
-        (0..w.min(h)).find_map(|i| space.is_free(i, i).then(|| space.node(i, i)).flatten())?;
-    let reach = reachable(space, start);
-    // Walk anti-diagonal shells outward from the far corner.
+    let near = w.min(h) / 4;
+    let mut fallback = None;
+    for i in 0..w.min(h) {
+        let Some(start) = space.node(i, i).filter(|_| space.is_free(i, i)) else {
+            continue;
+        };
+        let reach = reachable(space, start);
+        let Some((goal, shell)) = nearest_reachable(space, &reach, w, h) else {
+            continue;
+        };
+        if shell <= near && goal != start {
+            return Some((start, goal));
+        }
+        fallback = fallback.or(Some((start, goal)));
+    }
+    fallback
+}
+
+/// The reachable cell nearest the bottom-right corner, and its anti-diagonal distance from it.
+fn nearest_reachable(
+    space: &TerrainSpace<'_>,
+    reach: &[bool],
+    w: usize,
+    h: usize,
+) -> Option<(NodeId, usize)> {
     for shell in 0..(w + h) {
         for dc in 0..=shell {
             let dr = shell - dc;
             if dc < w && dr < h {
-                let (c, r) = (w - 1 - dc, h - 1 - dr);
-                if let Some(node) = space.node(c, r) {
-                    if reach[node as usize] {
-                        return Some((start, node));
-                    }
+                let node = space.node(w - 1 - dc, h - 1 - dr)?;
+                if reach[node as usize] {
+                    return Some((node, shell));
                 }
             }
         }
