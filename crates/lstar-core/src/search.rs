@@ -109,6 +109,15 @@ pub enum SearchError {
     },
     /// The space has `u32::MAX` nodes or more.
     TooManyNodes(usize),
+    /// The L\* bucket ring this space needs, `(1 + w)·dg_max / df` buckets, exceeds
+    /// [`LStar::MAX_RING_BUCKETS`]: the edge costs span too wide a range for this `w`. Use a
+    /// smaller `w` (at most `max_w`), or A\*.
+    RingTooLarge {
+        /// Buckets the ring would need.
+        buckets: f64,
+        /// The largest weight whose ring fits (0 if none does).
+        max_w: f64,
+    },
 }
 
 impl fmt::Display for SearchError {
@@ -131,6 +140,12 @@ impl fmt::Display for SearchError {
                 write!(f, "node {node} is out of range (the space has {len} nodes)")
             }
             Self::TooManyNodes(n) => write!(f, "{n} nodes exceed the u32 id range"),
+            Self::RingTooLarge { buckets, max_w } => write!(
+                f,
+                "the L* bucket ring would need {buckets:.3e} buckets (more than {}): the edge \
+                 costs span too wide a range for this w; use w <= {max_w:.4} or A*",
+                LStar::MAX_RING_BUCKETS
+            ),
         }
     }
 }
@@ -533,6 +548,11 @@ impl LStar {
     /// (0.999 expands 1.20 M nodes but scans more empty buckets and was not faster).
     pub const DEFAULT_W: f64 = 0.99;
 
+    /// The most buckets an L\* ring may take (2²⁶, 256 MiB of heads), so that a space whose
+    /// edge costs span many orders of magnitude gets [`SearchError::RingTooLarge`] instead of an
+    /// allocation failure.
+    pub const MAX_RING_BUCKETS: u64 = 1 << 26;
+
     /// L\* with weight `w` and the safe bucket width.
     ///
     /// # Errors
@@ -621,6 +641,17 @@ impl LStar {
         let (df, exact) = self.resolve_df(space)?;
         // Open keys span at most (1 + w)·dg_max above the current bucket (DESIGN section 3).
         let span = space.dg_max().map_or(0.0, |d| (1.0 + self.w) * d);
+        #[allow(clippy::cast_precision_loss)]
+        let budget = Self::MAX_RING_BUCKETS as f64;
+        let buckets = span / df;
+        if buckets > budget {
+            // (1 + w)/(1 − w)·r ≤ B with r = dg_max/dg_min gives w ≤ (B − r)/(B + r).
+            // A hair below the bound, so that the suggested weight passes this check.
+            let ratio = span / (1.0 + self.w) / space.dg_min();
+            let fit = budget * 0.999;
+            let max_w = ((fit - ratio) / (fit + ratio)).max(0.0);
+            return Err(SearchError::RingTooLarge { buckets, max_w });
+        }
         let queue = scratch
             .buckets
             .get_or_insert_with(|| BucketQueue::new(df, span, exact));
