@@ -197,8 +197,14 @@ pub fn plan(
             ..report
         });
     }
-    write_outputs(space, &report, expanded.as_deref(), outputs, start)?;
-    Ok(report)
+    if write_outputs(space, &report, expanded.as_deref(), outputs, start)? {
+        Ok(report)
+    } else {
+        Ok(PlanReport {
+            outcome: Outcome::LimitReached(Limit::Cancelled),
+            ..report
+        })
+    }
 }
 
 fn export_of(metrics: &PathMetrics, report: &PlanReport) -> PathExport {
@@ -231,23 +237,26 @@ fn export_of(metrics: &PathMetrics, report: &PlanReport) -> PathExport {
     }
 }
 
+/// Renders every requested output in memory, then writes them only if Ctrl-C has not been
+/// pressed meanwhile. Returns whether they were written.
 fn write_outputs(
     space: &TerrainSpace<'_>,
     report: &PlanReport,
     expanded: Option<&[bool]>,
     outputs: &Outputs,
     start: NodeId,
-) -> Result<()> {
+) -> Result<bool> {
     let raster = space.raster();
     let export = report.metrics.as_ref().map(|m| export_of(m, report));
+    let mut pending: Vec<(&Path, Vec<u8>)> = Vec::new();
     match &export {
         Some(export) => {
             if let Some(file) = &outputs.geojson {
                 let value = lstar_io::export::to_geojson(export, &raster.crs);
-                write_atomic(file, serde_json::to_string_pretty(&value)?.as_bytes())?;
+                pending.push((file, serde_json::to_string_pretty(&value)?.into_bytes()));
             }
             if let Some(file) = &outputs.csv {
-                write_atomic(file, lstar_io::export::to_csv(&export.steps).as_bytes())?;
+                pending.push((file, lstar_io::export::to_csv(&export.steps).into_bytes()));
             }
         }
         None => {
@@ -256,7 +265,7 @@ fn write_outputs(
             }
         }
     }
-    if outputs.wants_render() {
+    if outputs.wants_render() && !interrupt::interrupted() {
         let reach = reachable(space, start);
         let unreachable: Vec<bool> = (0..space.len())
             .map(|i| {
@@ -273,13 +282,19 @@ fn write_outputs(
         };
         let options = RenderOptions::default();
         if let Some(file) = &outputs.png {
-            write_atomic(file, &lstar_io::render_png(&input, &options)?)?;
+            pending.push((file, lstar_io::render_png(&input, &options)?));
         }
         if let Some(file) = &outputs.svg {
-            write_atomic(file, lstar_io::render_svg(&input, &options)?.as_bytes())?;
+            pending.push((file, lstar_io::render_svg(&input, &options)?.into_bytes()));
         }
     }
-    Ok(())
+    if interrupt::interrupted() {
+        return Ok(false);
+    }
+    for (file, bytes) in pending {
+        write_atomic(file, &bytes)?;
+    }
+    Ok(true)
 }
 
 /// Reads a raster with a spinner.
@@ -384,7 +399,8 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
         png: args.png.clone(),
         svg: args.svg.clone(),
     };
-    let report = plan(&space, &search, from, to, &outputs)?;
+    let report = plan(&space, &search, from, to, &outputs)
+        .with_context(|| args.map.display().to_string())?;
     if report.exit() == Exit::Interrupted {
         eprintln!("lstar: interrupted");
         return Ok(Exit::Interrupted);
