@@ -27,7 +27,9 @@
 
 use std::borrow::Cow;
 
-use lstar_core::{AStar, Algorithm, Dijkstra, HeapKind, LStar, Limits, Scratch, SearchResult};
+use lstar_core::{
+    AStar, Algorithm, Dijkstra, HeapKind, LStar, Limits, Scratch, SearchError, SearchResult,
+};
 use lstar_terrain::{
     Corners, CostModel, Crs, DsUnits, GeoTransform, Length, Neighbourhood, PathMetrics, Raster,
     Roughness, TerrainOptions, TerrainSpace,
@@ -231,9 +233,14 @@ pub fn check(data: &[u8]) {
     let mut shared = Scratch::new();
     for algo in algorithms {
         let name = algo.name();
-        let r = algo
-            .search_with(&space, start, goal, &mut Scratch::new(), &limits)
-            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let r = match algo.search_with(&space, start, goal, &mut Scratch::new(), &limits) {
+            Ok(r) => r,
+            // Costs spanning too wide a range for the weight: a typed refusal, not a result.
+            Err(SearchError::RingTooLarge { .. }) if matches!(algo, Algorithm::LStar(_)) => {
+                continue;
+            }
+            Err(e) => panic!("{name}: {e}"),
+        };
         assert_eq!(
             r.is_found(),
             reference.is_found(),

@@ -596,9 +596,9 @@ fn unwritable_output_is_an_error_naming_it() {
         ]);
         assert_eq!(r.code, 2, "{flag}: {}", r.stderr);
         assert!(
-            r.stderr.starts_with(&format!(
-                "lstar: error: cannot write {out}: No such file or directory"
-            )),
+            r.stderr.starts_with("lstar: error: ")
+                && r.stderr
+                    .contains(&format!("cannot write {out}: No such file or directory")),
             "{flag}: {}",
             r.stderr
         );
@@ -1279,8 +1279,6 @@ fn plan_property_on_pseudo_random_inputs() {
 // Known bug, kept as an ignored test until lstar-core bounds the L* bucket ring
 
 #[test]
-#[ignore = "BUG: the L* bucket ring grows to (1+w)·dg_max/((1-w)·dg_min) buckets and aborts on \
-            allocation failure (lstar-core queue.rs BucketQueue::grow); see ROBUSTNESS.md"]
 fn extreme_w_and_uphill_weight_do_not_abort() {
     let dir = tempdir();
     let z: Vec<f32> = (0..64 * 64)
@@ -1299,9 +1297,9 @@ fn extreme_w_and_uphill_weight_do_not_abort() {
         "--uphill-weight",
         "1e6",
     ]);
-    // Either a path, or a clean error naming --w; never an abort.
+    // Either a path, or a clean error naming a weight that fits; never an abort.
     assert!(
-        r.code == 0 || (r.code == 2 && r.stderr.contains("--w")),
+        r.code == 0 || (r.code == 2 && r.stderr.contains("use w <=")),
         "exit {}: {}",
         r.code,
         r.stderr
