@@ -259,8 +259,7 @@ fn nan_inf_heights_are_nodata_and_negative_zero_is_height_zero() {
         assert_eq!(v["max"], 0.0, "{name}");
         for cell in ["0,0", "1,0", "2,0"] {
             let r = run(["plan", f.to_str().unwrap(), "--from", "3,3", "--to", cell]);
-            // BUG (reported): the message does not name the file.
-            assert_error_unnamed(&r, &["goal cell", "is an obstacle (nodata"]);
+            assert_error(&r, &f, &["goal cell", "is an obstacle (nodata"]);
         }
         let r = run([
             "plan",
@@ -455,18 +454,18 @@ fn start_or_goal_out_of_bounds() {
     let dir = tempdir();
     let f = wall_map(dir.path());
     let p = f.to_str().unwrap();
-    // BUG (reported): the start/goal messages do not name the map file. The flag errors
-    // name the flag.
+    // The start/goal messages name the map file; the flag errors name the flag.
     let r = run(["plan", p, "--from", "5,0", "--to", "0,0"]);
-    assert_error_unnamed(
+    assert_error(
         &r,
+        &f,
         &[
             "start cell (5, 0) is outside the 5 x 4 raster",
             "columns 0..5, rows 0..4",
         ],
     );
     let r = run(["plan", p, "--from", "0,0", "--to", "0,4"]);
-    assert_error_unnamed(&r, &["goal cell (0, 4) is outside the 5 x 4 raster"]);
+    assert_error(&r, &f, &["goal cell (0, 4) is outside the 5 x 4 raster"]);
     let r = run(["plan", p, "--from=-1,0", "--to", "0,0"]);
     assert_error_unnamed(&r, &["--from \"-1,0\": expected two numbers"]);
     let r = run(["plan", p, "--from", "99999999999999999999,0", "--to", "0,0"]);
@@ -482,14 +481,14 @@ fn start_or_goal_on_an_obstacle() {
     let dir = tempdir();
     let f = wall_map(dir.path());
     let p = f.to_str().unwrap();
-    // BUG (reported): these messages do not name the map file.
     let r = run(["plan", p, "--from", "2,1", "--to", "0,0"]);
-    assert_error_unnamed(
+    assert_error(
         &r,
+        &f,
         &["start cell (2, 1) is an obstacle", "choose a free cell"],
     );
     let r = run(["plan", p, "--from", "0,0", "--to", "2,3"]);
-    assert_error_unnamed(&r, &["goal cell (2, 3) is an obstacle"]);
+    assert_error(&r, &f, &["goal cell (2, 3) is an obstacle"]);
 }
 
 #[test]

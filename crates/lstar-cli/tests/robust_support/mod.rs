@@ -105,8 +105,7 @@ pub fn assert_error(run: &Run, file: &Path, fragments: &[&str]) {
 }
 
 /// Asserts an error run (exit 2, one `lstar: error:` line with every fragment) whose message
-/// does not name the input file. Used for the start/goal checks of `plan`, whose messages do not
-/// name the map yet (reported in ROBUSTNESS.md).
+/// need not name the input file: errors about a flag's value, which name the flag.
 pub fn assert_error_unnamed(run: &Run, fragments: &[&str]) {
     assert_eq!(run.code, 2, "exit code; stderr: {}", run.stderr);
     assert!(
