@@ -1,0 +1,97 @@
+//! The cost-function contract: what one move costs, from its geometry alone.
+//!
+//! A [`MoveCost`] turns a move's planar length `ds` and signed height change `dh` into a cost
+//! (a time, an energy or an abstract cost, see [`CostUnit`]). The terrain space applies the
+//! slope limit, obstacles and per-cell terms (roughness, friction) around it, and takes the
+//! heuristic and the bounds the searches need from the function itself, so that L\* stays exact
+//! with any function.
+//!
+//! # The contract
+//! For every move the slope limit allows (`−max_down·ds ≤ dh ≤ max_up·ds`) and
+//! [`allows`](MoveCost::allows) accepts:
+//! 1. `cost(ds, dh)` is finite and `> 0`;
+//! 2. it is **positively homogeneous**: `cost(λ·ds, λ·dh) = λ·cost(ds, dh)` for `λ > 0` (a time
+//!    `ds / speed(dh/ds)`, an energy per metre times `ds`, and every linear model are);
+//! 3. `lower_bound(ds, dh, limit) ≤ cost(ds, dh)`, and `lower_bound` is non-decreasing in its
+//!    planar argument and subadditive (`lb(p₁ + p₂, z₁ + z₂) ≤ lb(p₁, z₁) + lb(p₂, z₂)`), which
+//!    makes the heuristic `lower_bound(planar distance to the goal, height to the goal)`
+//!    consistent;
+//! 4. `min_cost_per_metre(limit) ≤ cost(1, s)` for every allowed slope `s`;
+//! 5. `max_cost(ds, climb, descent) ≥ cost(ds, dh)` for every `dh` in `[−descent, climb]`.
+//!
+//! The property tests of each function check 3–5 on random moves.
+
+use core::fmt;
+
+use crate::cost::SlopeLimit;
+
+/// The unit of a cost.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum CostUnit {
+    /// An abstract cost (the founding paper's model, distances).
+    Cost,
+    /// A time in seconds.
+    Seconds,
+    /// An energy in joules.
+    Joules,
+    /// An energy in kilojoules.
+    Kilojoules,
+}
+
+impl CostUnit {
+    /// The short name written into the JSON and `GeoJSON` outputs: `cost`, `s`, `J` or `kJ`.
+    #[must_use]
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Self::Cost => "cost",
+            Self::Seconds => "s",
+            Self::Joules => "J",
+            Self::Kilojoules => "kJ",
+        }
+    }
+}
+
+impl fmt::Display for CostUnit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.symbol())
+    }
+}
+
+/// A move cost function (see the [module docs](self) for the contract).
+///
+/// `ds` is the planar length of the move in metres (or the raster's units), `dh` its height
+/// change after the vertical scale, positive uphill. The search calls
+/// [`cost`](MoveCost::cost) in its hot loop, monomorphised: implementations should be
+/// `#[inline]` and free of allocation.
+pub trait MoveCost: Clone + fmt::Debug + Send + Sync {
+    /// The cost of an allowed move.
+    fn cost(&self, ds: f64, dh: f64) -> f64;
+
+    /// Whether the function itself forbids the move (a table's cut slopes, say), on top of the
+    /// terrain's slope limit. Default: every move is allowed.
+    #[inline]
+    fn allows(&self, ds: f64, dh: f64) -> bool {
+        let _ = (ds, dh);
+        true
+    }
+
+    /// The unit of [`cost`](MoveCost::cost).
+    fn unit(&self) -> CostUnit;
+
+    /// The least cost per planar metre over the slopes `s` with `−limit.max_down ≤ s ≤
+    /// limit.max_up` (limits may be `+∞`): `min_s cost(1, s)`.
+    fn min_cost_per_metre(&self, limit: SlopeLimit) -> f64;
+
+    /// A consistent lower bound of the cost of any route covering `planar` metres of planar
+    /// distance and a height change `dz`. Default: `planar · min_cost_per_metre(limit)`.
+    #[inline]
+    fn lower_bound(&self, planar: f64, dz: f64, limit: SlopeLimit) -> f64 {
+        let _ = dz;
+        planar * self.min_cost_per_metre(limit)
+    }
+
+    /// An upper bound of the cost of a move of planar length `ds` with a height change in
+    /// `[−descent, climb]` (both `≥ 0`, finite). Used to size L\*'s bucket ring.
+    fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64;
+}
