@@ -54,6 +54,7 @@
 mod analysis;
 mod cost;
 mod error;
+pub mod functions;
 mod metrics;
 mod move_cost;
 mod neighbourhood;
