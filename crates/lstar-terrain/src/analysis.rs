@@ -2,6 +2,7 @@
 
 use lstar_core::{NodeId, Space};
 
+use crate::move_cost::MoveCost;
 use crate::space::TerrainSpace;
 
 /// Every cell reachable from `start` under the space's move rule (a flood fill over accepted
@@ -22,7 +23,7 @@ use crate::space::TerrainSpace;
 /// let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
 /// assert_eq!(reachable(&space, 0), vec![true, false, true, false]);
 /// ```
-pub fn reachable(space: &TerrainSpace<'_>, start: NodeId) -> Vec<bool> {
+pub fn reachable<C: MoveCost>(space: &TerrainSpace<'_, C>, start: NodeId) -> Vec<bool> {
     let mut seen = vec![false; space.len()];
     if start as usize >= seen.len() {
         return seen;
@@ -71,7 +72,7 @@ pub struct TerrainInfo {
 impl TerrainInfo {
     /// The counts of a space (computed when it was built: O(1)).
     #[must_use]
-    pub fn of(space: &TerrainSpace<'_>) -> Self {
+    pub fn of<C: MoveCost>(space: &TerrainSpace<'_, C>) -> Self {
         let counts = space.counts();
         Self {
             cells: space.len() as u64,

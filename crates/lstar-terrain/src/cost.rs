@@ -3,6 +3,7 @@
 use std::sync::Arc;
 
 use crate::error::TerrainError;
+use crate::move_cost::{CostUnit, MoveCost};
 use crate::raster::Raster;
 
 /// How the planar length `ds` of a move is measured.
@@ -405,10 +406,7 @@ impl CostModel {
         if !self.accepts(ds, dh) {
             return None;
         }
-        let base = match self.length {
-            Length::Planar => base_cost::<false>(ds, dh, self.up_weight, self.down_weight),
-            Length::Surface => base_cost::<true>(ds, dh, self.up_weight, self.down_weight),
-        };
+        let base = self.slope_cost().cost(ds, dh);
         match &self.roughness {
             None => Some(base),
             Some(r) => {
@@ -420,29 +418,104 @@ impl CostModel {
         }
     }
 
-    /// The largest cost of a move of planar length `ds`, given the largest height change
-    /// `relief` between any two cells and the largest roughness multiplier `m_max`.
-    pub(crate) fn max_cost(&self, ds: f64, relief: f64, m_max: f64) -> f64 {
-        let (up, down) = match self.slope {
-            Some(s) => (relief.min(s.max_up * ds), relief.min(s.max_down * ds)),
-            None => (relief, relief),
-        };
-        let len = match self.length {
-            Length::Planar => ds,
-            Length::Surface => {
-                let dh = up.max(down);
-                (ds * ds + dh * dh).sqrt()
-            }
-        };
-        m_max * (len + (self.up_weight * up).max(self.down_weight * down))
+    /// The slope rule as a [`SlopeLimit`], with `+∞` both ways when there is none.
+    #[must_use]
+    pub fn limit(&self) -> SlopeLimit {
+        self.slope
+            .unwrap_or_else(|| SlopeLimit::symmetric(f64::INFINITY))
+    }
+
+    /// The move cost function of this model: its weights and length as a [`SlopeCost`].
+    #[must_use]
+    pub fn slope_cost(&self) -> SlopeCost {
+        SlopeCost {
+            up_weight: self.up_weight,
+            down_weight: self.down_weight,
+            length: self.length,
+        }
     }
 }
 
-/// The cost before the roughness multiplier: `L + up·max(dh,0) + down·max(−dh,0)`. Shared by
-/// [`CostModel::move_cost`] and the search's hot loop, so both give the same bits.
+/// The founding paper's cost function, the default [`MoveCost`]:
+/// `L + up_weight·max(dh, 0) + down_weight·max(−dh, 0)`, with `L` the planar length `ds` or the
+/// surface length `sqrt(ds² + dh²)`, in abstract [`CostUnit::Cost`] units.
+///
+/// Every move costs at least `ds`, so [`min_cost_per_metre`](MoveCost::min_cost_per_metre) is 1
+/// and the lower bound adds the climb (or descent) still to come to the planar distance.
+///
+/// ```
+/// use lstar_terrain::{Length, MoveCost, SlopeCost, SlopeLimit};
+///
+/// let f = SlopeCost { up_weight: 2.0, down_weight: 0.5, length: Length::Planar };
+/// assert_eq!(f.cost(10.0, 4.0), 18.0); // 10 + 2·4
+/// assert_eq!(f.cost(10.0, -4.0), 12.0); // 10 + 0.5·4
+/// assert_eq!(f.lower_bound(30.0, 5.0, SlopeLimit::default()), 40.0);
+/// assert!(f.max_cost(10.0, 8.5, 8.5) >= f.cost(10.0, 8.5));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlopeCost {
+    /// Cost per unit of climb (`≥ 0`).
+    pub up_weight: f64,
+    /// Cost per unit of descent (`≥ 0`).
+    pub down_weight: f64,
+    /// Planar or surface length.
+    pub length: Length,
+}
+
+impl Default for SlopeCost {
+    /// The weights and length of [`CostModel::slope_rule`]: `ds + max(dh, 0)`.
+    fn default() -> Self {
+        CostModel::slope_rule().slope_cost()
+    }
+}
+
+impl MoveCost for SlopeCost {
+    #[allow(clippy::inline_always)] // the hot loop of every search
+    #[inline(always)]
+    fn cost(&self, ds: f64, dh: f64) -> f64 {
+        match self.length {
+            Length::Planar => base_cost::<false>(ds, dh, self.up_weight, self.down_weight),
+            Length::Surface => base_cost::<true>(ds, dh, self.up_weight, self.down_weight),
+        }
+    }
+
+    fn unit(&self) -> CostUnit {
+        CostUnit::Cost
+    }
+
+    /// 1: a level move costs its length, and no move costs less.
+    fn min_cost_per_metre(&self, _limit: SlopeLimit) -> f64 {
+        1.0
+    }
+
+    /// `planar + up_weight·max(dz, 0) + down_weight·max(−dz, 0)`; a NaN `dz` adds nothing.
+    #[inline]
+    fn lower_bound(&self, planar: f64, dz: f64, _limit: SlopeLimit) -> f64 {
+        // f64::max ignores NaN.
+        planar + self.up_weight * dz.max(0.0) + self.down_weight * (-dz).max(0.0)
+    }
+
+    fn lower_bound_uses_dz(&self) -> bool {
+        self.up_weight > 0.0 || self.down_weight > 0.0
+    }
+
+    fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
+        let len = match self.length {
+            Length::Planar => ds,
+            Length::Surface => {
+                let dh = climb.max(descent);
+                (ds * ds + dh * dh).sqrt()
+            }
+        };
+        len + (self.up_weight * climb).max(self.down_weight * descent)
+    }
+}
+
+/// The cost before the roughness multiplier: `L + up·max(dh,0) + down·max(−dh,0)`, what
+/// [`SlopeCost::cost`] computes.
 #[allow(clippy::inline_always)] // the hot loop of every search
 #[inline(always)]
-pub(crate) fn base_cost<const SURFACE: bool>(ds: f64, dh: f64, up: f64, down: f64) -> f64 {
+fn base_cost<const SURFACE: bool>(ds: f64, dh: f64, up: f64, down: f64) -> f64 {
     let len = if SURFACE {
         (ds * ds + dh * dh).sqrt()
     } else {
@@ -514,7 +587,7 @@ mod tests {
             .with_length(Length::Surface)
             .with_down_weight(0.5)
             .unwrap();
-        let bound = m.max_cost(10.0, 100.0, 1.0);
+        let bound = m.slope_cost().max_cost(10.0, 8.5, 8.5);
         for dh in [-8.5, -3.0, 0.0, 4.0, 8.5] {
             assert!(m.move_cost(10.0, dh, 0.0).unwrap() <= bound);
         }

@@ -44,6 +44,9 @@
 //! - [`CostModel`] is a value: the slope rule, climb and descent weights, planar or surface
 //!   length, a roughness multiplier, in metres or in the founding paper's 10/14 units. Its docs
 //!   give each formula, `dg_min` and the heuristic.
+//! - [`MoveCost`] is the contract of a cost function (what a move costs from its planar length
+//!   and height change, its unit, its lower bound and bounds); [`SlopeCost`], the founding
+//!   paper's, is the default. [`TerrainSpace::with_cost`] takes any other, monomorphised.
 //! - [`TerrainSpace`] decides every move once (bounds, obstacles, [`Corners`], slope rule) and
 //!   keeps a 16-bit mask per cell, so a search only computes costs.
 //! - [`PathMetrics`], [`reachable`] and [`TerrainInfo`] serve the writers and `lstar info`.
@@ -61,7 +64,7 @@ mod raster;
 mod space;
 
 pub use analysis::{reachable, TerrainInfo};
-pub use cost::{CostModel, DsUnits, Length, Roughness, RoughnessSource, SlopeLimit};
+pub use cost::{CostModel, DsUnits, Length, Roughness, RoughnessSource, SlopeCost, SlopeLimit};
 pub use error::TerrainError;
 pub use metrics::{PathMetrics, PathStep};
 pub use move_cost::{CostUnit, MoveCost};

@@ -3,6 +3,7 @@
 use lstar_core::NodeId;
 
 use crate::error::TerrainError;
+use crate::move_cost::MoveCost;
 use crate::space::TerrainSpace;
 
 /// One cell of a path, with the move that reached it.
@@ -76,7 +77,10 @@ impl PathMetrics {
     /// # Errors
     /// [`TerrainError::InvalidPath`] if a node is out of range or two consecutive nodes are not
     /// an accepted move of the space.
-    pub fn compute(space: &TerrainSpace<'_>, nodes: &[NodeId]) -> Result<Self, TerrainError> {
+    pub fn compute<C: MoveCost>(
+        space: &TerrainSpace<'_, C>,
+        nodes: &[NodeId],
+    ) -> Result<Self, TerrainError> {
         let mut m = Self {
             planar_length: 0.0,
             surface_length: 0.0,

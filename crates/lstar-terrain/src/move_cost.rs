@@ -85,10 +85,23 @@ pub trait MoveCost: Clone + fmt::Debug + Send + Sync {
 
     /// A consistent lower bound of the cost of any route covering `planar` metres of planar
     /// distance and a height change `dz`. Default: `planar · min_cost_per_metre(limit)`.
+    ///
+    /// The terrain calls it once per generated node, with `dz` NaN when the start or the goal
+    /// is a nodata cell (return a finite bound then: `f64::max` ignores NaN).
     #[inline]
     fn lower_bound(&self, planar: f64, dz: f64, limit: SlopeLimit) -> f64 {
         let _ = dz;
         planar * self.min_cost_per_metre(limit)
+    }
+
+    /// Whether [`lower_bound`](MoveCost::lower_bound) depends on `dz`. When it does not (the
+    /// default), the terrain computes `min_cost_per_metre` once, folds it into its planar
+    /// distance and never calls `lower_bound`, so the heuristic reads no height. Override it to
+    /// `true` together with `lower_bound`; leaving it `false` keeps the search exact (the
+    /// default bound is always valid), only less informed.
+    #[inline]
+    fn lower_bound_uses_dz(&self) -> bool {
+        false
     }
 
     /// An upper bound of the cost of a move of planar length `ds` with a height change in

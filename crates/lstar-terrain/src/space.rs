@@ -6,8 +6,9 @@ use std::borrow::Cow;
 
 use lstar_core::{NodeId, Space};
 
-use crate::cost::{base_cost, CostModel, DsUnits, Length, RoughnessSource};
+use crate::cost::{CostModel, DsUnits, RoughnessSource, SlopeCost, SlopeLimit};
 use crate::error::TerrainError;
+use crate::move_cost::MoveCost;
 use crate::neighbourhood::{side_cells, Corners, Neighbourhood, OFFSETS};
 use crate::raster::Raster;
 
@@ -67,6 +68,21 @@ enum Heuristic {
     Euclid { a: f64, b: f64, c: f64 },
 }
 
+impl Heuristic {
+    /// The same distance times `k` (exact for `k = 1`).
+    fn scaled(self, k: f64) -> Self {
+        match self {
+            Self::Manhattan { a, b } => Self::Manhattan { a: a * k, b: b * k },
+            Self::Octile { a, b, e } => Self::Octile {
+                a: a * k,
+                b: b * k,
+                e: e * k,
+            },
+            Self::Euclid { a, b, c } => Self::Euclid { a, b, c: c * k },
+        }
+    }
+}
+
 /// Move counts of a terrain, for `lstar info`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct MoveCounts {
@@ -76,7 +92,13 @@ pub(crate) struct MoveCounts {
 }
 
 /// A terrain as a search space: node `row·width + col` per cell, edges the moves of a
-/// [`Neighbourhood`] that the [`CostModel`] accepts, with their costs.
+/// [`Neighbourhood`] that the [`CostModel`] accepts, with their costs from a [`MoveCost`]
+/// function `C` (by default the model's own [`SlopeCost`]).
+///
+/// The model's terrain-level settings (length units, slope rule, vertical scale, roughness)
+/// apply around any function: a move's cost is `C::cost(ds, dh)` times the roughness multiplier
+/// of the cell it enters, and it is allowed when the slope rule and `C::allows` accept it. `C`
+/// is a type parameter, so the search's hot loop is monomorphised for it.
 ///
 /// - **Obstacles**: cells whose height is not finite (nodata), cells marked in
 ///   [`TerrainOptions::obstacles`], and cells above the roughness limit. They have no moves and
@@ -90,8 +112,9 @@ pub(crate) struct MoveCounts {
 ///   same length.
 /// - **Heuristic**: the grid distance with the *smallest* orthogonal and diagonal lengths over
 ///   all rows (Manhattan for 4 neighbours, octile for 8, Euclidean scaled so that no move is
-///   shorter than it for 16), plus the cost of the height still to climb or descend to the goal
-///   (see [`CostModel`]). Consistent, so L\* and A\* are exact.
+///   shorter than it for 16), turned into a cost by [`MoveCost::lower_bound`] with the height
+///   still to climb or descend to the goal (see [`CostModel`]). Consistent, so L\* and A\* are
+///   exact.
 ///
 /// The space borrows or owns the elevation raster ([`Cow`]), so a caller can keep the raster for
 /// writing output: [`TerrainSpace::new`] borrows, [`TerrainSpace::owned`] owns.
@@ -118,9 +141,11 @@ pub(crate) struct MoveCounts {
 /// assert_eq!(space.dg_min(), 1.0);
 /// ```
 #[derive(Clone, Debug)]
-pub struct TerrainSpace<'a> {
+pub struct TerrainSpace<'a, C: MoveCost = SlopeCost> {
     raster: Cow<'a, Raster<f32>>,
     model: CostModel,
+    cost: C,
+    limit: SlopeLimit,
     neighbourhood: Neighbourhood,
     corners: Corners,
     width: usize,
@@ -137,10 +162,11 @@ pub struct TerrainSpace<'a> {
     /// would leave the raster.
     ds: Vec<f64>,
     uniform: bool,
+    /// The planar part of the heuristic, already multiplied by the function's least cost per
+    /// metre unless `climb_in_heuristic`.
     heuristic: Heuristic,
+    /// Whether the heuristic is `C::lower_bound(planar, dz)` rather than the scaled planar part.
     climb_in_heuristic: bool,
-    up: f64,
-    down: f64,
     vs: f64,
     k: f64,
     dg_min: f64,
@@ -213,7 +239,7 @@ fn bit(bits: &[u64], i: usize) -> bool {
     bits[i >> 6] >> (i & 63) & 1 == 1
 }
 
-impl<'a> TerrainSpace<'a> {
+impl<'a> TerrainSpace<'a, SlopeCost> {
     /// A space over a borrowed raster with default options (no corner cutting, no mask).
     ///
     /// # Errors
@@ -231,7 +257,28 @@ impl<'a> TerrainSpace<'a> {
         )
     }
 
-    /// A space over a borrowed or owned raster.
+    /// A space over a borrowed or owned raster, priced by the model's own [`SlopeCost`].
+    ///
+    /// # Complexity
+    /// O(cells × neighbours) time, once: every move's legality is decided here.
+    ///
+    /// # Errors
+    /// As [`TerrainSpace::with_cost`].
+    pub fn with_options(
+        raster: Cow<'a, Raster<f32>>,
+        neighbourhood: Neighbourhood,
+        model: CostModel,
+        options: &TerrainOptions,
+    ) -> Result<Self, TerrainError> {
+        let cost = model.slope_cost();
+        Self::with_cost(raster, neighbourhood, model, cost, options)
+    }
+}
+
+impl<'a, C: MoveCost> TerrainSpace<'a, C> {
+    /// A space over a borrowed or owned raster whose moves cost what `cost` says. The model
+    /// gives the terrain-level settings: length units, slope rule, vertical scale and roughness;
+    /// its `up_weight`, `down_weight` and `length` belong to [`SlopeCost`] and are not used here.
     ///
     /// # Complexity
     /// O(cells × neighbours) time, once: every move's legality is decided here.
@@ -243,10 +290,11 @@ impl<'a> TerrainSpace<'a> {
     /// - [`TerrainError::Misaligned`] if the obstacle mask or the roughness raster is not the
     ///   size of the elevation raster.
     #[allow(clippy::too_many_lines)] // one linear recipe: validate, tabulate, decide moves
-    pub fn with_options(
+    pub fn with_cost(
         raster: Cow<'a, Raster<f32>>,
         neighbourhood: Neighbourhood,
         model: CostModel,
+        cost: C,
         options: &TerrainOptions,
     ) -> Result<Self, TerrainError> {
         model.validate()?;
@@ -336,12 +384,20 @@ impl<'a> TerrainSpace<'a> {
             uniform,
             offsets,
         };
-        let moves = grid.moves(neighbourhood, options.corners, &model, &mut counts);
+        let moves = grid.moves(neighbourhood, options.corners, &model, &cost, &mut counts);
 
         // Bounds and heuristic.
-        let (heuristic, shortest, longest) = grid.heuristic(neighbourhood);
+        let limit = model.limit();
+        let per_metre = cost.min_cost_per_metre(limit);
+        let climb_in_heuristic = cost.lower_bound_uses_dz();
+        let (heuristic, shortest) = grid.heuristic(neighbourhood);
+        let heuristic = if climb_in_heuristic {
+            heuristic
+        } else {
+            heuristic.scaled(per_metre)
+        };
         let dg_min = if shortest.is_finite() {
-            shortest * m_min
+            shortest * per_metre * m_min
         } else {
             1.0
         };
@@ -350,15 +406,15 @@ impl<'a> TerrainSpace<'a> {
         } else {
             0.0
         };
-        let dg_max =
-            Some(model.max_cost(longest, relief, m_max)).filter(|v| v.is_finite() && *v > 0.0);
+        let dg_max = Some(m_max * grid.max_move_cost(neighbourhood, &cost, limit, relief))
+            .filter(|v| v.is_finite() && *v > 0.0);
 
         Ok(Self {
-            up: model.up_weight,
-            down: model.down_weight,
             vs,
             k,
-            climb_in_heuristic: model.up_weight > 0.0 || model.down_weight > 0.0,
+            climb_in_heuristic,
+            cost,
+            limit,
             #[allow(clippy::cast_possible_truncation)]
             div: FastDiv::new(width as u32),
             raster,
@@ -392,10 +448,17 @@ impl<'a> TerrainSpace<'a> {
         self.raster
     }
 
-    /// The cost model.
+    /// The cost model (its terrain-level settings, and the [`SlopeCost`] weights when `C` is
+    /// the default).
     #[must_use]
     pub fn model(&self) -> &CostModel {
         &self.model
+    }
+
+    /// The move cost function.
+    #[must_use]
+    pub fn cost_function(&self) -> &C {
+        &self.cost
     }
 
     /// The neighbourhood.
@@ -508,8 +571,12 @@ impl<'a> TerrainSpace<'a> {
             return None;
         }
         let (ds, dh) = self.move_geometry(from, to)?;
-        self.model
-            .move_cost(ds, dh, self.roughness(to).unwrap_or(0.0))
+        let cost = self.cost.cost(ds, dh);
+        // The same operations as the hot loop, so the same bits.
+        Some(match self.roughness(to) {
+            Some(r) => cost * (1.0 + self.k * r),
+            None => cost,
+        })
     }
 
     /// The accepted moves of a node as a bit mask over [`Neighbourhood::offsets`].
@@ -539,9 +606,9 @@ impl<'a> TerrainSpace<'a> {
             }
         };
         if self.climb_in_heuristic {
+            // NaN for a nodata start or goal: lower_bound ignores it.
             let dz = self.vs * (zg - f64::from(self.raster.data()[node as usize]));
-            // f64::max ignores NaN, so an obstacle goal adds nothing.
-            planar + self.up * dz.max(0.0) + self.down * (-dz).max(0.0)
+            self.cost.lower_bound(planar, dz, self.limit)
         } else {
             planar
         }
@@ -556,6 +623,8 @@ impl<'a> TerrainSpace<'a> {
             return;
         }
         let z = self.raster.data();
+        debug_assert_eq!(self.moves.len(), z.len(), "one move mask per height");
+        debug_assert!(self.rough.is_empty() || self.rough.len() == z.len());
         // SAFETY (here and for `z[j]`, `rough[j]` below): `moves.len() == z.len()` (both one
         // entry per cell, and neither changes after construction), so the indexing of
         // `moves[i]` above proved `i < z.len()`.
@@ -566,25 +635,22 @@ impl<'a> TerrainSpace<'a> {
             self.div.divmod(node).1 as usize * 16
         };
         let ds: &[f64; 16] = self.ds[base..base + 16].try_into().expect("16 lengths");
-        let (up, down, vs) = (self.up, self.down, self.vs);
+        let vs = self.vs;
+        let cost_fn = &self.cost;
         // Tested per move rather than by one loop per variant: `visit` (the search's successor
         // test) then has a single call site and is inlined; the branches always go the same way.
-        let surface = self.model.length == Length::Surface;
         let rough = !self.rough.is_empty();
         while bits != 0 {
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
             let j = i.wrapping_add_signed(self.offsets[d]);
+            debug_assert!(j < z.len(), "move {d} of cell {i} leaves the raster");
             // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
             // inside the raster, and `j` is that cell's index, so `j < z.len()`; `rough`, when
             // not empty, has one entry per cell too (checked aligned, or computed from `z`).
             let zj = unsafe { *z.get_unchecked(j) };
             let dh = vs * (f64::from(zj) - z0);
-            let mut cost = if surface {
-                base_cost::<true>(ds[d], dh, up, down)
-            } else {
-                base_cost::<false>(ds[d], dh, up, down)
-            };
+            let mut cost = cost_fn.cost(ds[d], dh);
             if rough {
                 cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
             }
@@ -627,11 +693,12 @@ struct Grid<'g> {
 
 impl Grid<'_> {
     /// The accepted-move mask of every cell, counting candidates and forbidden moves.
-    fn moves(
+    fn moves<C: MoveCost>(
         &self,
         neighbourhood: Neighbourhood,
         corners: Corners,
         model: &CostModel,
+        cost: &C,
         counts: &mut MoveCounts,
     ) -> Vec<u16> {
         let (width, height, free, z) = (self.width, self.height, self.free, self.z);
@@ -684,7 +751,7 @@ impl Grid<'_> {
                     }
                     counts.candidates += 1;
                     let dh = vs * (f64::from(z[j]) - z0);
-                    if model.accepts(row_ds[d], dh) {
+                    if model.accepts(row_ds[d], dh) && cost.allows(row_ds[d], dh) {
                         bits |= 1 << d;
                     } else {
                         counts.forbidden += 1;
@@ -696,8 +763,30 @@ impl Grid<'_> {
         moves
     }
 
-    /// The planar part of the heuristic and the shortest and longest move.
-    fn heuristic(&self, neighbourhood: Neighbourhood) -> (Heuristic, f64, f64) {
+    /// The largest cost of any move of the neighbourhood before the roughness multiplier, when
+    /// no two cells differ by more than `relief` in scaled height.
+    fn max_move_cost<C: MoveCost>(
+        &self,
+        neighbourhood: Neighbourhood,
+        cost: &C,
+        limit: SlopeLimit,
+        relief: f64,
+    ) -> f64 {
+        let n_dirs = neighbourhood.len();
+        self.ds
+            .chunks_exact(16)
+            .flat_map(|row| row[..n_dirs].iter().copied())
+            .filter(|v| v.is_finite())
+            .map(|ds| {
+                let climb = relief.min(limit.max_up * ds);
+                let descent = relief.min(limit.max_down * ds);
+                cost.max_cost(ds, climb, descent)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The planar part of the heuristic and the shortest move.
+    fn heuristic(&self, neighbourhood: Neighbourhood) -> (Heuristic, f64) {
         let ds = self.ds;
         let n_dirs = neighbourhood.len();
         let dirs_min = |range: core::ops::Range<usize>| {
@@ -715,11 +804,6 @@ impl Grid<'_> {
             b = a;
         }
         let shortest = dirs_min(0..n_dirs);
-        let longest = ds
-            .chunks_exact(16)
-            .flat_map(|row| row[..n_dirs].iter().copied())
-            .filter(|v| v.is_finite())
-            .fold(0.0, f64::max);
         let heuristic = match neighbourhood {
             Neighbourhood::Four => Heuristic::Manhattan { a, b },
             Neighbourhood::Eight => {
@@ -747,7 +831,7 @@ impl Grid<'_> {
                 Heuristic::Euclid { a, b, c }
             }
         };
-        (heuristic, shortest, longest)
+        (heuristic, shortest)
     }
 }
 
@@ -778,7 +862,7 @@ fn relief(z: &[f32], width: usize, height: usize, vs: f64) -> Vec<f32> {
     out
 }
 
-impl Space for TerrainSpace<'_> {
+impl<C: MoveCost> Space for TerrainSpace<'_, C> {
     fn len(&self) -> usize {
         self.moves.len()
     }
