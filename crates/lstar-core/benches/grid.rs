@@ -5,6 +5,7 @@
 //! Throughput is reported in expansions per second.
 
 use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
+use lstar_core::rng::SplitMix64;
 use lstar_core::{AStar, Algorithm, Dijkstra, HeapKind, LStar, Limits, NodeId, Scratch, Space};
 
 const SIDE: u32 = 2048;
@@ -24,17 +25,10 @@ struct BenchGrid {
 
 impl BenchGrid {
     fn generate(seed: u64, blocked: f64) -> Self {
-        let mut state = seed;
-        let mut next = move || {
-            // SplitMix64.
-            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            #[allow(clippy::cast_precision_loss)]
-            let u = (z ^ (z >> 31)) as f64 / u64::MAX as f64;
-            u
-        };
+        let mut rng = SplitMix64::new(seed);
+        // u64::MAX rather than 2^64 as the divisor keeps the grid of the published figures.
+        #[allow(clippy::cast_precision_loss)]
+        let mut next = move || rng.next_u64() as f64 / u64::MAX as f64;
         let mut weight = vec![0.0f32; (SIDE * SIDE) as usize];
         for y in 1..SIDE - 1 {
             for x in 1..SIDE - 1 {

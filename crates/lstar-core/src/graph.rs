@@ -248,6 +248,7 @@ pub struct FnSpace<S, H> {
     successors: S,
     heuristic: H,
     dg_min: f64,
+    dg_max: Option<f64>,
 }
 
 impl<S, H> fmt::Debug for FnSpace<S, H> {
@@ -255,6 +256,7 @@ impl<S, H> fmt::Debug for FnSpace<S, H> {
         f.debug_struct("FnSpace")
             .field("len", &self.len)
             .field("dg_min", &self.dg_min)
+            .field("dg_max", &self.dg_max)
             .finish_non_exhaustive()
     }
 }
@@ -272,6 +274,37 @@ where
             successors,
             heuristic,
             dg_min,
+            dg_max: None,
+        }
+    }
+
+    /// The same space with `dg_max`, the largest edge cost the closure ever reports. L\* then
+    /// sizes its ring before the search, and refuses a cost range too wide for its weight up
+    /// front ([`SearchError::RingTooLarge`](crate::SearchError::RingTooLarge)) instead of
+    /// partway through.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{FnSpace, LStar, SearchError};
+    ///
+    /// let costs = [1e-3, 1e9];
+    /// let line = FnSpace::new(
+    ///     3,
+    ///     move |node, visit: &mut dyn FnMut(u32, f64)| {
+    ///         if node < 2 { visit(node + 1, costs[node as usize]); }
+    ///     },
+    ///     |_, _| 0.0,
+    ///     1e-3,
+    /// )
+    /// .with_dg_max(1e9);
+    /// let err = LStar::default().search(&line, 0, 2).unwrap_err();
+    /// assert!(matches!(err, SearchError::RingTooLarge { .. }));
+    /// ```
+    #[must_use]
+    pub fn with_dg_max(self, dg_max: f64) -> Self {
+        Self {
+            dg_max: Some(dg_max),
+            ..self
         }
     }
 }
@@ -292,5 +325,8 @@ where
     }
     fn dg_min(&self) -> f64 {
         self.dg_min
+    }
+    fn dg_max(&self) -> Option<f64> {
+        self.dg_max
     }
 }

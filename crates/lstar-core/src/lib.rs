@@ -41,6 +41,7 @@ extern crate alloc;
 mod graph;
 pub mod mem;
 pub mod queue;
+pub mod rng;
 mod search;
 mod space;
 mod stats;
@@ -48,7 +49,7 @@ mod stats;
 pub use graph::{CsrGraph, FnSpace, GraphError, Heuristic, ZeroHeuristic};
 pub use search::{
     AStar, Algorithm, BucketWidth, Dijkstra, HeapKind, LStar, Limit, Limits, Outcome, Path,
-    Scratch, SearchError, SearchResult,
+    Scratch, Search, SearchError, SearchResult,
 };
 pub use space::{NodeId, Space};
 pub use stats::Stats;

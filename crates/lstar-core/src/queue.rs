@@ -13,6 +13,10 @@ const NIL: u32 = u32::MAX;
 /// Set in `prev` when the node is the head of its bucket; the low bits then hold the ring slot.
 const HEAD: u32 = 1 << 31;
 
+/// The most buckets a [`BucketQueue`] ring may hold (2²⁶, 256 MiB of heads). A search whose keys
+/// would need a larger ring stops, and [`BucketQueue::overflow`] says how many it needed.
+pub const MAX_RING_BUCKETS: u64 = 1 << 26;
+
 /// An open list keyed by `f`, as the search engine drives it.
 ///
 /// The engine guarantees that a node is pushed only when it is not in the list, and that
@@ -51,7 +55,7 @@ pub trait OpenList {
 ///
 /// With `exact` set, a key is never placed in the bucket being emptied or an earlier one: a
 /// successor that float rounding would put there goes to the next bucket instead. This is the
-/// guard of DESIGN section 3; with a safe `df`, such a successor's true key already lies in a
+/// guard of docs/design.md ("The L\* ring"); with a safe `df`, such a successor's true key already lies in a
 /// later bucket, so the guard only mends rounding.
 #[derive(Clone, Debug)]
 pub struct BucketQueue {
@@ -66,6 +70,8 @@ pub struct BucketQueue {
     /// Lowest absolute bucket a push may use.
     floor: u64,
     open: usize,
+    /// Buckets a key needed beyond [`MAX_RING_BUCKETS`] (0 if none): the list then reads as empty.
+    overflow: u64,
     /// `[prev, next]` per node, side by side so that a relink touches one cache line.
     links: Vec<[u32; 2]>,
 }
@@ -85,6 +91,7 @@ impl BucketQueue {
             cur: 0,
             floor: 0,
             open: 0,
+            overflow: 0,
             links: Vec::new(),
         };
         queue.configure(df, span, exact);
@@ -203,20 +210,35 @@ impl BucketQueue {
         self.link(node, bucket);
     }
 
+    /// Buckets a key needed when the ring would have outgrown [`MAX_RING_BUCKETS`], if it did in
+    /// the last search. The search then ended early (the list reads as empty from then on), and
+    /// its result must not be trusted.
+    #[must_use]
+    pub fn overflow(&self) -> Option<u64> {
+        (self.overflow != 0).then_some(self.overflow)
+    }
+
     /// Resizes the ring so that `distance` buckets past the current one fit, re-linking every open
-    /// node into its slot of the larger ring.
+    /// node into its slot of the larger ring. Beyond [`MAX_RING_BUCKETS`] it records the overflow
+    /// instead, and the node is linked into its wrapped slot so that the lists stay consistent.
     #[cold]
     #[inline(never)]
     fn grow(&mut self, distance: u64, stats: &mut Stats) {
-        stats.ring_growths += 1;
         let old_len = self.heads.len();
+        let needed = distance.saturating_add(1);
+        let new_len = needed
+            .checked_next_power_of_two()
+            .unwrap_or(u64::MAX)
+            .max(old_len as u64 * 2);
+        if new_len > MAX_RING_BUCKETS {
+            self.overflow = self.overflow.max(needed);
+            return;
+        }
+        stats.ring_growths += 1;
         let old_heads = core::mem::take(&mut self.heads);
         let old_mask = self.mask;
-        #[allow(clippy::cast_possible_truncation)]
-        let new_len = usize::try_from(distance.saturating_add(1))
-            .unwrap_or(usize::MAX / 2)
-            .next_power_of_two()
-            .max(old_len * 2);
+        #[allow(clippy::cast_possible_truncation)] // at most MAX_RING_BUCKETS
+        let new_len = new_len as usize;
         self.heads = alloc::vec![NIL; new_len];
         self.occupied = alloc::vec![0; new_len / 64];
         self.mask = new_len as u64 - 1;
@@ -315,6 +337,7 @@ impl OpenList for BucketQueue {
         }
         crate::mem::grow_to(&mut self.links, nodes, [NIL, NIL]);
         self.open = 0;
+        self.overflow = 0;
         self.f0 = f0;
         self.cur = 0;
         self.floor = 0;
@@ -336,7 +359,7 @@ impl OpenList for BucketQueue {
 
     #[inline]
     fn pop(&mut self, stats: &mut Stats) -> Option<NodeId> {
-        if self.open == 0 {
+        if self.open == 0 || self.overflow != 0 {
             return None;
         }
         let mut slot = self.slot(self.cur);

@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 use core::fmt;
 use core::sync::atomic::{AtomicBool, Ordering};
 
-use crate::queue::{BucketQueue, DecreaseKeyHeap, LazyHeap, OpenList};
+use crate::queue::{BucketQueue, DecreaseKeyHeap, LazyHeap, OpenList, MAX_RING_BUCKETS};
 use crate::space::{NodeId, Space};
 use crate::stats::Stats;
 
@@ -112,10 +112,14 @@ pub enum SearchError {
     /// The L\* bucket ring this space needs, `(1 + w)·dg_max / df` buckets, exceeds
     /// [`LStar::MAX_RING_BUCKETS`]: the edge costs span too wide a range for this `w`. Use a
     /// smaller `w` (at most `max_w`), or A\*.
+    ///
+    /// A space that reports its [`dg_max`](Space::dg_max) gets this before the search starts. One
+    /// that does not gets it as soon as a key falls beyond the largest ring; `buckets` and `max_w`
+    /// are then derived from the span the search met, a lower bound of the true one.
     RingTooLarge {
         /// Buckets the ring would need.
         buckets: f64,
-        /// The largest weight whose ring fits (0 if none does).
+        /// The largest weight whose ring fits (0 if none does: then only A\* helps).
         max_w: f64,
     },
 }
@@ -140,12 +144,20 @@ impl fmt::Display for SearchError {
                 write!(f, "node {node} is out of range (the space has {len} nodes)")
             }
             Self::TooManyNodes(n) => write!(f, "{n} nodes exceed the u32 id range"),
-            Self::RingTooLarge { buckets, max_w } => write!(
-                f,
-                "the L* bucket ring would need {buckets:.3e} buckets (more than {}): the edge \
-                 costs span too wide a range for this w; use w <= {max_w:.4} or A*",
-                LStar::MAX_RING_BUCKETS
-            ),
+            Self::RingTooLarge { buckets, max_w } => {
+                write!(
+                    f,
+                    "the L* bucket ring would need {buckets:.3e} buckets (more than {}): the edge \
+                     costs span too wide a range for ",
+                    LStar::MAX_RING_BUCKETS
+                )?;
+                // Below 1e-4 the advice would print as "w <= 0.0000": only A* helps then.
+                if *max_w >= 1e-4 {
+                    write!(f, "this w; use w <= {max_w:.4} or A*")
+                } else {
+                    f.write_str("L* at any w; use A*")
+                }
+            }
         }
     }
 }
@@ -360,15 +372,16 @@ fn check_nodes<S: Space>(space: &S, start: NodeId, goal: NodeId) -> Result<(), S
     Ok(())
 }
 
-/// The one engine: best-first search on `f = g + w·h`, goal tested on extraction, with re-opening
-/// of closed nodes whose `g` improves (which a consistent heuristic with an exact open list never
-/// triggers beyond float rounding).
+/// The one engine: best-first search on `f = g + w·h`, goal tested on extraction. With `REOPEN`,
+/// a closed node whose `g` improves is opened again (which a consistent heuristic with an exact
+/// open list never triggers beyond float rounding); without it, a closed node stays closed, so
+/// each node is expanded at most once (approximate L\*).
 ///
 /// The successor loop is the hot path of every search (BENCHMARKS.md, "Search core"): it reads
 /// one 16-byte slot, tests its stamp and `g` against register-held values, and counts edges in a
 /// local; the open list and the heuristic are touched only for improved successors.
 #[allow(clippy::too_many_lines)]
-fn run<S: Space, Q: OpenList>(
+fn run<S: Space, Q: OpenList, const REOPEN: bool>(
     space: &S,
     start: NodeId,
     goal: NodeId,
@@ -456,6 +469,9 @@ fn run<S: Space, Q: OpenList>(
                 return;
             }
             let old_state = slot.stamp & STATE_MASK;
+            if !REOPEN && seen && old_state == CLOSED {
+                return;
+            }
             let (new_state, in_open) = match (seen, old_state) {
                 (false, _) => (OPEN, false),
                 (true, CLOSED) => (REOPENED, false),
@@ -489,10 +505,20 @@ pub enum BucketWidth {
     /// [`SearchError::BucketTooWide`].
     Exact(f64),
     /// Any width `> 0`, accepting error. Nodes of one bucket are expanded in any order, so a node
-    /// may be expanded before its `g` is optimal and expanded again later (counted in
-    /// [`Stats::reexpansions`]). The returned cost `C` satisfies `C* ≤ C < C* + df`: when the goal
-    /// leaves bucket `b`, an open node on an optimal path has `f ≤ C*` and lies in bucket `b` or
-    /// later, so `C = f(goal) < C* + df`.
+    /// may be closed before its `g` is optimal; it is then never reopened, so every node is
+    /// expanded at most once ([`Stats::reexpansions`] stays 0) and the search does no more work
+    /// than a pass over the space. A width within the exact bound `(1 − w)·dg_min` gives the
+    /// exact search.
+    ///
+    /// The price is a bound that grows with the path. With a consistent heuristic, keys never
+    /// decrease along an edge, so buckets are emptied in order and a node closed too early got,
+    /// through a worse parent, a key at most one bucket above the one its optimal parent would
+    /// give: along an optimal path of `k` edges `e₁…e_k`, each edge adds less than
+    /// `df − (1 − w)·c(eᵢ)` to the error, and the goal leaving its bucket while a node of that
+    /// path is still open adds less than `df`. So the returned cost `C` satisfies
+    /// `C* ≤ C < C* + df + (k − 1)·(df − (1 − w)·dg_min)`, at most `C* + k·df`, with
+    /// `k ≤ C*/dg_min` (docs/design.md, "Approximate L\*"). Nothing better holds in general: a
+    /// detour found first in every bucket is kept.
     Approximate(f64),
 }
 
@@ -551,7 +577,7 @@ impl LStar {
     /// The most buckets an L\* ring may take (2²⁶, 256 MiB of heads), so that a space whose
     /// edge costs span many orders of magnitude gets [`SearchError::RingTooLarge`] instead of an
     /// allocation failure.
-    pub const MAX_RING_BUCKETS: u64 = 1 << 26;
+    pub const MAX_RING_BUCKETS: u64 = MAX_RING_BUCKETS;
 
     /// L\* with weight `w` and the safe bucket width.
     ///
@@ -611,25 +637,27 @@ impl LStar {
         }
     }
 
-    /// Searches with fresh scratch state and no limits.
-    ///
-    /// # Errors
-    /// See [`LStar::search_with`].
-    pub fn search<S: Space>(
-        &self,
-        space: &S,
-        start: NodeId,
-        goal: NodeId,
-    ) -> Result<SearchResult, SearchError> {
-        self.search_with(space, start, goal, &mut Scratch::new(), &Limits::default())
+    /// [`SearchError::RingTooLarge`] for a ring of `buckets` buckets of width `df`, with the
+    /// largest weight whose ring fits.
+    fn ring_too_large(&self, buckets: f64, df: f64, dg_min: f64) -> SearchError {
+        // The ring spans (1 + w)·dg_max / df buckets. With r = dg_max/dg_min and the safe width,
+        // (1 + w)/(1 − w)·r ≤ B gives w ≤ (B − r)/(B + r); a hair below the bound, so that the
+        // suggested weight passes the check.
+        #[allow(clippy::cast_precision_loss)]
+        let fit = MAX_RING_BUCKETS as f64 * 0.999;
+        let ratio = buckets * df / (1.0 + self.w) / dg_min;
+        let max_w = ((fit - ratio) / (fit + ratio)).max(0.0);
+        SearchError::RingTooLarge { buckets, max_w }
     }
+}
 
-    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
-    ///
+impl Search for LStar {
     /// # Errors
-    /// [`SearchError`] if a node is out of range, or `dg_min` and the bucket width do not allow
-    /// the search.
-    pub fn search_with<S: Space>(
+    /// [`SearchError`] if a node is out of range, `dg_min` and the bucket width do not allow the
+    /// search, or the costs span more buckets than the ring may hold
+    /// ([`SearchError::RingTooLarge`], before the search if the space reports `dg_max`, as soon as
+    /// a key falls beyond the ring otherwise).
+    fn search_with<S: Space>(
         &self,
         space: &S,
         start: NodeId,
@@ -639,32 +667,30 @@ impl LStar {
     ) -> Result<SearchResult, SearchError> {
         check_nodes(space, start, goal)?;
         let (df, exact) = self.resolve_df(space)?;
-        // Open keys span at most (1 + w)·dg_max above the current bucket (DESIGN section 3).
+        // Open keys span at most (1 + w)·dg_max above the current bucket (docs/design.md, "The
+        // L* ring").
         let span = space.dg_max().map_or(0.0, |d| (1.0 + self.w) * d);
-        #[allow(clippy::cast_precision_loss)]
-        let budget = Self::MAX_RING_BUCKETS as f64;
         let buckets = span / df;
-        if buckets > budget {
-            // (1 + w)/(1 − w)·r ≤ B with r = dg_max/dg_min gives w ≤ (B − r)/(B + r).
-            // A hair below the bound, so that the suggested weight passes this check.
-            let ratio = span / (1.0 + self.w) / space.dg_min();
-            let fit = budget * 0.999;
-            let max_w = ((fit - ratio) / (fit + ratio)).max(0.0);
-            return Err(SearchError::RingTooLarge { buckets, max_w });
+        #[allow(clippy::cast_precision_loss)]
+        if buckets > MAX_RING_BUCKETS as f64 {
+            return Err(self.ring_too_large(buckets, df, space.dg_min()));
         }
         let queue = scratch
             .buckets
             .get_or_insert_with(|| BucketQueue::new(df, span, exact));
         queue.configure(df, span, exact);
-        Ok(run(
-            space,
-            start,
-            goal,
-            self.w,
-            &mut scratch.nodes,
-            queue,
-            limits,
-        ))
+        let nodes = &mut scratch.nodes;
+        // Approximate mode never reopens a closed node: see `BucketWidth::Approximate`.
+        let result = if exact {
+            run::<S, BucketQueue, true>(space, start, goal, self.w, nodes, queue, limits)
+        } else {
+            run::<S, BucketQueue, false>(space, start, goal, self.w, nodes, queue, limits)
+        };
+        match queue.overflow() {
+            #[allow(clippy::cast_precision_loss)]
+            Some(needed) => Err(self.ring_too_large(needed as f64, df, space.dg_min())),
+            None => Ok(result),
+        }
     }
 }
 
@@ -695,25 +721,10 @@ pub struct AStar {
     pub heap: HeapKind,
 }
 
-impl AStar {
-    /// Searches with fresh scratch state and no limits.
-    ///
+impl Search for AStar {
     /// # Errors
     /// [`SearchError::NodeOutOfRange`] or [`SearchError::TooManyNodes`].
-    pub fn search<S: Space>(
-        &self,
-        space: &S,
-        start: NodeId,
-        goal: NodeId,
-    ) -> Result<SearchResult, SearchError> {
-        self.search_with(space, start, goal, &mut Scratch::new(), &Limits::default())
-    }
-
-    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
-    ///
-    /// # Errors
-    /// [`SearchError::NodeOutOfRange`] or [`SearchError::TooManyNodes`].
-    pub fn search_with<S: Space>(
+    fn search_with<S: Space>(
         &self,
         space: &S,
         start: NodeId,
@@ -722,25 +733,14 @@ impl AStar {
         limits: &Limits,
     ) -> Result<SearchResult, SearchError> {
         check_nodes(space, start, goal)?;
+        let nodes = &mut scratch.nodes;
         Ok(match self.heap {
-            HeapKind::DecreaseKey => run(
-                space,
-                start,
-                goal,
-                1.0,
-                &mut scratch.nodes,
-                &mut scratch.heap,
-                limits,
-            ),
-            HeapKind::Lazy => run(
-                space,
-                start,
-                goal,
-                1.0,
-                &mut scratch.nodes,
-                &mut scratch.lazy,
-                limits,
-            ),
+            HeapKind::DecreaseKey => {
+                run::<S, _, true>(space, start, goal, 1.0, nodes, &mut scratch.heap, limits)
+            }
+            HeapKind::Lazy => {
+                run::<S, _, true>(space, start, goal, 1.0, nodes, &mut scratch.lazy, limits)
+            }
         })
     }
 }
@@ -757,25 +757,10 @@ impl AStar {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Dijkstra;
 
-impl Dijkstra {
-    /// Searches with fresh scratch state and no limits.
-    ///
+impl Search for Dijkstra {
     /// # Errors
     /// [`SearchError::NodeOutOfRange`] or [`SearchError::TooManyNodes`].
-    pub fn search<S: Space>(
-        &self,
-        space: &S,
-        start: NodeId,
-        goal: NodeId,
-    ) -> Result<SearchResult, SearchError> {
-        self.search_with(space, start, goal, &mut Scratch::new(), &Limits::default())
-    }
-
-    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
-    ///
-    /// # Errors
-    /// [`SearchError::NodeOutOfRange`] or [`SearchError::TooManyNodes`].
-    pub fn search_with<S: Space>(
+    fn search_with<S: Space>(
         &self,
         space: &S,
         start: NodeId,
@@ -784,13 +769,14 @@ impl Dijkstra {
         limits: &Limits,
     ) -> Result<SearchResult, SearchError> {
         check_nodes(space, start, goal)?;
-        Ok(run(
+        let (nodes, heap) = (&mut scratch.nodes, &mut scratch.heap);
+        Ok(run::<_, _, true>(
             &Blind(space),
             start,
             goal,
             0.0,
-            &mut scratch.nodes,
-            &mut scratch.heap,
+            nodes,
+            heap,
             limits,
         ))
     }
@@ -839,12 +825,12 @@ impl Algorithm {
             Self::Dijkstra(_) => "dijkstra",
         }
     }
+}
 
-    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
-    ///
+impl Search for Algorithm {
     /// # Errors
     /// As the chosen search.
-    pub fn search_with<S: Space>(
+    fn search_with<S: Space>(
         &self,
         space: &S,
         start: NodeId,
@@ -853,9 +839,91 @@ impl Algorithm {
         limits: &Limits,
     ) -> Result<SearchResult, SearchError> {
         match self {
-            Self::LStar(a) => a.search_with(space, start, goal, scratch, limits),
-            Self::AStar(a) => a.search_with(space, start, goal, scratch, limits),
-            Self::Dijkstra(a) => a.search_with(space, start, goal, scratch, limits),
+            Self::LStar(a) => Search::search_with(a, space, start, goal, scratch, limits),
+            Self::AStar(a) => Search::search_with(a, space, start, goal, scratch, limits),
+            Self::Dijkstra(a) => Search::search_with(a, space, start, goal, scratch, limits),
         }
     }
 }
+
+/// A least-cost search over any [`Space`]: what [`LStar`], [`AStar`], [`Dijkstra`] and
+/// [`Algorithm`] share. Each type also has the two methods as inherent methods, so that
+/// `LStar::default().search(&space, start, goal)` works without importing this trait; import it
+/// to write code generic over the search.
+///
+/// # Example
+/// ```
+/// use lstar_core::{AStar, CsrGraph, LStar, Search};
+///
+/// fn cost(search: &impl Search, graph: &CsrGraph) -> Option<f64> {
+///     search.search(graph, 0, 2).ok()?.cost()
+/// }
+/// let graph = CsrGraph::from_edges(3, &[(0, 1, 1.0), (1, 2, 1.0), (0, 2, 2.5)]).unwrap();
+/// assert_eq!(cost(&LStar::default(), &graph), Some(2.0));
+/// assert_eq!(cost(&AStar::default(), &graph), Some(2.0));
+/// ```
+pub trait Search {
+    /// Searches from `start` to `goal`, reusing `scratch` and honouring `limits`.
+    ///
+    /// # Errors
+    /// [`SearchError`] naming why the search could not start (see each implementation).
+    fn search_with<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+        scratch: &mut Scratch,
+        limits: &Limits,
+    ) -> Result<SearchResult, SearchError>;
+
+    /// Searches with fresh scratch state and no limits.
+    ///
+    /// # Errors
+    /// As [`search_with`](Search::search_with).
+    fn search<S: Space>(
+        &self,
+        space: &S,
+        start: NodeId,
+        goal: NodeId,
+    ) -> Result<SearchResult, SearchError> {
+        self.search_with(space, start, goal, &mut Scratch::new(), &Limits::default())
+    }
+}
+
+/// The [`Search`] methods as inherent methods, so that callers need not import the trait.
+macro_rules! inherent_search {
+    ($($search:ty),*) => {$(
+        impl $search {
+            /// [`Search::search`]: searches with fresh scratch state and no limits.
+            ///
+            /// # Errors
+            /// As [`Search::search_with`] for this type.
+            pub fn search<S: Space>(
+                &self,
+                space: &S,
+                start: NodeId,
+                goal: NodeId,
+            ) -> Result<SearchResult, SearchError> {
+                Search::search(self, space, start, goal)
+            }
+
+            /// [`Search::search_with`]: searches from `start` to `goal`, reusing `scratch` and
+            /// honouring `limits`.
+            ///
+            /// # Errors
+            /// As [`Search::search_with`] for this type.
+            pub fn search_with<S: Space>(
+                &self,
+                space: &S,
+                start: NodeId,
+                goal: NodeId,
+                scratch: &mut Scratch,
+                limits: &Limits,
+            ) -> Result<SearchResult, SearchError> {
+                Search::search_with(self, space, start, goal, scratch, limits)
+            }
+        }
+    )*};
+}
+
+inherent_search!(LStar, AStar, Dijkstra, Algorithm);

@@ -82,7 +82,7 @@ fn grid_case(
     seed: u64,
     w: f64,
 ) -> Result<(), String> {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let grid = random_grid(&mut rng, width, height, conn, blocked, lo, lo * ratio);
     let n = width * height;
     let start = rng.below(n);
@@ -174,7 +174,7 @@ proptest! {
         n in 1u32..400, degree in 0.5f64..4.0, lo in 0.01f64..2.0, spread in 0.0f64..5.0,
         seed: u64, w in 0.0f64..0.99, embed: bool,
     ) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let (points, edges) = random_graph(&mut rng, n, degree, lo, lo + spread);
         let zero = CsrGraph::from_edges(n as usize, &edges).unwrap();
         let start = rng.below(n);
@@ -214,7 +214,7 @@ proptest! {
         w in prop::sample::select(vec![0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99]),
         seed: u64, blind: bool,
     ) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let mut grid = uniform_grid(&mut rng, width, height, blocked, c);
         if blind {
             grid.h_scale = 0.0;
@@ -231,7 +231,7 @@ proptest! {
         conn in prop::sample::select(vec![Conn::Four, Conn::Eight, Conn::Sixteen]),
         seed: u64, w in 0.0f64..0.6,
     ) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let grid = random_grid(&mut rng, width, height, conn, blocked, 1e-3, 1e3);
         let n = width * height;
         let (start, goal) = (rng.below(n), rng.below(n));
@@ -239,38 +239,42 @@ proptest! {
             .map_err(TestCaseError::fail)?;
     }
 
-    /// Approximate L\*: a bucket width above the exact bound costs at most `df` of optimality.
+    /// Approximate L\*: a bucket width above the exact bound expands each node at most once, and
+    /// costs at most `df + (k − 1)·(df − (1 − w)·dg_min)` of optimality, `k ≤ C*/dg_min` the edges
+    /// of an optimal path (`BucketWidth::Approximate`).
     #[test]
-    fn approximate_lstar_within_df(
+    fn approximate_lstar_within_its_bound(
         width in 1u32..=64, height in 1u32..=64, blocked in 0.0f64..0.4,
         conn in prop::sample::select(vec![Conn::Four, Conn::Eight, Conn::Sixteen]),
         lo in 0.1f64..5.0, ratio in 1.0f64..20.0, factor in 1.5f64..200.0,
         seed: u64, w in 0.0f64..0.95,
     ) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let grid = random_grid(&mut rng, width, height, conn, blocked, lo, lo * ratio);
         let n = width * height;
         let (start, goal) = (rng.below(n), rng.below(n));
-        let bound = (1.0 - w) * grid.dg_min();
-        let df = bound * factor;
+        let dg_min = grid.dg_min();
+        let df = (1.0 - w) * dg_min * factor;
         let lstar = LStar::new(w).unwrap().with_bucket_width(BucketWidth::Approximate(df)).unwrap();
         prop_assert_eq!(lstar.resolve_df(&grid).unwrap(), (df, false));
         let r = lstar.search(&grid, start, goal).unwrap();
         let reference = reference_cost(&grid, start, goal);
-        check_result(&grid, start, goal, reference, &r, df, "approximate L*")
+        let edges = reference.map_or(1.0, |c| (c / dg_min).floor().max(1.0));
+        let slack = df + (edges - 1.0) * (df - (1.0 - w) * dg_min) + 1e-9 * df;
+        check_result(&grid, start, goal, reference, &r, slack, "approximate L*")
             .map_err(TestCaseError::fail)?;
         let s = r.stats;
-        prop_assert!(s.reexpansions <= s.expansions);
-        prop_assert!(s.expansions + 1 >= s.pops.min(s.expansions + 1));
+        prop_assert_eq!(s.reexpansions, 0);
+        prop_assert!(s.expansions <= u64::from(n), "{} expansions on {} nodes", s.expansions, n);
     }
 }
 
-/// Approximate L\* on a graph built so that a node is expanded with a poor `g` first: the
-/// re-expansion is counted and the cost is still optimal here.
+/// Approximate L\* on a graph built so that a node is closed with a poor `g` first: it stays
+/// closed (no re-expansion), and the cost pays for it, within the bound.
 #[test]
-fn approximate_lstar_counts_reexpansions() {
+fn approximate_lstar_never_reopens() {
     // 0 → 2 (0.1) is listed before 0 → 1 (0.3), so node 1 ends up at the head of bucket 0 and is
-    // expanded first, with g = 0.3; then 2 → 5 → 1 improves it to 0.25 and it is expanded again.
+    // expanded first, with g = 0.3; the better route 2 → 5 → 1 (g = 0.25) comes too late.
     let edges = [
         (0, 2, 0.1),
         (0, 1, 0.3),
@@ -280,18 +284,21 @@ fn approximate_lstar_counts_reexpansions() {
         (3, 4, 1.0),
     ];
     let graph = CsrGraph::from_edges(6, &edges).unwrap();
+    let df = 0.5;
     let lstar = LStar::new(0.0)
         .unwrap()
-        .with_bucket_width(BucketWidth::Approximate(0.5))
+        .with_bucket_width(BucketWidth::Approximate(df))
         .unwrap();
     let r = lstar.search(&graph, 0, 4).unwrap();
-    assert_eq!(r.stats.reexpansions, 1, "{:?}", r.stats);
-    assert!((r.cost().unwrap() - 2.25).abs() < 1e-12);
-    assert_eq!(r.path().unwrap().nodes, vec![0, 2, 5, 1, 3, 4]);
-    // The exact width expands every node once.
+    assert_eq!(r.stats.reexpansions, 0, "{:?}", r.stats);
+    assert_eq!(r.path().unwrap().nodes, vec![0, 1, 3, 4]);
+    assert!((r.cost().unwrap() - 2.3).abs() < 1e-12);
+    // The exact width finds the optimum, 2.25 over k = 5 edges; the bound allows
+    // 0.5 + 4 · (0.5 − 0.05) above it.
     let exact = LStar::new(0.0).unwrap().search(&graph, 0, 4).unwrap();
     assert_eq!(exact.stats.reexpansions, 0);
-    assert_eq!(exact.cost(), r.cost());
+    assert!((exact.cost().unwrap() - 2.25).abs() < 1e-12);
+    assert!(r.cost().unwrap() < 2.25 + df + 4.0 * (df - 0.05));
 }
 
 #[test]
@@ -309,7 +316,7 @@ fn one_cell_map() {
 
 #[test]
 fn one_row_and_one_column_maps() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for conn in [Conn::Four, Conn::Eight, Conn::Sixteen] {
         for (w, h) in [(1, 64), (64, 1), (2, 64), (64, 2), (1, 2), (2, 1)] {
             let grid = random_grid(&mut rng, w, h, conn, 0.0, 0.5, 3.0);
@@ -396,7 +403,7 @@ fn goal_behind_a_wall_is_unreachable() {
 
 #[test]
 fn start_equals_goal() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let grid = random_grid(&mut rng, 40, 40, Conn::Eight, 0.2, 1.0, 4.0);
     let mut scratch = Scratch::new();
     for node in [0, 17, 799, 1599] {

@@ -47,7 +47,7 @@ fn edgeless_graph_is_searchable() {
 }
 
 fn grid(seed: u64, side: u32) -> common::Grid {
-    random_grid(&mut Rng(seed), side, side, Conn::Eight, 0.1, 1.0, 5.0)
+    random_grid(&mut Rng::new(seed), side, side, Conn::Eight, 0.1, 1.0, 5.0)
 }
 
 #[test]
@@ -312,7 +312,7 @@ fn nodes_out_of_range_are_typed_errors() {
 fn ten_thousand_queries_on_one_scratch() {
     let g = grid(42, 48);
     let n = 48 * 48;
-    let mut rng = Rng(9);
+    let mut rng = Rng::new(9);
     let all = algorithms();
     let mut scratch = Scratch::new();
     let limits = Limits::default();
@@ -348,7 +348,7 @@ fn ten_thousand_queries_on_one_scratch() {
 fn generation_wrap_gives_the_same_results() {
     let g = grid(5, 40);
     let n = 40 * 40;
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let mut scratch = Scratch::new();
     let limits = Limits::default();
     // Close every reachable node in generation 1 (the goal is a blocked cell), so that stale

@@ -1,7 +1,7 @@
 //! The L* ring has a bucket budget: a space whose costs span too wide a range for `w` gets a typed
 //! error naming a weight that fits, instead of an allocation failure.
 
-use lstar_core::{AStar, CsrGraph, Dijkstra, LStar, SearchError};
+use lstar_core::{AStar, CsrGraph, Dijkstra, FnSpace, LStar, Limits, Scratch, SearchError};
 
 #[test]
 fn too_wide_a_cost_range_is_refused_with_a_weight_that_fits() {
@@ -12,7 +12,7 @@ fn too_wide_a_cost_range_is_refused_with_a_weight_that_fits() {
         panic!("expected RingTooLarge, got {err:?}");
     };
     assert!(buckets > 1e11, "{buckets}");
-    assert!(err.to_string().contains("use w <="), "{err}");
+    assert!(err.to_string().ends_with("use A*"), "{err}");
     // No weight fits a 1e9 cost ratio in 2^26 buckets, so the advice is A*.
     assert!(max_w.abs() < f64::EPSILON, "{max_w}");
     assert_eq!(
@@ -29,4 +29,104 @@ fn too_wide_a_cost_range_is_refused_with_a_weight_that_fits() {
     assert!(max_w > 0.9 && max_w < 0.99, "{max_w}");
     let found = LStar::new(max_w).unwrap().search(&graph, 0, 2).unwrap();
     assert_eq!(found.cost(), Dijkstra.search(&graph, 0, 2).unwrap().cost());
+}
+
+/// A 3-node line `0 → 1 → 2` with edge costs 1e-3 and 1e9, as an `FnSpace`.
+fn wide_line() -> impl lstar_core::Space {
+    FnSpace::new(
+        3,
+        |node, visit: &mut dyn FnMut(u32, f64)| match node {
+            0 => visit(1, 1e-3),
+            1 => visit(2, 1e9),
+            _ => {}
+        },
+        |_, _| 0.0,
+        1e-3,
+    )
+}
+
+#[test]
+fn a_space_without_dg_max_gets_the_error_instead_of_an_allocation_failure() {
+    // Without dg_max the ring grows on demand; it used to grow to 2^41 buckets and abort.
+    let err = LStar::default().search(&wide_line(), 0, 2).unwrap_err();
+    let SearchError::RingTooLarge { buckets, max_w } = err else {
+        panic!("expected RingTooLarge, got {err:?}");
+    };
+    assert!(buckets > 1e13, "{buckets}");
+    assert!(max_w.abs() < f64::EPSILON, "{max_w}");
+    assert_eq!(
+        AStar::default().search(&wide_line(), 0, 2).unwrap().cost(),
+        Some(1e9 + 1e-3)
+    );
+    // The same scratch serves a later search normally.
+    let mut scratch = Scratch::new();
+    assert!(LStar::default()
+        .search_with(&wide_line(), 0, 2, &mut scratch, &Limits::default())
+        .is_err());
+    let graph = CsrGraph::from_edges(2, &[(0, 1, 1.0)]).unwrap();
+    let found = LStar::default()
+        .search_with(&graph, 0, 1, &mut scratch, &Limits::default())
+        .unwrap();
+    assert_eq!(found.cost(), Some(1.0));
+}
+
+#[test]
+fn fn_space_with_dg_max_is_refused_before_the_search() {
+    let err = LStar::default()
+        .search(&wide_line_with_max(), 0, 2)
+        .unwrap_err();
+    let SearchError::RingTooLarge { buckets, .. } = err else {
+        panic!("expected RingTooLarge, got {err:?}");
+    };
+    // (1 + w)·dg_max / ((1 − w)·dg_min) = 1.99e9 / 1e-5.
+    assert!((buckets / 1.99e14 - 1.0).abs() < 1e-9, "{buckets}");
+    // A moderate range within the budget is searched, and found exactly.
+    let narrow = FnSpace::new(
+        3,
+        |node, visit: &mut dyn FnMut(u32, f64)| {
+            if node < 2 {
+                visit(node + 1, if node == 0 { 0.5 } else { 40.0 });
+            }
+        },
+        |_, _| 0.0,
+        0.5,
+    )
+    .with_dg_max(40.0);
+    assert_eq!(
+        LStar::default().search(&narrow, 0, 2).unwrap().cost(),
+        Some(40.5)
+    );
+}
+
+fn wide_line_with_max() -> impl lstar_core::Space {
+    FnSpace::new(
+        3,
+        |node, visit: &mut dyn FnMut(u32, f64)| match node {
+            0 => visit(1, 1e-3),
+            1 => visit(2, 1e9),
+            _ => {}
+        },
+        |_, _| 0.0,
+        1e-3,
+    )
+    .with_dg_max(1e9)
+}
+
+#[test]
+fn the_advice_names_a_w_only_when_one_fits() {
+    let none = SearchError::RingTooLarge {
+        buckets: 1e15,
+        max_w: 0.0,
+    };
+    let text = none.to_string();
+    assert!(text.ends_with("use A*"), "{text}");
+    assert!(!text.contains("w <="), "{text}");
+    let some = SearchError::RingTooLarge {
+        buckets: 1e9,
+        max_w: 0.97,
+    };
+    assert!(
+        some.to_string().ends_with("use w <= 0.9700 or A*"),
+        "{some}"
+    );
 }

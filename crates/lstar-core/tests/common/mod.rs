@@ -5,6 +5,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+use lstar_core::rng::SplitMix64;
 use lstar_core::{NodeId, Path, SearchResult, Space};
 
 /// A grid neighbourhood.
@@ -177,24 +178,20 @@ impl Space for Grid {
     }
 }
 
-/// A tiny deterministic generator (SplitMix64), so that test spaces need no extra dependency.
+/// The workspace's generator (`lstar_core::rng`), with the `u32` draws the test spaces need.
 #[derive(Clone, Debug)]
-pub struct Rng(pub u64);
+pub struct Rng(SplitMix64);
 
 impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+    pub fn new(seed: u64) -> Self {
+        Self(SplitMix64::new(seed))
     }
     /// Uniform in `[0, 1)`.
     pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.next_f64()
     }
     pub fn below(&mut self, n: u32) -> u32 {
-        (((self.next_u64() >> 32) * u64::from(n)) >> 32) as u32
+        u32::try_from(self.0.below(u64::from(n))).expect("below n <= u32::MAX")
     }
 }
 
