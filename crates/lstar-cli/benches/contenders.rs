@@ -268,7 +268,7 @@ fn corner_query(space: &TerrainSpace<'_>) -> Option<((NodeId, NodeId), Vec<bool>
             }
             let reach = reachable(space, start);
             let size = reach.iter().filter(|&&r| r).count();
-            if best.as_ref().map_or(true, |b| size > b.0) {
+            if best.as_ref().is_none_or(|b| size > b.0) {
                 best = Some((size, start, reach));
             }
             tried += 1;

@@ -217,7 +217,7 @@ fn dimensions_that_disagree_with_the_data() {
         &["line 8: expected only 4 values (2 x 2)"],
     );
     let mut bytes = npy_header(4, 4);
-    bytes.extend(std::iter::repeat(0u8).take(8 * 4));
+    bytes.extend(std::iter::repeat_n(0u8, 8 * 4));
     let f = write(dir.path(), "short.npy", bytes);
     assert_error(
         &plan(&f, &[]),

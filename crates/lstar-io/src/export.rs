@@ -143,7 +143,7 @@ impl PathExport {
 /// Planar distance between two map points; metres by latitude for geographic coordinates.
 fn planar_distance(crs: &Crs, a: (f64, f64), b: (f64, f64)) -> f64 {
     if crs.geographic {
-        let lat = ((a.1 + b.1) / 2.0).to_radians();
+        let lat = f64::midpoint(a.1, b.1).to_radians();
         let dx = (b.0 - a.0) * 111_320.0 * lat.cos();
         let dy = (b.1 - a.1) * 110_574.0;
         dx.hypot(dy)

@@ -2,7 +2,8 @@
 //!
 //! Supported: one band of `int8/16/32`, `uint8/16/32`, `float32`, `float64`; strips or tiles;
 //! no compression, LZW, deflate (both codes 8 and 32946) or PackBits; horizontal (2) and
-//! floating-point (3) predictors; classic TIFF and BigTIFF, either byte order.
+//! floating-point (3) predictors; classic TIFF and BigTIFF, either byte order. LZW chunks are
+//! decompressed by lstar-io itself (`src/tiff_lzw.rs` says why), every other codec by the crate.
 //!
 //! Georeferencing, as GDAL reads it:
 //! - `ModelPixelScale` (33550) + one `ModelTiepoint` (33922), or `ModelTransformation` (34264;
@@ -20,14 +21,14 @@ use std::io::Cursor;
 use std::path::Path;
 
 use lstar_terrain::{Crs, GeoTransform, Raster};
-use tiff::decoder::{ChunkType, Decoder, DecodingResult, Limits};
+use tiff::decoder::{Decoder, DecodingResult, Limits};
 use tiff::tags::Tag;
 
 use crate::error::{check_cells, NO_PATH};
 use crate::util::{finite_or_nan, read_file_within};
 use crate::{IoError, ReadOptions};
 
-fn tiff_err(source: tiff::TiffError) -> IoError {
+pub(crate) fn tiff_err(source: tiff::TiffError) -> IoError {
     IoError::Tiff {
         path: NO_PATH.into(),
         source,
@@ -182,7 +183,7 @@ fn read_geo<R: std::io::Read + std::io::Seek>(dec: &mut Decoder<R>) -> Result<Ge
 }
 
 /// Appends the converted samples of one decoded chunk row range into `out`.
-struct Placer<'a> {
+pub(crate) struct Placer<'a> {
     out: &'a mut [f32],
     width: usize,
     nodata: Option<f64>,
@@ -191,7 +192,7 @@ struct Placer<'a> {
 impl Placer<'_> {
     /// Copies a `dw × dh` chunk at (`x0`, `y0`).
     #[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)]
-    fn place(
+    pub(crate) fn place(
         &mut self,
         chunk: &DecodingResult,
         x0: usize,
@@ -253,47 +254,57 @@ impl Placer<'_> {
             } else {
                 finite_or_nan(s as f32)
             }),
+            // `layout` admits no 16-bit float.
+            DecodingResult::F16(_) => {
+                return Err(IoError::unsupported(
+                    "sample type",
+                    "convert to Int16, UInt16, Int32 or Float32: gdal_translate -ot Float32",
+                ))
+            }
         }
         Ok(())
     }
 }
 
-/// Parses the bytes of a GeoTIFF (the first image).
-///
-/// # Errors
-/// [`IoError::Tiff`] from the decoder (bad structure, unsupported compression),
-/// [`IoError::Unsupported`] for several bands or an unusual sample type,
-/// [`IoError::Malformed`] naming a GeoTIFF tag with a bad value, [`IoError::TooLarge`] if the
-/// image is beyond the cell budget or the file size (at the compression's best ratio),
-/// [`IoError::Raster`] for a rotated or degenerate transform.
-#[allow(clippy::too_many_lines)]
-pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
-    let mut limits = Limits::default();
-    limits.ifd_value_size = 16 << 20;
-    let mut dec = Decoder::new(Cursor::new(bytes))
+/// The sample layout and codec of the first image, checked.
+pub(crate) struct Layout {
+    pub(crate) width: usize,
+    pub(crate) height: usize,
+    /// Bytes per sample.
+    pub(crate) sample_bytes: u64,
+    /// SampleFormat: 1 unsigned, 2 signed, 3 float.
+    pub(crate) sample_format: u16,
+    /// Compression code (1, 5, 8, 32773 or 32946).
+    compression: u16,
+    /// Predictor: 1 none, 2 horizontal, 3 floating point.
+    pub(crate) predictor: u16,
+    /// The best ratio the codec can reach: bounds the cells a file of a given size can hold.
+    ratio: u64,
+}
+
+fn first_u16<R: std::io::Read + std::io::Seek>(
+    dec: &mut Decoder<R>,
+    tag: Tag,
+    default: u16,
+) -> Result<u16, IoError> {
+    Ok(dec
+        .find_tag_unsigned_vec::<u16>(tag)
         .map_err(tiff_err)?
-        .with_limits(limits.clone());
+        .and_then(|v| v.first().copied())
+        .unwrap_or(default))
+}
+
+fn layout<R: std::io::Read + std::io::Seek>(dec: &mut Decoder<R>) -> Result<Layout, IoError> {
     let (w, h) = dec.dimensions().map_err(tiff_err)?;
-    let spp = dec
-        .find_tag_unsigned::<u16>(Tag::SamplesPerPixel)
-        .map_err(tiff_err)?
-        .unwrap_or(1);
+    let spp = first_u16(dec, Tag::SamplesPerPixel, 1)?;
     if spp != 1 {
         return Err(IoError::unsupported(
             format!("{spp}-band image"),
             "extract the elevation band first: gdal_translate -b 1 in.tif out.tif",
         ));
     }
-    let bits = dec
-        .find_tag_unsigned_vec::<u16>(Tag::BitsPerSample)
-        .map_err(tiff_err)?
-        .and_then(|v| v.first().copied())
-        .unwrap_or(1);
-    let sample_format = dec
-        .find_tag_unsigned_vec::<u16>(Tag::SampleFormat)
-        .map_err(tiff_err)?
-        .and_then(|v| v.first().copied())
-        .unwrap_or(1);
+    let bits = first_u16(dec, Tag::BitsPerSample, 1)?;
+    let sample_format = first_u16(dec, Tag::SampleFormat, 1)?;
     let ok = match sample_format {
         1 | 2 => matches!(bits, 8 | 16 | 32),
         3 => matches!(bits, 32 | 64),
@@ -305,11 +316,7 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             "convert to Int16, UInt16, Int32 or Float32: gdal_translate -ot Float32",
         ));
     }
-    let compression = dec
-        .find_tag_unsigned::<u16>(Tag::Compression)
-        .map_err(tiff_err)?
-        .unwrap_or(1);
-    // The best ratio a codec can reach bounds the cells a file of this size can hold.
+    let compression = first_u16(dec, Tag::Compression, 1)?;
     let ratio: u64 = match compression {
         1 => 1,
         32773 => 64,
@@ -321,63 +328,60 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             ))
         }
     };
-    let sample_bytes = u64::from(bits / 8);
-    let cells = check_cells(
-        u64::from(w),
-        u64::from(h),
-        options.max_cells,
-        bytes.len() as u64,
-        sample_bytes,
+    let predictor = first_u16(dec, Tag::Predictor, 1)?;
+    match predictor {
+        1..=3 => {}
+        other => {
+            return Err(IoError::unsupported(
+                format!("predictor {other}"),
+                "re-encode with gdal_translate -co PREDICTOR=1 (or 2, 3)",
+            ))
+        }
+    }
+    Ok(Layout {
+        width: w as usize,
+        height: h as usize,
+        sample_bytes: u64::from(bits / 8),
+        sample_format,
+        compression,
+        predictor,
         ratio,
-    )?;
-    let nodata = match dec.find_tag(Tag::GdalNodata).map_err(tiff_err)? {
-        None => None,
-        Some(v) => {
-            let s = v.into_string().map_err(|_| {
-                IoError::malformed("tag 42113 (GDAL_NODATA)", "an ASCII number", "another type")
-            })?;
-            let t = s.trim_matches(|c: char| c == '\0' || c.is_whitespace());
-            Some(
-                t.parse::<f64>()
-                    .map_err(|_| IoError::malformed("tag 42113 (GDAL_NODATA)", "a number", t))?,
-            )
-        }
-    };
-    let geo = read_geo(&mut dec)?;
+    })
+}
 
-    let (wu, hu) = (w as usize, h as usize);
-    let (cw, ch) = match dec.get_chunk_type() {
-        ChunkType::Strip => {
-            let rps = dec
-                .find_tag_unsigned::<u32>(Tag::RowsPerStrip)
-                .map_err(tiff_err)?
-                .unwrap_or(h)
-                .clamp(1, h.max(1));
-            (w, rps)
-        }
-        ChunkType::Tile => {
-            let tw = dec
-                .find_tag_unsigned::<u32>(Tag::TileWidth)
-                .map_err(tiff_err)?;
-            let th = dec
-                .find_tag_unsigned::<u32>(Tag::TileLength)
-                .map_err(tiff_err)?;
-            match (tw, th) {
-                (Some(tw), Some(th)) if tw > 0 && th > 0 => (tw, th),
-                _ => {
-                    return Err(IoError::malformed(
-                        "tags 322/323 (TileWidth/TileLength)",
-                        "positive tile dimensions",
-                        format!("{tw:?} x {th:?}"),
-                    ))
-                }
-            }
-        }
+fn gdal_nodata<R: std::io::Read + std::io::Seek>(
+    dec: &mut Decoder<R>,
+) -> Result<Option<f64>, IoError> {
+    let Some(v) = dec.find_tag(Tag::GdalNodata).map_err(tiff_err)? else {
+        return Ok(None);
     };
-    // A chunk is decoded into a buffer of its full size: bound it by the file too.
+    let s = v.into_string().map_err(|_| {
+        IoError::malformed("tag 42113 (GDAL_NODATA)", "an ASCII number", "another type")
+    })?;
+    let t = s.trim_matches(|c: char| c == '\0' || c.is_whitespace());
+    t.parse::<f64>()
+        .map(Some)
+        .map_err(|_| IoError::malformed("tag 42113 (GDAL_NODATA)", "a number", t))
+}
+
+/// The chunk (strip or tile) size, refused when a chunk alone is larger than the file could
+/// hold: each chunk is decoded into a buffer of its full size.
+fn chunk_size<R: std::io::Read + std::io::Seek>(
+    dec: &mut Decoder<R>,
+    l: &Layout,
+    cells: usize,
+    file_len: u64,
+) -> Result<(usize, usize), IoError> {
+    let (cw, ch) = dec.chunk_dimensions();
+    if cw == 0 || ch == 0 {
+        return Err(IoError::malformed(
+            "tags 322/323/278 (chunk size)",
+            "positive chunk dimensions",
+            format!("{cw} x {ch}"),
+        ));
+    }
     let chunk_cells = u64::from(cw) * u64::from(ch);
-    if chunk_cells.saturating_mul(sample_bytes)
-        > (bytes.len() as u64).saturating_mul(ratio).max(1 << 20)
+    if chunk_cells.saturating_mul(l.sample_bytes) > file_len.saturating_mul(l.ratio).max(1 << 20)
         && chunk_cells > cells as u64
     {
         return Err(IoError::malformed(
@@ -386,293 +390,81 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             format!("{cw} x {ch}"),
         ));
     }
-    let (cw, ch) = (cw as usize, ch as usize);
-    let across = wu.div_ceil(cw);
-    let down = hu.div_ceil(ch);
-    let predictor = dec
-        .find_tag_unsigned::<u16>(Tag::Predictor)
-        .map_err(tiff_err)?
-        .unwrap_or(1);
-    let mut out = vec![f32::NAN; cells];
-    let mut placer = Placer {
-        out: &mut out,
-        width: wu,
-        nodata,
-    };
-    if (predictor == 2 && sample_format == 3) || compression == 5 {
-        // tiff 0.9 refuses the horizontal predictor on floats; libtiff (and so GDAL) applies it
-        // to the raw 32/64-bit words. And tiff 0.9.1's LZW reader panics on some LZW streams
-        // that end without an end code (an `assert_eq!` in `LZWReader::read`, found by the
-        // `geotiff` fuzz target, fuzz/regressions/geotiff/). Decode those chunks here.
-        let layout = ManualLayout {
-            compression,
-            bits,
-            cw,
-            ch,
-            across,
-            down,
-            wu,
-            hu,
-        };
-        manual_chunks(
-            &mut dec,
-            bytes,
-            &layout,
-            (sample_format, predictor),
-            &mut placer,
-        )?;
-    } else {
-        for ty in 0..down {
-            for tx in 0..across {
-                let index = ty * across + tx;
-                let index_u32 = u32::try_from(index).map_err(|_| {
-                    IoError::malformed("chunk count", "fewer than 2^32 chunks", index.to_string())
-                })?;
-                let (x0, y0) = (tx * cw, ty * ch);
-                let dw = cw.min(wu - x0);
-                let dh = ch.min(hu - y0);
-                let chunk = dec.read_chunk(index_u32).map_err(tiff_err)?;
-                placer.place(&chunk, x0, y0, dw, dh)?;
-            }
-        }
-    }
-    let gt = geo
-        .geotransform
-        .unwrap_or_else(|| GeoTransform::unit(options.cell_size_or_default()));
-    let mut raster = Raster::new(wu, hu, out)
-        .and_then(|r| r.with_geotransform(gt))
-        .map_err(IoError::raster)?
-        .with_crs(geo.crs);
-    raster.nodata = nodata;
-    Ok(raster)
+    Ok((cw as usize, ch as usize))
 }
 
-/// Chunk geometry for the manual decoder.
-struct ManualLayout {
-    compression: u16,
-    bits: u16,
-    cw: usize,
-    ch: usize,
-    across: usize,
-    down: usize,
-    wu: usize,
-    hu: usize,
-}
-
-/// Decompresses one chunk into exactly `expected` bytes (or fewer if the data ends early).
-fn decompress(compression: u16, data: &[u8], expected: usize) -> Result<Vec<u8>, IoError> {
-    use std::io::Read as _;
-    let mut out = vec![0u8; expected];
-    let produced = match compression {
-        1 => {
-            let n = data.len().min(expected);
-            out[..n].copy_from_slice(&data[..n]);
-            n
-        }
-        5 => {
-            let mut lzw = weezl::decode::Decoder::with_tiff_size_switch(weezl::BitOrder::Msb, 8);
-            let (mut read, mut written) = (0usize, 0usize);
-            while written < expected {
-                let r = lzw.decode_bytes(&data[read..], &mut out[written..]);
-                read += r.consumed_in;
-                written += r.consumed_out;
-                match r.status {
-                    Ok(weezl::LzwStatus::Ok) if r.consumed_in + r.consumed_out > 0 => {}
-                    Ok(_) => break,
-                    Err(e) => {
-                        return Err(IoError::malformed(
-                            "LZW chunk",
-                            "valid LZW data",
-                            e.to_string(),
-                        ))
-                    }
-                }
-            }
-            written
-        }
-        8 | 32946 => {
-            let mut z = flate2::read::ZlibDecoder::new(data).take(expected as u64);
-            let mut buf = Vec::with_capacity(expected);
-            z.read_to_end(&mut buf).map_err(|e| {
-                IoError::malformed("deflate chunk", "valid zlib data", e.to_string())
-            })?;
-            let n = buf.len();
-            out[..n].copy_from_slice(&buf);
-            n
-        }
-        32773 => {
-            let (mut i, mut o) = (0usize, 0usize);
-            while i < data.len() && o < expected {
-                let n = i8::from_ne_bytes([data[i]]);
-                i += 1;
-                if n >= 0 {
-                    let len = (n as usize + 1).min(expected - o).min(data.len() - i);
-                    out[o..o + len].copy_from_slice(&data[i..i + len]);
-                    i += len;
-                    o += len;
-                } else if n != -128 {
-                    let len = ((1 - i32::from(n)) as usize).min(expected - o);
-                    let Some(&b) = data.get(i) else { break };
-                    out[o..o + len].fill(b);
-                    i += 1;
-                    o += len;
-                }
-            }
-            o
-        }
-        other => {
-            return Err(IoError::unsupported(
-                format!("compression {other}"),
-                "re-encode with DEFLATE or LZW",
-            ))
-        }
-    };
-    if produced < expected {
-        return Err(IoError::truncated(
-            "a chunk, once decompressed,",
-            expected as u64,
-            produced as u64,
-        ));
-    }
-    Ok(out)
-}
-
-fn manual_chunks<R: std::io::Read + std::io::Seek>(
+/// Decodes every chunk into `placer`.
+fn read_chunks<R: std::io::Read + std::io::Seek>(
     dec: &mut Decoder<R>,
-    bytes: &[u8],
-    l: &ManualLayout,
-    format: (u16, u16),
+    l: &Layout,
+    (cw, ch): (usize, usize),
     placer: &mut Placer<'_>,
 ) -> Result<(), IoError> {
-    let tiled = matches!(dec.get_chunk_type(), ChunkType::Tile);
-    let (off_tag, count_tag) = if tiled {
-        (Tag::TileOffsets, Tag::TileByteCounts)
-    } else {
-        (Tag::StripOffsets, Tag::StripByteCounts)
-    };
-    let offsets = dec.get_tag_u64_vec(off_tag).map_err(tiff_err)?;
-    let counts = dec.get_tag_u64_vec(count_tag).map_err(tiff_err)?;
-    let n = l.across * l.down;
-    if offsets.len() < n || counts.len() < n {
-        return Err(IoError::malformed(
-            "tags 273/279 or 324/325 (chunk offsets)",
-            format!("{n} chunk offsets and byte counts"),
-            format!("{} and {}", offsets.len(), counts.len()),
-        ));
-    }
-    let big = bytes.starts_with(b"MM");
-    let word = usize::from(l.bits / 8);
-    for ty in 0..l.down {
-        for tx in 0..l.across {
-            let i = ty * l.across + tx;
-            let (x0, y0) = (tx * l.cw, ty * l.ch);
-            let dw = l.cw.min(l.wu - x0);
-            let dh = l.ch.min(l.hu - y0);
-            // Tiles are stored padded; strips hold just their rows.
-            let (row_len, rows) = if tiled { (l.cw, l.ch) } else { (l.cw, dh) };
-            let expected = row_len * rows * word;
-            let start = usize::try_from(offsets[i]).unwrap_or(usize::MAX);
-            let len = usize::try_from(counts[i]).unwrap_or(usize::MAX);
-            let data = bytes.get(start..start.saturating_add(len)).ok_or_else(|| {
-                IoError::truncated(
-                    format!("chunk {i}"),
-                    offsets[i].saturating_add(counts[i]),
-                    bytes.len() as u64,
-                )
+    let across = l.width.div_ceil(cw);
+    let down = l.height.div_ceil(ch);
+    for ty in 0..down {
+        for tx in 0..across {
+            let index = ty * across + tx;
+            let index_u32 = u32::try_from(index).map_err(|_| {
+                IoError::malformed("chunk count", "fewer than 2^32 chunks", index.to_string())
             })?;
-            let raw = decompress(l.compression, data, expected)?;
-            let result = decode_raw(raw, big, l.bits, format, row_len, (dw, dh))?;
-            placer.place(&result, x0, y0, dw, dh)?;
+            let (x0, y0) = (tx * cw, ty * ch);
+            let dw = cw.min(l.width - x0);
+            let dh = ch.min(l.height - y0);
+            let chunk = dec.read_chunk(index_u32).map_err(tiff_err)?;
+            placer.place(&chunk, x0, y0, dw, dh)?;
         }
     }
     Ok(())
 }
 
-/// Turns the decompressed bytes of one chunk (rows of `row_len` samples of `bits`, in the
-/// file's byte order) into samples, undoing the predictor (`format` = (SampleFormat,
-/// Predictor)), cropped to `dw × dh`.
-#[allow(clippy::cast_possible_wrap)] // signed samples are stored as two's complement
-fn decode_raw(
-    mut raw: Vec<u8>,
-    big: bool,
-    bits: u16,
-    format: (u16, u16),
-    row_len: usize,
-    (dw, dh): (usize, usize),
-) -> Result<DecodingResult, IoError> {
-    let (sample_format, predictor) = format;
-    let word = usize::from(bits / 8);
-    let mut big = big;
-    if predictor == 3 {
-        // Floating-point predictor: per row, bytes differenced, then stored as byte planes
-        // (most significant first).
-        let row_bytes = row_len * word;
-        for row in raw.chunks_exact_mut(row_bytes) {
-            for k in 1..row.len() {
-                row[k] = row[k].wrapping_add(row[k - 1]);
-            }
-            let planes = row.to_vec();
-            for i in 0..row_len {
-                for b in 0..word {
-                    row[i * word + b] = planes[b * row_len + i];
-                }
-            }
-        }
-        big = true;
-    } else if predictor != 1 && predictor != 2 {
-        return Err(IoError::unsupported(
-            format!("predictor {predictor}"),
-            "re-encode with gdal_translate -co PREDICTOR=1 (or 2, 3)",
-        ));
+/// Parses the bytes of a GeoTIFF (the first image).
+///
+/// # Errors
+/// [`IoError::Tiff`] from the decoder (bad structure, unsupported compression),
+/// [`IoError::Unsupported`] for several bands or an unusual sample type,
+/// [`IoError::Malformed`] naming a GeoTIFF tag with a bad value, [`IoError::TooLarge`] if the
+/// image is beyond the cell budget or the file size (at the compression's best ratio),
+/// [`IoError::Raster`] for a rotated or degenerate transform.
+pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
+    let mut limits = Limits::default();
+    limits.ifd_value_size = 16 << 20;
+    let mut dec = Decoder::new(Cursor::new(bytes))
+        .map_err(tiff_err)?
+        .with_limits(limits);
+    let l = layout(&mut dec)?;
+    let file_len = bytes.len() as u64;
+    let cells = check_cells(
+        l.width as u64,
+        l.height as u64,
+        options.max_cells,
+        file_len,
+        l.sample_bytes,
+        l.ratio,
+    )?;
+    let nodata = gdal_nodata(&mut dec)?;
+    let geo = read_geo(&mut dec)?;
+    let chunk = chunk_size(&mut dec, &l, cells, file_len)?;
+    let mut out = vec![f32::NAN; cells];
+    let mut placer = Placer {
+        out: &mut out,
+        width: l.width,
+        nodata,
+    };
+    if l.compression == 5 {
+        crate::tiff_lzw::read_chunks(&mut dec, bytes, &l, chunk, &mut placer)?;
+    } else {
+        read_chunks(&mut dec, &l, chunk, &mut placer)?;
     }
-    let mut v: Vec<u64> = raw
-        .chunks_exact(word)
-        .map(|c| {
-            let fold = |acc: u64, b: &u8| acc << 8 | u64::from(*b);
-            if big {
-                c.iter().fold(0, fold)
-            } else {
-                c.iter().rev().fold(0, fold)
-            }
-        })
-        .collect();
-    if predictor == 2 {
-        let mask = if word == 8 {
-            u64::MAX
-        } else {
-            (1u64 << (8 * word)) - 1
-        };
-        for row in v.chunks_exact_mut(row_len) {
-            for k in 1..row.len() {
-                row[k] = row[k].wrapping_add(row[k - 1]) & mask;
-            }
-        }
-    }
-    let v = crop(&v, row_len, dw, dh);
-    Ok(match (sample_format, bits) {
-        (1, 8) => DecodingResult::U8(v.iter().map(|&x| x as u8).collect()),
-        (2, 8) => DecodingResult::I8(v.iter().map(|&x| x as u8 as i8).collect()),
-        (1, 16) => DecodingResult::U16(v.iter().map(|&x| x as u16).collect()),
-        (2, 16) => DecodingResult::I16(v.iter().map(|&x| x as u16 as i16).collect()),
-        (1, 32) => DecodingResult::U32(v.iter().map(|&x| x as u32).collect()),
-        (2, 32) => DecodingResult::I32(v.iter().map(|&x| x as u32 as i32).collect()),
-        (3, 32) => DecodingResult::F32(v.iter().map(|&x| f32::from_bits(x as u32)).collect()),
-        (3, 64) => DecodingResult::F64(v.into_iter().map(f64::from_bits).collect()),
-        _ => {
-            return Err(IoError::unsupported(
-                format!("sample type (SampleFormat {sample_format}, {bits} bits)"),
-                "convert to Int16, UInt16, Int32 or Float32: gdal_translate -ot Float32",
-            ))
-        }
-    })
-}
-
-/// The top-left `dw × dh` of rows of `row_len`.
-fn crop<T: Copy>(v: &[T], row_len: usize, dw: usize, dh: usize) -> Vec<T> {
-    v.chunks(row_len)
-        .take(dh)
-        .flat_map(|r| r.iter().take(dw).copied())
-        .collect()
+    let gt = geo
+        .geotransform
+        .unwrap_or_else(|| GeoTransform::unit(options.cell_size_or_default()));
+    let mut raster = Raster::new(l.width, l.height, out)
+        .and_then(|r| r.with_geotransform(gt))
+        .map_err(IoError::raster)?
+        .with_crs(geo.crs);
+    raster.nodata = nodata;
+    Ok(raster)
 }
 
 /// Reads a GeoTIFF file.

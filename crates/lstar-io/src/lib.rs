@@ -60,6 +60,7 @@ pub mod movingai;
 pub mod npy;
 pub mod pngheight;
 pub mod render;
+mod tiff_lzw;
 mod util;
 
 use std::path::Path;

@@ -68,7 +68,10 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
     let mut decoder = png::Decoder::new_with_limits(Cursor::new(bytes), limits);
     decoder.set_transformations(Transformations::EXPAND);
     let mut reader = decoder.read_info().map_err(|e| png_err(&e))?;
-    let mut buf = vec![0u8; reader.output_buffer_size()];
+    let size = reader
+        .output_buffer_size()
+        .ok_or_else(|| IoError::unsupported("PNG frame size", "an image that fits in memory"))?;
+    let mut buf = vec![0u8; size];
     let frame = reader.next_frame(&mut buf).map_err(|e| png_err(&e))?;
     let (out_color, out_depth) = reader.output_color_type();
     let channels = match out_color {
@@ -87,8 +90,27 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
         1
     };
     let (wu, hu) = (w as usize, h as usize);
-    let line = frame.line_size;
-    let scale = options.vertical_scale;
+    let data = heights(
+        &buf,
+        (wu, hu),
+        frame.line_size,
+        (channels, sample),
+        options.vertical_scale,
+    )?;
+    Raster::new(wu, hu, data)
+        .and_then(|r| r.with_geotransform(GeoTransform::unit(options.cell_size_or_default())))
+        .map_err(IoError::raster)
+}
+
+/// Heights from decoded rows of `line` bytes holding `(channels, sample bytes)` pixels; a zero
+/// alpha is nodata.
+fn heights(
+    buf: &[u8],
+    (wu, hu): (usize, usize),
+    line: usize,
+    (channels, sample): (usize, usize),
+    scale: f64,
+) -> Result<Vec<f32>, IoError> {
     let mut data = Vec::with_capacity(wu * hu);
     for row in 0..hu {
         let start = row * line;
@@ -124,9 +146,7 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             });
         }
     }
-    Raster::new(wu, hu, data)
-        .and_then(|r| r.with_geotransform(GeoTransform::unit(options.cell_size_or_default())))
-        .map_err(IoError::raster)
+    Ok(data)
 }
 
 use std::io::Cursor;

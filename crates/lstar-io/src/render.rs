@@ -471,7 +471,7 @@ pub fn encode_png(image: &Image) -> Result<Vec<u8>, IoError> {
         let mut enc = png::Encoder::new(&mut out, image.width, image.height);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Default);
+        enc.set_compression(png::Compression::Balanced);
         let mut writer = enc.write_header().map_err(png_err)?;
         writer.write_image_data(&image.rgb).map_err(png_err)?;
     }

@@ -212,6 +212,7 @@ fn committed_fixtures_match_gdal() {
         "tiny.asc",
         "tiny_int16_lzw_tiled.tif",
         "tiny_f32_deflate.tif",
+        "lzw_edge_tile_int32.tif",
     ] {
         compare(&dir.join(name), scratch.path(), true);
     }

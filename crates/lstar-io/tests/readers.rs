@@ -525,3 +525,28 @@ fn geotiff_lying_size_does_not_allocate() {
         "{e}"
     );
 }
+
+/// `lzw_edge_tile_int32.tif` is `lzw_edge_tile_int32.asc` written by GDAL 3.6
+/// (`gdal_translate -ot Int32 -co COMPRESS=LZW -co PREDICTOR=2 -co TILED=YES -co BLOCKXSIZE=32
+/// -co BLOCKYSIZE=16`). The `tiff` crate refuses its edge tile ("no lzw end code found"), which
+/// is why LZW chunks are decoded by lstar-io itself (src/tiff_lzw.rs). When this test fails
+/// because the crate reads every chunk, the shim can go.
+#[test]
+fn tiff_crate_still_refuses_lzw_edge_tile() {
+    let bytes = std::fs::read(fixture("lzw_edge_tile_int32.tif")).unwrap();
+    let mut dec = tiff::decoder::Decoder::new(std::io::Cursor::new(&bytes)).unwrap();
+    let refused: Vec<String> = (0..2)
+        .filter_map(|i| dec.read_chunk(i).err().map(|e| e.to_string()))
+        .collect();
+    assert_eq!(
+        refused.len(),
+        1,
+        "the tiff crate now reads every chunk: {refused:?}"
+    );
+    assert!(refused[0].contains("lzw"), "{refused:?}");
+
+    let ours = read_raster(&fixture("lzw_edge_tile_int32.tif"), &opts()).unwrap();
+    let text = read_raster(&fixture("lzw_edge_tile_int32.asc"), &opts()).unwrap();
+    assert_eq!((ours.width(), ours.height()), (52, 16));
+    assert_eq!(ours.data(), text.data());
+}

@@ -301,7 +301,7 @@ impl<'a> TerrainSpace<'a> {
             let mut ok = h.is_finite() && !options.obstacles.as_ref().is_some_and(|m| m.data()[i]);
             if ok && !rough.is_empty() {
                 let r = f64::from(rough[i]);
-                ok = r.is_finite() && rough_limit.map_or(true, |l| r <= l);
+                ok = r.is_finite() && rough_limit.is_none_or(|l| r <= l);
                 if ok {
                     let m = 1.0 + k * r;
                     m_min = m_min.min(m);

@@ -269,7 +269,7 @@ proptest! {
             space.for_each_successor(node, |next, cost| {
                 let slack = 1e-9 * cost.max(h);
                 if !(cost >= space.dg_min() * (1.0 - 1e-12)
-                    && dg_max.map_or(true, |m| cost <= m * (1.0 + 1e-12))
+                    && dg_max.is_none_or(|m| cost <= m * (1.0 + 1e-12))
                     && h <= cost + space.heuristic(next, goal) + slack
                     && space.move_cost(node, next) == Some(cost))
                 {

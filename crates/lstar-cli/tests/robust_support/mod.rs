@@ -203,7 +203,7 @@ pub fn npy_header(rows: u64, cols: u64) -> Vec<u8> {
     let mut header = dict.into_bytes();
     let total = 10 + header.len() + 1;
     let pad = (64 - total % 64) % 64;
-    header.extend(std::iter::repeat(b' ').take(pad));
+    header.extend(std::iter::repeat_n(b' ', pad));
     header.push(b'\n');
     let mut out = b"\x93NUMPY\x01\x00".to_vec();
     out.extend_from_slice(&u16::try_from(header.len()).unwrap().to_le_bytes());
