@@ -1,0 +1,264 @@
+//! GRASS GIS r.walk parity: `rwalk` with r.walk's default coefficients and a zero friction map
+//! gives r.walk's accumulated cost from one start on the LiDAR DEM of `LSTAR_DATA`, within
+//! 1e-6 relative, with 8 and 16 neighbours.
+//!
+//! Runs GRASS (`grass` on the PATH; `scripts/grass-rwalk-parity.sh` installs it) in a
+//! throw-away location. Skips with a message without `LSTAR_DATA` or GRASS, fails under
+//! `CI=true`.
+//!
+//! The accumulated cost on the lstar side comes from a plain Dijkstra over the DEM from the
+//! start until every cell is settled, charging each move [`Rwalk::cost`] of its planar length
+//! and cell-centre height difference, as r.walk does (r.walk has no corner rule and no slope
+//! limit; with no nodata cell in this DEM every move of the neighbourhood exists).
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use lstar_terrain::functions::Rwalk;
+use lstar_terrain::MoveCost;
+
+fn skip_or_fail(why: &str) {
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "CI=true and {why}"
+    );
+    eprintln!("skipped: {why}");
+}
+
+/// A GRASS ASCII grid (`r.out.ascii`): header `north: … cols:` then rows of values, `*` null.
+struct Grid {
+    north: f64,
+    west: f64,
+    res: f64,
+    cols: usize,
+    rows: usize,
+    v: Vec<f64>,
+}
+
+fn read_grid(path: &Path) -> Grid {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut head = std::collections::HashMap::new();
+    let mut v = Vec::new();
+    for line in text.lines() {
+        if let Some((k, val)) = line.split_once(':') {
+            head.insert(k.trim().to_string(), val.trim().parse::<f64>().unwrap());
+        } else {
+            v.extend(line.split_whitespace().map(|t| {
+                if t == "*" {
+                    f64::NAN
+                } else {
+                    t.parse().unwrap()
+                }
+            }));
+        }
+    }
+    let (north, south, west) = (head["north"], head["south"], head["west"]);
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let (rows, cols) = (head["rows"] as usize, head["cols"] as usize);
+    assert_eq!(v.len(), rows * cols, "{}", path.display());
+    #[allow(clippy::cast_precision_loss)]
+    let res = (north - south) / rows as f64;
+    Grid {
+        north,
+        west,
+        res,
+        cols,
+        rows,
+        v,
+    }
+}
+
+/// Runs one GRASS module in the location.
+fn grass(location: &Path, args: &[&str]) {
+    let out = Command::new("grass")
+        .arg(location.join("PERMANENT"))
+        .arg("--exec")
+        .args(args)
+        .output()
+        .expect("run grass");
+    assert!(
+        out.status.success(),
+        "grass {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// r.walk's accumulated cost (and the DEM as GRASS read it) from the cell (`col`, `row`).
+fn run_rwalk(dir: &Path, dem: &Path, col: usize, row: usize) -> (Grid, Grid, Grid) {
+    let loc = dir.join("loc");
+    let made = Command::new("grass")
+        .arg("-c")
+        .arg(dem)
+        .arg(&loc)
+        .arg("-e")
+        .output()
+        .expect("grass -c");
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let dem_in = format!("input={}", dem.display());
+    grass(&loc, &["r.in.gdal", &dem_in, "output=dem"]);
+    grass(&loc, &["g.region", "raster=dem"]);
+    grass(
+        &loc,
+        &[
+            "r.mapcalc",
+            "expression=friction = if(isnull(dem), null(), double(0))",
+        ],
+    );
+    grass(
+        &loc,
+        &["r.out.ascii", "input=dem", &out(dir, "dem"), "precision=17"],
+    );
+    let g = read_grid(&dir.join("dem.asc"));
+    #[allow(clippy::cast_precision_loss)]
+    let start = format!(
+        "start_coordinates={},{}",
+        g.west + (col as f64 + 0.5) * g.res,
+        g.north - (row as f64 + 0.5) * g.res
+    );
+    let common = ["elevation=dem", "friction=friction", start.as_str()];
+    grass(&loc, &[&["r.walk", "output=walk8"], &common[..]].concat());
+    grass(
+        &loc,
+        &[&["r.walk", "-k", "output=walk16"], &common[..]].concat(),
+    );
+    for name in ["walk8", "walk16"] {
+        let input = format!("input={name}");
+        grass(
+            &loc,
+            &["r.out.ascii", &input, &out(dir, name), "precision=17"],
+        );
+    }
+    (
+        g,
+        read_grid(&dir.join("walk8.asc")),
+        read_grid(&dir.join("walk16.asc")),
+    )
+}
+
+fn out(dir: &Path, name: &str) -> String {
+    format!("output={}", dir.join(format!("{name}.asc")).display())
+}
+
+/// Accumulated cost from `start` to every cell, moves of `dirs`, costs from `f`.
+fn accumulate(dem: &Grid, start: usize, dirs: &[(i64, i64)], f: &impl MoveCost) -> Vec<f64> {
+    let (w, h) = (dem.cols, dem.rows);
+    let mut g = vec![f64::INFINITY; w * h];
+    let mut heap = BinaryHeap::new();
+    g[start] = 0.0;
+    heap.push(Reverse((0f64.to_bits(), start)));
+    while let Some(Reverse((bits, u))) = heap.pop() {
+        let gu = f64::from_bits(bits);
+        if gu > g[u] {
+            continue;
+        }
+        #[allow(clippy::cast_possible_wrap)]
+        let (c, r) = ((u % w) as i64, (u / w) as i64);
+        for &(dc, dr) in dirs {
+            let (tc, tr) = (c + dc, r + dr);
+            #[allow(clippy::cast_possible_wrap)]
+            if tc < 0 || tr < 0 || tc >= w as i64 || tr >= h as i64 {
+                continue;
+            }
+            #[allow(clippy::cast_sign_loss, clippy::cast_possible_truncation)]
+            let v = tr as usize * w + tc as usize;
+            if dem.v[v].is_nan() {
+                continue;
+            }
+            #[allow(clippy::cast_precision_loss)]
+            let ds = dem.res * ((dc * dc + dr * dr) as f64).sqrt();
+            // Costs are positive, so the bit patterns order like the values.
+            let gv = gu + f.cost(ds, dem.v[v] - dem.v[u]);
+            if gv < g[v] {
+                g[v] = gv;
+                heap.push(Reverse((gv.to_bits(), v)));
+            }
+        }
+    }
+    g
+}
+
+const DIRS16: [(i64, i64); 16] = [
+    (1, 0),
+    (0, 1),
+    (-1, 0),
+    (0, -1),
+    (1, 1),
+    (-1, 1),
+    (-1, -1),
+    (1, -1),
+    (2, 1),
+    (1, 2),
+    (-1, 2),
+    (-2, 1),
+    (-2, -1),
+    (-1, -2),
+    (1, -2),
+    (2, -1),
+];
+
+/// The largest relative difference between two accumulated-cost grids (both finite or both
+/// null per cell; the start, 0 in both, is skipped).
+fn max_rel_diff(ours: &[f64], theirs: &[f64]) -> f64 {
+    ours.iter()
+        .zip(theirs)
+        .map(|(&a, &b)| {
+            if !a.is_finite() || b.is_nan() {
+                assert!(
+                    !a.is_finite() && b.is_nan(),
+                    "reachability differs: {a} vs {b}"
+                );
+                0.0
+            } else if a == 0.0 && b == 0.0 {
+                0.0
+            } else {
+                (a - b).abs() / a.abs().max(b.abs())
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn rwalk_matches_grass_r_walk() {
+    let Ok(data) = std::env::var("LSTAR_DATA") else {
+        return skip_or_fail("LSTAR_DATA is not set");
+    };
+    let dem = PathBuf::from(data).join("dem/lidar_dem_1m.tif");
+    if !dem.exists() {
+        return skip_or_fail(&format!("{} is missing", dem.display()));
+    }
+    if Command::new("grass").arg("--version").output().is_err() {
+        return skip_or_fail("GRASS GIS (`grass`) is not installed");
+    }
+    let dir = std::env::temp_dir().join(format!("lstar-rwalk-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (col, row) = (137, 251);
+    let (g, walk8, walk16) = run_rwalk(&dir, &dem, col, row);
+    let start = row * g.cols + col;
+    let f = Rwalk::default();
+    for (n, theirs) in [(8, &walk8), (16, &walk16)] {
+        let ours = accumulate(&g, start, &DIRS16[..n], &f);
+        let diff = max_rel_diff(&ours, &theirs.v);
+        let peak = ours
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        eprintln!("{n} neighbours: max relative difference {diff:.3e}, peak cost {peak:.3} s");
+        assert!(diff <= 1e-6, "{n} neighbours: {diff:e}");
+    }
+    // The comparison can tell functions apart: r.walk with another climb coefficient differs.
+    let other = Rwalk { b: 6.5, ..f };
+    let diff = max_rel_diff(&accumulate(&g, start, &DIRS16[..8], &other), &walk8.v);
+    assert!(
+        diff > 1e-3,
+        "b = 6.5 should not match r.walk's b = 6: {diff:e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
