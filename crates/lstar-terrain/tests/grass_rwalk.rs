@@ -6,18 +6,20 @@
 //! throw-away location. Skips with a message without `LSTAR_DATA` or GRASS, fails under
 //! `CI=true`.
 //!
-//! The accumulated cost on the lstar side comes from a plain Dijkstra over the DEM from the
-//! start until every cell is settled, charging each move [`Rwalk::cost`] of its planar length
-//! and cell-centre height difference, as r.walk does (r.walk has no corner rule and no slope
-//! limit; with no nodata cell in this DEM every move of the neighbourhood exists).
+//! The accumulated cost on the lstar side comes from a plain Dijkstra from the start until every
+//! cell is settled, over the successors and costs of a `TerrainSpace<Rwalk>` (no slope limit:
+//! r.walk has none; no corner rule matters, as this DEM has no nodata cell).
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use std::borrow::Cow;
+
+use lstar_core::{NodeId, Space};
 use lstar_terrain::functions::Rwalk;
-use lstar_terrain::MoveCost;
+use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainOptions, TerrainSpace};
 
 fn skip_or_fail(why: &str) {
     assert!(
@@ -145,62 +147,49 @@ fn out(dir: &Path, name: &str) -> String {
     format!("output={}", dir.join(format!("{name}.asc")).display())
 }
 
-/// Accumulated cost from `start` to every cell, moves of `dirs`, costs from `f`.
-fn accumulate(dem: &Grid, start: usize, dirs: &[(i64, i64)], f: &impl MoveCost) -> Vec<f64> {
-    let (w, h) = (dem.cols, dem.rows);
-    let mut g = vec![f64::INFINITY; w * h];
+/// The DEM as GRASS read it, as an lstar raster.
+fn raster(g: &Grid) -> Raster<f32> {
+    #[allow(clippy::cast_possible_truncation)] // FCELL values, printed exactly
+    let z = g.v.iter().map(|&v| v as f32).collect();
+    let t = GeoTransform {
+        origin_x: g.west,
+        origin_y: g.north,
+        pixel_x: g.res,
+        pixel_y: -g.res,
+    };
+    Raster::new(g.cols, g.rows, z)
+        .unwrap()
+        .with_geotransform(t)
+        .unwrap()
+}
+
+/// Accumulated cost from `start` to every node of `space`: Dijkstra until the queue is empty.
+fn accumulate(space: &impl Space, start: NodeId) -> Vec<f64> {
+    let mut g = vec![f64::INFINITY; space.len()];
     let mut heap = BinaryHeap::new();
-    g[start] = 0.0;
+    g[start as usize] = 0.0;
     heap.push(Reverse((0f64.to_bits(), start)));
     while let Some(Reverse((bits, u))) = heap.pop() {
         let gu = f64::from_bits(bits);
-        if gu > g[u] {
+        if gu > g[u as usize] {
             continue;
         }
-        #[allow(clippy::cast_possible_wrap)]
-        let (c, r) = ((u % w) as i64, (u / w) as i64);
-        for &(dc, dr) in dirs {
-            let (tc, tr) = (c + dc, r + dr);
-            #[allow(clippy::cast_possible_wrap)]
-            if tc < 0 || tr < 0 || tc >= w as i64 || tr >= h as i64 {
-                continue;
-            }
-            #[allow(clippy::cast_sign_loss, clippy::cast_possible_truncation)]
-            let v = tr as usize * w + tc as usize;
-            if dem.v[v].is_nan() {
-                continue;
-            }
-            #[allow(clippy::cast_precision_loss)]
-            let ds = dem.res * ((dc * dc + dr * dr) as f64).sqrt();
+        space.for_each_successor(u, |v, c| {
             // Costs are positive, so the bit patterns order like the values.
-            let gv = gu + f.cost(ds, dem.v[v] - dem.v[u]);
-            if gv < g[v] {
-                g[v] = gv;
+            let gv = gu + c;
+            if gv < g[v as usize] {
+                g[v as usize] = gv;
                 heap.push(Reverse((gv.to_bits(), v)));
             }
-        }
+        });
     }
     g
 }
 
-const DIRS16: [(i64, i64); 16] = [
-    (1, 0),
-    (0, 1),
-    (-1, 0),
-    (0, -1),
-    (1, 1),
-    (-1, 1),
-    (-1, -1),
-    (1, -1),
-    (2, 1),
-    (1, 2),
-    (-1, 2),
-    (-2, 1),
-    (-2, -1),
-    (-1, -2),
-    (1, -2),
-    (2, -1),
-];
+fn rwalk_space(dem: &Raster<f32>, n: Neighbourhood, f: Rwalk) -> TerrainSpace<'_, Rwalk> {
+    let model = CostModel::slope_rule().without_slope_limit();
+    TerrainSpace::with_cost(Cow::Borrowed(dem), n, model, f, &TerrainOptions::default()).unwrap()
+}
 
 /// The largest relative difference between two accumulated-cost grids (both finite or both
 /// null per cell; the start, 0 in both, is skipped).
@@ -240,22 +229,29 @@ fn rwalk_matches_grass_r_walk() {
     std::fs::create_dir_all(&dir).unwrap();
     let (col, row) = (137, 251);
     let (g, walk8, walk16) = run_rwalk(&dir, &dem, col, row);
-    let start = row * g.cols + col;
+    let dem = raster(&g);
     let f = Rwalk::default();
-    for (n, theirs) in [(8, &walk8), (16, &walk16)] {
-        let ours = accumulate(&g, start, &DIRS16[..n], &f);
+    for (n, theirs) in [
+        (Neighbourhood::Eight, &walk8),
+        (Neighbourhood::Sixteen, &walk16),
+    ] {
+        let space = rwalk_space(&dem, n, f);
+        let ours = accumulate(&space, space.node(col, row).unwrap());
         let diff = max_rel_diff(&ours, &theirs.v);
         let peak = ours
             .iter()
             .copied()
             .filter(|v| v.is_finite())
             .fold(0.0, f64::max);
-        eprintln!("{n} neighbours: max relative difference {diff:.3e}, peak cost {peak:.3} s");
-        assert!(diff <= 1e-6, "{n} neighbours: {diff:e}");
+        eprintln!(
+            "{} neighbours: max relative difference {diff:.3e}, peak cost {peak:.3} s",
+            n.len()
+        );
+        assert!(diff <= 1e-6, "{} neighbours: {diff:e}", n.len());
     }
     // The comparison can tell functions apart: r.walk with another climb coefficient differs.
-    let other = Rwalk { b: 6.5, ..f };
-    let diff = max_rel_diff(&accumulate(&g, start, &DIRS16[..8], &other), &walk8.v);
+    let space = rwalk_space(&dem, Neighbourhood::Eight, Rwalk { b: 6.5, ..f });
+    let diff = max_rel_diff(&accumulate(&space, space.node(col, row).unwrap()), &walk8.v);
     assert!(
         diff > 1e-3,
         "b = 6.5 should not match r.walk's b = 6: {diff:e}"
