@@ -840,3 +840,110 @@ fn tobler_bound_is_the_peak_speed_clamped_to_the_limit() {
         1e-15
     ));
 }
+
+// ---------------------------------------------------------------------------------------------
+// The same on `TerrainSpace<C>`: its moves, heuristic and bounds with every function.
+
+struct OnTerrain {
+    dem: lstar_terrain::Raster<f32>,
+    n: lstar_terrain::Neighbourhood,
+    model: lstar_terrain::CostModel,
+    pairs: Vec<(usize, usize)>,
+}
+
+impl CostVisitor<Result<(), String>> for &OnTerrain {
+    fn visit<C: MoveCost + 'static>(self, f: C) -> Result<(), String> {
+        let space = lstar_terrain::TerrainSpace::with_cost(
+            std::borrow::Cow::Borrowed(&self.dem),
+            self.n,
+            self.model.clone(),
+            f,
+            &lstar_terrain::TerrainOptions::default(),
+        )
+        .map_err(|e| e.to_string())?;
+        let len = space.len();
+        let (dg_min, dg_max) = (space.dg_min(), space.dg_max().unwrap_or(f64::INFINITY));
+        let goal = (self.pairs[0].1 % len) as NodeId;
+        let h = space.heuristic_to(goal);
+        for u in 0..len as NodeId {
+            let mut bad = None;
+            space.for_each_successor(u, |v, c| {
+                if c < dg_min * (1.0 - 1e-12) || c > dg_max * (1.0 + 1e-12) {
+                    bad = Some(format!("edge {c} outside [{dg_min}, {dg_max}]"));
+                }
+                if h(u) > c + h(v) + 1e-9 * c {
+                    bad = Some(format!("h({u}) {} > c {c} + h({v}) {}", h(u), h(v)));
+                }
+            });
+            if let Some(e) = bad {
+                return Err(e);
+            }
+        }
+        for &(s, g) in &self.pairs {
+            let (s, g) = ((s % len) as NodeId, (g % len) as NodeId);
+            if !space.is_free_node(s) || !space.is_free_node(g) {
+                continue;
+            }
+            let d = Dijkstra
+                .search(&space, s, g)
+                .map_err(|e| e.to_string())?
+                .cost();
+            let a = AStar::default()
+                .search(&space, s, g)
+                .map_err(|e| e.to_string())?
+                .cost();
+            let l = LStar::default()
+                .search(&space, s, g)
+                .map_err(|e| e.to_string())?
+                .cost();
+            let same = |x: Option<f64>| match (x, d) {
+                (Some(x), Some(d)) => close(x, d, 1e-9),
+                (None, None) => true,
+                _ => false,
+            };
+            if !same(a) || !same(l) {
+                return Err(format!("{s} → {g}: Dijkstra {d:?}, A* {a:?}, L* {l:?}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(120))]
+
+    #[test]
+    fn terrain_space_searches_agree(
+        f in function_strategy(),
+        (w, h) in (2usize..14, 2usize..14),
+        seed in any::<u64>(),
+        amplitude in 0.0f64..20.0,
+        holes in 0.0f64..0.2,
+        cell in 0.5f64..30.0,
+        n in prop_oneof![Just(4usize), Just(8usize), Just(16usize)],
+        (up, down) in (0.05f64..2.0, 0.05f64..2.0),
+        pairs in prop::collection::vec((0usize..200, 0usize..200), 1..4),
+    ) {
+        let mut s = seed | 1;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        #[allow(clippy::cast_possible_truncation)]
+        let z = (0..w * h)
+            .map(|_| if next() < holes { f32::NAN } else { (amplitude * next()) as f32 })
+            .collect();
+        let dem = lstar_terrain::Raster::new(w, h, z)
+            .unwrap()
+            .with_geotransform(lstar_terrain::GeoTransform::unit(cell))
+            .unwrap();
+        let model = lstar_terrain::CostModel::slope_rule().with_slope_limit(up, down).unwrap();
+        let n = lstar_terrain::Neighbourhood::from_count(n).unwrap();
+        let case = OnTerrain { dem, n, model, pairs };
+        if let Err(e) = f.with_cost(&case) {
+            return Err(TestCaseError::fail(format!("{f}: {e}")));
+        }
+    }
+}

@@ -59,6 +59,7 @@ pub use rwalk::Rwalk;
 pub use table::{SlopeColumn, Table, ValueColumn};
 pub use tobler::Tobler;
 
+use crate::cost::SlopeCost;
 use crate::move_cost::{CostUnit, MoveCost};
 
 /// One entry of the registry, for listings.
@@ -78,6 +79,13 @@ pub struct CostInfo {
 
 /// The named functions, in the order `lstar costs` lists them.
 pub const FUNCTIONS: &[CostInfo] = &[
+    CostInfo {
+        name: "slope",
+        unit: "cost",
+        params: "up_weight=1,down_weight=0",
+        summary: "the default: ds + up_weight·climb + down_weight·descent",
+        source: "the founding L* paper's slope-limited model",
+    },
     CostInfo {
         name: "tobler",
         unit: "s",
@@ -168,6 +176,8 @@ pub const FUNCTIONS: &[CostInfo] = &[
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum CostFunction {
+    /// `slope[:up_weight=…,down_weight=…]`: the default, [`SlopeCost`].
+    Slope(SlopeCost),
     /// `tobler`.
     Tobler(Tobler),
     /// `tobler-offpath`.
@@ -266,6 +276,26 @@ fn rwalk_from(text: Option<&str>) -> Result<Rwalk, CostFnError> {
     Ok(r)
 }
 
+fn slope_from(text: Option<&str>) -> Result<SlopeCost, CostFnError> {
+    let mut f = SlopeCost::default();
+    for (key, v) in params("slope", text, &["up_weight", "down_weight"])? {
+        if v < 0.0 {
+            return Err(CostFnError::BadParameter {
+                function: "slope",
+                key: key.to_string(),
+                value: v.to_string(),
+                expected: "a weight >= 0",
+            });
+        }
+        if key == "up_weight" {
+            f.up_weight = v;
+        } else {
+            f.down_weight = v;
+        }
+    }
+    Ok(f)
+}
+
 fn vehicle_from(text: Option<&str>) -> Result<HerzogVehicle, CostFnError> {
     let mut s_crit = 12.0;
     for (_, v) in params("herzog-vehicle", text, &["s_crit"])? {
@@ -295,6 +325,7 @@ impl CostFunction {
         let name = name.to_ascii_lowercase();
         let plain = |f: &'static str, v: Self| params(f, rest, &[]).map(|_| v);
         match name.as_str() {
+            "slope" => Ok(Self::Slope(slope_from(rest)?)),
             "tobler" => plain("tobler", Self::Tobler(Tobler::on_path())),
             "tobler-offpath" => plain("tobler-offpath", Self::ToblerOffpath(Tobler::off_path())),
             "marquez-perez" => plain("marquez-perez", Self::MarquezPerez(MarquezPerez)),
@@ -335,6 +366,7 @@ impl CostFunction {
     #[must_use]
     pub fn name(&self) -> &'static str {
         match self {
+            Self::Slope(_) => "slope",
             Self::Tobler(_) => "tobler",
             Self::ToblerOffpath(_) => "tobler-offpath",
             Self::MarquezPerez(_) => "marquez-perez",
@@ -365,6 +397,7 @@ impl CostFunction {
     /// Calls `visitor` with the concrete function (one `match`, then monomorphised code).
     pub fn with_cost<R>(&self, visitor: impl CostVisitor<R>) -> R {
         match self.clone() {
+            Self::Slope(f) => visitor.visit(f),
             Self::Tobler(f) | Self::ToblerOffpath(f) => visitor.visit(f),
             Self::MarquezPerez(f) => visitor.visit(f),
             Self::NaismithLangmuir(f) => visitor.visit(f),
@@ -411,9 +444,21 @@ impl fmt::Display for CostFunction {
                 "rwalk:a={},b={},c={},d={},slope_factor={}",
                 r.a, r.b, r.c, r.d, r.slope_factor
             ),
+            Self::Slope(s) if *s != SlopeCost::default() => write!(
+                f,
+                "slope:up_weight={},down_weight={}",
+                s.up_weight, s.down_weight
+            ),
             Self::HerzogVehicle(v) => write!(f, "herzog-vehicle:s_crit={}", v.s_crit()),
             Self::Table(t) => write!(f, "table:{}", t.source().display()),
             other => f.write_str(other.name()),
         }
+    }
+}
+
+impl Default for CostFunction {
+    /// `slope`: the founding paper's model with its default weights.
+    fn default() -> Self {
+        Self::Slope(SlopeCost::default())
     }
 }
