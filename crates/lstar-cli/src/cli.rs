@@ -40,6 +40,8 @@ pub enum Command {
     /// Describe a map: size, CRS, elevation range, and what the slope rule forbids.
     #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Info(InfoArgs),
+    /// List the cost functions --cost takes, with their units and sources.
+    Costs(CostsArgs),
 }
 
 /// The search algorithm.
@@ -272,6 +274,9 @@ pub struct InfoArgs {
     /// The terrain and cost model the forbidden shares are computed under.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The cost function (a table's cut slopes forbid moves too).
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -284,4 +289,12 @@ fn parse_connectivity(text: &str) -> Result<u8, String> {
         "16" => Ok(16),
         _ => Err(format!("expected 4, 8 or 16, got {text:?}")),
     }
+}
+
+/// `lstar costs`.
+#[derive(Debug, Args)]
+pub struct CostsArgs {
+    /// Print the list as JSON.
+    #[arg(long)]
+    pub json: bool,
 }

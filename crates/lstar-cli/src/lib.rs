@@ -15,6 +15,7 @@
 pub mod cli;
 pub mod commands;
 pub mod config;
+pub mod cost_args;
 pub mod exit;
 pub mod generate;
 pub mod interrupt;
@@ -32,6 +33,7 @@ pub fn run(cli: &Cli) -> Exit {
         Command::Scen(args) => commands::scen::run(args, cli),
         Command::Bench(args) => commands::bench::run(args, cli),
         Command::Info(args) => commands::info::run(args, cli),
+        Command::Costs(args) => commands::costs::run(args),
     };
     match result {
         Ok(exit) => exit,

@@ -1,16 +1,19 @@
 //! `lstar info`: what a map is, and what the slope rule forbids on it.
 
+use std::borrow::Cow;
+
 use anyhow::Result;
-use lstar_terrain::{Raster, TerrainInfo, TerrainSpace};
+use lstar_terrain::functions::CostVisitor;
+use lstar_terrain::{MoveCost, Raster, TerrainInfo, TerrainSpace};
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, InfoArgs};
-use crate::commands::plan::{load, space_of};
+use crate::commands::plan::load;
 use crate::config::ModelConfig;
 use crate::exit::Exit;
 
 /// The facts `info` reports, as JSON.
-pub fn describe(raster: &Raster<f32>, space: &TerrainSpace<'_>) -> Value {
+pub fn describe<C: MoveCost>(raster: &Raster<f32>, space: &TerrainSpace<'_, C>) -> Value {
     let (mut min, mut max, mut nodata) = (f64::INFINITY, f64::NEG_INFINITY, 0u64);
     for &v in raster.data() {
         if v.is_finite() {
@@ -53,6 +56,7 @@ pub fn describe(raster: &Raster<f32>, space: &TerrainSpace<'_>) -> Value {
         "forbidden_move_share": info.forbidden_share(),
         "stranded_cells": stranded,
         "stranded_cell_share": stranded_share,
+        "cost_unit": space.cost_function().unit().symbol(),
         "bytes_per_cell_search_state": lstar_core::Scratch::bytes_per_node(&lstar_core::Algorithm::LStar(lstar_core::LStar::default())),
     })
 }
@@ -64,8 +68,12 @@ pub fn describe(raster: &Raster<f32>, space: &TerrainSpace<'_>) -> Value {
 pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
     let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
     let raster = load(&args.map, &model, cli.quiet)?;
-    let space = space_of(&raster, &model)?;
-    let value = describe(&raster, &space);
+    let cost = args.cost.resolve(&model.model)?;
+    let mut value = cost.with_cost(Describe {
+        raster: &raster,
+        model: &model,
+    })?;
+    value["cost_function"] = json!(cost.to_string());
     if args.json {
         println!("{value}");
     } else {
@@ -89,6 +97,11 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
         println!("  elevation   {} .. {}", v["min"], v["max"]);
         println!("  nodata      {} cells", v["nodata_cells"]);
         println!(
+            "  cost        {} ({})",
+            v["cost_function"].as_str().unwrap_or(""),
+            v["cost_unit"].as_str().unwrap_or("")
+        );
+        println!(
             "  slope rule  forbids {:.2} % of {} candidate moves; {:.2} % of cells are obstacles, {:.2} % are stranded (no allowed move out)",
             100.0 * info_f(v, "forbidden_move_share"),
             v["candidate_moves"],
@@ -101,4 +114,23 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
 
 fn info_f(v: &Value, key: &str) -> f64 {
     v[key].as_f64().unwrap_or(0.0)
+}
+
+/// Builds the space with the chosen cost function and describes it.
+struct Describe<'a> {
+    raster: &'a Raster<f32>,
+    model: &'a ModelConfig,
+}
+
+impl CostVisitor<Result<Value>> for Describe<'_> {
+    fn visit<C: MoveCost + 'static>(self, cost: C) -> Result<Value> {
+        let space = TerrainSpace::with_cost(
+            Cow::Borrowed(self.raster),
+            self.model.neighbourhood,
+            self.model.model.clone(),
+            cost,
+            &self.model.options,
+        )?;
+        Ok(describe(self.raster, &space))
+    }
 }

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod costs;
 pub mod demo;
 pub mod info;
 pub mod plan;

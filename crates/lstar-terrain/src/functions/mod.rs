@@ -119,7 +119,7 @@ pub const FUNCTIONS: &[CostInfo] = &[
         unit: "s",
         params: "a=0.72,b=6.0,c=1.9998,d=-1.9998,slope_factor=-0.2125",
         summary: "GRASS r.walk: a·ΔS + b·Δh up, c·Δh moderate down, d·Δh steep down",
-        source: "GRASS GIS r.walk (Aitken 1977, Langmuir 1984)",
+        source: "GRASS GIS r.walk; Aitken 1977, Langmuir 1984",
     },
     CostInfo {
         name: "irmischer-clarke",

@@ -1,0 +1,41 @@
+//! `lstar costs`: the cost functions `--cost` takes, with their units and sources.
+
+use anyhow::Result;
+use lstar_terrain::functions::FUNCTIONS;
+use serde_json::json;
+
+use crate::cli::CostsArgs;
+use crate::exit::Exit;
+
+/// Runs `lstar costs`.
+///
+/// # Errors
+/// None in practice (printing only); the signature matches the other commands.
+pub fn run(args: &CostsArgs) -> Result<Exit> {
+    if args.json {
+        let list: Vec<_> = FUNCTIONS
+            .iter()
+            .map(|f| {
+                json!({
+                    "name": f.name,
+                    "unit": f.unit,
+                    "params": f.params,
+                    "summary": f.summary,
+                    "source": f.source,
+                })
+            })
+            .collect();
+        println!("{}", json!(list));
+        return Ok(Exit::Ok);
+    }
+    let width = FUNCTIONS.iter().map(|f| f.name.len()).max().unwrap_or(0) + 2;
+    println!("{:width$}{:11}{}", "name", "unit", "what (source)");
+    for f in FUNCTIONS {
+        println!("{:width$}{:11}{} ({})", f.name, f.unit, f.summary, f.source);
+        if !f.params.is_empty() {
+            println!("{:width$}{:11}parameters: {}", "", "", f.params);
+        }
+    }
+    println!("\nUse: --cost NAME[:k=v,...], e.g. --cost rwalk:b=7 or --cost table:vf.csv");
+    Ok(Exit::Ok)
+}
