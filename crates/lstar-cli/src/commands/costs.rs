@@ -29,7 +29,7 @@ pub fn run(args: &CostsArgs) -> Result<Exit> {
         return Ok(Exit::Ok);
     }
     let width = FUNCTIONS.iter().map(|f| f.name.len()).max().unwrap_or(0) + 2;
-    println!("{:width$}{:11}{}", "name", "unit", "what (source)");
+    println!("{:width$}{:11}what (source)", "name", "unit");
     for f in FUNCTIONS {
         println!("{:width$}{:11}{} ({})", f.name, f.unit, f.summary, f.source);
         if !f.params.is_empty() {
