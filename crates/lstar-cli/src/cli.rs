@@ -277,6 +277,9 @@ pub struct InfoArgs {
     /// The cost function (a table's cut slopes forbid moves too).
     #[command(flatten)]
     pub cost: crate::cost_args::CostArgs,
+    /// Barriers.
+    #[command(flatten)]
+    pub barriers: crate::barrier_args::BarrierArgs,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

@@ -12,6 +12,7 @@
     clippy::doc_markdown
 )]
 
+pub mod barrier_args;
 pub mod cli;
 pub mod commands;
 pub mod config;

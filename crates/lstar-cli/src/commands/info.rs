@@ -69,11 +69,26 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
     let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
     let raster = load(&args.map, &model, cli.quiet)?;
     let cost = args.cost.resolve(&model.model)?;
+    let free_model = model.clone();
+    let mut model = model;
+    let barrier_cells = args
+        .barriers
+        .apply(&raster, &model.read, &mut model.options)?;
     let mut value = cost.with_cost(Describe {
         raster: &raster,
         model: &model,
     })?;
     value["cost_function"] = json!(cost.to_string());
+    value["barrier_cells"] = json!(barrier_cells);
+    if args.barriers.barrier_mask.is_some() {
+        // The moves the barriers remove: candidates without them minus candidates with them.
+        let free = cost.with_cost(Describe {
+            raster: &raster,
+            model: &free_model,
+        })?;
+        let count = |v: &Value| v["candidate_moves"].as_u64().unwrap_or(0);
+        value["barrier_moves_removed"] = json!(count(&free).saturating_sub(count(&value)));
+    }
     if args.json {
         println!("{value}");
     } else {
@@ -96,6 +111,12 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
         println!("  crs         {}", raster.crs.label());
         println!("  elevation   {} .. {}", v["min"], v["max"]);
         println!("  nodata      {} cells", v["nodata_cells"]);
+        if args.barriers.barrier_mask.is_some() {
+            println!(
+                "  barriers    {} cells blocked, {} moves removed",
+                v["barrier_cells"], v["barrier_moves_removed"]
+            );
+        }
         println!(
             "  cost        {} ({})",
             v["cost_function"].as_str().unwrap_or(""),
