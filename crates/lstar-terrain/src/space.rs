@@ -585,6 +585,31 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         self.moves.get(node as usize).copied().unwrap_or(0)
     }
 
+    /// Whether some accepted move enters `node` (false for an id beyond the raster).
+    ///
+    /// O(neighbours): each neighbour's mask is tested for the move towards `node`.
+    #[must_use]
+    pub fn has_moves_in(&self, node: NodeId) -> bool {
+        if node as usize >= self.moves.len() {
+            return false;
+        }
+        let (c, r) = self.cell(node);
+        self.neighbourhood
+            .offsets()
+            .iter()
+            .enumerate()
+            .any(|(d, &(dc, dr))| {
+                let (Some(fc), Some(fr)) = (
+                    c.checked_add_signed(-dc as isize),
+                    r.checked_add_signed(-dr as isize),
+                ) else {
+                    return false;
+                };
+                self.node(fc, fr)
+                    .is_some_and(|from| self.move_mask(from) >> d & 1 == 1)
+            })
+    }
+
     pub(crate) fn counts(&self) -> MoveCounts {
         self.counts
     }
