@@ -62,7 +62,4 @@ fn describe(err: &anyhow::Error) -> String {
     out
 }
 
-/// The README's code examples, compiled and run as doctests so they stay true.
-#[doc = include_str!("../../../README.md")]
-#[cfg(doctest)]
-pub struct ReadmeDoctests;
+// The README's code examples are doctests of the `lstar` crate.

@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// Why a raster, a cost model or a terrain space could not be built. Each variant names the field.
 #[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
 pub enum TerrainError {
     /// A raster needs at least one row and one column.
     #[error("raster is empty ({width} x {height} cells)")]
