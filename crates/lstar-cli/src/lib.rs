@@ -3,6 +3,7 @@
 //! The `lstar` command: `demo`, `plan`, `scen`, `bench` and `info`. Flags are parsed in
 //! [`cli`], validated into the plain configs of [`config`], and each subcommand lives in
 //! [`commands`]. Exit codes are in [`exit::Exit`].
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]
 // Doc comments double as `--help` text, where backticks would show.

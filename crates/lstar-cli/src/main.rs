@@ -1,4 +1,5 @@
 //! The `lstar` binary. See `lstar --help`.
+#![forbid(unsafe_code)]
 
 use std::process::ExitCode;
 

@@ -410,12 +410,17 @@ fn scen_points_outside_the_map() {
         "b.map.scen",
         "version 1\n0\tb.map\t4\t4\t2\t0\t3\t3\t4.2\n",
     );
+    // A problem on a blocked cell is reported and counted invalid, not fatal (tests/scen.rs).
     let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &["line 2", "start (2, 0) is a blocked cell of", "b.map"],
-    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for fragment in [
+        "line 2",
+        "start (2, 0) is a blocked cell of",
+        "b.map",
+        "invalid",
+    ] {
+        assert!(r.stderr.contains(fragment), "{fragment}: {}", r.stderr);
+    }
     // A field that is not a number.
     let scen = write(
         dir.path(),

@@ -67,7 +67,7 @@ pub enum IoError {
     /// The file is larger than any file of its format within the cell budget can be, so it was
     /// refused before being read (this also bounds what a device or pipe can make a reader
     /// load). Raise [`crate::ReadOptions::max_cells`] if the file is genuine.
-    #[error("{}: {bytes} bytes is more than a {format} file within the cell budget of {max_cells} cells can take (at most {limit} bytes): raise the cell budget (--max-cells) if the file is genuine", path.display())]
+    #[error("{}: {bytes} bytes is more than a {format} file within the cell budget of {max_cells} cells can take (at most {limit} bytes): raise the cell budget if the file is genuine", path.display())]
     FileTooLarge {
         /// The file.
         path: PathBuf,

@@ -34,6 +34,7 @@
 //! assert!(raster.get(2, 0).unwrap().is_nan()); // '@' is blocked
 //! assert_eq!(raster.get(0, 1), Some(&0.0)); // 'G' is passable
 //! ```
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]
 #![allow(

@@ -206,6 +206,13 @@ impl<C: MoveCost> Builder<C> {
         self
     }
 
+    /// See [`Config::metrics`].
+    #[must_use]
+    pub fn metrics(mut self, metrics: bool) -> Self {
+        self.config = self.config.metrics(metrics);
+        self
+    }
+
     /// A planner that owns `raster`.
     ///
     /// # Errors

@@ -4,8 +4,9 @@
 //! matplotlib's sample data), shipped in the repository as `assets/jacksboro_fault_dem.asc`.
 
 use anyhow::{Context, Result};
+use lstar::Planner;
 use lstar_io::ReadOptions;
-use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
+use lstar_terrain::{CostModel, Raster};
 
 use crate::cli::{Cli, DemoArgs};
 use crate::commands::plan::{plan, print_summary, Outputs};
@@ -41,12 +42,17 @@ pub fn run(args: &DemoArgs, _cli: &Cli) -> Result<Exit> {
     let model = CostModel::slope_rule()
         .with_slope_limit(limit, limit)
         .context("--max-slope")?;
-    let space = TerrainSpace::new(&raster, Neighbourhood::Eight, model)?;
     let search = SearchConfig::from_args(&args.search, Some(interrupt::flag()))?;
-    let paper_space = TerrainSpace::new(&raster, Neighbourhood::Eight, CostModel::slope_rule())?;
+    let planner = |model: CostModel| {
+        Planner::builder()
+            .model(model)
+            .algorithm(search.algorithm)
+            .limits(search.limits.clone())
+            .build_ref(&raster)
+    };
+    let limited = planner(model)?;
     let paper = plan(
-        &paper_space,
-        &search,
+        &planner(CostModel::slope_rule())?,
         DEMO_FROM,
         DEMO_TO,
         &Outputs::default(),
@@ -58,9 +64,9 @@ pub fn run(args: &DemoArgs, _cli: &Cli) -> Result<Exit> {
         png: Some(args.out.join("lstar-demo.png")),
         ..Outputs::default()
     };
-    let report = plan(&space, &search, DEMO_FROM, DEMO_TO, &outputs)?;
+    let report = plan(&limited, DEMO_FROM, DEMO_TO, &outputs)?;
     if args.json {
-        let mut value = report.to_json(&space);
+        let mut value = report.to_json(limited.space());
         value["max_slope_limit"] = serde_json::json!(limit);
         value["cost_at_0_85"] = serde_json::json!(paper.metrics.as_ref().map(|m| m.cost));
         println!("{value}");

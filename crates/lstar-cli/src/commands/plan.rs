@@ -4,9 +4,10 @@ use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
+use lstar::{CellProblem, Endpoint, Error as PlanError, Planner};
 use lstar_core::{Limit, NodeId, Outcome, Scratch, Space, Stats};
-use lstar_io::{PathExport, PathProperties, RenderInput, RenderOptions, StepRecord};
+use lstar_io::{IoError, PathExport, PathProperties, RenderInput, RenderOptions, StepRecord};
 use lstar_terrain::{reachable, PathMetrics, Raster, TerrainSpace};
 use serde_json::{json, Value};
 
@@ -53,6 +54,9 @@ pub struct PlanReport {
     pub from: (usize, usize),
     /// Goal cell.
     pub to: (usize, usize),
+    /// Why no search was needed to know there is no path (a start or goal without an allowed
+    /// move), if so.
+    pub no_move: Option<String>,
 }
 
 impl PlanReport {
@@ -128,67 +132,54 @@ pub fn stats_json(s: &Stats) -> Value {
     })
 }
 
-/// Checks that a cell is inside the raster and free; `what` is "start" or "goal".
+/// Plans from `from` to `to` with `planner` and writes the requested outputs. A start or goal
+/// without an allowed move is a "no path" answer, found without a search.
 ///
 /// # Errors
-/// A message saying which cell, and whether it is outside or an obstacle.
-pub fn check_cell(space: &TerrainSpace<'_>, what: &str, cell: (usize, usize)) -> Result<NodeId> {
-    let Some(node) = space.node(cell.0, cell.1) else {
-        bail!(
-            "{what} cell ({}, {}) is outside the {} x {} raster (columns 0..{}, rows 0..{})",
-            cell.0,
-            cell.1,
-            space.width(),
-            space.height(),
-            space.width(),
-            space.height()
-        );
-    };
-    if !space.is_free(cell.0, cell.1) {
-        bail!(
-            "{what} cell ({}, {}) is an obstacle (nodata, blocked or masked); choose a free cell",
-            cell.0,
-            cell.1
-        );
-    }
-    Ok(node)
-}
-
-/// Plans from `from` to `to` on `space` and writes the requested outputs.
-///
-/// # Errors
-/// Bad start or goal, or an output that cannot be written.
+/// Bad start or goal, a search that cannot start, or an output that cannot be written.
 pub fn plan(
-    space: &TerrainSpace<'_>,
-    search: &SearchConfig,
+    planner: &Planner<'_>,
     from: (usize, usize),
     to: (usize, usize),
     outputs: &Outputs,
 ) -> Result<PlanReport> {
-    let start = check_cell(space, "start", from)?;
-    let goal = check_cell(space, "goal", to)?;
+    let space = planner.space();
     let mut scratch = Scratch::new();
-    let algorithm = search.algorithm;
     let t = Instant::now();
-    let result = algorithm.search_with(space, start, goal, &mut scratch, &search.limits)?;
+    let result = planner.plan(from, to, &mut scratch);
     let search_ms = t.elapsed().as_secs_f64() * 1e3;
+    let (plan, no_move) = match result {
+        Ok(plan) => (plan, None),
+        Err(
+            err @ PlanError::Cell {
+                problem: CellProblem::NoMove,
+                ..
+            },
+        ) => (
+            lstar::Plan {
+                outcome: Outcome::Unreachable,
+                metrics: None,
+                stats: Stats::default(),
+            },
+            Some(err.to_string()),
+        ),
+        Err(err) => return Err(err.into()),
+    };
+    let start = planner.node(Endpoint::Start, from)?;
     let expanded: Option<Vec<bool>> = outputs.wants_render().then(|| {
         (0..space.len())
             .map(|i| scratch.expanded(u32::try_from(i).unwrap_or(u32::MAX)))
             .collect()
     });
-    let metrics = match &result.outcome {
-        Outcome::Found(path) => Some(PathMetrics::compute(space, &path.nodes)?),
-        _ => None,
-    };
     let report = PlanReport {
-        outcome: result.outcome,
-        stats: result.stats,
-        metrics,
+        outcome: plan.outcome,
+        stats: plan.stats,
+        metrics: plan.metrics,
         search_ms,
-        algorithm: algorithm.name(),
+        algorithm: planner.algorithm().name(),
         from,
         to,
+        no_move,
     };
     if report.exit() == Exit::Interrupted || interrupt::interrupted() {
         // No partial output after Ctrl-C.
@@ -305,7 +296,28 @@ pub fn load(path: &Path, model: &ModelConfig, quiet: bool) -> Result<Raster<f32>
     let spinner = progress::spinner(&format!("loading {}", path.display()), quiet);
     let raster = lstar_io::read_raster(path, &model.read);
     spinner.finish_and_clear();
-    Ok(raster?)
+    raster.map_err(|e| match e {
+        IoError::FileTooLarge { .. } => anyhow!("{e} (the cell budget is --max-cells)"),
+        e => e.into(),
+    })
+}
+
+/// The planner of a raster under the model and search flags.
+///
+/// # Errors
+/// Invalid model parameters for this raster.
+pub fn planner_of<'r>(
+    raster: &'r Raster<f32>,
+    model: &ModelConfig,
+    search: &SearchConfig,
+) -> Result<Planner<'r>> {
+    Ok(Planner::builder()
+        .neighbourhood(model.neighbourhood)
+        .model(model.model.clone())
+        .options(model.options.clone())
+        .algorithm(search.algorithm)
+        .limits(search.limits.clone())
+        .build_ref(raster)?)
 }
 
 /// Builds the search space of a raster.
@@ -356,7 +368,11 @@ pub fn print_summary(report: &PlanReport, label: &str) {
             );
         }
         (Outcome::Unreachable, _) => println!(
-            "{label}: no path: the goal cannot be reached from the start under this cost model"
+            "{label}: no path: {}",
+            report
+                .no_move
+                .as_deref()
+                .unwrap_or("the goal cannot be reached from the start under this cost model")
         ),
         (Outcome::LimitReached(Limit::Expansions), _) => {
             println!("{label}: no path: stopped at --max-expansions");
@@ -392,21 +408,21 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
         (None, Some(text)) => cell_of_xy(&raster, "--to-xy", text)?,
         (None, None) => bail!("give the goal with --to C,R or --to-xy X,Y"),
     };
-    let space = space_of(&raster, &model)?;
+    let planner = planner_of(&raster, &model, &search)?;
     let outputs = Outputs {
         geojson: args.geojson.clone(),
         csv: args.csv.clone(),
         png: args.png.clone(),
         svg: args.svg.clone(),
     };
-    let report = plan(&space, &search, from, to, &outputs)
-        .with_context(|| args.map.display().to_string())?;
+    let report =
+        plan(&planner, from, to, &outputs).with_context(|| args.map.display().to_string())?;
     if report.exit() == Exit::Interrupted {
         eprintln!("lstar: interrupted");
         return Ok(Exit::Interrupted);
     }
     if args.json {
-        println!("{}", report.to_json(&space));
+        println!("{}", report.to_json(planner.space()));
     } else {
         print_summary(&report, &args.map.display().to_string());
     }

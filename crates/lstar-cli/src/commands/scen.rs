@@ -4,15 +4,17 @@
 //! benchmark's own rules. A length matches when `|cost − optimum|` is within the printed precision
 //! of the optimum (half a unit of its last printed decimal) plus `--tolerance`. An optimum of 0
 //! between distinct cells (173 problems of the `dao` set) marks a problem with no path: it matches
-//! when the search finds none.
+//! when the search finds none. A problem whose start or goal is a blocked cell (the old
+//! `wc3maps512` files hold such lines) is reported on stderr, counted `invalid` and skipped.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
+use lstar::{CellProblem, Error as PlanError, Planner};
 use lstar_core::{Algorithm, Limits, Scratch};
-use lstar_io::{find_scen_map, MovingAiMap, Scenario};
-use lstar_terrain::{CostModel, Neighbourhood, TerrainSpace};
+use lstar_io::{find_scen_map, MovingAiMap, ScenEntry, Scenario};
+use lstar_terrain::{CostModel, Neighbourhood};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 
@@ -32,8 +34,12 @@ pub struct MapResult {
     pub queries: usize,
     /// Problems whose cost differs from the optimum beyond the tolerance.
     pub mismatches: usize,
+    /// Problems not run because their start or goal is a blocked cell.
+    pub invalid: usize,
     /// Largest |cost − optimum|.
     pub max_abs_error: f64,
+    /// Whether the file's version line says `1.0`, the benchmark's older revision.
+    pub old_version: bool,
     /// Microseconds per query, in file order.
     pub times_us: Vec<f64>,
     /// Expansions over all queries.
@@ -52,7 +58,8 @@ pub fn printed_precision(x: f64) -> f64 {
 /// Runs one scenario file with one algorithm.
 ///
 /// # Errors
-/// A missing or broken map, or a problem that lies outside the map or on a blocked cell.
+/// A missing or broken map, or a problem that lies outside the map. A problem on a blocked cell
+/// is no error: it is reported on stderr and counted in [`MapResult::invalid`].
 pub fn run_file(
     scen: &Path,
     maps: Option<&Path>,
@@ -63,19 +70,25 @@ pub fn run_file(
     let scenario = Scenario::read(scen)?;
     let map_path = find_scen_map(scen, maps)?;
     let map = MovingAiMap::read(&map_path, max_cells)?;
-    let raster = map.to_raster()?;
-    let space = TerrainSpace::new(&raster, Neighbourhood::Eight, CostModel::distance())?;
+    let planner = Planner::builder()
+        .neighbourhood(Neighbourhood::Eight)
+        .model(CostModel::distance())
+        .algorithm(*algo)
+        .limits(Limits {
+            max_expansions: None,
+            cancel: Some(interrupt::flag()),
+        })
+        .metrics(false)
+        .build(map.to_raster()?)?;
     let mut scratch = Scratch::new();
-    let limits = Limits {
-        max_expansions: None,
-        cancel: Some(interrupt::flag()),
-    };
     let mut result = MapResult {
         scen: scen.to_path_buf(),
         map: map_path.clone(),
         queries: 0,
         mismatches: 0,
+        invalid: 0,
         max_abs_error: 0.0,
+        old_version: scenario.version.as_deref() == Some("1.0"),
         times_us: Vec::with_capacity(scenario.entries.len()),
         expansions: 0,
         first_mismatch: None,
@@ -85,59 +98,84 @@ pub fn run_file(
             break;
         }
         let line = i + 2; // the version line comes first
-        let node = |what: &str, (x, y): (usize, usize)| -> Result<u32> {
-            let node = space.node(x, y).with_context(|| {
-                format!(
-                    "{}: line {line}: {what} ({x}, {y}) is outside the {} x {} map {}",
-                    scen.display(),
-                    map.width,
-                    map.height,
-                    map_path.display()
-                )
-            })?;
-            if !space.is_free(x, y) {
-                bail!(
-                    "{}: line {line}: {what} ({x}, {y}) is a blocked cell of {}",
+        let t = Instant::now();
+        let cost = match planner.plan(entry.start, entry.goal, &mut scratch) {
+            Ok(plan) => {
+                result.expansions += plan.stats.expansions;
+                plan.cost()
+            }
+            // No move leaves the start or enters the goal: no path, found without a search.
+            Err(PlanError::Cell {
+                problem: CellProblem::NoMove,
+                ..
+            }) => None,
+            Err(PlanError::Cell {
+                endpoint,
+                col,
+                row,
+                problem: CellProblem::Obstacle,
+            }) => {
+                eprintln!(
+                    "lstar: {}: line {line}: {endpoint} ({col}, {row}) is a blocked cell of {}; \
+                     problem skipped, counted invalid",
                     scen.display(),
                     map_path.display()
                 );
+                result.invalid += 1;
+                continue;
             }
-            Ok(node)
+            Err(PlanError::Cell {
+                endpoint, col, row, ..
+            }) => bail!(
+                "{}: line {line}: {endpoint} ({col}, {row}) is outside the {} x {} map {}",
+                scen.display(),
+                map.width,
+                map.height,
+                map_path.display()
+            ),
+            Err(err) => return Err(err.into()),
         };
-        let (start, goal) = (node("start", entry.start)?, node("goal", entry.goal)?);
-        let t = Instant::now();
-        let found = algo.search_with(&space, start, goal, &mut scratch, &limits)?;
         result.times_us.push(t.elapsed().as_secs_f64() * 1e6);
         result.queries += 1;
-        result.expansions += found.stats.expansions;
-        let expects_no_path = entry.optimal_length <= 0.0 && entry.start != entry.goal;
-        let cost = found.cost();
-        let matches = match (cost, expects_no_path) {
-            (None, true) => true,
-            (Some(cost), false) => {
-                let error = (cost - entry.optimal_length).abs();
-                result.max_abs_error = result.max_abs_error.max(error);
-                error <= printed_precision(entry.optimal_length) + tolerance
-            }
-            _ => false,
-        };
-        let cost = cost.unwrap_or(f64::INFINITY);
-        if !matches {
-            result.mismatches += 1;
-            if result.first_mismatch.is_none() {
-                result.first_mismatch = Some(format!(
-                    "line {line}: ({}, {}) -> ({}, {}): {} gives {cost}, optimum {}",
-                    entry.start.0,
-                    entry.start.1,
-                    entry.goal.0,
-                    entry.goal.1,
-                    algo.name(),
-                    entry.optimal_length
-                ));
-            }
-        }
+        check_cost(&mut result, entry, cost, tolerance, line, algo);
     }
     Ok(result)
+}
+
+/// Compares one problem's cost with its optimum and records a mismatch.
+fn check_cost(
+    result: &mut MapResult,
+    entry: &ScenEntry,
+    cost: Option<f64>,
+    tolerance: f64,
+    line: usize,
+    algo: &Algorithm,
+) {
+    let expects_no_path = entry.optimal_length <= 0.0 && entry.start != entry.goal;
+    let matches = match (cost, expects_no_path) {
+        (None, true) => true,
+        (Some(cost), false) => {
+            let error = (cost - entry.optimal_length).abs();
+            result.max_abs_error = result.max_abs_error.max(error);
+            error <= printed_precision(entry.optimal_length) + tolerance
+        }
+        _ => false,
+    };
+    let cost = cost.unwrap_or(f64::INFINITY);
+    if !matches {
+        result.mismatches += 1;
+        if result.first_mismatch.is_none() {
+            result.first_mismatch = Some(format!(
+                "line {line}: ({}, {}) -> ({}, {}): {} gives {cost}, optimum {}",
+                entry.start.0,
+                entry.start.1,
+                entry.goal.0,
+                entry.goal.1,
+                algo.name(),
+                entry.optimal_length
+            ));
+        }
+    }
 }
 
 /// Totals over several maps.
@@ -147,6 +185,8 @@ pub struct Summary {
     pub queries: usize,
     /// Mismatches.
     pub mismatches: usize,
+    /// Problems on a blocked cell, not run.
+    pub invalid: usize,
     /// Largest |cost − optimum|.
     pub max_abs_error: f64,
     /// Mean µs per query.
@@ -164,6 +204,7 @@ fn summarize<'a>(results: impl IntoIterator<Item = &'a MapResult>) -> Summary {
     for r in results {
         s.queries += r.queries;
         s.mismatches += r.mismatches;
+        s.invalid += r.invalid;
         s.max_abs_error = s.max_abs_error.max(r.max_abs_error);
         times.extend_from_slice(&r.times_us);
         expansions += r.expansions;
@@ -194,11 +235,27 @@ fn summary_json(s: &Summary) -> Value {
     json!({
         "queries": s.queries,
         "mismatches": s.mismatches,
+        "invalid": s.invalid,
         "max_abs_error": s.max_abs_error,
         "mean_us": s.mean_us,
         "median_us": s.median_us,
         "expansions_per_s": s.expansions_per_s,
     })
+}
+
+/// Says once that `version 1.0` files come from the benchmark's older revision.
+fn note_old_versions(results: &[MapResult]) {
+    let old: Vec<&MapResult> = results.iter().filter(|r| r.old_version).collect();
+    if let Some(first) = old.first() {
+        eprintln!(
+            "lstar: note: {} of {} scenario files (first: {}) say `version 1.0`: the older \
+             revision of the benchmark, whose optimal lengths followed older corner rules; they \
+             are checked here with no corner cutting, so some lengths may differ",
+            old.len(),
+            results.len(),
+            first.scen.display()
+        );
+    }
 }
 
 /// Every `.scen` file named, directories searched recursively, sorted.
@@ -284,6 +341,9 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
         let results: Vec<MapResult> = results.into_iter().collect::<Result<_>>()?;
         by_algorithm.push((*algo, results));
     }
+    if let Some((_, results)) = by_algorithm.first() {
+        note_old_versions(results);
+    }
     let tolerance_note = format!(
         "|cost - optimum| <= printed precision of the optimum + {}",
         args.tolerance
@@ -306,16 +366,16 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
                     .file_name()
                     .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
                 println!(
-                    "  {name:<32} {:>6} queries {:>4} mismatches  max err {:.2e}  mean {:>9.1} µs  median {:>9.1} µs  {:>7.1} M exp/s",
-                    s.queries, s.mismatches, s.max_abs_error, s.mean_us, s.median_us, s.expansions_per_s / 1e6
+                    "  {name:<32} {:>6} queries {:>4} mismatches {:>4} invalid  max err {:.2e}  mean {:>9.1} µs  median {:>9.1} µs  {:>7.1} M exp/s",
+                    s.queries, s.mismatches, s.invalid, s.max_abs_error, s.mean_us, s.median_us, s.expansions_per_s / 1e6
                 );
                 if let Some(m) = &r.first_mismatch {
                     println!("    first mismatch: {m}");
                 }
             }
             println!(
-                "  total: {} queries, {} mismatches, max abs error {:.2e}, mean {:.1} µs, median {:.1} µs, {:.1} M expansions/s",
-                total.queries, total.mismatches, total.max_abs_error, total.mean_us, total.median_us, total.expansions_per_s / 1e6
+                "  total: {} queries, {} mismatches, {} invalid, max abs error {:.2e}, mean {:.1} µs, median {:.1} µs, {:.1} M expansions/s",
+                total.queries, total.mismatches, total.invalid, total.max_abs_error, total.mean_us, total.median_us, total.expansions_per_s / 1e6
             );
         }
         let per_map: Vec<Value> = results
