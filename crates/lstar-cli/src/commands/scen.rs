@@ -250,7 +250,8 @@ fn note_old_versions(results: &[MapResult]) {
         eprintln!(
             "lstar: note: {} of {} scenario files (first: {}) say `version 1.0`: the older \
              revision of the benchmark, whose optimal lengths followed older corner rules; they \
-             are checked here with no corner cutting, so some lengths may differ",
+             are checked here with no corner cutting, so a mismatch in them may come from the \
+             rules rather than the search",
             old.len(),
             results.len(),
             first.scen.display()
