@@ -4,22 +4,7 @@
 //! (a time, an energy or an abstract cost, see [`CostUnit`]). The terrain space applies the
 //! slope limit, obstacles and per-cell terms (roughness, friction) around it, and takes the
 //! heuristic and the bounds the searches need from the function itself, so that L\* stays exact
-//! with any function.
-//!
-//! # The contract
-//! For every move the slope limit allows (`−max_down·ds ≤ dh ≤ max_up·ds`) and
-//! [`allows`](MoveCost::allows) accepts:
-//! 1. `cost(ds, dh)` is finite and `> 0`;
-//! 2. it is **positively homogeneous**: `cost(λ·ds, λ·dh) = λ·cost(ds, dh)` for `λ > 0` (a time
-//!    `ds / speed(dh/ds)`, an energy per metre times `ds`, and every linear model are);
-//! 3. `lower_bound(ds, dh, limit) ≤ cost(ds, dh)`, and `lower_bound` is non-decreasing in its
-//!    planar argument and subadditive (`lb(p₁ + p₂, z₁ + z₂) ≤ lb(p₁, z₁) + lb(p₂, z₂)`), which
-//!    makes the heuristic `lower_bound(planar distance to the goal, height to the goal)`
-//!    consistent;
-//! 4. `min_cost_per_metre(limit) ≤ cost(1, s)` for every allowed slope `s`;
-//! 5. `max_cost(ds, climb, descent) ≥ cost(ds, dh)` for every `dh` in `[−descent, climb]`.
-//!
-//! The property tests of each function check 3–5 on random moves.
+//! with any function. The contract is on [`MoveCost`].
 
 use core::fmt;
 
@@ -58,12 +43,58 @@ impl fmt::Display for CostUnit {
     }
 }
 
-/// A move cost function (see the [module docs](self) for the contract).
+/// A move cost function.
+///
+/// # The contract
+/// For every move the slope limit allows (`−max_down·ds ≤ dh ≤ max_up·ds`) and
+/// [`allows`](MoveCost::allows) accepts:
+/// 1. `cost(ds, dh)` is finite and `> 0`;
+/// 2. it is **positively homogeneous**: `cost(λ·ds, λ·dh) = λ·cost(ds, dh)` for `λ > 0` (a time
+///    `ds / speed(dh/ds)`, an energy per metre times `ds`, and every linear model are);
+/// 3. `lower_bound(ds, dh, limit) ≤ cost(ds, dh)`, and `lower_bound` is non-decreasing in its
+///    planar argument and subadditive (`lb(p₁ + p₂, z₁ + z₂) ≤ lb(p₁, z₁) + lb(p₂, z₂)`), which
+///    makes the heuristic `lower_bound(planar distance to the goal, height to the goal)`
+///    consistent;
+/// 4. `min_cost_per_metre(limit) ≤ cost(1, s)` for every allowed slope `s`;
+/// 5. `max_cost(ds, climb, descent) ≥ cost(ds, dh)` for every `dh` in `[−descent, climb]`.
+///
+/// The property tests of each function check 3–5 on random moves.
 ///
 /// `ds` is the planar length of the move in metres (or the raster's units), `dh` its height
 /// change after the vertical scale, positive uphill. The search calls
 /// [`cost`](MoveCost::cost) in its hot loop, monomorphised: implementations should be
 /// `#[inline]` and free of allocation.
+///
+/// # Example
+/// A function is one `impl`; [`TerrainSpace::with_cost`](crate::TerrainSpace::with_cost) runs
+/// the searches on it.
+/// ```
+/// use std::borrow::Cow;
+/// use lstar_terrain::{
+///     CostModel, CostUnit, MoveCost, Neighbourhood, Raster, SlopeLimit, TerrainOptions,
+///     TerrainSpace,
+/// };
+///
+/// /// Two seconds per metre, plus six per metre climbed.
+/// #[derive(Clone, Debug)]
+/// struct Climb;
+///
+/// impl MoveCost for Climb {
+///     fn cost(&self, ds: f64, dh: f64) -> f64 { 2.0 * ds + 6.0 * dh.max(0.0) }
+///     fn unit(&self) -> CostUnit { CostUnit::Seconds }
+///     fn min_cost_per_metre(&self, _limit: SlopeLimit) -> f64 { 2.0 }
+///     fn max_cost(&self, ds: f64, climb: f64, _descent: f64) -> f64 { 2.0 * ds + 6.0 * climb }
+/// }
+///
+/// let dem = Raster::new(3, 1, vec![0.0f32, 0.5, 0.25]).unwrap();
+/// let model = CostModel::slope_rule(); // the slope limit, units and vertical scale
+/// let options = TerrainOptions::default();
+/// let space =
+///     TerrainSpace::with_cost(Cow::Borrowed(&dem), Neighbourhood::Four, model, Climb, &options)
+///         .unwrap();
+/// assert_eq!(space.move_cost(0, 1), Some(2.0 + 3.0));
+/// assert_eq!(space.move_cost(1, 2), Some(2.0)); // descending costs its length only
+/// ```
 pub trait MoveCost: Clone + fmt::Debug + Send + Sync {
     /// The cost of an allowed move.
     fn cost(&self, ds: f64, dh: f64) -> f64;
