@@ -115,8 +115,10 @@ fn check<C: MoveCost>(space: &TerrainSpace<'_, C>, start: NodeId, goal: NodeId) 
         assert!((metrics.cost - lc).abs() <= 1e-9 * lc.max(1.0));
     }
     let h = space.heuristic_to(goal);
+    let mut entered = vec![false; space.len()];
     for u in 0..space.len() as NodeId {
         space.for_each_successor(u, |v, c| {
+            entered[v as usize] = true;
             assert!(c >= space.dg_min() * (1.0 - 1e-12), "{c} below dg_min");
             assert!(
                 c <= space.dg_max().unwrap() * (1.0 + 1e-12),
@@ -125,6 +127,10 @@ fn check<C: MoveCost>(space: &TerrainSpace<'_, C>, start: NodeId, goal: NodeId) 
             assert!(h(u) <= c + h(v) + 1e-9, "h({u}) > c({u},{v}) + h({v})");
         });
     }
+    for (v, &e) in entered.iter().enumerate() {
+        assert_eq!(space.has_moves_in(v as NodeId), e, "moves into {v}");
+    }
+    assert!(!space.has_moves_in(space.len() as NodeId));
 }
 
 proptest! {
