@@ -40,7 +40,8 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use lstar_cli::generate::{fractal, FractalSpec, SplitMix64};
+use lstar_cli::generate::{fractal, FractalSpec};
+use lstar_core::rng::SplitMix64;
 use lstar_core::{AStar, Algorithm, Dijkstra, LStar, Limits, NodeId, Scratch, Space};
 use lstar_io::movingai::{find_scen_map, MovingAiMap, Scenario};
 use lstar_io::{read_raster, ReadOptions};

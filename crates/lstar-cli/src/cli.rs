@@ -132,12 +132,9 @@ pub struct SearchArgs {
     /// L* heuristic weight w in [0, 1).
     #[arg(long, value_name = "W")]
     pub w: Option<f64>,
-    /// L* bucket width; must not exceed (1 - w)·dg_min unless --approximate.
+    /// L* bucket width; must not exceed (1 - w)·dg_min, the bound that keeps L* exact.
     #[arg(long, value_name = "DF")]
     pub df: Option<f64>,
-    /// Allow a bucket width wider than the exact bound (cost error below df).
-    #[arg(long)]
-    pub approximate: bool,
     /// Stop after this many expansions (exit 1).
     #[arg(long, value_name = "N")]
     pub max_expansions: Option<u64>,

@@ -115,13 +115,13 @@ impl SearchConfig {
     /// Validates the search flags.
     ///
     /// # Errors
-    /// A message naming the flag: `--w` outside [0, 1), `--df` not > 0, `--approximate` without
-    /// `--df`, L* parameters given to another algorithm.
+    /// A message naming the flag: `--w` outside [0, 1), `--df` not > 0 or above the exact
+    /// bound, L* parameters given to another algorithm.
     pub fn from_args(
         args: &SearchArgs,
         cancel: Option<Arc<std::sync::atomic::AtomicBool>>,
     ) -> Result<Self> {
-        let algorithm = algorithm(args.algorithm, args.w, args.df, args.approximate)?;
+        let algorithm = algorithm(args.algorithm, args.w, args.df)?;
         Ok(Self {
             algorithm,
             limits: Limits {
@@ -140,21 +140,16 @@ pub fn algorithm(
     arg: AlgorithmArg,
     w: Option<f64>,
     df: Option<f64>,
-    approximate: bool,
 ) -> Result<Algorithm> {
-    if arg != AlgorithmArg::Lstar && (w.is_some() || df.is_some() || approximate) {
-        bail!("--w, --df and --approximate apply to --algorithm lstar only");
+    if arg != AlgorithmArg::Lstar && (w.is_some() || df.is_some()) {
+        bail!("--w and --df apply to --algorithm lstar only");
     }
     Ok(match arg {
         AlgorithmArg::Lstar => {
             let lstar = LStar::new(w.unwrap_or(LStar::DEFAULT_W))
                 .with_context(|| format!("--w {}", w.unwrap_or(LStar::DEFAULT_W)))?;
-            let width = match (df, approximate) {
-                (None, false) => BucketWidth::Safe,
-                (None, true) => bail!("--approximate needs --df, the bucket width to use"),
-                (Some(df), false) => BucketWidth::Exact(df),
-                (Some(df), true) => BucketWidth::Approximate(df),
-            };
+            // No approximate width: it was not faster than the exact one (BENCHMARKS.md).
+            let width = df.map_or(BucketWidth::Safe, BucketWidth::Exact);
             Algorithm::LStar(lstar.with_bucket_width(width).context("--df")?)
         }
         AlgorithmArg::Astar => Algorithm::AStar(AStar::default()),

@@ -5,40 +5,8 @@
 //! cells become lakes (nodata, hence obstacles), and the cell size is chosen so that the slope
 //! limit forbids a chosen share of the orthogonal moves.
 
+use lstar_core::rng::SplitMix64;
 use lstar_terrain::{GeoTransform, Raster};
-
-/// A small, fast, seedable generator (SplitMix64): reproducible across platforms.
-#[derive(Clone, Debug)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// A generator from a seed.
-    #[must_use]
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// A uniform float in `[0, 1)`.
-    pub fn next_f64(&mut self) -> f64 {
-        #[allow(clippy::cast_precision_loss)]
-        let x = (self.next_u64() >> 11) as f64;
-        x * (1.0 / 9_007_199_254_740_992.0) // 2^-53
-    }
-
-    /// A uniform integer in `0..n` (n > 0).
-    pub fn below(&mut self, n: u64) -> u64 {
-        self.next_u64() % n
-    }
-}
 
 /// Parameters of a generated DEM.
 #[derive(Clone, Copy, Debug)]

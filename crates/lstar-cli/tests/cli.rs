@@ -180,7 +180,7 @@ fn plan_rejects_bad_parameters_naming_the_flag() {
         (&["--uphill-weight", "-1"][..], "--uphill-weight"),
         (&["--max-slope", "NaN"][..], "--max-slope"),
         (&["--df", "-0.5"][..], "--df"),
-        (&["--approximate"][..], "--approximate needs --df"),
+        (&["--approximate"][..], "unexpected argument '--approximate'"),
         (&["--algorithm", "astar", "--w", "0.5"][..], "lstar only"),
     ] {
         lstar()

@@ -624,10 +624,10 @@ fn parameters_out_of_range() {
             &["--df", "bucket width df = 0 is not a finite number > 0"],
         ),
         (&["--df", "inf"], &["--df", "not a finite number > 0"]),
-        (&["--approximate"], &["--approximate needs --df"]),
+        (&["--approximate"], &["unexpected argument '--approximate'"]),
         (
             &["--algorithm", "astar", "--w", "0.5"],
-            &["--w, --df and --approximate apply to --algorithm lstar only"],
+            &["--w and --df apply to --algorithm lstar only"],
         ),
         (
             &["--uphill-weight", "-1"],

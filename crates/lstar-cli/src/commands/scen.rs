@@ -246,7 +246,7 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
     let algorithms: Vec<Algorithm> = if args.all_algorithms {
         Algorithm::all().to_vec()
     } else {
-        vec![algorithm(args.algorithm, None, None, false)?]
+        vec![algorithm(args.algorithm, None, None)?]
     };
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
         bail!(

@@ -184,17 +184,10 @@ pub fn peak_rss(args: &[&str]) -> (i32, u64) {
     }
 }
 
-/// A deterministic byte stream (xorshift64*).
+/// A deterministic byte stream (the top byte of each `SplitMix64` draw).
 pub fn pseudo_random(seed: u64, n: usize) -> Vec<u8> {
-    let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    (0..n)
-        .map(|_| {
-            x ^= x >> 12;
-            x ^= x << 25;
-            x ^= x >> 27;
-            (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 56) as u8
-        })
-        .collect()
+    let mut rng = lstar_core::rng::SplitMix64::new(seed);
+    (0..n).map(|_| rng.next_u64().to_be_bytes()[0]).collect()
 }
 
 /// A little-endian `<f4` C-order `.npy` header for `rows × cols`, padded to 64 bytes.
