@@ -55,9 +55,19 @@ fn after_key<'a>(header: &'a str, key: &str) -> Option<&'a str> {
 /// # Errors
 /// [`IoError::Malformed`] naming the header field (magic, version, `descr`, `shape`, …),
 /// [`IoError::Unsupported`] for Fortran order, a dtype outside the list above, or a shape that is
-/// not 2-D, [`IoError::Truncated`] if the data is short, [`IoError::TooLarge`] beyond the budget.
+/// not 2-D, [`IoError::Truncated`] if the data is short, [`IoError::TooLarge`] beyond the budget,
+/// [`IoError::Malformed`] for a vertical scale that is zero or not finite (it would turn every
+/// cell into nodata or a flat plane).
 #[allow(clippy::too_many_lines)]
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
+    let scale = options.vertical_scale;
+    if !(scale.is_finite() && scale != 0.0) {
+        return Err(IoError::malformed(
+            "option vertical_scale",
+            "a finite number other than 0",
+            scale.to_string(),
+        ));
+    }
     if bytes.get(..6) != Some(b"\x93NUMPY".as_slice()) {
         return Err(IoError::malformed(
             "magic (bytes 0-5)",
@@ -190,7 +200,6 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
         size as u64,
         1,
     )?;
-    let scale = options.vertical_scale;
     let unscaled = scale == 1.0;
     #[allow(clippy::cast_possible_truncation)]
     let convert = |v: f64| -> f32 {
@@ -286,4 +295,44 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let bytes = read_file_within(path, options.max_cells, 8, ".npy")?;
     parse(&bytes, options).map_err(|e| e.with_path(path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse;
+    use crate::ReadOptions;
+
+    /// A 1 × 2 `<f4` array holding 1.0 and 2.0.
+    fn tiny() -> Vec<u8> {
+        let mut header = b"{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), }".to_vec();
+        while (10 + header.len() + 1) % 64 != 0 {
+            header.push(b' ');
+        }
+        header.push(b'\n');
+        let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+        bytes.extend(u16::try_from(header.len()).unwrap().to_le_bytes());
+        bytes.extend(header);
+        for v in [1.0f32, 2.0] {
+            bytes.extend(v.to_le_bytes());
+        }
+        bytes
+    }
+
+    #[test]
+    fn a_zero_or_non_finite_vertical_scale_is_refused() {
+        for scale in [0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let options = ReadOptions {
+                vertical_scale: scale,
+                ..ReadOptions::default()
+            };
+            let err = parse(&tiny(), &options).unwrap_err().to_string();
+            assert!(err.contains("vertical_scale"), "{scale}: {err}");
+        }
+        let options = ReadOptions {
+            vertical_scale: -2.0,
+            ..ReadOptions::default()
+        };
+        let raster = parse(&tiny(), &options).unwrap();
+        assert_eq!(raster.data(), &[-2.0, -4.0]);
+    }
 }
