@@ -22,7 +22,8 @@
 //! size of the input **before** allocating.
 //!
 //! **Writers** take plain data ([`PathExport`]) so they do not depend on a cost model: GeoJSON
-//! and CSV paths (with readers back), and PNG/SVG pictures ([`render`]).
+//! and CSV paths (with readers back), and PNG/SVG pictures ([`render`]). Rasters aligned with a
+//! DEM (cost surfaces, backlinks, allocations) go to GeoTIFF with [`write_geotiff`].
 //!
 //! # Example
 //! ```
@@ -55,6 +56,7 @@ pub mod asc;
 mod error;
 pub mod export;
 pub mod geotiff;
+pub mod geotiff_write;
 pub mod hgt;
 pub mod movingai;
 pub mod npy;
@@ -70,6 +72,7 @@ pub use export::{
     read_csv_path, read_geojson_path, write_csv_path, write_geojson_path, PathExport,
     PathProperties, StepRecord,
 };
+pub use geotiff_write::{write_geotiff, GeoKeys, GeoTiffOptions};
 pub use lstar_terrain::{Crs, GeoTransform, Raster};
 pub use movingai::{find_scen_map, MovingAiMap, ScenEntry, Scenario};
 pub use render::{render_png, render_svg, write_png, write_svg, RenderInput, RenderOptions};

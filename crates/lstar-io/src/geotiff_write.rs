@@ -1,0 +1,512 @@
+//! GeoTIFF writer: one band of `f64`, `f32`, `u8` or `u32`, aligned with a DEM.
+//!
+//! - Georeferencing: the raster's [`GeoTransform`] as `ModelPixelScale` + `ModelTiepoint`
+//!   (north-up) or `ModelTransformation` (any other sign of the pixel height); the GeoKeys copied
+//!   verbatim from the source GeoTIFF when given ([`GeoKeys::from_geotiff`]: EPSG or user-defined
+//!   CRS, `PixelIsPoint` kept as read), else made from the raster's EPSG code.
+//! - `GDAL_NODATA` (tag 42113) from [`GeoTiffOptions::nodata`]; NaN cells of a float raster are
+//!   written as that value.
+//! - DEFLATE (Adobe code 8, as GDAL writes it) per chunk; strips for small rasters, 256 × 256
+//!   tiles from [`TILED_FROM_CELLS`] cells on; BigTIFF when the data may pass 4 GiB.
+//! - Written to a temporary file beside the target, then renamed over it: a reader never sees a
+//!   half-written file, and a failed write leaves nothing behind.
+//!
+//! The IFD is written with the `tiff` crate's directory encoder; the chunks are laid out here
+//! because the crate's image encoder writes strips only.
+//!
+//! # Example
+//! ```
+//! use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions};
+//! use lstar_io::{read_raster, Crs, GeoTransform, Raster, ReadOptions};
+//!
+//! let dir = tempfile::tempdir().unwrap();
+//! let file = dir.path().join("cost.tif");
+//! let gt = GeoTransform::from_gdal([500_000.0, 30.0, 0.0, 4_000_090.0, 0.0, -30.0]).unwrap();
+//! let cost = Raster::new(3, 2, vec![0.0f64, 1.5, f64::NAN, 2.0, 2.5, 3.0])
+//!     .unwrap()
+//!     .with_geotransform(gt)
+//!     .unwrap()
+//!     .with_crs(Crs::epsg(32611, false));
+//! let options = GeoTiffOptions { nodata: Some(-1.0), ..GeoTiffOptions::default() };
+//! write_geotiff(&file, &cost, &options).unwrap();
+//!
+//! let back = read_raster(&file, &ReadOptions::default()).unwrap();
+//! assert_eq!(back.geotransform, gt);
+//! assert_eq!(back.crs.epsg, Some(32611));
+//! assert_eq!(back.nodata, Some(-1.0));
+//! assert!(back.get(2, 0).unwrap().is_nan());
+//! assert_eq!(back.get(1, 0), Some(&1.5));
+//! ```
+
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
+
+use lstar_terrain::{Crs, GeoTransform, Raster};
+use tiff::encoder::{DirectoryEncoder, TiffEncoder, TiffKind, TiffKindBig, TiffKindStandard};
+use tiff::tags::Tag;
+
+use crate::IoError;
+
+/// Rasters with at least this many cells (1024²) are written in tiles.
+pub const TILED_FROM_CELLS: usize = 1 << 20;
+
+/// The tile edge of tiled output, in cells.
+pub const TILE: usize = 256;
+
+/// A sample type the writer stores.
+pub trait Sample: Copy {
+    /// Bits per sample.
+    const BITS: u16;
+    /// TIFF SampleFormat: 1 unsigned integer, 3 IEEE float.
+    const FORMAT: u16;
+    /// Appends the value in the machine's byte order (the file's), NaN replaced by `nodata`.
+    fn push(self, nodata: Option<f64>, out: &mut Vec<u8>);
+}
+
+impl Sample for f64 {
+    const BITS: u16 = 64;
+    const FORMAT: u16 = 3;
+    fn push(self, nodata: Option<f64>, out: &mut Vec<u8>) {
+        let v = match nodata {
+            Some(nd) if self.is_nan() => nd,
+            _ => self,
+        };
+        out.extend_from_slice(&v.to_ne_bytes());
+    }
+}
+
+impl Sample for f32 {
+    const BITS: u16 = 32;
+    const FORMAT: u16 = 3;
+    #[allow(clippy::cast_possible_truncation)]
+    fn push(self, nodata: Option<f64>, out: &mut Vec<u8>) {
+        let v = match nodata {
+            Some(nd) if self.is_nan() => nd as f32,
+            _ => self,
+        };
+        out.extend_from_slice(&v.to_ne_bytes());
+    }
+}
+
+impl Sample for u8 {
+    const BITS: u16 = 8;
+    const FORMAT: u16 = 1;
+    fn push(self, _: Option<f64>, out: &mut Vec<u8>) {
+        out.push(self);
+    }
+}
+
+impl Sample for u32 {
+    const BITS: u16 = 32;
+    const FORMAT: u16 = 1;
+    fn push(self, _: Option<f64>, out: &mut Vec<u8>) {
+        out.extend_from_slice(&self.to_ne_bytes());
+    }
+}
+
+/// The GeoKey tags of a GeoTIFF, kept as stored so that a CRS GDAL understands is copied whole.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GeoKeys {
+    /// `GeoKeyDirectory` (34735).
+    pub directory: Vec<u16>,
+    /// `GeoDoubleParams` (34736), if any.
+    pub doubles: Vec<f64>,
+    /// `GeoAsciiParams` (34737), if any.
+    pub ascii: Option<String>,
+}
+
+impl GeoKeys {
+    /// The keys of a north-up CRS known by its EPSG code; none for an unknown CRS.
+    #[must_use]
+    pub fn from_crs(crs: &Crs) -> Option<Self> {
+        let code = u16::try_from(crs.epsg?).ok()?;
+        // GTModelType (1024), GTRasterType (1025) = PixelIsArea, then the CRS key.
+        let (model, key) = if crs.geographic { (2, 2048) } else { (1, 3072) };
+        Some(Self {
+            directory: vec![
+                1, 1, 0, 3, 1024, 0, 1, model, 1025, 0, 1, 1, key, 0, 1, code,
+            ],
+            doubles: Vec::new(),
+            ascii: None,
+        })
+    }
+
+    /// The GeoKeys of a GeoTIFF file (`None` if it has none).
+    ///
+    /// # Errors
+    /// [`IoError::Io`] or [`IoError::Tiff`] naming `path`.
+    pub fn from_geotiff(path: &Path) -> Result<Option<Self>, IoError> {
+        let file = File::open(path).map_err(|e| IoError::io(path, e))?;
+        let tiff = |source| IoError::Tiff {
+            path: path.to_path_buf(),
+            source,
+        };
+        let mut dec = tiff::decoder::Decoder::new(std::io::BufReader::new(file)).map_err(tiff)?;
+        let Some(dir) = dec.find_tag(Tag::GeoKeyDirectoryTag).map_err(tiff)? else {
+            return Ok(None);
+        };
+        let directory = dir.into_u16_vec().map_err(tiff)?;
+        let doubles = match dec.find_tag(Tag::GeoDoubleParamsTag).map_err(tiff)? {
+            Some(v) => v.into_f64_vec().map_err(tiff)?,
+            None => Vec::new(),
+        };
+        let ascii = match dec.find_tag(Tag::GeoAsciiParamsTag).map_err(tiff)? {
+            Some(v) => Some(v.into_string().map_err(tiff)?),
+            None => None,
+        };
+        Ok(Some(Self {
+            directory,
+            doubles,
+            ascii,
+        }))
+    }
+
+    /// Whether `GTRasterTypeGeoKey` (1025) says PixelIsPoint: the tie point is a cell centre.
+    #[must_use]
+    pub fn pixel_is_point(&self) -> bool {
+        self.directory
+            .get(4..)
+            .unwrap_or_default()
+            .chunks_exact(4)
+            .any(|k| k[0] == 1025 && k[1] == 0 && k[3] == 2)
+    }
+}
+
+/// How the chunks are laid out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Chunking {
+    /// Strips below [`TILED_FROM_CELLS`] cells, [`TILE`]² tiles from there on.
+    #[default]
+    Auto,
+    /// Strips of about 64 KiB.
+    Strips,
+    /// Square tiles of this edge (a multiple of 16, as TIFF requires).
+    Tiles(u32),
+}
+
+/// How to write a GeoTIFF.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeoTiffOptions {
+    /// The `GDAL_NODATA` value; NaN cells of float rasters are written as it. `None`: the
+    /// raster's [`Raster::nodata`].
+    pub nodata: Option<f64>,
+    /// GeoKeys to write; `None`: made from the raster's CRS ([`GeoKeys::from_crs`]).
+    pub geokeys: Option<GeoKeys>,
+    /// DEFLATE (the default) or no compression.
+    pub deflate: bool,
+    /// Strips or tiles.
+    pub chunking: Chunking,
+}
+
+impl Default for GeoTiffOptions {
+    fn default() -> Self {
+        Self {
+            nodata: None,
+            geokeys: None,
+            deflate: true,
+            chunking: Chunking::Auto,
+        }
+    }
+}
+
+impl GeoTiffOptions {
+    /// Options that copy the GeoKeys of `source` when it is a GeoTIFF (by extension), so the
+    /// output carries the same CRS as the DEM it was computed from.
+    ///
+    /// # Errors
+    /// As [`GeoKeys::from_geotiff`].
+    pub fn like(source: &Path) -> Result<Self, IoError> {
+        let geokeys = match crate::Format::from_path(source) {
+            Some(crate::Format::GeoTiff) => GeoKeys::from_geotiff(source)?,
+            _ => None,
+        };
+        Ok(Self {
+            geokeys,
+            ..Self::default()
+        })
+    }
+}
+
+/// Writes `raster` as a one-band GeoTIFF at `path`, atomically.
+///
+/// # Errors
+/// [`IoError::InvalidInput`] for a tile size that is not a positive multiple of 16,
+/// [`IoError::Tiff`] from the encoder, [`IoError::Io`] if the file cannot be written; in every
+/// case nothing is left at `path` (an existing file there is kept).
+pub fn write_geotiff<T: Sample>(
+    path: &Path,
+    raster: &Raster<T>,
+    options: &GeoTiffOptions,
+) -> Result<(), IoError> {
+    let layout = ChunkLayout::of(raster, options.chunking).map_err(|e| e.with_path(path))?;
+    let tmp = temp_path(path);
+    let result = write_to(&tmp, raster, options, &layout)
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| IoError::io(path, e)));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|e| e.with_path(path))
+}
+
+/// A hidden file beside `path`, unique to this process.
+fn temp_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Chunk geometry: `cw × ch` cells per chunk.
+struct ChunkLayout {
+    tiled: bool,
+    cw: usize,
+    ch: usize,
+}
+
+impl ChunkLayout {
+    fn of<T: Sample>(raster: &Raster<T>, chunking: Chunking) -> Result<Self, IoError> {
+        let (w, h) = (raster.width(), raster.height());
+        let strips = || {
+            let row_bytes = (w * usize::from(T::BITS) / 8).max(1);
+            Self {
+                tiled: false,
+                cw: w,
+                ch: (65_536 / row_bytes).clamp(1, h),
+            }
+        };
+        Ok(match chunking {
+            Chunking::Auto if raster.len() >= TILED_FROM_CELLS => Self {
+                tiled: true,
+                cw: TILE,
+                ch: TILE,
+            },
+            Chunking::Auto | Chunking::Strips => strips(),
+            Chunking::Tiles(t) if t > 0 && t % 16 == 0 => Self {
+                tiled: true,
+                cw: t as usize,
+                ch: t as usize,
+            },
+            Chunking::Tiles(t) => {
+                return Err(IoError::invalid(format!(
+                    "tile size {t}: TIFF tiles are a positive multiple of 16"
+                )))
+            }
+        })
+    }
+
+    fn across(&self, width: usize) -> usize {
+        width.div_ceil(self.cw)
+    }
+}
+
+fn write_to<T: Sample>(
+    tmp: &Path,
+    raster: &Raster<T>,
+    options: &GeoTiffOptions,
+    layout: &ChunkLayout,
+) -> Result<(), IoError> {
+    let file = File::create(tmp).map_err(|e| IoError::io(tmp, e))?;
+    let mut out = BufWriter::new(file);
+    let raw = raster.len() as u64 * u64::from(T::BITS / 8);
+    // Chunks (even uncompressed, with tile padding) stay well inside 4 GiB below this size.
+    if raw < 3 << 30 {
+        let mut enc = TiffEncoder::new(&mut out).map_err(tiff_err)?;
+        write_image::<_, _, TiffKindStandard>(&mut enc, raster, options, layout)?;
+    } else {
+        let mut enc = TiffEncoder::new_big(&mut out).map_err(tiff_err)?;
+        write_image::<_, _, TiffKindBig>(&mut enc, raster, options, layout)?;
+    }
+    out.flush().map_err(|e| IoError::io(tmp, e))?;
+    out.get_ref().sync_all().map_err(|e| IoError::io(tmp, e))
+}
+
+fn tiff_err(source: tiff::TiffError) -> IoError {
+    IoError::Tiff {
+        path: crate::NO_PATH.into(),
+        source,
+    }
+}
+
+fn write_image<W: Write + Seek, T: Sample, K: TiffKind>(
+    enc: &mut TiffEncoder<W, K>,
+    raster: &Raster<T>,
+    options: &GeoTiffOptions,
+    layout: &ChunkLayout,
+) -> Result<(), IoError> {
+    let nodata = options.nodata.or(raster.nodata);
+    let mut dir = enc.image_directory().map_err(tiff_err)?;
+    let (offsets, counts) = write_chunks(&mut dir, raster, nodata, options.deflate, layout)?;
+    let e = tiff_err;
+    let to_u32 = |n: usize| u32::try_from(n).map_err(|_| IoError::invalid("raster too large"));
+    dir.write_tag(Tag::ImageWidth, to_u32(raster.width())?)
+        .map_err(e)?;
+    dir.write_tag(Tag::ImageLength, to_u32(raster.height())?)
+        .map_err(e)?;
+    dir.write_tag(Tag::BitsPerSample, T::BITS).map_err(e)?;
+    dir.write_tag(Tag::Compression, if options.deflate { 8u16 } else { 1 })
+        .map_err(e)?;
+    dir.write_tag(Tag::PhotometricInterpretation, 1u16)
+        .map_err(e)?;
+    dir.write_tag(Tag::SamplesPerPixel, 1u16).map_err(e)?;
+    dir.write_tag(Tag::PlanarConfiguration, 1u16).map_err(e)?;
+    dir.write_tag(Tag::SampleFormat, T::FORMAT).map_err(e)?;
+    let offsets: Vec<K::OffsetType> = offsets
+        .into_iter()
+        .map(K::convert_offset)
+        .collect::<Result<_, _>>()
+        .map_err(e)?;
+    let counts: Vec<K::OffsetType> = counts
+        .into_iter()
+        .map(K::convert_offset)
+        .collect::<Result<_, _>>()
+        .map_err(e)?;
+    let (off_tag, count_tag) = if layout.tiled {
+        dir.write_tag(Tag::TileWidth, to_u32(layout.cw)?)
+            .map_err(e)?;
+        dir.write_tag(Tag::TileLength, to_u32(layout.ch)?)
+            .map_err(e)?;
+        (Tag::TileOffsets, Tag::TileByteCounts)
+    } else {
+        dir.write_tag(Tag::RowsPerStrip, to_u32(layout.ch)?)
+            .map_err(e)?;
+        (Tag::StripOffsets, Tag::StripByteCounts)
+    };
+    dir.write_tag(off_tag, K::convert_slice(&offsets))
+        .map_err(e)?;
+    dir.write_tag(count_tag, K::convert_slice(&counts))
+        .map_err(e)?;
+    write_georeferencing(&mut dir, raster, options)?;
+    if let Some(nd) = nodata {
+        dir.write_tag(Tag::GdalNodata, nodata_text(nd).as_str())
+            .map_err(e)?;
+    }
+    dir.finish().map_err(e)
+}
+
+/// GDAL's spelling of a nodata value.
+fn nodata_text(v: f64) -> String {
+    if v.is_nan() {
+        "nan".to_owned()
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Writes every chunk (compressed) and returns their offsets and byte counts.
+fn write_chunks<W: Write + Seek, T: Sample, K: TiffKind>(
+    dir: &mut DirectoryEncoder<'_, W, K>,
+    raster: &Raster<T>,
+    nodata: Option<f64>,
+    deflate: bool,
+    layout: &ChunkLayout,
+) -> Result<(Vec<u64>, Vec<u64>), IoError> {
+    let (w, h) = (raster.width(), raster.height());
+    let across = layout.across(w);
+    let down = h.div_ceil(layout.ch);
+    let (mut offsets, mut counts) = (Vec::new(), Vec::new());
+    let mut raw = Vec::new();
+    for i in 0..across * down {
+        let (x0, y0) = ((i % across) * layout.cw, (i / across) * layout.ch);
+        raw.clear();
+        chunk_bytes(raster, (x0, y0), layout, nodata, &mut raw);
+        let bytes = if deflate { zlib(&raw)? } else { raw.clone() };
+        offsets.push(dir.write_data(bytes.as_slice()).map_err(tiff_err)?);
+        counts.push(bytes.len() as u64);
+    }
+    Ok((offsets, counts))
+}
+
+/// The samples of the chunk at (`x0`, `y0`). Tiles are padded to full size (with the nodata
+/// zeros); the last strip holds just its rows.
+fn chunk_bytes<T: Sample>(
+    raster: &Raster<T>,
+    (x0, y0): (usize, usize),
+    layout: &ChunkLayout,
+    nodata: Option<f64>,
+    out: &mut Vec<u8>,
+) {
+    let (w, h) = (raster.width(), raster.height());
+    let rows = if layout.tiled {
+        layout.ch
+    } else {
+        layout.ch.min(h - y0)
+    };
+    let data = raster.data();
+    // Padding cells are never read; zeros.
+    let pad = vec![0u8; usize::from(T::BITS / 8)];
+    for r in 0..rows {
+        let y = y0 + r;
+        let used = if y < h { layout.cw.min(w - x0) } else { 0 };
+        if used > 0 {
+            for &v in &data[y * w + x0..][..used] {
+                v.push(nodata, out);
+            }
+        }
+        for _ in used..layout.cw {
+            out.extend_from_slice(&pad);
+        }
+    }
+}
+
+fn zlib(raw: &[u8]) -> Result<Vec<u8>, IoError> {
+    let mut z = flate2::write::ZlibEncoder::new(
+        Vec::with_capacity(raw.len() / 2),
+        flate2::Compression::new(6),
+    );
+    z.write_all(raw)
+        .and_then(|()| z.finish())
+        .map_err(|e| IoError::invalid(format!("deflate: {e}")))
+}
+
+/// `ModelPixelScale` + `ModelTiepoint` for a north-up transform, `ModelTransformation`
+/// otherwise, then the GeoKeys.
+fn write_georeferencing<W: Write + Seek, T, K: TiffKind>(
+    dir: &mut DirectoryEncoder<'_, W, K>,
+    raster: &Raster<T>,
+    options: &GeoTiffOptions,
+) -> Result<(), IoError> {
+    let keys = options
+        .geokeys
+        .clone()
+        .or_else(|| GeoKeys::from_crs(&raster.crs));
+    let gt: GeoTransform = raster.geotransform;
+    // The reader moves a PixelIsPoint tie point half a cell up-left; move it back.
+    let half = if keys.as_ref().is_some_and(GeoKeys::pixel_is_point) {
+        0.5
+    } else {
+        0.0
+    };
+    let (x0, y0) = (
+        gt.origin_x + half * gt.pixel_x,
+        gt.origin_y + half * gt.pixel_y,
+    );
+    let e = tiff_err;
+    if gt.pixel_y < 0.0 {
+        dir.write_tag(Tag::ModelPixelScaleTag, &[gt.pixel_x, -gt.pixel_y, 0.0][..])
+            .map_err(e)?;
+        dir.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, x0, y0, 0.0][..])
+            .map_err(e)?;
+    } else {
+        let m = [
+            gt.pixel_x, 0.0, 0.0, x0, 0.0, gt.pixel_y, 0.0, y0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            1.0,
+        ];
+        dir.write_tag(Tag::ModelTransformationTag, &m[..])
+            .map_err(e)?;
+    }
+    if let Some(k) = keys {
+        dir.write_tag(Tag::GeoKeyDirectoryTag, k.directory.as_slice())
+            .map_err(e)?;
+        if !k.doubles.is_empty() {
+            dir.write_tag(Tag::GeoDoubleParamsTag, k.doubles.as_slice())
+                .map_err(e)?;
+        }
+        if let Some(a) = &k.ascii {
+            dir.write_tag(Tag::GeoAsciiParamsTag, a.as_str())
+                .map_err(e)?;
+        }
+    }
+    Ok(())
+}
