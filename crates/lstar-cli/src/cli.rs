@@ -157,6 +157,9 @@ pub struct DemoArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Long side of the PNG/SVG picture in pixels [default: 1200].
+    #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(240..=16384))]
+    pub png_size: Option<u32>,
     /// The search.
     #[command(flatten)]
     pub search: SearchArgs,
@@ -210,6 +213,9 @@ pub struct PlanArgs {
     /// Render the same to SVG.
     #[arg(long, value_name = "F")]
     pub svg: Option<PathBuf>,
+    /// Long side of the PNG/SVG picture in pixels [default: 1200].
+    #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(240..=16384))]
+    pub png_size: Option<u32>,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

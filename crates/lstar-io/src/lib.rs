@@ -71,7 +71,9 @@ pub use export::{
 };
 pub use lstar_terrain::{Crs, GeoTransform, Raster};
 pub use movingai::{find_scen_map, MovingAiMap, ScenEntry, Scenario};
-pub use render::{render_png, render_svg, write_png, write_svg, RenderInput, RenderOptions};
+pub use render::{
+    render_png, render_svg, write_png, write_svg, PathSummary, RenderInput, RenderOptions,
+};
 
 /// A raster file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

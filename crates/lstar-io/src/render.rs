@@ -1,24 +1,70 @@
 //! Pictures of a planned path: PNG and SVG.
 //!
-//! The background is the terrain, hillshaded (light from the north-west) over a hypsometric tint
+//! The map is the terrain, hillshaded (light from the north-west) over a hypsometric tint
 //! (green lowlands → tan → brown → white peaks), or, for obstacle grids such as Moving AI maps
 //! (every valid cell the same height), light free cells and dark blocked ones. Nodata is dark
-//! slate. Cells the search expanded are tinted blue; cells the slope rule makes unreachable are
-//! tinted magenta. The path is a thick gold line with a dark casing, a green start disc and a red
-//! goal disc.
+//! slate. Cells the search expanded are tinted blue; cells the slope rule shuts out are tinted
+//! magenta. The path is a thick gold line with a dark casing, with labelled start and goal
+//! markers.
 //!
-//! Rasters larger than [`RenderOptions::max_side`] are downsampled by an integer box filter;
-//! small ones are upscaled by an integer factor (with faint cell borders) up to about
-//! [`RenderOptions::min_side`] pixels, so a 4 × 4 grid is readable.
+//! Around the map: a title box (the title, then cost with its unit, length, ascent, descent and
+//! the algorithm), and a side panel with the elevation colour bar, a legend entry for every
+//! colour used, a north arrow (when the raster is georeferenced, hence north-up) and a scale
+//! bar in metres or km (by latitude for geographic rasters).
+//!
+//! The picture's long side is [`RenderOptions::size`] pixels (1,200 by default): small rasters
+//! are enlarged (bilinear for terrain, crisp cells for obstacle grids), large ones averaged
+//! down. The SVG has the same layout, its map embedded as a PNG and everything else as vector
+//! elements. The pieces are public in [`annotate`] (on the [`paint::Painter`] surfaces) for
+//! other pictures.
+
+pub mod annotate;
+pub mod paint;
+mod terrain;
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use lstar_terrain::Raster;
+use lstar_terrain::{GeoTransform, PathMetrics, Raster};
 
 use crate::error::NO_PATH;
-use crate::util::{f64_of, write_file};
+use crate::util::write_file;
 use crate::IoError;
+use annotate::{Distance, LegendItem, Swatch};
+use paint::{Canvas, NullPainter, Painter, Rect, Rgb, SvgPainter, INK};
+pub use terrain::elevation_ramp;
+
+/// The figures of a found path, for the title box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathSummary<'a> {
+    /// Total cost.
+    pub cost: f64,
+    /// The cost's unit: `cost` (abstract), `s`, `J` or `kJ`.
+    pub cost_unit: &'a str,
+    /// Planar length, in map metres (or cells).
+    pub length: f64,
+    /// Total climb, metres.
+    pub ascent: f64,
+    /// Total descent, metres.
+    pub descent: f64,
+    /// The algorithm's name.
+    pub algorithm: &'a str,
+}
+
+impl<'a> PathSummary<'a> {
+    /// The summary of a path's metrics.
+    #[must_use]
+    pub fn of(metrics: &PathMetrics, cost_unit: &'a str, algorithm: &'a str) -> Self {
+        Self {
+            cost: metrics.cost,
+            cost_unit,
+            length: metrics.planar_length,
+            ascent: metrics.ascent,
+            descent: metrics.descent,
+            algorithm,
+        }
+    }
+}
 
 /// What to draw.
 #[derive(Clone, Copy, Debug)]
@@ -31,6 +77,10 @@ pub struct RenderInput<'a> {
     pub expanded: Option<&'a [bool]>,
     /// Cells unreachable under the slope rule, one flag per raster cell.
     pub unreachable: Option<&'a [bool]>,
+    /// The title (default "Least-cost path").
+    pub title: Option<&'a str>,
+    /// The path's figures, written under the title.
+    pub summary: Option<PathSummary<'a>>,
 }
 
 impl<'a> RenderInput<'a> {
@@ -42,6 +92,8 @@ impl<'a> RenderInput<'a> {
             path: &[],
             expanded: None,
             unreachable: None,
+            title: None,
+            summary: None,
         }
     }
 }
@@ -61,21 +113,21 @@ pub enum Style {
 /// Picture size and style.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RenderOptions {
-    /// Largest side in pixels; bigger rasters are box-filtered down. Default 2048.
-    pub max_side: u32,
-    /// Small rasters are upscaled by an integer factor towards this side. Default 512.
-    pub min_side: u32,
+    /// The long side of the whole picture in pixels (clamped to 240–16,384). Default 1,200.
+    pub size: u32,
     /// Background style.
     pub style: Style,
     /// Vertical exaggeration of the hillshade. Default 1.
     pub z_factor: f64,
 }
 
+/// The default [`RenderOptions::size`].
+pub const DEFAULT_SIZE: u32 = 1200;
+
 impl Default for RenderOptions {
     fn default() -> Self {
         Self {
-            max_side: 2048,
-            min_side: 512,
+            size: DEFAULT_SIZE,
             style: Style::Auto,
             z_factor: 1.0,
         }
@@ -93,159 +145,10 @@ pub struct Image {
     pub rgb: Vec<u8>,
 }
 
-type Rgb = [f32; 3];
-
-const FREE: Rgb = [242.0, 239.0, 230.0];
-const BLOCKED: Rgb = [52.0, 54.0, 62.0];
-const NODATA: Rgb = [44.0, 48.0, 58.0];
-const EXPANDED: Rgb = [40.0, 140.0, 235.0];
-const UNREACHABLE: Rgb = [190.0, 40.0, 150.0];
-const CASING: Rgb = [25.0, 22.0, 20.0];
+const PAPER: Rgb = [250.0, 250.0, 247.0];
 const PATH: Rgb = [255.0, 204.0, 0.0];
 const START: Rgb = [30.0, 190.0, 80.0];
 const GOAL: Rgb = [230.0, 45.0, 45.0];
-const WHITE: Rgb = [255.0, 255.0, 255.0];
-
-fn mix(a: Rgb, b: Rgb, t: f32) -> Rgb {
-    [
-        a[0] + (b[0] - a[0]) * t,
-        a[1] + (b[1] - a[1]) * t,
-        a[2] + (b[2] - a[2]) * t,
-    ]
-}
-
-fn ramp(t: f32) -> Rgb {
-    const STOPS: [(f32, Rgb); 6] = [
-        (0.0, [70.0, 120.0, 80.0]),
-        (0.2, [120.0, 160.0, 95.0]),
-        (0.45, [205.0, 195.0, 135.0]),
-        (0.7, [170.0, 125.0, 85.0]),
-        (0.88, [150.0, 130.0, 120.0]),
-        (1.0, [250.0, 250.0, 250.0]),
-    ];
-    let t = t.clamp(0.0, 1.0);
-    for w in STOPS.windows(2) {
-        let ((t0, c0), (t1, c1)) = (w[0], w[1]);
-        if t <= t1 {
-            return mix(c0, c1, (t - t0) / (t1 - t0));
-        }
-    }
-    STOPS[STOPS.len() - 1].1
-}
-
-/// Colour of every cell, before scaling.
-#[allow(clippy::cast_possible_truncation, clippy::cast_possible_wrap)]
-fn cell_colours(input: &RenderInput<'_>, opts: &RenderOptions) -> Vec<Rgb> {
-    let r = input.raster;
-    let (w, h) = (r.width(), r.height());
-    let z = r.data();
-    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-    for &v in z {
-        if v.is_finite() {
-            lo = lo.min(v);
-            hi = hi.max(v);
-        }
-    }
-    let obstacles = match opts.style {
-        Style::Obstacles => true,
-        Style::Terrain => false,
-        Style::Auto => hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater),
-    };
-    let gt = r.geotransform;
-    // Cell size in the units of z (metres for geographic rasters, by the central latitude).
-    let (mut dx, mut dy) = (gt.pixel_x.abs(), gt.pixel_y.abs());
-    if r.crs.geographic {
-        let lat = gt.cell_center(0.0, f64_of(h) / 2.0).1.to_radians();
-        dx *= 111_320.0 * lat.cos().abs().max(0.01);
-        dy *= 110_574.0;
-    }
-    let (dx, dy) = (
-        (dx / opts.z_factor.max(1e-9)) as f32,
-        (dy / opts.z_factor.max(1e-9)) as f32,
-    );
-    let span = (hi - lo).max(f32::EPSILON);
-    // Light from azimuth 315°, altitude 45°.
-    let (az, alt) = (315f32.to_radians(), 45f32.to_radians());
-    let at = |c: isize, rr: isize, centre: f32| -> f32 {
-        let c = c.clamp(0, w as isize - 1) as usize;
-        let rr = rr.clamp(0, h as isize - 1) as usize;
-        let v = z[rr * w + c];
-        if v.is_finite() {
-            v
-        } else {
-            centre
-        }
-    };
-    let mut out = Vec::with_capacity(w * h);
-    for row in 0..h {
-        for col in 0..w {
-            let i = row * w + col;
-            let v = z[i];
-            let mut colour = if !v.is_finite() {
-                if obstacles {
-                    BLOCKED
-                } else {
-                    NODATA
-                }
-            } else if obstacles {
-                FREE
-            } else {
-                let (c, rr) = (col as isize, row as isize);
-                // Horn's method.
-                let n = |a: isize, b: isize| at(c + a, rr + b, v);
-                let dzdx = ((n(1, -1) + 2.0 * n(1, 0) + n(1, 1))
-                    - (n(-1, -1) + 2.0 * n(-1, 0) + n(-1, 1)))
-                    / (8.0 * dx);
-                let dzdy = ((n(-1, 1) + 2.0 * n(0, 1) + n(1, 1))
-                    - (n(-1, -1) + 2.0 * n(0, -1) + n(1, -1)))
-                    / (8.0 * dy);
-                let slope = dzdx.hypot(dzdy).atan();
-                let aspect = dzdy.atan2(-dzdx);
-                let shade = (alt.sin() * slope.cos()
-                    + alt.cos() * slope.sin() * (az - std::f32::consts::FRAC_PI_2 - aspect).cos())
-                .clamp(0.0, 1.0);
-                let base = ramp((v - lo) / span);
-                let k = 0.35 + 0.85 * shade;
-                [
-                    (base[0] * k).min(255.0),
-                    (base[1] * k).min(255.0),
-                    (base[2] * k).min(255.0),
-                ]
-            };
-            if input
-                .unreachable
-                .and_then(|u| u.get(i))
-                .copied()
-                .unwrap_or(false)
-            {
-                colour = mix(colour, UNREACHABLE, 0.55);
-            }
-            if input
-                .expanded
-                .and_then(|e| e.get(i))
-                .copied()
-                .unwrap_or(false)
-            {
-                colour = mix(colour, EXPANDED, if obstacles { 0.45 } else { 0.4 });
-            }
-            out.push(colour);
-        }
-    }
-    out
-}
-
-/// Output size and cells-to-pixels scale.
-fn layout(w: usize, h: usize, opts: &RenderOptions) -> (usize, usize, usize, usize) {
-    let side = w.max(h);
-    let max_side = (opts.max_side.max(16)) as usize;
-    if side > max_side {
-        let k = side.div_ceil(max_side);
-        (w.div_ceil(k), h.div_ceil(k), 1, k)
-    } else {
-        let u = (opts.min_side as usize / side).clamp(1, 128);
-        (w * u, h * u, u, 1)
-    }
-}
 
 fn check(input: &RenderInput<'_>) -> Result<(), IoError> {
     let r = input.raster;
@@ -277,158 +180,318 @@ fn check(input: &RenderInput<'_>) -> Result<(), IoError> {
     Ok(())
 }
 
-struct Canvas {
-    w: usize,
-    h: usize,
-    px: Vec<Rgb>,
-}
-
-impl Canvas {
-    /// Blends `colour` where coverage > 0.
-    fn blend(&mut self, coverage: &[f32], colour: Rgb) {
-        for (p, &a) in self.px.iter_mut().zip(coverage) {
-            if a > 0.0 {
-                *p = mix(*p, colour, a.min(1.0));
-            }
-        }
-    }
-
-    /// Coverage of a round-capped polyline of radius `rad`.
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    fn stroke(&self, pts: &[(f32, f32)], rad: f32) -> Vec<f32> {
-        let mut cov = vec![0f32; self.w * self.h];
-        let segs: Vec<((f32, f32), (f32, f32))> = if pts.len() == 1 {
-            vec![(pts[0], pts[0])]
-        } else {
-            pts.windows(2).map(|s| (s[0], s[1])).collect()
-        };
-        for (a, b) in segs {
-            let x0 = (a.0.min(b.0) - rad - 1.0).max(0.0) as usize;
-            let x1 = ((a.0.max(b.0) + rad + 1.0).max(0.0) as usize).min(self.w.saturating_sub(1));
-            let y0 = (a.1.min(b.1) - rad - 1.0).max(0.0) as usize;
-            let y1 = ((a.1.max(b.1) + rad + 1.0).max(0.0) as usize).min(self.h.saturating_sub(1));
-            let (vx, vy) = (b.0 - a.0, b.1 - a.1);
-            let len2 = vx * vx + vy * vy;
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-                    let t = if len2 > 0.0 {
-                        (((px - a.0) * vx + (py - a.1) * vy) / len2).clamp(0.0, 1.0)
-                    } else {
-                        0.0
-                    };
-                    let d = (px - a.0 - t * vx).hypot(py - a.1 - t * vy);
-                    let c = (rad + 0.5 - d).clamp(0.0, 1.0);
-                    let slot = &mut cov[y * self.w + x];
-                    if c > *slot {
-                        *slot = c;
-                    }
-                }
-            }
-        }
-        cov
-    }
-
-    fn disc(&mut self, centre: (f32, f32), rad: f32, colour: Rgb) {
-        let cov = self.stroke(&[centre], rad);
-        self.blend(&cov, colour);
-    }
-}
-
-/// Geometry shared by the PNG and SVG renderers.
-struct Frame {
+/// Where everything goes.
+struct Layout {
+    em: f32,
     width: usize,
     height: usize,
+    /// The map, at whole pixels.
+    map: Rect,
     /// Pixels per cell.
     scale: f32,
-    /// Path radius, casing radius, marker radius.
-    radii: (f32, f32, f32),
+    /// Top-left of the side panel.
+    panel: (f32, f32),
+    panel_w: f32,
+    title_w: f32,
 }
 
-#[allow(clippy::cast_precision_loss)]
-fn frame(input: &RenderInput<'_>, opts: &RenderOptions) -> Frame {
-    let (w, h) = (input.raster.width(), input.raster.height());
-    let (ow, oh, up, down) = layout(w, h, opts);
-    let scale = up as f32 / down as f32;
-    let big = ow.max(oh) as f32;
-    let mut rad = (big / 320.0).max(1.6).max(scale * 0.07);
-    if scale >= 3.0 {
-        rad = rad.min(scale * 0.2).max(1.6);
+/// What the map shows, for the title and the legend.
+struct Content<'a> {
+    input: &'a RenderInput<'a>,
+    cells: terrain::Cells,
+    distance: Distance,
+    north_up: bool,
+    /// Metres (or cells) per cell, x.
+    cell_size: f64,
+}
+
+fn content<'a>(input: &'a RenderInput<'a>, opts: &RenderOptions) -> Content<'a> {
+    let r = input.raster;
+    let georeferenced = !r.crs.is_unknown() || r.geotransform != GeoTransform::default();
+    let distance = if georeferenced {
+        Distance::Metres
+    } else {
+        Distance::Cells
+    };
+    let cell_size = match distance {
+        Distance::Metres => terrain::cell_metres(input).0,
+        Distance::Cells => 1.0,
+    };
+    Content {
+        input,
+        cells: terrain::cell_colours(input, opts),
+        distance,
+        north_up: georeferenced && r.geotransform.pixel_y < 0.0,
+        cell_size,
     }
-    let casing = rad + (rad * 0.6).max(1.2);
-    let marker = (casing * 2.0).max(4.0).min(big / 12.0).max(casing + 1.0);
-    Frame {
-        width: ow,
-        height: oh,
+}
+
+/// Cost written with its unit; seconds also as hours and minutes.
+fn cost_text(cost: f64, unit: &str) -> String {
+    let digits = if cost.abs() >= 100.0 { 0 } else { 2 };
+    match unit {
+        "cost" => format!("cost {cost:.digits$} (cost units)"),
+        "s" if cost >= 60.0 => {
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let m = (cost / 60.0).round() as u64;
+            format!("cost {cost:.0} s ({} h {:02} min)", m / 60, m % 60)
+        }
+        u => format!("cost {cost:.digits$} {u}"),
+    }
+}
+
+fn title_lines(c: &Content<'_>) -> Vec<String> {
+    let r = c.input.raster;
+    let size = format!("{} × {} cells", r.width(), r.height());
+    let Some(s) = c.input.summary else {
+        return vec![if c.input.path.is_empty() {
+            format!("no path · {size}")
+        } else {
+            size
+        }];
+    };
+    let mut line = format!(
+        "algorithm {} · {} · length {}",
+        s.algorithm,
+        cost_text(s.cost, s.cost_unit),
+        c.distance.format(s.length)
+    );
+    if !c.cells.obstacles {
+        let _ = write!(
+            line,
+            " · ascent {:.0} m · descent {:.0} m",
+            s.ascent, s.descent
+        );
+    }
+    vec![line, size]
+}
+
+fn title<'a>(c: &Content<'a>) -> &'a str {
+    c.input.title.unwrap_or("Least-cost path")
+}
+
+/// The legend entries for the colours the picture uses.
+fn legend_items(c: &Content<'_>) -> Vec<LegendItem<'static>> {
+    let mut items = Vec::new();
+    if c.cells.obstacles {
+        items.push(LegendItem::new(Swatch::Fill(terrain::FREE), "free cell"));
+        if c.cells.has_nodata {
+            items.push(LegendItem::new(
+                Swatch::Fill(terrain::BLOCKED),
+                "blocked cell",
+            ));
+        }
+    } else if c.cells.has_nodata {
+        items.push(LegendItem::new(Swatch::Fill(terrain::NODATA), "no data"));
+    }
+    if c.cells.has_expanded {
+        let tint = paint::mix(terrain::FREE, terrain::EXPANDED, 0.45);
+        items.push(LegendItem::new(
+            Swatch::Fill(tint),
+            "expanded by the search",
+        ));
+    }
+    if c.cells.has_unreachable {
+        let tint = paint::mix(terrain::FREE, terrain::UNREACHABLE, 0.55);
+        items.push(LegendItem::new(
+            Swatch::Fill(tint),
+            "shut out by the slope rule",
+        ));
+    }
+    if c.input.path.len() > 1 {
+        items.push(LegendItem::new(Swatch::Line(PATH), "least-cost path"));
+    }
+    if !c.input.path.is_empty() {
+        items.push(LegendItem::new(Swatch::Marker(START), "start"));
+        items.push(LegendItem::new(Swatch::Marker(GOAL), "goal"));
+    }
+    items
+}
+
+/// Draws the side panel at (`x`, `y`); returns its bottom edge.
+fn draw_panel(
+    p: &mut dyn Painter,
+    c: &Content<'_>,
+    (x, y): (f32, f32),
+    em: f32,
+    w: f32,
+    scale: f32,
+) -> f32 {
+    let mut bottom = y;
+    p.group("legend");
+    if let (false, Some((lo, hi))) = (c.cells.obstacles, c.cells.range) {
+        let bar = Rect::new(x, bottom, em * 1.3, em * 9.0);
+        let used = annotate::colour_bar(
+            p,
+            bar,
+            em,
+            "Elevation",
+            &elevation_ramp,
+            (f64::from(lo), f64::from(hi)),
+            "m",
+        );
+        bottom = used.bottom() + em * 0.6;
+    }
+    let items = legend_items(c);
+    if !items.is_empty() {
+        bottom = annotate::legend(p, x, bottom, em, &items).bottom() + em * 0.8;
+    }
+    p.end_group();
+    if c.north_up {
+        p.group("north-arrow");
+        let h = em * 3.2;
+        annotate::north_arrow(p, x + em * 0.8, bottom, h);
+        bottom += h + em * 0.8;
+        p.end_group();
+    }
+    p.group("scale-bar");
+    let per_px = c.cell_size / f64::from(scale);
+    bottom = annotate::scale_bar(p, x, bottom, em, per_px, w - em, c.distance).bottom();
+    p.end_group();
+    bottom
+}
+
+#[allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)]
+fn layout(c: &Content<'_>, opts: &RenderOptions) -> Layout {
+    let size = opts.size.clamp(240, 16_384) as f32;
+    let em = (size / 68.0).clamp(10.0, 22.0);
+    let margin = (em * 0.9).round();
+    let panel_w = (em * 14.0).round();
+    let title_h = annotate::title_box(
+        &mut NullPainter,
+        Rect::new(0.0, 0.0, size, 0.0),
+        em,
+        title(c),
+        &title_lines(c),
+    )
+    .h
+    .ceil();
+    let (w, h) = (
+        c.input.raster.width() as f32,
+        c.input.raster.height() as f32,
+    );
+    let avail_w = (size - panel_w - 3.0 * margin).max(16.0);
+    let avail_h = (size - title_h - 2.0 * margin).max(16.0);
+    let scale = (avail_w / w).min(avail_h / h);
+    let map = Rect::new(
+        margin,
+        title_h + margin,
+        (w * scale).round().max(1.0),
+        (h * scale).round().max(1.0),
+    );
+    let panel = (map.right() + margin, map.y);
+    let panel_h = draw_panel(&mut NullPainter, c, panel, em, panel_w, scale) - map.y;
+    let width = panel.0 + panel_w;
+    let height = map.y + map.h.max(panel_h) + margin;
+    Layout {
+        em,
+        width: width as usize,
+        height: height.ceil() as usize,
+        map,
         scale,
-        radii: (rad, casing, marker),
+        panel,
+        panel_w,
+        title_w: width,
     }
 }
 
+/// Everything but the map's background: path, markers, labels, title box and panel.
 #[allow(clippy::cast_precision_loss)]
-fn path_points(input: &RenderInput<'_>, f: &Frame) -> Vec<(f32, f32)> {
-    input
+fn draw_overlay(p: &mut dyn Painter, c: &Content<'_>, l: &Layout) {
+    p.stroke_rect(
+        Rect::new(l.map.x - 1.0, l.map.y - 1.0, l.map.w + 2.0, l.map.h + 2.0),
+        INK,
+        1.0,
+    );
+    let pts: Vec<(f32, f32)> = c
+        .input
         .path
         .iter()
-        .map(|&(c, r)| ((c as f32 + 0.5) * f.scale, (r as f32 + 0.5) * f.scale))
-        .collect()
-}
-
-/// The background (terrain, tints) at output size, without the path.
-#[allow(clippy::cast_precision_loss)]
-fn background(input: &RenderInput<'_>, opts: &RenderOptions) -> Canvas {
-    let (w, h) = (input.raster.width(), input.raster.height());
-    let (ow, oh, up, down) = layout(w, h, opts);
-    let cells = cell_colours(input, opts);
-    let mut px = vec![[0f32; 3]; ow * oh];
-    if down > 1 {
-        let mut count = vec![0u32; ow * oh];
-        for row in 0..h {
-            let orow = row / down;
-            for col in 0..w {
-                let o = orow * ow + col / down;
-                let c = cells[row * w + col];
-                let p = &mut px[o];
-                p[0] += c[0];
-                p[1] += c[1];
-                p[2] += c[2];
-                count[o] += 1;
-            }
-        }
-        for (p, &n) in px.iter_mut().zip(&count) {
-            let n = n.max(1) as f32;
-            *p = [p[0] / n, p[1] / n, p[2] / n];
-        }
-    } else {
-        let grid = up >= 8;
-        for y in 0..oh {
-            for x in 0..ow {
-                let mut c = cells[(y / up) * w + x / up];
-                if grid && (x % up == 0 || y % up == 0) {
-                    c = mix(c, [0.0, 0.0, 0.0], 0.12);
-                }
-                px[y * ow + x] = c;
-            }
-        }
-    }
-    Canvas { w: ow, h: oh, px }
-}
-
-fn draw_path(canvas: &mut Canvas, pts: &[(f32, f32)], f: &Frame) {
-    let (rad, casing, marker) = f.radii;
+        .map(|&(col, row)| {
+            (
+                l.map.x + (col as f32 + 0.5) * l.scale,
+                l.map.y + (row as f32 + 0.5) * l.scale,
+            )
+        })
+        .collect();
+    let width = (l.map.w.max(l.map.h) / 280.0).clamp(2.5, l.em * 0.45);
     if pts.len() > 1 {
-        let cov = canvas.stroke(pts, casing);
-        canvas.blend(&cov, CASING);
-        let cov = canvas.stroke(pts, rad);
-        canvas.blend(&cov, PATH);
+        p.group("path");
+        annotate::cased_line(p, &pts, width, PATH);
+        p.end_group();
     }
     if let (Some(&s), Some(&g)) = (pts.first(), pts.last()) {
-        for (p, colour) in [(s, START), (g, GOAL)] {
-            canvas.disc(p, marker + 1.5, CASING);
-            canvas.disc(p, marker, WHITE);
-            canvas.disc(p, marker * 0.68, colour);
+        p.group("markers");
+        let r = (l.em * 0.6).max(width * 1.6);
+        for (at, colour, label) in [(s, START, "Start"), (g, GOAL, "Goal")] {
+            annotate::marker(p, at, r, colour);
+            annotate::point_label(p, at, r + l.em * 0.4, l.em, label, (l.map, &pts));
         }
+        p.end_group();
     }
+    p.group("title");
+    annotate::title_box(
+        p,
+        Rect::new(0.0, 0.0, l.title_w, 0.0),
+        l.em,
+        title(c),
+        &title_lines(c),
+    );
+    p.end_group();
+    draw_panel(p, c, l.panel, l.em, l.panel_w, l.scale);
+}
+
+fn map_background(c: &Content<'_>, l: &Layout) -> Canvas {
+    let r = c.input.raster;
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let size = (l.map.w as usize, l.map.h as usize);
+    terrain::resample(&c.cells, (r.width(), r.height()), size, l.scale)
+}
+
+/// Where the pieces of the picture lie, in pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Regions {
+    /// Picture width.
+    pub width: usize,
+    /// Picture height.
+    pub height: usize,
+    /// The map (the raster's cells).
+    pub map: Rect,
+    /// The title box.
+    pub title: Rect,
+    /// The legend (colour bar and entries).
+    pub legend: Rect,
+    /// The scale bar with its labels.
+    pub scale_bar: Rect,
+    /// The north arrow, when the raster is north-up.
+    pub north_arrow: Option<Rect>,
+}
+
+/// The layout [`render_image`] and [`render_svg`] use for this input.
+///
+/// # Errors
+/// As [`render_image`].
+#[allow(clippy::cast_precision_loss)]
+pub fn regions(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Regions, IoError> {
+    check(input)?;
+    let c = content(input, opts);
+    let l = layout(&c, opts);
+    let mut b = paint::BoundsPainter::default();
+    draw_overlay(&mut b, &c, &l);
+    let get = |name: &str| b.get(name).unwrap_or_default();
+    Ok(Regions {
+        width: l.width,
+        height: l.height,
+        map: l.map,
+        title: get("title"),
+        legend: get("legend"),
+        scale_bar: get("scale-bar"),
+        north_arrow: b.get("north-arrow"),
+    })
 }
 
 /// Renders the picture.
@@ -438,9 +501,16 @@ fn draw_path(canvas: &mut Canvas, pts: &[(f32, f32)], f: &Frame) {
 #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
 pub fn render_image(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Image, IoError> {
     check(input)?;
-    let f = frame(input, opts);
-    let mut canvas = background(input, opts);
-    draw_path(&mut canvas, &path_points(input, &f), &f);
+    let c = content(input, opts);
+    let l = layout(&c, opts);
+    let mut canvas = Canvas::new(l.width, l.height, PAPER);
+    let bg = map_background(&c, &l);
+    let (x0, y0) = (l.map.x as usize, l.map.y as usize);
+    for (i, row) in bg.px.chunks(bg.width).enumerate() {
+        let at = (y0 + i) * l.width + x0;
+        canvas.px[at..at + bg.width].copy_from_slice(row);
+    }
+    draw_overlay(&mut canvas, &c, &l);
     Ok(to_image(&canvas))
 }
 
@@ -451,13 +521,13 @@ fn to_image(c: &Canvas) -> Image {
             .flat_map(|p| p.map(|v| v.round().clamp(0.0, 255.0) as u8))
             .collect();
     Image {
-        width: c.w as u32,
-        height: c.h as u32,
+        width: c.width as u32,
+        height: c.height as u32,
         rgb,
     }
 }
 
-/// Encodes an image as PNG.
+/// Encodes an image as PNG (best compression, adaptive filters).
 ///
 /// # Errors
 /// [`IoError::Png`] if encoding fails.
@@ -471,7 +541,8 @@ pub fn encode_png(image: &Image) -> Result<Vec<u8>, IoError> {
         let mut enc = png::Encoder::new(&mut out, image.width, image.height);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Default);
+        enc.set_compression(png::Compression::Best);
+        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
         let mut writer = enc.write_header().map_err(png_err)?;
         writer.write_image_data(&image.rgb).map_err(png_err)?;
     }
@@ -520,23 +591,19 @@ fn base64(data: &[u8]) -> String {
     out
 }
 
-fn hex(c: Rgb) -> String {
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let b = c.map(|v| v.round().clamp(0.0, 255.0) as u8);
-    format!("#{:02x}{:02x}{:02x}", b[0], b[1], b[2])
-}
-
-/// Renders an SVG: the background embedded as a base64 PNG `<image>`, the path as a vector
-/// `<polyline>` (dark casing under a gold line), start and goal as circles, and a legend.
+/// Renders an SVG with the PNG's layout: the map's background embedded as a base64 PNG
+/// `<image>`, the path, markers, labels, title box, legend, north arrow and scale bar as vector
+/// elements in groups named by their `class` (`path`, `markers`, `title`, `legend`,
+/// `north-arrow`, `scale-bar`).
 ///
 /// # Errors
 /// As [`render_image`].
 pub fn render_svg(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<String, IoError> {
     check(input)?;
-    let f = frame(input, opts);
-    let bg = encode_png(&to_image(&background(input, opts)))?;
-    let (w, h) = (f.width, f.height);
-    let (rad, casing, marker) = f.radii;
+    let c = content(input, opts);
+    let l = layout(&c, opts);
+    let bg = encode_png(&to_image(&map_background(&c, &l)))?;
+    let (w, h) = (l.width, l.height);
     let mut s = String::new();
     let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
@@ -545,76 +612,28 @@ pub fn render_svg(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Strin
     );
     let _ = writeln!(
         s,
-        "  <title>lstar path ({} x {} cells)</title>",
+        "  <title>{} ({} x {} cells)</title>",
+        paint::xml_escape(title(&c)),
         input.raster.width(),
         input.raster.height()
     );
     let _ = writeln!(
         s,
-        r#"  <image x="0" y="0" width="{w}" height="{h}" style="image-rendering:pixelated" href="data:image/png;base64,{}" xlink:href="data:image/png;base64,{0}"/>"#,
+        r#"  <rect width="{w}" height="{h}" fill="{}"/>"#,
+        paint::hex(PAPER)
+    );
+    let _ = writeln!(
+        s,
+        r#"  <image x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" href="data:image/png;base64,{}" xlink:href="data:image/png;base64,{4}"/>"#,
+        l.map.x,
+        l.map.y,
+        l.map.w,
+        l.map.h,
         base64(&bg)
     );
-    let pts = path_points(input, &f);
-    if pts.len() > 1 {
-        let list: Vec<String> = pts.iter().map(|(x, y)| format!("{x:.2},{y:.2}")).collect();
-        let list = list.join(" ");
-        for (colour, width) in [(CASING, casing * 2.0), (PATH, rad * 2.0)] {
-            let _ = writeln!(
-                s,
-                r#"  <polyline points="{list}" fill="none" stroke="{}" stroke-width="{width:.2}" stroke-linejoin="round" stroke-linecap="round"/>"#,
-                hex(colour)
-            );
-        }
-    }
-    if let (Some(&a), Some(&b)) = (pts.first(), pts.last()) {
-        for ((x, y), colour, label) in [(a, START, "start"), (b, GOAL, "goal")] {
-            let _ = writeln!(
-                s,
-                r#"  <circle cx="{x:.2}" cy="{y:.2}" r="{:.2}" fill="{}" stroke="white" stroke-width="{:.2}"><title>{label}</title></circle>"#,
-                marker * 0.84,
-                hex(colour),
-                marker * 0.32
-            );
-        }
-    }
-    // Legend.
-    let mut items: Vec<(Rgb, &str)> = Vec::new();
-    if !pts.is_empty() {
-        items.extend([(PATH, "path"), (START, "start"), (GOAL, "goal")]);
-    }
-    if input.expanded.is_some() {
-        items.push((EXPANDED, "expanded"));
-    }
-    if input.unreachable.is_some() {
-        items.push((UNREACHABLE, "unreachable (slope)"));
-    }
-    if !items.is_empty() && w >= 160 && h >= 100 {
-        #[allow(clippy::cast_precision_loss)]
-        let fs = (w.min(h) as f32 / 40.0).clamp(10.0, 16.0);
-        let box_h = fs * 1.5 * items.len() as f32 + fs * 0.6;
-        let _ = writeln!(
-            s,
-            r##"  <g font-family="sans-serif" font-size="{fs:.1}"><rect x="{:.1}" y="{:.1}" width="{:.1}" height="{box_h:.1}" rx="4" fill="white" fill-opacity="0.82" stroke="#333333" stroke-width="0.5"/>"##,
-            fs * 0.5,
-            fs * 0.5,
-            fs * 11.0
-        );
-        for (i, (colour, label)) in items.iter().enumerate() {
-            #[allow(clippy::cast_precision_loss)]
-            let y = fs * (1.0 + 1.5 * i as f32) + fs * 0.3;
-            let _ = writeln!(
-                s,
-                r##"    <rect x="{:.1}" y="{:.1}" width="{fs:.1}" height="{:.1}" fill="{}" stroke="#222222" stroke-width="0.5"/><text x="{:.1}" y="{:.1}">{label}</text>"##,
-                fs,
-                y,
-                fs * 0.9,
-                hex(*colour),
-                fs * 2.4,
-                y + fs * 0.8
-            );
-        }
-        let _ = writeln!(s, "  </g>");
-    }
+    let mut svg = SvgPainter::default();
+    draw_overlay(&mut svg, &c, &l);
+    s.push_str(&svg.body);
     s.push_str("</svg>\n");
     Ok(s)
 }

@@ -56,6 +56,10 @@ pub fn run(args: &DemoArgs, _cli: &Cli) -> Result<Exit> {
     let outputs = Outputs {
         geojson: Some(args.out.join("lstar-demo.geojson")),
         png: Some(args.out.join("lstar-demo.png")),
+        png_size: args.png_size,
+        title: Some(format!(
+            "Jacksboro fault DEM (USGS): least-cost path, slope limit {limit}"
+        )),
         ..Outputs::default()
     };
     let report = plan(&space, &search, DEMO_FROM, DEMO_TO, &outputs)?;

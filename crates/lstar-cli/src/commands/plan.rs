@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use lstar_core::{Limit, NodeId, Outcome, Scratch, Space, Stats};
-use lstar_io::{PathExport, PathProperties, RenderInput, RenderOptions, StepRecord};
+use lstar_io::{PathExport, PathProperties, PathSummary, RenderInput, RenderOptions, StepRecord};
 use lstar_terrain::{reachable, PathMetrics, Raster, TerrainSpace};
 use serde_json::{json, Value};
 
@@ -28,6 +28,10 @@ pub struct Outputs {
     pub png: Option<PathBuf>,
     /// SVG render.
     pub svg: Option<PathBuf>,
+    /// Long side of the PNG/SVG in pixels (default 1,200).
+    pub png_size: Option<u32>,
+    /// Title of the PNG/SVG (default "Least-cost path").
+    pub title: Option<String>,
 }
 
 impl Outputs {
@@ -274,13 +278,22 @@ fn write_outputs(
             })
             .collect();
         let cells = export.as_ref().map(|e| e.cells.clone()).unwrap_or_default();
+        let summary = report
+            .metrics
+            .as_ref()
+            .map(|m| PathSummary::of(m, lstar_terrain::CostUnit::Cost.symbol(), report.algorithm));
         let input = RenderInput {
-            raster,
             path: &cells,
             expanded,
             unreachable: Some(&unreachable),
+            summary,
+            title: outputs.title.as_deref(),
+            ..RenderInput::new(raster)
         };
-        let options = RenderOptions::default();
+        let options = RenderOptions {
+            size: outputs.png_size.unwrap_or(lstar_io::render::DEFAULT_SIZE),
+            ..RenderOptions::default()
+        };
         if let Some(file) = &outputs.png {
             pending.push((file, lstar_io::render_png(&input, &options)?));
         }
@@ -398,6 +411,11 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
         csv: args.csv.clone(),
         png: args.png.clone(),
         svg: args.svg.clone(),
+        png_size: args.png_size,
+        title: args
+            .map
+            .file_name()
+            .map(|n| format!("Least-cost path on {}", n.to_string_lossy())),
     };
     let report = plan(&space, &search, from, to, &outputs)
         .with_context(|| args.map.display().to_string())?;
