@@ -385,7 +385,7 @@ fn layout(c: &Content<'_>, opts: &RenderOptions) -> Layout {
     );
     let panel = (map.right() + margin, map.y);
     let panel_h = draw_panel(&mut NullPainter, c, panel, em, panel_w, scale) - map.y;
-    let width = panel.0 + panel_w;
+    let width = panel.0 + panel_w + margin;
     let height = map.y + map.h.max(panel_h) + margin;
     Layout {
         em,
@@ -418,7 +418,7 @@ fn draw_overlay(p: &mut dyn Painter, c: &Content<'_>, l: &Layout) {
             )
         })
         .collect();
-    let width = (l.map.w.max(l.map.h) / 280.0).clamp(2.5, l.em * 0.45);
+    let width = (l.map.w.max(l.map.h) / 230.0).clamp(2.5, l.em * 0.45);
     if pts.len() > 1 {
         p.group("path");
         annotate::cased_line(p, &pts, width, PATH);
@@ -427,9 +427,10 @@ fn draw_overlay(p: &mut dyn Painter, c: &Content<'_>, l: &Layout) {
     if let (Some(&s), Some(&g)) = (pts.first(), pts.last()) {
         p.group("markers");
         let r = (l.em * 0.6).max(width * 1.6);
+        let avoid = annotate::densify(&pts, l.em * 0.25);
         for (at, colour, label) in [(s, START, "Start"), (g, GOAL, "Goal")] {
             annotate::marker(p, at, r, colour);
-            annotate::point_label(p, at, r + l.em * 0.4, l.em, label, (l.map, &pts));
+            annotate::point_label(p, at, r + l.em * 0.4, l.em, label, (l.map, &avoid));
         }
         p.end_group();
     }

@@ -32,6 +32,7 @@ impl Distance {
     /// assert_eq!(Distance::Metres.format(12_345.0), "12.3 km");
     /// assert_eq!(Distance::Metres.format(5_000.0), "5 km");
     /// assert_eq!(Distance::Cells.format(42.4), "42.4 cells");
+    /// assert_eq!(Distance::Cells.format(1.0), "1 cell");
     /// ```
     #[must_use]
     pub fn format(self, value: f64) -> String {
@@ -40,6 +41,7 @@ impl Distance {
             Self::Metres if value.abs() >= 1_000.0 => format!("{} km", trim(value / 1e3, 2)),
             Self::Metres if value.abs() >= 1.0 => format!("{value:.0} m"),
             Self::Metres => format!("{} m", trim(value, 2)),
+            Self::Cells if (value - 1.0).abs() < 1e-9 => "1 cell".to_owned(),
             Self::Cells => format!("{} cells", trim(value, 1)),
         }
     }
@@ -272,8 +274,32 @@ pub fn title_box(p: &mut dyn Painter, bound: Rect, em: f32, title: &str, lines: 
     r
 }
 
+/// Points every `step` pixels along a polyline (its vertices included), for
+/// [`point_label`]'s `avoid`.
+#[allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)]
+#[must_use]
+pub fn densify(pts: &[(f32, f32)], step: f32) -> Vec<(f32, f32)> {
+    let mut out: Vec<(f32, f32)> = pts.first().copied().into_iter().collect();
+    for s in pts.windows(2) {
+        let (a, b) = (s[0], s[1]);
+        let n = ((b.0 - a.0).hypot(b.1 - a.1) / step.max(0.5))
+            .ceil()
+            .max(1.0) as usize;
+        out.extend((1..=n).map(|k| {
+            let t = k as f32 / n as f32;
+            (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t)
+        }));
+    }
+    out
+}
+
 /// A label next to a point of the map, with a white halo, on whichever side (right, left,
-/// above, below) stays inside `bounds` and covers the fewest of the `avoid` points (the path).
+/// above, below) stays inside `bounds` and covers the fewest of the `avoid` points (the path,
+/// see [`densify`]).
 #[allow(clippy::cast_precision_loss)]
 pub fn point_label(
     p: &mut dyn Painter,
