@@ -278,10 +278,13 @@ fn write_outputs(
             })
             .collect();
         let cells = export.as_ref().map(|e| e.cells.clone()).unwrap_or_default();
-        let summary = report
-            .metrics
-            .as_ref()
-            .map(|m| PathSummary::of(m, lstar_terrain::CostUnit::Cost.symbol(), report.algorithm));
+        let summary = report.metrics.as_ref().map(|m| {
+            PathSummary::of(
+                m,
+                lstar_terrain::MoveCost::unit(space.cost_function()).symbol(),
+                report.algorithm,
+            )
+        });
         let input = RenderInput {
             path: &cells,
             expanded,

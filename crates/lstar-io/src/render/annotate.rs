@@ -137,8 +137,8 @@ pub fn colour_bar(
     p.gradient(body, ramp);
     p.stroke_rect(body, INK, 1.0);
     let style = TextStyle::new(em * 0.8);
-    let digits = if (hi - lo).abs() >= 20.0 { 0 } else { 1 };
-    for (t, v) in [(1.0, hi), (0.5, (lo + hi) / 2.0), (0.0, lo)] {
+    let digits = usize::from((hi - lo).abs() < 20.0);
+    for (t, v) in [(1.0, hi), (0.5, f64::midpoint(lo, hi)), (0.0, lo)] {
         let yy = body.y + body.h * (1.0 - t);
         p.fill_rect(Rect::new(body.right(), yy - 0.5, em * 0.3, 1.0), INK, 1.0);
         let text = format!("{v:.digits$} {unit}");

@@ -266,7 +266,11 @@ impl Canvas {
     }
 
     /// Coverage (anti-aliased) of the glyphs of `text`, as a mask over `bbox` pixels.
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        clippy::cast_possible_wrap
+    )]
     fn text_mask(&self, x: f32, baseline: f32, text: &str, style: &TextStyle, pad: usize) -> Mask {
         let f = font(style.bold);
         let scale = PxScale::from(style.size);

@@ -36,6 +36,7 @@ pub fn elevation_ramp(t: f32) -> Rgb {
 }
 
 /// The cell colours and what the legend must explain.
+#[allow(clippy::struct_excessive_bools)]
 pub(super) struct Cells {
     pub colours: Vec<Rgb>,
     /// Drawn as free/blocked cells rather than terrain.
