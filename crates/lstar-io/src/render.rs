@@ -119,6 +119,9 @@ pub struct RenderOptions {
     pub style: Style,
     /// Vertical exaggeration of the hillshade. Default 1.
     pub z_factor: f64,
+    /// Write the PNG with a 256-colour palette (a third of the bytes, for documents and the
+    /// web) rather than full RGB. Default false.
+    pub palette: bool,
 }
 
 /// The default [`RenderOptions::size`].
@@ -130,6 +133,7 @@ impl Default for RenderOptions {
             size: DEFAULT_SIZE,
             style: Style::Auto,
             z_factor: 1.0,
+            palette: false,
         }
     }
 }
@@ -270,40 +274,56 @@ fn title<'a>(c: &Content<'a>) -> &'a str {
     c.input.title.unwrap_or("Least-cost path")
 }
 
+/// `n` with spaces between thousands: `27 818`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, ch) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(ch);
+    }
+    out
+}
+
+fn cells_text(what: &str, n: usize) -> String {
+    let unit = if n == 1 { "cell" } else { "cells" };
+    format!("{what} ({} {unit})", thousands(n))
+}
+
 /// The legend entries for the colours the picture uses.
-fn legend_items(c: &Content<'_>) -> Vec<LegendItem<'static>> {
+fn legend_items(c: &Content<'_>) -> Vec<(Swatch, String)> {
     let mut items = Vec::new();
+    let mut add = |s: Swatch, label: &str| items.push((s, label.to_owned()));
     if c.cells.obstacles {
-        items.push(LegendItem::new(Swatch::Fill(terrain::FREE), "free cell"));
+        add(Swatch::Fill(terrain::FREE), "free cell");
         if c.cells.has_nodata {
-            items.push(LegendItem::new(
-                Swatch::Fill(terrain::BLOCKED),
-                "blocked cell",
-            ));
+            add(Swatch::Fill(terrain::BLOCKED), "blocked cell");
         }
     } else if c.cells.has_nodata {
-        items.push(LegendItem::new(Swatch::Fill(terrain::NODATA), "no data"));
+        add(Swatch::Fill(terrain::NODATA), "no data");
     }
-    if c.cells.has_expanded {
-        let tint = paint::mix(terrain::FREE, terrain::EXPANDED, 0.45);
-        items.push(LegendItem::new(
+    if c.cells.expanded > 0 {
+        let tint = terrain::EXPANDED_SWATCH;
+        add(
             Swatch::Fill(tint),
-            "expanded by the search",
-        ));
+            &cells_text("expanded by search", c.cells.expanded),
+        );
     }
-    if c.cells.has_unreachable {
-        let tint = paint::mix(terrain::FREE, terrain::UNREACHABLE, 0.55);
-        items.push(LegendItem::new(
+    if c.cells.unreachable > 0 {
+        let tint = terrain::UNREACHABLE_SWATCH;
+        add(
             Swatch::Fill(tint),
-            "shut out by the slope rule",
-        ));
+            &cells_text("shut out by slope", c.cells.unreachable),
+        );
     }
     if c.input.path.len() > 1 {
-        items.push(LegendItem::new(Swatch::Line(PATH), "least-cost path"));
+        add(Swatch::Line(PATH), "least-cost path");
     }
     if !c.input.path.is_empty() {
-        items.push(LegendItem::new(Swatch::Marker(START), "start"));
-        items.push(LegendItem::new(Swatch::Marker(GOAL), "goal"));
+        add(Swatch::Marker(START), "start");
+        add(Swatch::Marker(GOAL), "goal");
     }
     items
 }
@@ -332,7 +352,8 @@ fn draw_panel(
         );
         bottom = used.bottom() + em * 0.6;
     }
-    let items = legend_items(c);
+    let owned = legend_items(c);
+    let items: Vec<LegendItem<'_>> = owned.iter().map(|(s, l)| LegendItem::new(*s, l)).collect();
     if !items.is_empty() {
         bottom = annotate::legend(p, x, bottom, em, &items).bottom() + em * 0.8;
     }
@@ -360,7 +381,7 @@ fn layout(c: &Content<'_>, opts: &RenderOptions) -> Layout {
     let size = opts.size.clamp(240, 16_384) as f32;
     let em = (size / 68.0).clamp(10.0, 22.0);
     let margin = (em * 0.9).round();
-    let panel_w = (em * 14.0).round();
+    let panel_w = (em * 15.0).round();
     let title_h = annotate::title_box(
         &mut NullPainter,
         Rect::new(0.0, 0.0, size, 0.0),
@@ -528,11 +549,64 @@ fn to_image(c: &Canvas) -> Image {
     }
 }
 
-/// Encodes an image as PNG (best compression, adaptive filters).
+/// Encodes an image as RGB PNG (high compression, adaptive filters).
 ///
 /// # Errors
 /// [`IoError::Png`] if encoding fails.
 pub fn encode_png(image: &Image) -> Result<Vec<u8>, IoError> {
+    encode(image, &image.rgb, None)
+}
+
+/// Encodes an image as an indexed PNG of 256 colours: the picture's key colours (path,
+/// markers, ink, paper, legend swatches) kept exact, the rest chosen by `NeuQuant`.
+///
+/// # Errors
+/// [`IoError::Png`] if encoding fails.
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+pub fn encode_png_palette(image: &Image) -> Result<Vec<u8>, IoError> {
+    let keys: Vec<[u8; 3]> = key_colours()
+        .iter()
+        .map(|c| c.map(|v| v.round().clamp(0.0, 255.0) as u8))
+        .collect();
+    let rgba: Vec<u8> = image
+        .rgb
+        .chunks_exact(3)
+        .flat_map(|p| [p[0], p[1], p[2], 255])
+        .collect();
+    let quant = color_quant::NeuQuant::new(10, 256 - keys.len(), &rgba);
+    // At most 256 entries, so every index fits a byte.
+    let indices: Vec<u8> = rgba
+        .chunks_exact(4)
+        .map(|p| {
+            keys.iter()
+                .position(|k| k[..] == p[..3])
+                .map_or_else(|| quant.index_of(p), |k| 256 - keys.len() + k) as u8
+        })
+        .collect();
+    let mut palette = quant.color_map_rgb();
+    palette.resize((256 - keys.len()) * 3, 0);
+    palette.extend(keys.iter().flatten());
+    encode(image, &indices, Some(palette))
+}
+
+/// The flat colours of the annotations, kept exact by [`encode_png_palette`].
+fn key_colours() -> [Rgb; 11] {
+    [
+        PATH,
+        START,
+        GOAL,
+        INK,
+        paint::WHITE,
+        PAPER,
+        terrain::FREE,
+        terrain::BLOCKED,
+        terrain::NODATA,
+        terrain::EXPANDED_SWATCH,
+        terrain::UNREACHABLE_SWATCH,
+    ]
+}
+
+fn encode(image: &Image, data: &[u8], palette: Option<Vec<u8>>) -> Result<Vec<u8>, IoError> {
     let png_err = |e: png::EncodingError| IoError::Png {
         path: NO_PATH.into(),
         message: e.to_string(),
@@ -540,12 +614,17 @@ pub fn encode_png(image: &Image) -> Result<Vec<u8>, IoError> {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, image.width, image.height);
-        enc.set_color(png::ColorType::Rgb);
+        if let Some(p) = palette {
+            enc.set_color(png::ColorType::Indexed);
+            enc.set_palette(p);
+        } else {
+            enc.set_color(png::ColorType::Rgb);
+        }
         enc.set_depth(png::BitDepth::Eight);
         enc.set_compression(png::Compression::High);
         enc.set_filter(png::Filter::Adaptive);
         let mut writer = enc.write_header().map_err(png_err)?;
-        writer.write_image_data(&image.rgb).map_err(png_err)?;
+        writer.write_image_data(data).map_err(png_err)?;
     }
     Ok(out)
 }
@@ -553,9 +632,15 @@ pub fn encode_png(image: &Image) -> Result<Vec<u8>, IoError> {
 /// Renders the picture as PNG bytes.
 ///
 /// # Errors
-/// As [`render_image`] and [`encode_png`].
+/// As [`render_image`] and [`encode_png`] (or [`encode_png_palette`] with
+/// [`RenderOptions::palette`]).
 pub fn render_png(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Vec<u8>, IoError> {
-    encode_png(&render_image(input, opts)?)
+    let image = render_image(input, opts)?;
+    if opts.palette {
+        encode_png_palette(&image)
+    } else {
+        encode_png(&image)
+    }
 }
 
 /// Renders the picture to a PNG file.

@@ -313,9 +313,18 @@ fn large_terrain_is_averaged_down_with_every_piece() {
         .filter(|n| n.has_tag_name("text"))
         .filter_map(|n| n.text())
         .collect();
+    // The legend counts the shut-out cells, thousands apart.
+    let n = unreachable.iter().filter(|&&u| u).count().to_string();
+    let groups: Vec<String> = n
+        .as_bytes()
+        .rchunks(3)
+        .rev()
+        .map(|g| String::from_utf8(g.to_vec()).unwrap())
+        .collect();
+    let shut_out = format!("shut out by slope ({} cells)", groups.join(" "));
     for want in [
         "Elevation",
-        "shut out by the slope rule",
+        &shut_out,
         "least-cost path",
         "start",
         "goal",
@@ -327,7 +336,7 @@ fn large_terrain_is_averaged_down_with_every_piece() {
         );
     }
     assert!(
-        !texts.contains(&"expanded by the search"),
+        !texts.iter().any(|t| t.starts_with("expanded")),
         "no legend entry for an unused colour"
     );
     // A bad input is refused, not drawn.
@@ -475,4 +484,54 @@ fn render_real_dems_when_available() {
         let (reg, _) = check_picture(&input, &RenderOptions::default(), &format!("{name}.png"));
         assert!(reg.north_arrow.is_some(), "{name} is north-up");
     }
+}
+
+#[test]
+fn palette_png_is_smaller_and_close_to_the_rgb_picture() {
+    let raster = geographic(46.0);
+    let path: Vec<(usize, usize)> = (0..150).map(|i| (20 + i, 30 + i / 2)).collect();
+    let input = RenderInput {
+        path: &path,
+        ..RenderInput::new(&raster)
+    };
+    let opts = RenderOptions::default();
+    let rgb = render_png(&input, &opts).unwrap();
+    let small = render_png(
+        &input,
+        &RenderOptions {
+            palette: true,
+            ..opts
+        },
+    )
+    .unwrap();
+    keep("palette.png", &small);
+    assert!(
+        small.len() * 2 < rgb.len(),
+        "{} vs {} bytes",
+        small.len(),
+        rgb.len()
+    );
+    let mut reader = png::Decoder::new(std::io::Cursor::new(&small[..]))
+        .read_info()
+        .unwrap();
+    let palette = reader.info().palette.as_ref().unwrap().to_vec();
+    let mut idx = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut idx).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Indexed);
+    let exact = render_image(&input, &opts).unwrap();
+    assert_eq!((info.width, info.height), (exact.width, exact.height));
+    let mut err = 0u64;
+    for (i, &k) in idx[..info.buffer_size()].iter().enumerate() {
+        let got = &palette[usize::from(k) * 3..usize::from(k) * 3 + 3];
+        let want = &exact.rgb[i * 3..i * 3 + 3];
+        err += got
+            .iter()
+            .zip(want)
+            .map(|(a, b)| u64::from(a.abs_diff(*b)))
+            .sum::<u64>();
+    }
+    let mean = err as f64 / exact.rgb.len() as f64;
+    assert!(mean < 4.0, "mean error {mean} per channel");
+    // The goal marker's red is kept exact.
+    assert!(palette.chunks(3).any(|c| c == [230, 45, 45]));
 }

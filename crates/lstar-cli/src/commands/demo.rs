@@ -60,6 +60,8 @@ pub fn run(args: &DemoArgs, _cli: &Cli) -> Result<Exit> {
         title: Some(format!(
             "Jacksboro fault DEM (USGS): least-cost path, slope limit {limit}"
         )),
+        // The demo's picture is meant for sharing: a 256-colour PNG is a third of the bytes.
+        png_palette: true,
         ..Outputs::default()
     };
     let report = plan(&space, &search, DEMO_FROM, DEMO_TO, &outputs)?;

@@ -32,6 +32,8 @@ pub struct Outputs {
     pub png_size: Option<u32>,
     /// Title of the PNG/SVG (default "Least-cost path").
     pub title: Option<String>,
+    /// A 256-colour PNG (smaller) rather than full RGB.
+    pub png_palette: bool,
 }
 
 impl Outputs {
@@ -295,6 +297,7 @@ fn write_outputs(
         };
         let options = RenderOptions {
             size: outputs.png_size.unwrap_or(lstar_io::render::DEFAULT_SIZE),
+            palette: outputs.png_palette,
             ..RenderOptions::default()
         };
         if let Some(file) = &outputs.png {
@@ -419,6 +422,7 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
             .map
             .file_name()
             .map(|n| format!("Least-cost path on {}", n.to_string_lossy())),
+        png_palette: false,
     };
     let report = plan(&space, &search, from, to, &outputs)
         .with_context(|| args.map.display().to_string())?;

@@ -12,6 +12,10 @@ pub(super) const BLOCKED: Rgb = [52.0, 54.0, 62.0];
 pub(super) const NODATA: Rgb = [44.0, 48.0, 58.0];
 pub(super) const EXPANDED: Rgb = [40.0, 140.0, 235.0];
 pub(super) const UNREACHABLE: Rgb = [190.0, 40.0, 150.0];
+/// The expanded tint over a free cell, for the legend.
+pub(super) const EXPANDED_SWATCH: Rgb = [151.0, 194.0, 232.0];
+/// The shut-out tint over a free cell, for the legend.
+pub(super) const UNREACHABLE_SWATCH: Rgb = [213.0, 130.0, 186.0];
 
 /// The elevation colour ramp, `t` = 0 lowest to 1 highest: green lowlands, tan, brown, white
 /// peaks.
@@ -36,7 +40,6 @@ pub fn elevation_ramp(t: f32) -> Rgb {
 }
 
 /// The cell colours and what the legend must explain.
-#[allow(clippy::struct_excessive_bools)]
 pub(super) struct Cells {
     pub colours: Vec<Rgb>,
     /// Drawn as free/blocked cells rather than terrain.
@@ -44,8 +47,10 @@ pub(super) struct Cells {
     /// Lowest and highest finite value.
     pub range: Option<(f32, f32)>,
     pub has_nodata: bool,
-    pub has_expanded: bool,
-    pub has_unreachable: bool,
+    /// How many cells are tinted as expanded.
+    pub expanded: usize,
+    /// How many cells are tinted as shut out.
+    pub unreachable: usize,
 }
 
 fn flag(mask: Option<&[bool]>, i: usize) -> bool {
@@ -121,8 +126,8 @@ pub(super) fn cell_colours(input: &RenderInput<'_>, opts: &RenderOptions) -> Cel
         obstacles,
         range: (lo <= hi).then_some((lo, hi)),
         has_nodata: false,
-        has_expanded: false,
-        has_unreachable: false,
+        expanded: 0,
+        unreachable: 0,
     };
     for (i, &v) in z.iter().enumerate() {
         let mut colour = match (v.is_finite(), obstacles) {
@@ -137,11 +142,11 @@ pub(super) fn cell_colours(input: &RenderInput<'_>, opts: &RenderOptions) -> Cel
         cells.has_nodata |= !v.is_finite();
         if flag(input.unreachable, i) {
             colour = mix(colour, UNREACHABLE, 0.55);
-            cells.has_unreachable = true;
+            cells.unreachable += 1;
         }
         if flag(input.expanded, i) {
             colour = mix(colour, EXPANDED, if obstacles { 0.45 } else { 0.4 });
-            cells.has_expanded = true;
+            cells.expanded += 1;
         }
         cells.colours.push(colour);
     }
