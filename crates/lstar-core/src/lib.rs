@@ -38,14 +38,18 @@
 
 extern crate alloc;
 
+mod field;
 mod graph;
 pub mod mem;
 pub mod queue;
+mod reverse;
 mod search;
 mod space;
 mod stats;
 
+pub use field::{CostField, Field, FieldError, FieldOutcome, FieldQueue, NO_PARENT, NO_SOURCE};
 pub use graph::{CsrGraph, FnSpace, GraphError, Heuristic, ZeroHeuristic};
+pub use reverse::{ReverseSpace, Reversed};
 pub use search::{
     AStar, Algorithm, BucketWidth, Dijkstra, HeapKind, LStar, Limit, Limits, Outcome, Path,
     Scratch, SearchError, SearchResult,

@@ -1,0 +1,546 @@
+//! Many-source searches that settle a whole cost field: per node its least cost from the nearest
+//! source, its parent on a least-cost path and that source.
+//!
+//! The field keeps 12 bytes per node (`g` and the parent; 16 with the sources) plus one bit for
+//! "settled", against 24 for the single-pair engine's slots and bucket links: a cost surface of a
+//! large raster is the product itself, so the state is the output and nothing is copied. The
+//! open list holds bare node ids (4 bytes per entry) and discards stale entries when popped.
+//!
+//! The default queue is Dial's bucket queue over `g` with buckets `dg_min` wide: every successor
+//! lands in a later bucket than its parent, so each bucket is emptied in any order and every
+//! settled cost is exact (L\* with `w = 0`). [`FieldQueue::Heap`] is the textbook binary heap,
+//! kept for comparison.
+
+use alloc::collections::BinaryHeap;
+use alloc::sync::Arc;
+use alloc::vec;
+use alloc::vec::Vec;
+use core::cmp::Ordering as CmpOrdering;
+use core::fmt;
+use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use crate::space::{NodeId, Space};
+
+/// The parent of a source or of a node that was not settled.
+pub const NO_PARENT: u32 = u32::MAX;
+/// The source of a node that was not settled.
+pub const NO_SOURCE: u32 = u32::MAX;
+/// Settlements between two reads of the cancel flag and two progress updates.
+const POLL: u64 = 4096;
+
+/// Which open list a field search uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FieldQueue {
+    /// Dial's bucket queue, buckets `dg_min` wide: O(1) per operation, exact.
+    #[default]
+    Buckets,
+    /// A binary heap keyed on `g` (lazy deletion): O(log n) per operation.
+    Heap,
+}
+
+/// Why a field search stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FieldOutcome {
+    /// Every node reachable from the sources (within the cost limit, if any) was settled.
+    Exhausted,
+    /// Every target was settled; other nodes may be unsettled.
+    TargetsSettled,
+    /// The cancel flag was set; the field is incomplete.
+    Cancelled,
+}
+
+/// Why a field search could not start.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FieldError {
+    /// No source was given.
+    NoSource,
+    /// A source or target is not a node of the space.
+    NodeOutOfRange {
+        /// The offending id.
+        node: NodeId,
+        /// Number of nodes of the space.
+        len: usize,
+    },
+    /// The same node was given twice as a source.
+    DuplicateSource {
+        /// The node.
+        node: NodeId,
+        /// 0-based positions of its two occurrences.
+        first: usize,
+        /// The later position.
+        second: usize,
+    },
+    /// The cost limit must be a number `> 0` (NaN is refused).
+    InvalidMaxCost(f64),
+    /// The bucket queue needs `dg_min > 0` and finite.
+    InvalidDgMin(f64),
+    /// The space has `u32::MAX` nodes or more.
+    TooManyNodes(usize),
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NoSource => write!(f, "no source given"),
+            Self::NodeOutOfRange { node, len } => {
+                write!(f, "node {node} is out of range (the space has {len} nodes)")
+            }
+            Self::DuplicateSource {
+                node,
+                first,
+                second,
+            } => write!(
+                f,
+                "sources {} and {} are the same node {node}",
+                first + 1,
+                second + 1
+            ),
+            Self::InvalidMaxCost(c) => write!(f, "cost limit {c} is not a number > 0"),
+            Self::InvalidDgMin(d) => write!(
+                f,
+                "the bucket queue needs a smallest edge cost dg_min > 0, but the space reports {d}"
+            ),
+            Self::TooManyNodes(n) => write!(f, "{n} nodes exceed the u32 id range"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for FieldError {}
+
+/// A many-source search: its queue and stopping rules.
+///
+/// # Example
+/// ```
+/// use lstar_core::{CostField, CsrGraph, FieldOutcome};
+///
+/// // 0 → 1 → 2 → 3, and a second source at 3 that reaches 2 more cheaply.
+/// let graph = CsrGraph::from_edges(4, &[(0, 1, 1.0), (1, 2, 1.0), (2, 3, 1.0), (3, 2, 0.5)]).unwrap();
+/// let field = CostField::new().run(&graph, &[0, 3]).unwrap();
+/// assert_eq!(field.outcome, FieldOutcome::Exhausted);
+/// assert_eq!(field.g, vec![0.0, 1.0, 0.5, 0.0]);
+/// assert_eq!(field.source, vec![0, 0, 1, 1]); // 0-based source numbers
+/// assert_eq!(field.path_to(2), vec![3, 2]);
+///
+/// // Nothing beyond the limit is settled.
+/// let near = CostField::new().with_max_cost(0.75).unwrap().run(&graph, &[0]).unwrap();
+/// assert_eq!(near.settled, 1);
+/// assert!(near.g[1].is_infinite());
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct CostField {
+    queue: FieldQueue,
+    max_cost: Option<f64>,
+    targets: Vec<NodeId>,
+    track_sources: bool,
+    cancel: Option<Arc<AtomicBool>>,
+    progress: Option<Arc<AtomicU64>>,
+}
+
+/// A settled cost field.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Field {
+    /// Least cost from the nearest source; `+∞` where not settled.
+    pub g: Vec<f64>,
+    /// The previous node on a least-cost path; [`NO_PARENT`] for sources and unsettled nodes.
+    pub parent: Vec<u32>,
+    /// The 0-based number of the source each node was reached from ([`NO_SOURCE`] if not
+    /// settled); empty unless asked for with [`CostField::with_sources`].
+    pub source: Vec<u32>,
+    /// Nodes settled.
+    pub settled: u64,
+    /// Edges looked at.
+    pub generated: u64,
+    /// Why the search stopped.
+    pub outcome: FieldOutcome,
+}
+
+impl Field {
+    /// The nodes from the source to `node`, both included; empty if `node` was not settled.
+    #[must_use]
+    pub fn path_to(&self, node: NodeId) -> Vec<NodeId> {
+        let mut nodes = Vec::new();
+        if !self.g.get(node as usize).is_some_and(|g| g.is_finite()) {
+            return nodes;
+        }
+        let mut at = node;
+        while at != NO_PARENT {
+            nodes.push(at);
+            at = self.parent[at as usize];
+        }
+        nodes.reverse();
+        nodes
+    }
+
+    /// Nodes settled from each source, in source order (needs [`CostField::with_sources`]).
+    #[must_use]
+    pub fn per_source(&self, sources: usize) -> Vec<u64> {
+        let mut counts = vec![0u64; sources];
+        for &s in &self.source {
+            if let Some(c) = counts.get_mut(s as usize) {
+                *c += 1;
+            }
+        }
+        counts
+    }
+}
+
+impl CostField {
+    /// A search to exhaustion with the bucket queue, keeping the source of each node.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            track_sources: true,
+            ..Self::default()
+        }
+    }
+
+    /// The same search with another queue.
+    #[must_use]
+    pub fn with_queue(self, queue: FieldQueue) -> Self {
+        Self { queue, ..self }
+    }
+
+    /// Whether to keep the source of each node (4 bytes per node); on by default.
+    #[must_use]
+    pub fn with_sources(self, track_sources: bool) -> Self {
+        Self {
+            track_sources,
+            ..self
+        }
+    }
+
+    /// Settles nothing whose cost exceeds `max_cost`.
+    ///
+    /// # Errors
+    /// [`FieldError::InvalidMaxCost`] unless `max_cost > 0` (NaN fails).
+    pub fn with_max_cost(self, max_cost: f64) -> Result<Self, FieldError> {
+        if max_cost > 0.0 {
+            Ok(Self {
+                max_cost: Some(max_cost),
+                ..self
+            })
+        } else {
+            Err(FieldError::InvalidMaxCost(max_cost))
+        }
+    }
+
+    /// Stops as soon as every node of `targets` is settled (an empty list means no such rule).
+    #[must_use]
+    pub fn with_targets(self, targets: &[NodeId]) -> Self {
+        let mut targets = targets.to_vec();
+        targets.sort_unstable();
+        targets.dedup();
+        Self { targets, ..self }
+    }
+
+    /// Stops with [`FieldOutcome::Cancelled`] soon after `flag` is set (read every 4,096
+    /// settlements).
+    #[must_use]
+    pub fn with_cancel(self, flag: Arc<AtomicBool>) -> Self {
+        Self {
+            cancel: Some(flag),
+            ..self
+        }
+    }
+
+    /// Stores the number of settled nodes in `counter` every 4,096 settlements, for a progress
+    /// bar on another thread.
+    #[must_use]
+    pub fn with_progress(self, counter: Arc<AtomicU64>) -> Self {
+        Self {
+            progress: Some(counter),
+            ..self
+        }
+    }
+
+    /// Bytes per node this search keeps for the whole space: `g` (8), the parent (4), the
+    /// source when kept (4) and a settled bit; the open list comes on top and scales with the
+    /// frontier.
+    #[must_use]
+    pub fn bytes_per_node(&self) -> f64 {
+        12.0 + if self.track_sources { 4.0 } else { 0.0 } + 0.125
+    }
+
+    /// Settles the field of `sources` (source `i` gets number `i`) over `space`.
+    ///
+    /// # Complexity
+    /// With the bucket queue, O(settled nodes + generated edges + `C/dg_min`) where `C` is the
+    /// largest settled cost; the heap adds a log factor.
+    ///
+    /// # Errors
+    /// [`FieldError`] for no source, an id out of range, a duplicate source, or a `dg_min` the
+    /// bucket queue cannot use.
+    pub fn run<S: Space>(&self, space: &S, sources: &[NodeId]) -> Result<Field, FieldError> {
+        let n = space.len();
+        self.check(n, sources)?;
+        match self.queue {
+            FieldQueue::Buckets => {
+                let df = space.dg_min();
+                if !(df.is_finite() && df > 0.0) {
+                    return Err(FieldError::InvalidDgMin(df));
+                }
+                let span = space.dg_max().unwrap_or(df * 64.0);
+                Ok(self.settle(space, sources, &mut Buckets::new(df, span)))
+            }
+            FieldQueue::Heap => Ok(self.settle(space, sources, &mut Heap::default())),
+        }
+    }
+
+    fn check(&self, n: usize, sources: &[NodeId]) -> Result<(), FieldError> {
+        if n >= u32::MAX as usize {
+            return Err(FieldError::TooManyNodes(n));
+        }
+        if sources.is_empty() {
+            return Err(FieldError::NoSource);
+        }
+        for &node in sources.iter().chain(&self.targets) {
+            if node as usize >= n {
+                return Err(FieldError::NodeOutOfRange { node, len: n });
+            }
+        }
+        let mut order: Vec<(NodeId, usize)> = sources.iter().copied().zip(0..).collect();
+        order.sort_unstable();
+        for pair in order.windows(2) {
+            if pair[0].0 == pair[1].0 {
+                return Err(FieldError::DuplicateSource {
+                    node: pair[0].0,
+                    first: pair[0].1,
+                    second: pair[1].1,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The one loop: pop, skip stale entries, settle, relax the successors.
+    fn settle<S: Space, Q: Frontier>(&self, space: &S, sources: &[NodeId], open: &mut Q) -> Field {
+        let n = space.len();
+        let mut g = alloc_filled(n, f64::INFINITY);
+        let mut parent = alloc_filled(n, NO_PARENT);
+        let mut source = if self.track_sources {
+            alloc_filled(n, NO_SOURCE)
+        } else {
+            Vec::new()
+        };
+        let mut done = vec![0u64; n.div_ceil(64)];
+        for (i, &s) in sources.iter().enumerate() {
+            g[s as usize] = 0.0;
+            if self.track_sources {
+                #[allow(clippy::cast_possible_truncation)] // checked: fewer than u32::MAX nodes
+                {
+                    source[s as usize] = i as u32;
+                }
+            }
+            open.push(s, 0.0);
+        }
+        let limit = self.max_cost.unwrap_or(f64::INFINITY);
+        let mut remaining = self.targets.len();
+        let (mut settled, mut generated) = (0u64, 0u64);
+        let outcome = loop {
+            let Some(node) = open.pop(&g) else {
+                break FieldOutcome::Exhausted;
+            };
+            let i = node as usize;
+            if done[i >> 6] >> (i & 63) & 1 == 1 {
+                continue;
+            }
+            done[i >> 6] |= 1 << (i & 63);
+            settled += 1;
+            if remaining > 0 && self.targets.binary_search(&node).is_ok() {
+                remaining -= 1;
+                if remaining == 0 {
+                    break FieldOutcome::TargetsSettled;
+                }
+            }
+            if settled % POLL == 0 {
+                if let Some(p) = &self.progress {
+                    p.store(settled, Ordering::Relaxed);
+                }
+                if self
+                    .cancel
+                    .as_ref()
+                    .is_some_and(|c| c.load(Ordering::Relaxed))
+                {
+                    break FieldOutcome::Cancelled;
+                }
+            }
+            let g_node = g[i];
+            let src = source.get(i).copied();
+            space.for_each_successor(node, |next, cost| {
+                generated += 1;
+                let g_next = g_node + cost;
+                let j = next as usize;
+                if g_next < g[j] && g_next <= limit && done[j >> 6] >> (j & 63) & 1 == 0 {
+                    g[j] = g_next;
+                    parent[j] = node;
+                    if let Some(s) = src {
+                        source[j] = s;
+                    }
+                    open.push(next, g_next);
+                }
+            });
+        };
+        if let Some(p) = &self.progress {
+            p.store(settled, Ordering::Relaxed);
+        }
+        // Tentative costs of nodes left open are not results.
+        for i in 0..n {
+            if done[i >> 6] >> (i & 63) & 1 == 0 && g[i].is_finite() {
+                g[i] = f64::INFINITY;
+                parent[i] = NO_PARENT;
+                if let Some(s) = source.get_mut(i) {
+                    *s = NO_SOURCE;
+                }
+            }
+        }
+        Field {
+            g,
+            parent,
+            source,
+            settled,
+            generated,
+            outcome,
+        }
+    }
+}
+
+/// A vector of `n` copies of `value`, on huge pages where the platform allows.
+fn alloc_filled<T: Copy>(n: usize, value: T) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    crate::mem::advise_huge_pages(&v);
+    v.resize(n, value);
+    v
+}
+
+/// The open list of a field search: node ids keyed on the `g` they were pushed with.
+trait Frontier {
+    fn push(&mut self, node: NodeId, g: f64);
+    /// The next node to settle (possibly a stale entry of a settled node).
+    fn pop(&mut self, g: &[f64]) -> Option<NodeId>;
+}
+
+/// Dial's queue: a ring of unsorted buckets of width `df` over `g`.
+struct Buckets {
+    df: f64,
+    ring: Vec<Vec<NodeId>>,
+    /// Absolute index of the bucket being emptied.
+    base: u64,
+    len: usize,
+}
+
+impl Buckets {
+    fn new(df: f64, span: f64) -> Self {
+        // Keys of open nodes lie within `dg_max` of the current bucket's start.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let size = ((span / df).ceil() as usize).clamp(1, 1 << 24) + 2;
+        Self {
+            df,
+            ring: (0..size).map(|_| Vec::new()).collect(),
+            base: 0,
+            len: 0,
+        }
+    }
+
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    fn bucket(&self, g: f64) -> u64 {
+        (g / self.df) as u64
+    }
+}
+
+impl Frontier for Buckets {
+    #[inline]
+    fn push(&mut self, node: NodeId, g: f64) {
+        // A rounding step can land a successor in the current bucket, never before it.
+        let b = self.bucket(g).max(self.base);
+        let size = self.ring.len() as u64;
+        if b - self.base >= size {
+            self.grow_for(node, b);
+            return;
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        self.ring[(b % size) as usize].push(node);
+        self.len += 1;
+    }
+
+    #[inline]
+    fn pop(&mut self, g: &[f64]) -> Option<NodeId> {
+        let _ = g;
+        if self.len == 0 {
+            return None;
+        }
+        let size = self.ring.len() as u64;
+        loop {
+            #[allow(clippy::cast_possible_truncation)]
+            let slot = (self.base % size) as usize;
+            if let Some(node) = self.ring[slot].pop() {
+                self.len -= 1;
+                return Some(node);
+            }
+            self.base += 1;
+        }
+    }
+}
+
+impl Buckets {
+    /// Grows the ring for a key beyond it (only without a known `dg_max`).
+    #[cold]
+    fn grow_for(&mut self, node: NodeId, b: u64) {
+        // Re-file by the bucket each entry sits in now: entries of one slot share a bucket.
+        let size = self.ring.len() as u64;
+        let mut new_size = size;
+        while b - self.base >= new_size {
+            new_size *= 2;
+        }
+        let old = core::mem::replace(&mut self.ring, (0..new_size).map(|_| Vec::new()).collect());
+        for (slot, entries) in old.into_iter().enumerate() {
+            // The absolute bucket of this slot: the first at or after `base` with this residue.
+            let slot = slot as u64;
+            let offset = (slot + size - self.base % size) % size;
+            let abs = self.base + offset;
+            #[allow(clippy::cast_possible_truncation)]
+            self.ring[(abs % new_size) as usize].extend(entries);
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        self.ring[(b % new_size) as usize].push(node);
+        self.len += 1;
+    }
+}
+
+/// A binary-heap entry ordered so that the lowest `g` comes out first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Entry(f64, NodeId);
+
+impl Eq for Entry {}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<CmpOrdering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> CmpOrdering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+/// The binary heap with lazy deletion.
+#[derive(Default)]
+struct Heap(BinaryHeap<Entry>);
+
+impl Frontier for Heap {
+    fn push(&mut self, node: NodeId, g: f64) {
+        self.0.push(Entry(g, node));
+    }
+
+    fn pop(&mut self, g: &[f64]) -> Option<NodeId> {
+        // Entries whose key is above the node's cost are superseded; skip them here.
+        while let Some(Entry(key, node)) = self.0.pop() {
+            if key <= g[node as usize] {
+                return Some(node);
+            }
+        }
+        None
+    }
+}
