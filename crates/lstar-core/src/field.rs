@@ -127,7 +127,7 @@ impl std::error::Error for FieldError {}
 /// assert_eq!(near.settled, 1);
 /// assert!(near.g[1].is_infinite());
 /// ```
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct CostField {
     queue: FieldQueue,
     max_cost: Option<f64>,
@@ -185,13 +185,23 @@ impl Field {
     }
 }
 
+impl Default for CostField {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl CostField {
     /// A search to exhaustion with the bucket queue, keeping the source of each node.
     #[must_use]
     pub fn new() -> Self {
         Self {
+            queue: FieldQueue::Buckets,
+            max_cost: None,
+            targets: Vec::new(),
             track_sources: true,
-            ..Self::default()
+            cancel: None,
+            progress: None,
         }
     }
 

@@ -59,6 +59,7 @@ mod move_cost;
 mod neighbourhood;
 mod raster;
 mod space;
+mod surface;
 
 pub use analysis::{reachable, TerrainInfo};
 pub use cost::{CostModel, DsUnits, Length, Roughness, RoughnessSource, SlopeLimit};
@@ -68,3 +69,7 @@ pub use move_cost::{CostUnit, MoveCost};
 pub use neighbourhood::{Corners, Neighbourhood};
 pub use raster::{metres_per_degree_lat, metres_per_degree_lon, Crs, GeoTransform, Raster};
 pub use space::{TerrainOptions, TerrainSpace};
+pub use surface::{
+    bytes_per_cell, source_nodes, walk_backlinks, Corridor, CostSurface, SurfaceError,
+    BACKLINK_NONE, BACKLINK_SOURCE,
+};

@@ -11,6 +11,8 @@ use crate::error::TerrainError;
 use crate::neighbourhood::{side_cells, Corners, Neighbourhood, OFFSETS};
 use crate::raster::Raster;
 
+mod reverse;
+
 /// Division by a fixed `u32` through one 64×64→128-bit multiply (Lemire, Kaser & Kurz, "Faster
 /// remainder by direct computation", 2019): with `m = ⌈2⁶⁴/d⌉`, `⌊n/d⌋ = ⌊m·n / 2⁶⁴⌋` for every
 /// 32-bit `n` and `d ≥ 2`.

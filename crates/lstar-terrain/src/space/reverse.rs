@@ -1,0 +1,50 @@
+//! The edges entering a cell, for searches over reversed moves ("the cost to reach B from every
+//! cell" under direction-dependent costs such as climbing against descending).
+
+use lstar_core::{NodeId, ReverseSpace, Space};
+
+use super::TerrainSpace;
+
+impl ReverseSpace for TerrainSpace<'_> {
+    /// Every accepted move `u → node`, with the cost [`TerrainSpace::move_cost`] gives it (the
+    /// same bits as the forward expansion of `u`).
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{CostField, LStar, Reversed};
+    /// use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
+    ///
+    /// // A slope: climbing costs twice its height, descending half.
+    /// let dem = Raster::new(3, 1, vec![0.0f32, 0.5, 1.0]).unwrap();
+    /// let model = CostModel::slope_rule().with_up_weight(2.0).unwrap().with_down_weight(0.5).unwrap();
+    /// let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model).unwrap();
+    /// let top = space.node(2, 0).unwrap();
+    /// let to_top = CostField::new().run(&Reversed(&space), &[top]).unwrap();
+    /// let up = LStar::default().search(&space, space.node(0, 0).unwrap(), top).unwrap();
+    /// assert_eq!(to_top.g[0], up.cost().unwrap()); // 2 + 2·1
+    /// assert_eq!(to_top.g[0], 4.0);
+    /// ```
+    fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
+        let v = node as usize;
+        let len = self.len();
+        #[allow(clippy::cast_possible_wrap)]
+        let width = self.width() as isize;
+        for (d, &(dc, dr)) in self.neighbourhood().offsets().iter().enumerate() {
+            let offset = dc as isize + dr as isize * width;
+            let u = v.wrapping_add_signed(-offset);
+            // Bit `d` of `u` set means the move `d` from `u` stays inside the raster and lands
+            // on `u + offset`, which is `node`; a wrapped `u` beyond the raster fails `u < len`.
+            if u >= len {
+                continue;
+            }
+            // u < len() < u32::MAX.
+            #[allow(clippy::cast_possible_truncation)]
+            let u = u as NodeId;
+            if self.move_mask(u) >> d & 1 == 1 {
+                if let Some(cost) = self.move_cost(u, node) {
+                    visit(u, cost);
+                }
+            }
+        }
+    }
+}

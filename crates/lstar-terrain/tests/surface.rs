@@ -1,0 +1,316 @@
+//! Cost surfaces against independent references on random DEMs with a direction-dependent model
+//! (climbing weighs 2, descending 0.5): textbook Dijkstra from each source separately, single-pair
+//! L* searches for the reversed surface and the corridor, and backlink paths whose summed move
+//! costs must equal the surface.
+
+#![allow(clippy::needless_range_loop)]
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use lstar_core::{CostField, LStar, NodeId, Space};
+use lstar_terrain::{
+    walk_backlinks, Corridor, CostModel, CostSurface, Neighbourhood, Raster, SurfaceError,
+    TerrainSpace, BACKLINK_NONE,
+};
+use proptest::prelude::*;
+
+const TOL: f64 = 1e-9;
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(1.0)
+}
+
+/// SplitMix64.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    #[allow(clippy::cast_precision_loss)]
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// A rough random DEM (unit cells) with 10 % nodata.
+#[allow(clippy::cast_possible_truncation)]
+fn dem(rng: &mut Rng, w: usize, h: usize) -> Raster<f32> {
+    let z = (0..w * h)
+        .map(|_| {
+            if rng.unit() < 0.1 {
+                f32::NAN
+            } else {
+                (rng.unit() * 1.5) as f32
+            }
+        })
+        .collect();
+    Raster::new(w, h, z).unwrap()
+}
+
+/// Climbing weighs 2, descending 0.5: up ≠ down.
+fn model() -> CostModel {
+    CostModel::slope_rule()
+        .with_up_weight(2.0)
+        .unwrap()
+        .with_down_weight(0.5)
+        .unwrap()
+}
+
+fn dijkstra_all<S: Space>(space: &S, start: NodeId) -> Vec<f64> {
+    #[derive(PartialEq)]
+    struct Item(f64, NodeId);
+    impl Eq for Item {}
+    impl PartialOrd for Item {
+        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+            Some(self.cmp(other))
+        }
+    }
+    impl Ord for Item {
+        fn cmp(&self, other: &Self) -> Ordering {
+            other.0.total_cmp(&self.0)
+        }
+    }
+    let mut dist = vec![f64::INFINITY; space.len()];
+    let mut heap = BinaryHeap::new();
+    dist[start as usize] = 0.0;
+    heap.push(Item(0.0, start));
+    while let Some(Item(d, node)) = heap.pop() {
+        if d > dist[node as usize] {
+            continue;
+        }
+        space.for_each_successor(node, |to, c| {
+            if d + c < dist[to as usize] {
+                dist[to as usize] = d + c;
+                heap.push(Item(d + c, to));
+            }
+        });
+    }
+    dist
+}
+
+fn free_cells(space: &TerrainSpace<'_>, rng: &mut Rng, k: usize) -> Vec<(i64, i64)> {
+    let free: Vec<NodeId> = (0..space.len())
+        .map(|n| NodeId::try_from(n).unwrap())
+        .filter(|&n| space.is_free_node(n))
+        .collect();
+    let mut out: Vec<(i64, i64)> = Vec::new();
+    for _ in 0..k * 4 {
+        if out.len() == k || free.is_empty() {
+            break;
+        }
+        let (c, r) = space.cell(free[rng.below(free.len())]);
+        let cell = (i64::try_from(c).unwrap(), i64::try_from(r).unwrap());
+        if !out.contains(&cell) {
+            out.push(cell);
+        }
+    }
+    out
+}
+
+fn node_of(space: &TerrainSpace<'_>, (c, r): (i64, i64)) -> NodeId {
+    space
+        .node(usize::try_from(c).unwrap(), usize::try_from(r).unwrap())
+        .unwrap()
+}
+
+fn neighbourhood(i: usize) -> Neighbourhood {
+    [
+        Neighbourhood::Four,
+        Neighbourhood::Eight,
+        Neighbourhood::Sixteen,
+    ][i]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(150))]
+
+    #[test]
+    fn surface_allocation_and_backlinks_match_dijkstra(seed in any::<u64>(), nb in 0usize..3, k in 1usize..8) {
+        let mut rng = Rng(seed);
+        let (w, h) = (2 + rng.below(24), 2 + rng.below(24));
+        let dem = dem(&mut rng, w, h);
+        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let sources = free_cells(&space, &mut rng, k);
+        prop_assume!(!sources.is_empty());
+        let surface = CostSurface::compute(&space, &sources, &CostField::new()).unwrap();
+        let per: Vec<Vec<f64>> = sources.iter().map(|&s| dijkstra_all(&space, node_of(&space, s))).collect();
+        let allocation = surface.allocation();
+        let backlinks = surface.backlinks();
+        for v in 0..space.len() {
+            let want = per.iter().map(|d| d[v]).fold(f64::INFINITY, f64::min);
+            let got = surface.cost()[v];
+            prop_assert!((got.is_infinite() && want.is_infinite()) || rel(got, want) <= TOL, "cell {}: {} vs {}", v, got, want);
+            if got.is_infinite() {
+                prop_assert_eq!(allocation[v], 0);
+                prop_assert_eq!(backlinks[v], BACKLINK_NONE);
+                continue;
+            }
+            let s = allocation[v] as usize;
+            prop_assert!(s >= 1 && rel(per[s - 1][v], got) <= TOL, "cell {} allocated to {}", v, s);
+            // The backlink path starts at that source and its moves add up to the surface value.
+            let (c, r) = space.cell(NodeId::try_from(v).unwrap());
+            let path = walk_backlinks(&backlinks, w, h, c, r).unwrap();
+            let start = path[0];
+            prop_assert_eq!(node_of(&space, (i64::try_from(start.0).unwrap(), i64::try_from(start.1).unwrap())), node_of(&space, sources[s - 1]));
+            let mut sum = 0.0;
+            for pair in path.windows(2) {
+                let a = space.node(pair[0].0, pair[0].1).unwrap();
+                let b = space.node(pair[1].0, pair[1].1).unwrap();
+                sum += space.move_cost(a, b).expect("an accepted move");
+            }
+            prop_assert!(rel(sum, got) <= TOL, "path to {} sums to {} not {}", v, sum, got);
+        }
+        let per_source: u64 = surface.per_source().iter().sum();
+        prop_assert_eq!(per_source, surface.field().settled);
+    }
+
+    #[test]
+    fn cost_to_b_equals_single_pair_searches(seed in any::<u64>(), nb in 0usize..3) {
+        let mut rng = Rng(seed);
+        let (w, h) = (2 + rng.below(24), 2 + rng.below(24));
+        let dem = dem(&mut rng, w, h);
+        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let cells = free_cells(&space, &mut rng, 1);
+        prop_assume!(!cells.is_empty());
+        let b = node_of(&space, cells[0]);
+        let to_b = CostSurface::compute_to(&space, cells[0], &CostField::new()).unwrap();
+        for _ in 0..12 {
+            let u = NodeId::try_from(rng.below(space.len())).unwrap();
+            if !space.is_free_node(u) {
+                continue;
+            }
+            let single = LStar::default().search(&space, u, b).unwrap().cost();
+            let got = to_b.cost()[u as usize];
+            match single {
+                Some(c) => prop_assert!(rel(got, c) <= TOL, "{} → b: field {} single {}", u, got, c),
+                None => prop_assert!(got.is_infinite(), "{} → b unreachable but field {}", u, got),
+            }
+        }
+    }
+
+    #[test]
+    fn corridor_equals_two_single_pair_searches(seed in any::<u64>()) {
+        let mut rng = Rng(seed);
+        let (w, h) = (3 + rng.below(20), 3 + rng.below(20));
+        let dem = dem(&mut rng, w, h);
+        let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model()).unwrap();
+        let ends = free_cells(&space, &mut rng, 2);
+        prop_assume!(ends.len() == 2);
+        let (a, b) = (node_of(&space, ends[0]), node_of(&space, ends[1]));
+        let corridor = Corridor::compute(&space, ends[0], ends[1], &CostField::new()).unwrap();
+        let lstar = LStar::default();
+        let opt = lstar.search(&space, a, b).unwrap().cost();
+        prop_assert_eq!(opt.is_some(), corridor.optimum.is_finite());
+        let Some(opt) = opt else { return Ok(()); };
+        prop_assert!(rel(opt, corridor.optimum) <= TOL);
+        let mask = corridor.within(10.0);
+        for _ in 0..10 {
+            let u = NodeId::try_from(rng.below(space.len())).unwrap();
+            let via = lstar.search(&space, a, u).unwrap().cost()
+                .zip(lstar.search(&space, u, b).unwrap().cost())
+                .map(|(x, y)| x + y - opt);
+            let got = corridor.excess[u as usize];
+            match via {
+                Some(e) => {
+                    prop_assert!((got - e.max(0.0)).abs() <= TOL * opt.max(1.0), "cell {}: {} vs {}", u, got, e);
+                    prop_assert_eq!(mask[u as usize], e <= 0.1 * opt + 1e-9 * opt);
+                }
+                None => prop_assert!(got.is_infinite() && !mask[u as usize]),
+            }
+        }
+    }
+
+    #[test]
+    fn cost_limit_writes_nothing_beyond_it(seed in any::<u64>(), k in 1usize..4) {
+        let mut rng = Rng(seed);
+        let (w, h) = (4 + rng.below(20), 4 + rng.below(20));
+        let dem = dem(&mut rng, w, h);
+        let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model()).unwrap();
+        let sources = free_cells(&space, &mut rng, k);
+        prop_assume!(!sources.is_empty());
+        let full = CostSurface::compute(&space, &sources, &CostField::new()).unwrap();
+        let limit = 0.5 + 10.0 * rng.unit();
+        let near = CostSurface::compute(&space, &sources, &CostField::new().with_max_cost(limit).unwrap()).unwrap();
+        let links = near.backlinks();
+        for v in 0..space.len() {
+            let (f, g) = (full.cost()[v], near.cost()[v]);
+            if f <= limit * (1.0 - TOL) {
+                prop_assert!(rel(f, g) <= TOL);
+            }
+            if f > limit * (1.0 + TOL) || f.is_infinite() {
+                prop_assert!(g.is_infinite() && links[v] == BACKLINK_NONE && near.allocation()[v] == 0);
+            }
+        }
+    }
+}
+
+#[test]
+fn up_and_down_differ_on_a_slope() {
+    // A ramp rising eastwards: reaching the top costs more than coming down from it.
+    let dem = Raster::new(6, 1, (0..6).map(|i| 0.5 * i as f32).collect()).unwrap();
+    let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model()).unwrap();
+    let to_top = CostSurface::compute_to(&space, (5, 0), &CostField::new()).unwrap();
+    let from_top = CostSurface::compute(&space, &[(5, 0)], &CostField::new()).unwrap();
+    // Five unit moves climbing 0.5 each: 5·(1 + 2·0.5) = 10; descending: 5·(1 + 0.5·0.5) = 6.25.
+    assert_eq!(to_top.cost()[0], 10.0);
+    assert_eq!(from_top.cost()[0], 6.25);
+    let single = LStar::default().search(&space, 0, 5).unwrap();
+    assert_eq!(single.cost(), Some(10.0));
+    // Reversed backlinks point towards the target: the walk runs from the target to the cell.
+    assert_eq!(
+        to_top.walk(0, 0).unwrap(),
+        (0..6).rev().map(|c| (c, 0)).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn bad_sources_are_named() {
+    let mut z = vec![0.0f32; 12];
+    z[5] = f32::NAN;
+    let dem = Raster::new(4, 3, z).unwrap();
+    let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model()).unwrap();
+    let run = |s: &[(i64, i64)]| CostSurface::compute(&space, s, &CostField::new()).unwrap_err();
+    assert_eq!(run(&[]), SurfaceError::NoSource);
+    assert_eq!(
+        run(&[(0, 0), (4, 0)]).to_string(),
+        "source 2 (4, 0) is outside the 4 x 3 raster"
+    );
+    assert_eq!(
+        run(&[(-1, 0)]).to_string(),
+        "source 1 (-1, 0) is outside the 4 x 3 raster"
+    );
+    assert_eq!(
+        run(&[(1, 1)]).to_string(),
+        "source 1 (1, 1) is an obstacle (nodata or masked)"
+    );
+    assert_eq!(
+        run(&[(0, 0), (2, 2), (0, 0)]).to_string(),
+        "sources 1 and 3 are the same cell (0, 0)"
+    );
+}
+
+#[test]
+fn bad_backlinks_are_refused() {
+    let err = |codes: &[u8], w, h, c, r| walk_backlinks(codes, w, h, c, r).unwrap_err().to_string();
+    assert!(err(&[0, 1], 3, 1, 0, 0).contains("2 codes for a 3 x 1 raster"));
+    assert!(err(&[0, 255], 2, 1, 1, 0).contains("(1, 0) was not reached"));
+    assert!(err(&[0, 1], 2, 1, 2, 0).contains("outside"));
+    assert!(err(&[0, 40], 2, 1, 1, 0).contains("code 40"));
+    // West of column 0.
+    assert!(err(&[1, 0], 2, 1, 0, 0).contains("leaves the raster"));
+    // 1 (came from the west) and 3 (came from the east) point at each other.
+    assert!(err(&[3, 1], 2, 1, 1, 0).contains("loop"));
+    assert_eq!(
+        walk_backlinks(&[0, 1, 1], 3, 1, 2, 0).unwrap(),
+        vec![(0, 0), (1, 0), (2, 0)]
+    );
+}
