@@ -56,6 +56,7 @@ mod error;
 pub mod export;
 pub mod geotiff;
 pub mod hgt;
+pub mod isochrones;
 pub mod movingai;
 pub mod npy;
 pub mod pngheight;
