@@ -43,6 +43,7 @@ mod graph;
 pub mod mem;
 pub mod queue;
 mod reverse;
+pub mod rng;
 mod search;
 mod space;
 mod stats;
@@ -52,7 +53,7 @@ pub use graph::{CsrGraph, FnSpace, GraphError, Heuristic, ZeroHeuristic};
 pub use reverse::{ReverseSpace, Reversed};
 pub use search::{
     AStar, Algorithm, BucketWidth, Dijkstra, HeapKind, LStar, Limit, Limits, Outcome, Path,
-    Scratch, SearchError, SearchResult,
+    Scratch, Search, SearchError, SearchResult,
 };
 pub use space::{NodeId, Space};
 pub use stats::Stats;

@@ -61,6 +61,7 @@ pub mod movingai;
 pub mod npy;
 pub mod pngheight;
 pub mod render;
+mod tiff_lzw;
 mod util;
 
 use std::path::Path;
