@@ -15,6 +15,7 @@
 
 use lstar_core::{CostField, Field, FieldError, NodeId, Reversed, NO_PARENT};
 
+use crate::move_cost::MoveCost;
 use crate::neighbourhood::OFFSETS;
 use crate::space::TerrainSpace;
 
@@ -87,8 +88,8 @@ pub struct CostSurface {
 ///
 /// # Errors
 /// [`SurfaceError`] naming the first bad source.
-pub fn source_nodes(
-    space: &TerrainSpace<'_>,
+pub fn source_nodes<C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
     cells: &[(i64, i64)],
 ) -> Result<Vec<NodeId>, SurfaceError> {
     if cells.is_empty() {
@@ -148,8 +149,8 @@ impl CostSurface {
     ///
     /// # Errors
     /// [`SurfaceError`] for bad sources or a search that cannot start.
-    pub fn compute(
-        space: &TerrainSpace<'_>,
+    pub fn compute<C: MoveCost>(
+        space: &TerrainSpace<'_, C>,
         sources: &[(i64, i64)],
         search: &CostField,
     ) -> Result<Self, SurfaceError> {
@@ -165,8 +166,8 @@ impl CostSurface {
     ///
     /// # Errors
     /// As [`CostSurface::compute`].
-    pub fn compute_to(
-        space: &TerrainSpace<'_>,
+    pub fn compute_to<C: MoveCost>(
+        space: &TerrainSpace<'_, C>,
         target: (i64, i64),
         search: &CostField,
     ) -> Result<Self, SurfaceError> {
@@ -177,7 +178,11 @@ impl CostSurface {
         Ok(Self::from_field(space, field, nodes))
     }
 
-    fn from_field(space: &TerrainSpace<'_>, field: Field, sources: Vec<NodeId>) -> Self {
+    fn from_field<C: MoveCost>(
+        space: &TerrainSpace<'_, C>,
+        field: Field,
+        sources: Vec<NodeId>,
+    ) -> Self {
         Self {
             width: space.width(),
             height: space.height(),
@@ -364,8 +369,8 @@ impl Corridor {
     ///
     /// # Errors
     /// As [`CostSurface::compute`], for either end.
-    pub fn compute(
-        space: &TerrainSpace<'_>,
+    pub fn compute<C: MoveCost>(
+        space: &TerrainSpace<'_, C>,
         a: (i64, i64),
         b: (i64, i64),
         search: &CostField,

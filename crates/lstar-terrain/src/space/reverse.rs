@@ -4,8 +4,9 @@
 use lstar_core::{NodeId, ReverseSpace, Space};
 
 use super::TerrainSpace;
+use crate::move_cost::MoveCost;
 
-impl ReverseSpace for TerrainSpace<'_> {
+impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     /// Every accepted move `u → node`, with the cost [`TerrainSpace::move_cost`] gives it (the
     /// same bits as the forward expansion of `u`).
     ///
