@@ -166,7 +166,7 @@ proptest! {
 
     #[test]
     fn grids_equal_dijkstra_per_source(seed in any::<u64>(), conn in 0usize..3, k in 1usize..10) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let conn = [Conn::Four, Conn::Eight, Conn::Sixteen][conn];
         let (w, h) = (2 + rng.below(30), 2 + rng.below(30));
         // Uniform weights half the time: many ties.
@@ -187,7 +187,7 @@ proptest! {
 
     #[test]
     fn graphs_equal_bellman_ford(seed in any::<u64>(), k in 1usize..8, ties in any::<bool>()) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let n = 2 + rng.below(60);
         let m = n * (1 + rng.below(4));
         let graph = random_graph(&mut rng, n, m, ties);
@@ -202,7 +202,7 @@ proptest! {
 
     #[test]
     fn cost_limit_settles_exactly_the_nodes_within_it(seed in any::<u64>(), k in 1usize..5) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let (w, h) = (4 + rng.below(30), 4 + rng.below(30));
         let grid = random_grid(&mut rng, w, h, Conn::Eight, 0.2, 1.0, 4.0);
         let sources = distinct_sources(&mut rng, w * h, k);
@@ -226,7 +226,7 @@ proptest! {
 
     #[test]
     fn targets_rule_settles_every_target(seed in any::<u64>(), k in 1usize..5, t in 1usize..12) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let (w, h) = (4 + rng.below(30), 4 + rng.below(30));
         let grid = random_grid(&mut rng, w, h, Conn::Eight, 0.15, 1.0, 4.0);
         let sources = distinct_sources(&mut rng, w * h, k);
@@ -250,7 +250,7 @@ proptest! {
 
     #[test]
     fn reversed_field_is_the_cost_to_the_source(seed in any::<u64>()) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let n = 2 + rng.below(40);
         let graph = random_graph(&mut rng, n, n * 3, false);
         let b = rng.below(n);
