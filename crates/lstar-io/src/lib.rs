@@ -59,6 +59,7 @@ pub mod export;
 pub mod geotiff;
 pub mod geotiff_write;
 pub mod hgt;
+pub mod isochrones;
 pub mod movingai;
 pub mod npy;
 pub mod pngheight;
