@@ -197,6 +197,12 @@ pub struct PlanArgs {
     /// The terrain and cost model.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The cost function.
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
+    /// Barriers.
+    #[command(flatten)]
+    pub barriers: crate::barrier_args::BarrierArgs,
     /// The search.
     #[command(flatten)]
     pub search: SearchArgs,

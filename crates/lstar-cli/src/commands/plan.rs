@@ -10,7 +10,8 @@ use lstar_core::{Limit, NodeId, Outcome, Scratch, Space, Stats};
 use lstar_io::{
     IoError, PathExport, PathProperties, PathSummary, RenderInput, RenderOptions, StepRecord,
 };
-use lstar_terrain::{reachable, PathMetrics, Raster, TerrainSpace};
+use lstar_terrain::functions::{format_cost, CostVisitor};
+use lstar_terrain::{reachable, CostUnit, MoveCost, PathMetrics, Raster, TerrainSpace};
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, PlanArgs};
@@ -65,6 +66,8 @@ pub struct PlanReport {
     /// Why no search was needed to know there is no path (a start or goal without an allowed
     /// move), if so.
     pub no_move: Option<String>,
+    /// The unit of `cost`.
+    pub unit: CostUnit,
 }
 
 impl PlanReport {
@@ -78,7 +81,7 @@ impl PlanReport {
     }
 
     /// The stable JSON object of `plan --json`.
-    pub fn to_json(&self, space: &TerrainSpace<'_>) -> Value {
+    pub fn to_json<C: MoveCost>(&self, space: &TerrainSpace<'_, C>) -> Value {
         let m = self.metrics.as_ref();
         let path: Vec<[usize; 2]> = self
             .outcome_path()
@@ -98,6 +101,7 @@ impl PlanReport {
                 Outcome::LimitReached(Limit::Cancelled) => "cancelled",
             },
             "cost": m.map(|m| m.cost),
+            "cost_unit": self.unit.symbol(),
             "length": m.map(|m| m.planar_length),
             "surface_length": m.map(|m| m.surface_length),
             "ascent": m.map(|m| m.ascent),
@@ -145,8 +149,8 @@ pub fn stats_json(s: &Stats) -> Value {
 ///
 /// # Errors
 /// Bad start or goal, a search that cannot start, or an output that cannot be written.
-pub fn plan(
-    planner: &Planner<'_>,
+pub fn plan<C: MoveCost>(
+    planner: &Planner<'_, C>,
     from: (usize, usize),
     to: (usize, usize),
     outputs: &Outputs,
@@ -188,6 +192,7 @@ pub fn plan(
         from,
         to,
         no_move,
+        unit: space.cost_function().unit(),
     };
     if report.exit() == Exit::Interrupted || interrupt::interrupted() {
         // No partial output after Ctrl-C.
@@ -238,8 +243,8 @@ fn export_of(metrics: &PathMetrics, report: &PlanReport) -> PathExport {
 
 /// Renders every requested output in memory, then writes them only if Ctrl-C has not been
 /// pressed meanwhile. Returns whether they were written.
-fn write_outputs(
-    space: &TerrainSpace<'_>,
+fn write_outputs<C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
     report: &PlanReport,
     expanded: Option<&[bool]>,
     outputs: &Outputs,
@@ -327,17 +332,19 @@ pub fn load(path: &Path, model: &ModelConfig, quiet: bool) -> Result<Raster<f32>
 ///
 /// # Errors
 /// Invalid model parameters for this raster.
-pub fn planner_of<'r>(
+pub fn planner_of<'r, C: MoveCost>(
     raster: &'r Raster<f32>,
     model: &ModelConfig,
     search: &SearchConfig,
-) -> Result<Planner<'r>> {
+    cost: C,
+) -> Result<Planner<'r, C>> {
     Ok(Planner::builder()
         .neighbourhood(model.neighbourhood)
         .model(model.model.clone())
         .options(model.options.clone())
         .algorithm(search.algorithm)
         .limits(search.limits.clone())
+        .cost(cost)
         .build_ref(raster)?)
 }
 
@@ -383,6 +390,13 @@ pub fn print_summary(report: &PlanReport, label: &str) {
                 report.to.0,
                 report.to.1
             );
+            match report.unit {
+                CostUnit::Seconds => {
+                    println!("  {} ({:.1} s)", format_cost(m.cost, report.unit), m.cost);
+                }
+                CostUnit::Cost => {}
+                unit => println!("  {}", format_cost(m.cost, unit)),
+            }
             println!(
                 "  cost {:.3}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
                 m.cost, m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
@@ -429,7 +443,10 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
         (None, Some(text)) => cell_of_xy(&raster, "--to-xy", text)?,
         (None, None) => bail!("give the goal with --to C,R or --to-xy X,Y"),
     };
-    let planner = planner_of(&raster, &model, &search)?;
+    let cost = args.cost.resolve(&model.model)?;
+    let mut model = model;
+    args.barriers
+        .apply(&raster, &model.read, &mut model.options)?;
     let outputs = Outputs {
         geojson: args.geojson.clone(),
         csv: args.csv.clone(),
@@ -442,16 +459,44 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
             .map(|n| format!("Least-cost path on {}", n.to_string_lossy())),
         png_palette: false,
     };
-    let report =
-        plan(&planner, from, to, &outputs).with_context(|| args.map.display().to_string())?;
-    if report.exit() == Exit::Interrupted {
-        eprintln!("lstar: interrupted");
-        return Ok(Exit::Interrupted);
+    let run = PlanRun {
+        args,
+        raster: &raster,
+        model: &model,
+        search: &search,
+        outputs: &outputs,
+        from,
+        to,
+    };
+    cost.with_cost(run)
+}
+
+/// The rest of `lstar plan`, monomorphised on the chosen cost function.
+struct PlanRun<'a> {
+    args: &'a PlanArgs,
+    raster: &'a Raster<f32>,
+    model: &'a ModelConfig,
+    search: &'a SearchConfig,
+    outputs: &'a Outputs,
+    from: (usize, usize),
+    to: (usize, usize),
+}
+
+impl CostVisitor<Result<Exit>> for PlanRun<'_> {
+    fn visit<C: MoveCost + 'static>(self, cost: C) -> Result<Exit> {
+        let args = self.args;
+        let planner = planner_of(self.raster, self.model, self.search, cost)?;
+        let report = plan(&planner, self.from, self.to, self.outputs)
+            .with_context(|| args.map.display().to_string())?;
+        if report.exit() == Exit::Interrupted {
+            eprintln!("lstar: interrupted");
+            return Ok(Exit::Interrupted);
+        }
+        if args.json {
+            println!("{}", report.to_json(planner.space()));
+        } else {
+            print_summary(&report, &args.map.display().to_string());
+        }
+        Ok(report.exit())
     }
-    if args.json {
-        println!("{}", report.to_json(planner.space()));
-    } else {
-        print_summary(&report, &args.map.display().to_string());
-    }
-    Ok(report.exit())
 }
