@@ -200,7 +200,12 @@ impl Table {
     #[inline]
     fn value_at(&self, x: f64) -> f64 {
         let (xs, vs) = (&*self.xs, &*self.vs);
-        let i = xs.partition_point(|&r| r <= x).clamp(1, xs.len() - 1);
+        // A linear scan: tables are short, and it beats a binary search on a handful of rows.
+        let last = xs.len() - 1;
+        let mut i = 1;
+        while i < last && xs[i] <= x {
+            i += 1;
+        }
         let t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
         vs[i - 1] + t * (vs[i] - vs[i - 1])
     }
