@@ -355,7 +355,7 @@ fn draw_panel(
     let owned = legend_items(c);
     let items: Vec<LegendItem<'_>> = owned.iter().map(|(s, l)| LegendItem::new(*s, l)).collect();
     if !items.is_empty() {
-        bottom = annotate::legend(p, x, bottom, em, &items).bottom() + em * 0.8;
+        bottom = annotate::legend(p, (x, bottom), em, w, &items).bottom() + em * 0.8;
     }
     p.end_group();
     if c.north_up {

@@ -6,7 +6,8 @@
 //! use lstar_io::render::annotate::{legend, scale_bar, Distance, LegendItem, Swatch};
 //! use lstar_io::render::paint::{Canvas, WHITE};
 //! let mut c = Canvas::new(300, 200, WHITE);
-//! let used = legend(&mut c, 10.0, 10.0, 14.0, &[LegendItem::new(Swatch::Fill([0.0, 90.0, 200.0]), "water")]);
+//! let water = LegendItem::new(Swatch::Fill([0.0, 90.0, 200.0]), "water");
+//! let used = legend(&mut c, (10.0, 10.0), 14.0, 280.0, &[water]);
 //! assert!(used.h > 14.0);
 //! let bar = scale_bar(&mut c, 10.0, used.bottom() + 10.0, 14.0, 30.0, 200.0, Distance::Metres);
 //! assert!(bar.w <= 200.0);
@@ -189,9 +190,16 @@ pub fn cased_line(p: &mut dyn Painter, pts: &[(f32, f32)], width: f32, colour: R
     p.polyline(pts, colour, width);
 }
 
-/// A list of swatches with labels at (`x`, `y`). Returns the rectangle used.
+/// A list of swatches with labels at (`x`, `y`), at most `max_w` wide (longer labels are set
+/// smaller). Returns the rectangle used.
 #[allow(clippy::cast_precision_loss)]
-pub fn legend(p: &mut dyn Painter, x: f32, y: f32, em: f32, items: &[LegendItem<'_>]) -> Rect {
+pub fn legend(
+    p: &mut dyn Painter,
+    (x, y): (f32, f32),
+    em: f32,
+    max_w: f32,
+    items: &[LegendItem<'_>],
+) -> Rect {
     let style = TextStyle::new(em * 0.85);
     let row = em * 1.55;
     let sw = em * 1.6;
@@ -210,8 +218,20 @@ pub fn legend(p: &mut dyn Painter, x: f32, y: f32, em: f32, items: &[LegendItem<
             }
             Swatch::Marker(c) => marker(p, (x + sw / 2.0, mid), em * 0.48, c),
         }
-        p.text(x + sw + em * 0.5, mid + em * 0.3, item.label, &style);
-        width = width.max(super::paint::text_width(item.label, style.size, false));
+        let room = max_w - sw - em * 0.5;
+        let natural = super::paint::text_width(item.label, style.size, false);
+        let size = if natural > room {
+            (style.size * room / natural).max(style.size * 0.6)
+        } else {
+            style.size
+        };
+        p.text(
+            x + sw + em * 0.5,
+            mid + em * 0.3,
+            item.label,
+            &TextStyle { size, ..style },
+        );
+        width = width.max(natural * size / style.size);
     }
     Rect::new(x, y, sw + em * 0.5 + width, row * items.len() as f32)
 }
