@@ -40,6 +40,8 @@ pub enum Command {
     /// Describe a map: size, CRS, elevation range, and what the slope rule forbids.
     #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Info(InfoArgs),
+    /// List the cost functions --cost takes, with their units and sources.
+    Costs(CostsArgs),
 }
 
 /// The search algorithm.
@@ -132,12 +134,9 @@ pub struct SearchArgs {
     /// L* heuristic weight w in [0, 1).
     #[arg(long, value_name = "W")]
     pub w: Option<f64>,
-    /// L* bucket width; must not exceed (1 - w)·dg_min unless --approximate.
+    /// L* bucket width; must not exceed (1 - w)·dg_min, the bound that keeps L* exact.
     #[arg(long, value_name = "DF")]
     pub df: Option<f64>,
-    /// Allow a bucket width wider than the exact bound (cost error below df).
-    #[arg(long)]
-    pub approximate: bool,
     /// Stop after this many expansions (exit 1).
     #[arg(long, value_name = "N")]
     pub max_expansions: Option<u64>,
@@ -278,6 +277,9 @@ pub struct InfoArgs {
     /// The terrain and cost model the forbidden shares are computed under.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The cost function (a table's cut slopes forbid moves too).
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -290,4 +292,12 @@ fn parse_connectivity(text: &str) -> Result<u8, String> {
         "16" => Ok(16),
         _ => Err(format!("expected 4, 8 or 16, got {text:?}")),
     }
+}
+
+/// `lstar costs`.
+#[derive(Debug, Args)]
+pub struct CostsArgs {
+    /// Print the list as JSON.
+    #[arg(long)]
+    pub json: bool,
 }

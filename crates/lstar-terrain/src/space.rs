@@ -12,6 +12,8 @@ use crate::move_cost::MoveCost;
 use crate::neighbourhood::{side_cells, Corners, Neighbourhood, OFFSETS};
 use crate::raster::Raster;
 
+mod reverse;
+
 /// Division by a fixed `u32` through one 64×64→128-bit multiply (Lemire, Kaser & Kurz, "Faster
 /// remainder by direct computation", 2019): with `m = ⌈2⁶⁴/d⌉`, `⌊n/d⌋ = ⌊m·n / 2⁶⁴⌋` for every
 /// 32-bit `n` and `d ≥ 2`.
@@ -583,6 +585,31 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
     #[must_use]
     pub fn move_mask(&self, node: NodeId) -> u16 {
         self.moves.get(node as usize).copied().unwrap_or(0)
+    }
+
+    /// Whether some accepted move enters `node` (false for an id beyond the raster).
+    ///
+    /// O(neighbours): each neighbour's mask is tested for the move towards `node`.
+    #[must_use]
+    pub fn has_moves_in(&self, node: NodeId) -> bool {
+        if node as usize >= self.moves.len() {
+            return false;
+        }
+        let (c, r) = self.cell(node);
+        self.neighbourhood
+            .offsets()
+            .iter()
+            .enumerate()
+            .any(|(d, &(dc, dr))| {
+                let (Some(fc), Some(fr)) = (
+                    c.checked_add_signed(-dc as isize),
+                    r.checked_add_signed(-dr as isize),
+                ) else {
+                    return false;
+                };
+                self.node(fc, fr)
+                    .is_some_and(|from| self.move_mask(from) >> d & 1 == 1)
+            })
     }
 
     pub(crate) fn counts(&self) -> MoveCounts {
