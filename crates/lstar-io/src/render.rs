@@ -533,19 +533,31 @@ pub fn render_image(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Ima
         canvas.px[at..at + bg.width].copy_from_slice(row);
     }
     draw_overlay(&mut canvas, &c, &l);
-    Ok(to_image(&canvas))
+    Ok(canvas.to_image())
 }
 
-#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-fn to_image(c: &Canvas) -> Image {
-    let rgb =
-        c.px.iter()
+impl Canvas {
+    /// The canvas as an 8-bit RGB image, ready for [`encode_png`].
+    ///
+    /// ```
+    /// use lstar_io::render::{encode_png, paint::{Canvas, WHITE}};
+    /// let image = Canvas::new(8, 4, WHITE).to_image();
+    /// assert_eq!((image.width, image.height, image.rgb[0]), (8, 4, 255));
+    /// assert_eq!(&encode_png(&image).unwrap()[1..4], b"PNG");
+    /// ```
+    #[must_use]
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    pub fn to_image(&self) -> Image {
+        let rgb = self
+            .px
+            .iter()
             .flat_map(|p| p.map(|v| v.round().clamp(0.0, 255.0) as u8))
             .collect();
-    Image {
-        width: c.width as u32,
-        height: c.height as u32,
-        rgb,
+        Image {
+            width: self.width as u32,
+            height: self.height as u32,
+            rgb,
+        }
     }
 }
 
@@ -688,7 +700,7 @@ pub fn render_svg(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Strin
     check(input)?;
     let c = content(input, opts);
     let l = layout(&c, opts);
-    let bg = encode_png(&to_image(&map_background(&c, &l)))?;
+    let bg = encode_png(&map_background(&c, &l).to_image())?;
     let (w, h) = (l.width, l.height);
     let mut s = String::new();
     let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);

@@ -3,14 +3,19 @@
 //! so pieces stack in a panel.
 //!
 //! ```
-//! use lstar_io::render::annotate::{legend, scale_bar, Distance, LegendItem, Swatch};
-//! use lstar_io::render::paint::{Canvas, WHITE};
+//! use lstar_io::render::annotate::{colour_bar, legend, scale_bar, Distance, LegendItem, Swatch};
+//! use lstar_io::render::paint::{Canvas, Rect, WHITE};
 //! let mut c = Canvas::new(300, 200, WHITE);
 //! let water = LegendItem::new(Swatch::Fill([0.0, 90.0, 200.0]), "water");
 //! let used = legend(&mut c, (10.0, 10.0), 14.0, 280.0, &[water]);
 //! assert!(used.h > 14.0);
 //! let bar = scale_bar(&mut c, 10.0, used.bottom() + 10.0, 14.0, 30.0, 200.0, Distance::Metres);
 //! assert!(bar.w <= 200.0);
+//! // A cost surface's colour bar, in seconds.
+//! let ramp = |t: f32| [255.0 * t, 80.0, 255.0 * (1.0 - t)];
+//! let area = Rect::new(220.0, 10.0, 18.0, 150.0);
+//! let used = colour_bar(&mut c, area, 14.0, "Time", &ramp, (0.0, 3600.0), "s");
+//! assert!(used.w > area.w);
 //! ```
 
 use super::paint::{mix, Anchor, Painter, Rect, Rgb, TextStyle, INK, WHITE};
