@@ -323,8 +323,8 @@ pub fn densify(pts: &[(f32, f32)], step: f32) -> Vec<(f32, f32)> {
 }
 
 /// A label next to a point of the map, with a white halo, on whichever side (right, left,
-/// above, below) stays inside `bounds` and covers the fewest of the `avoid` points (the path,
-/// see [`densify`]).
+/// above, below; moved inside `bounds`) covers the fewest of the `avoid` points (the path, see
+/// [`densify`]) and of the point's own marker.
 #[allow(clippy::cast_precision_loss)]
 pub fn point_label(
     p: &mut dyn Painter,
@@ -344,22 +344,34 @@ pub fn point_label(
         (at.0 - w / 2.0, at.1 - gap - h),
         (at.0 - w / 2.0, at.1 + gap),
     ];
+    // Kept inside the bounds; then scored by the path points and marker edge they cover.
+    let clamp = |(x, y): (f32, f32)| {
+        (
+            x.min(bounds.right() - w).max(bounds.x),
+            y.min(bounds.bottom() - h).max(bounds.y),
+        )
+    };
+    let ring: Vec<(f32, f32)> = (0..12u8)
+        .map(|k| {
+            let a = f32::from(k) * std::f32::consts::PI / 6.0;
+            (at.0 + gap * 0.8 * a.cos(), at.1 + gap * 0.8 * a.sin())
+        })
+        .collect();
     let score = |&(x, y): &(f32, f32)| {
-        let outside =
-            x < bounds.x || y < bounds.y || x + w > bounds.right() || y + h > bounds.bottom();
         let margin = em * 0.3;
-        let hits = avoid
+        avoid
             .iter()
+            .chain(&ring)
             .filter(|q| {
                 q.0 > x - margin && q.0 < x + w + margin && q.1 > y - margin && q.1 < y + h + margin
             })
-            .count();
-        (usize::from(outside), hits)
+            .count()
     };
     let best = candidates
         .iter()
+        .map(|&c| clamp(c))
         .enumerate()
         .min_by_key(|(i, c)| (score(c), *i))
-        .map_or(candidates[0], |(_, c)| *c);
+        .map_or(candidates[0], |(_, c)| c);
     p.text(best.0, best.1 + h * 0.78, text, &style);
 }
