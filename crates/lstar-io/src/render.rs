@@ -561,7 +561,7 @@ impl Canvas {
     }
 }
 
-/// Encodes an image as RGB PNG (high compression, adaptive filters).
+/// Encodes an image as RGB PNG (adaptive filters).
 ///
 /// # Errors
 /// [`IoError::Png`] if encoding fails.
@@ -626,6 +626,7 @@ fn encode(image: &Image, data: &[u8], palette: Option<Vec<u8>>) -> Result<Vec<u8
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, image.width, image.height);
+        let indexed = palette.is_some();
         if let Some(p) = palette {
             enc.set_color(png::ColorType::Indexed);
             enc.set_palette(p);
@@ -633,7 +634,13 @@ fn encode(image: &Image, data: &[u8], palette: Option<Vec<u8>>) -> Result<Vec<u8
             enc.set_color(png::ColorType::Rgb);
         }
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::High);
+        // High compression gains under 1 % on RGB terrain for twice the time; on the small
+        // palette files it is worth it.
+        enc.set_compression(if indexed {
+            png::Compression::High
+        } else {
+            png::Compression::Balanced
+        });
         enc.set_filter(png::Filter::Adaptive);
         let mut writer = enc.write_header().map_err(png_err)?;
         writer.write_image_data(data).map_err(png_err)?;
