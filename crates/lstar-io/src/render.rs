@@ -355,7 +355,7 @@ fn draw_panel(
     let owned = legend_items(c);
     let items: Vec<LegendItem<'_>> = owned.iter().map(|(s, l)| LegendItem::new(*s, l)).collect();
     if !items.is_empty() {
-        bottom = annotate::legend(p, x, bottom, em, &items).bottom() + em * 0.8;
+        bottom = annotate::legend(p, (x, bottom), em, w, &items).bottom() + em * 0.8;
     }
     p.end_group();
     if c.north_up {
@@ -533,23 +533,35 @@ pub fn render_image(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Ima
         canvas.px[at..at + bg.width].copy_from_slice(row);
     }
     draw_overlay(&mut canvas, &c, &l);
-    Ok(to_image(&canvas))
+    Ok(canvas.to_image())
 }
 
-#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-fn to_image(c: &Canvas) -> Image {
-    let rgb =
-        c.px.iter()
+impl Canvas {
+    /// The canvas as an 8-bit RGB image, ready for [`encode_png`].
+    ///
+    /// ```
+    /// use lstar_io::render::{encode_png, paint::{Canvas, WHITE}};
+    /// let image = Canvas::new(8, 4, WHITE).to_image();
+    /// assert_eq!((image.width, image.height, image.rgb[0]), (8, 4, 255));
+    /// assert_eq!(&encode_png(&image).unwrap()[1..4], b"PNG");
+    /// ```
+    #[must_use]
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    pub fn to_image(&self) -> Image {
+        let rgb = self
+            .px
+            .iter()
             .flat_map(|p| p.map(|v| v.round().clamp(0.0, 255.0) as u8))
             .collect();
-    Image {
-        width: c.width as u32,
-        height: c.height as u32,
-        rgb,
+        Image {
+            width: self.width as u32,
+            height: self.height as u32,
+            rgb,
+        }
     }
 }
 
-/// Encodes an image as RGB PNG (high compression, adaptive filters).
+/// Encodes an image as RGB PNG (adaptive filters).
 ///
 /// # Errors
 /// [`IoError::Png`] if encoding fails.
@@ -614,6 +626,7 @@ fn encode(image: &Image, data: &[u8], palette: Option<Vec<u8>>) -> Result<Vec<u8
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, image.width, image.height);
+        let indexed = palette.is_some();
         if let Some(p) = palette {
             enc.set_color(png::ColorType::Indexed);
             enc.set_palette(p);
@@ -621,7 +634,13 @@ fn encode(image: &Image, data: &[u8], palette: Option<Vec<u8>>) -> Result<Vec<u8
             enc.set_color(png::ColorType::Rgb);
         }
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::High);
+        // High compression gains under 1 % on RGB terrain for twice the time; on the small
+        // palette files it is worth it.
+        enc.set_compression(if indexed {
+            png::Compression::High
+        } else {
+            png::Compression::Balanced
+        });
         enc.set_filter(png::Filter::Adaptive);
         let mut writer = enc.write_header().map_err(png_err)?;
         writer.write_image_data(data).map_err(png_err)?;
@@ -688,7 +707,7 @@ pub fn render_svg(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Strin
     check(input)?;
     let c = content(input, opts);
     let l = layout(&c, opts);
-    let bg = encode_png(&to_image(&map_background(&c, &l)))?;
+    let bg = encode_png(&map_background(&c, &l).to_image())?;
     let (w, h) = (l.width, l.height);
     let mut s = String::new();
     let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);

@@ -3,13 +3,19 @@
 //! so pieces stack in a panel.
 //!
 //! ```
-//! use lstar_io::render::annotate::{legend, scale_bar, Distance, LegendItem, Swatch};
-//! use lstar_io::render::paint::{Canvas, WHITE};
+//! use lstar_io::render::annotate::{colour_bar, legend, scale_bar, Distance, LegendItem, Swatch};
+//! use lstar_io::render::paint::{Canvas, Rect, WHITE};
 //! let mut c = Canvas::new(300, 200, WHITE);
-//! let used = legend(&mut c, 10.0, 10.0, 14.0, &[LegendItem::new(Swatch::Fill([0.0, 90.0, 200.0]), "water")]);
+//! let water = LegendItem::new(Swatch::Fill([0.0, 90.0, 200.0]), "water");
+//! let used = legend(&mut c, (10.0, 10.0), 14.0, 280.0, &[water]);
 //! assert!(used.h > 14.0);
 //! let bar = scale_bar(&mut c, 10.0, used.bottom() + 10.0, 14.0, 30.0, 200.0, Distance::Metres);
 //! assert!(bar.w <= 200.0);
+//! // A cost surface's colour bar, in seconds.
+//! let ramp = |t: f32| [255.0 * t, 80.0, 255.0 * (1.0 - t)];
+//! let area = Rect::new(220.0, 10.0, 18.0, 150.0);
+//! let used = colour_bar(&mut c, area, 14.0, "Time", &ramp, (0.0, 3600.0), "s");
+//! assert!(used.w > area.w);
 //! ```
 
 use super::paint::{mix, Anchor, Painter, Rect, Rgb, TextStyle, INK, WHITE};
@@ -189,9 +195,16 @@ pub fn cased_line(p: &mut dyn Painter, pts: &[(f32, f32)], width: f32, colour: R
     p.polyline(pts, colour, width);
 }
 
-/// A list of swatches with labels at (`x`, `y`). Returns the rectangle used.
+/// A list of swatches with labels at (`x`, `y`), at most `max_w` wide (longer labels are set
+/// smaller). Returns the rectangle used.
 #[allow(clippy::cast_precision_loss)]
-pub fn legend(p: &mut dyn Painter, x: f32, y: f32, em: f32, items: &[LegendItem<'_>]) -> Rect {
+pub fn legend(
+    p: &mut dyn Painter,
+    (x, y): (f32, f32),
+    em: f32,
+    max_w: f32,
+    items: &[LegendItem<'_>],
+) -> Rect {
     let style = TextStyle::new(em * 0.85);
     let row = em * 1.55;
     let sw = em * 1.6;
@@ -210,8 +223,20 @@ pub fn legend(p: &mut dyn Painter, x: f32, y: f32, em: f32, items: &[LegendItem<
             }
             Swatch::Marker(c) => marker(p, (x + sw / 2.0, mid), em * 0.48, c),
         }
-        p.text(x + sw + em * 0.5, mid + em * 0.3, item.label, &style);
-        width = width.max(super::paint::text_width(item.label, style.size, false));
+        let room = max_w - sw - em * 0.5;
+        let natural = super::paint::text_width(item.label, style.size, false);
+        let size = if natural > room {
+            (style.size * room / natural).max(style.size * 0.6)
+        } else {
+            style.size
+        };
+        p.text(
+            x + sw + em * 0.5,
+            mid + em * 0.3,
+            item.label,
+            &TextStyle { size, ..style },
+        );
+        width = width.max(natural * size / style.size);
     }
     Rect::new(x, y, sw + em * 0.5 + width, row * items.len() as f32)
 }
@@ -298,8 +323,8 @@ pub fn densify(pts: &[(f32, f32)], step: f32) -> Vec<(f32, f32)> {
 }
 
 /// A label next to a point of the map, with a white halo, on whichever side (right, left,
-/// above, below) stays inside `bounds` and covers the fewest of the `avoid` points (the path,
-/// see [`densify`]).
+/// above, below; moved inside `bounds`) covers the fewest of the `avoid` points (the path, see
+/// [`densify`]) and of the point's own marker.
 #[allow(clippy::cast_precision_loss)]
 pub fn point_label(
     p: &mut dyn Painter,
@@ -319,22 +344,34 @@ pub fn point_label(
         (at.0 - w / 2.0, at.1 - gap - h),
         (at.0 - w / 2.0, at.1 + gap),
     ];
+    // Kept inside the bounds; then scored by the path points and marker edge they cover.
+    let clamp = |(x, y): (f32, f32)| {
+        (
+            x.min(bounds.right() - w).max(bounds.x),
+            y.min(bounds.bottom() - h).max(bounds.y),
+        )
+    };
+    let ring: Vec<(f32, f32)> = (0..12u8)
+        .map(|k| {
+            let a = f32::from(k) * std::f32::consts::PI / 6.0;
+            (at.0 + gap * 0.8 * a.cos(), at.1 + gap * 0.8 * a.sin())
+        })
+        .collect();
     let score = |&(x, y): &(f32, f32)| {
-        let outside =
-            x < bounds.x || y < bounds.y || x + w > bounds.right() || y + h > bounds.bottom();
         let margin = em * 0.3;
-        let hits = avoid
+        avoid
             .iter()
+            .chain(&ring)
             .filter(|q| {
                 q.0 > x - margin && q.0 < x + w + margin && q.1 > y - margin && q.1 < y + h + margin
             })
-            .count();
-        (usize::from(outside), hits)
+            .count()
     };
     let best = candidates
         .iter()
+        .map(|&c| clamp(c))
         .enumerate()
         .min_by_key(|(i, c)| (score(c), *i))
-        .map_or(candidates[0], |(_, c)| *c);
+        .map_or(candidates[0], |(_, c)| c);
     p.text(best.0, best.1 + h * 0.78, text, &style);
 }
