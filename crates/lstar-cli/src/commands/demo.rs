@@ -48,6 +48,7 @@ pub fn run(args: &DemoArgs, _cli: &Cli) -> Result<Exit> {
             .model(model)
             .algorithm(search.algorithm)
             .limits(search.limits.clone())
+            .metrics(false) // plan() measures the path
             .build_ref(&raster)
     };
     let limited = planner(model)?;

@@ -46,7 +46,7 @@ pub struct PlanReport {
     pub stats: Stats,
     /// Metrics of the path, if found.
     pub metrics: Option<PathMetrics>,
-    /// The search alone, in milliseconds.
+    /// The search (with the O(1) start and goal checks), in milliseconds.
     pub search_ms: f64,
     /// The algorithm's name.
     pub algorithm: &'static str,
@@ -148,7 +148,7 @@ pub fn plan(
     let t = Instant::now();
     let result = planner.plan(from, to, &mut scratch);
     let search_ms = t.elapsed().as_secs_f64() * 1e3;
-    let (plan, no_move) = match result {
+    let (mut plan, no_move) = match result {
         Ok(plan) => (plan, None),
         Err(
             err @ PlanError::Cell {
@@ -165,6 +165,10 @@ pub fn plan(
         ),
         Err(err) => return Err(err.into()),
     };
+    // Measured after the timing, so that `search_ms` is the search's.
+    if let Some(path) = plan.path() {
+        plan.metrics = Some(PathMetrics::compute(space, &path.nodes)?);
+    }
     let start = planner.node(Endpoint::Start, from)?;
     let expanded: Option<Vec<bool>> = outputs.wants_render().then(|| {
         (0..space.len())
@@ -302,7 +306,8 @@ pub fn load(path: &Path, model: &ModelConfig, quiet: bool) -> Result<Raster<f32>
     })
 }
 
-/// The planner of a raster under the model and search flags.
+/// The planner of a raster under the model and search flags. It leaves the path metrics to
+/// [`plan`], which measures them outside the search's time.
 ///
 /// # Errors
 /// Invalid model parameters for this raster.
@@ -317,6 +322,7 @@ pub fn planner_of<'r>(
         .options(model.options.clone())
         .algorithm(search.algorithm)
         .limits(search.limits.clone())
+        .metrics(false)
         .build_ref(raster)?)
 }
 
