@@ -16,6 +16,7 @@ pub mod cli;
 pub mod commands;
 pub mod config;
 pub mod exit;
+pub mod flags;
 pub mod generate;
 pub mod interrupt;
 pub mod output;
@@ -40,7 +41,11 @@ pub fn run(cli: &Cli) -> Exit {
                 eprintln!("lstar: interrupted");
                 return Exit::Interrupted;
             }
-            eprintln!("lstar: error: {}", describe(&err));
+            eprintln!(
+                "lstar: error: {}{}",
+                describe(&err),
+                output::flag_hint(&err)
+            );
             Exit::Error
         }
     }

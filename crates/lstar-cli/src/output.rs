@@ -1,5 +1,6 @@
 //! Output files written atomically: to a temporary name beside the target, renamed when complete,
-//! so an interrupted or failed run never leaves a partial file.
+//! so an interrupted or failed run never leaves a partial file; and the text forms shared by the
+//! commands (costs at any magnitude, the flag behind a library parameter).
 
 use std::fs;
 use std::io::Write;
@@ -32,6 +33,38 @@ fn temp_name(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.lstar-tmp-{}", std::process::id()))
 }
 
+/// A cost as text: three decimals within `[1e-3, 1e12)`, scientific notation outside (and `0`).
+#[must_use]
+pub fn cost_text(cost: f64) -> String {
+    let magnitude = cost.abs();
+    if magnitude == 0.0 || (1e-3..1e12).contains(&magnitude) || !cost.is_finite() {
+        format!("{cost:.3}")
+    } else {
+        format!("{cost:.6e}")
+    }
+}
+
+/// The command-line flags that set the library parameter an error names, as a hint to append to
+/// the message (empty when the error names none).
+#[must_use]
+pub fn flag_hint(err: &anyhow::Error) -> String {
+    let field =
+        err.chain().find_map(
+            |cause| match cause.downcast_ref::<lstar_terrain::TerrainError>() {
+                Some(lstar_terrain::TerrainError::Overflow { field, .. }) => Some(*field),
+                _ => None,
+            },
+        );
+    let flags = match field {
+        Some("vertical_scale") => "--vertical-scale",
+        Some("roughness k") => "--roughness",
+        Some("up_weight") => "--uphill-weight",
+        Some("down_weight") => "--downhill-weight",
+        _ => return String::new(),
+    };
+    format!(" (set by {flags})")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -53,5 +86,28 @@ mod tests {
     fn unwritable_target_is_an_error_naming_it() {
         let err = write_atomic(Path::new("/nonexistent-dir/x.png"), b"x").unwrap_err();
         assert!(format!("{err:#}").contains("/nonexistent-dir/x.png"));
+    }
+
+    #[test]
+    fn costs_read_at_any_magnitude() {
+        assert_eq!(super::cost_text(608.126_4), "608.126");
+        assert_eq!(super::cost_text(0.0), "0.000");
+        assert_eq!(super::cost_text(1.5e300), "1.500000e300");
+        assert_eq!(super::cost_text(2.5e-7), "2.500000e-7");
+        assert_eq!(super::cost_text(999_999_999_999.0), "999999999999.000");
+        assert!(super::cost_text(1.667e304).len() < 20);
+    }
+
+    #[test]
+    fn an_overflow_names_the_flag() {
+        let err = anyhow::Error::new(lstar_terrain::TerrainError::Overflow {
+            what: "heights",
+            field: "vertical_scale",
+            value: 1e308,
+            max: 1e306,
+        })
+        .context("dem.tif");
+        assert_eq!(super::flag_hint(&err), " (set by --vertical-scale)");
+        assert_eq!(super::flag_hint(&anyhow::anyhow!("other")), "");
     }
 }

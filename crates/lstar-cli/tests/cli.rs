@@ -3,6 +3,9 @@
 //! `tests/data/block.map` is an 8 × 6 map with a 2 × 2 block; the optimal lengths in
 //! `block.map.scen` were worked out by hand (see the comments in `scen_fixture_lengths`).
 
+#[path = "../../../testing/external.rs"]
+mod external;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -180,7 +183,10 @@ fn plan_rejects_bad_parameters_naming_the_flag() {
         (&["--uphill-weight", "-1"][..], "--uphill-weight"),
         (&["--max-slope", "NaN"][..], "--max-slope"),
         (&["--df", "-0.5"][..], "--df"),
-        (&["--approximate"][..], "unexpected argument '--approximate'"),
+        (
+            &["--approximate"][..],
+            "unexpected argument '--approximate'",
+        ),
         (&["--algorithm", "astar", "--w", "0.5"][..], "lstar only"),
     ] {
         lstar()
@@ -498,15 +504,11 @@ fn bench_quick_writes_csv_and_plots() {
 /// Every map of the `dao` and `rooms` sets, every algorithm: no mismatch.
 #[test]
 fn movingai_dao_and_rooms_match_for_every_algorithm() {
-    let Some(root) = std::env::var_os("LSTAR_DATA").map(PathBuf::from) else {
-        eprintln!("skipping: LSTAR_DATA not set");
+    let Some(scenarios) = external::lstar_data("movingai/scenarios/dao")
+        .and_then(|dao| dao.parent().map(std::path::Path::to_path_buf))
+    else {
         return;
     };
-    let scenarios = root.join("movingai/scenarios");
-    if !scenarios.join("dao").is_dir() {
-        eprintln!("skipping: {} has no dao scenarios", scenarios.display());
-        return;
-    }
     let out = lstar()
         .arg("scen")
         .arg(scenarios.join("dao"))

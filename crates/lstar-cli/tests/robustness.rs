@@ -1275,7 +1275,7 @@ fn plan_property_on_pseudo_random_inputs() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Known bug, kept as an ignored test until lstar-core bounds the L* bucket ring
+// Extreme weights: the L* bucket ring is bounded, so a cost range too wide for w is refused
 
 #[test]
 fn extreme_w_and_uphill_weight_do_not_abort() {
@@ -1296,9 +1296,9 @@ fn extreme_w_and_uphill_weight_do_not_abort() {
         "--uphill-weight",
         "1e6",
     ]);
-    // Either a path, or a clean error naming a weight that fits; never an abort.
+    // Either a path, or a clean error naming a weight that fits (or A*); never an abort.
     assert!(
-        r.code == 0 || (r.code == 2 && r.stderr.contains("use w <=")),
+        r.code == 0 || (r.code == 2 && r.stderr.contains("bucket ring") && r.stderr.contains("A*")),
         "exit {}: {}",
         r.code,
         r.stderr

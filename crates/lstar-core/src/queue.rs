@@ -343,21 +343,24 @@ impl OpenList for BucketQueue {
         self.floor = 0;
     }
 
-    #[inline]
+    #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
+    #[inline(always)]
     fn push(&mut self, node: NodeId, f: f64, _g: f64, stats: &mut Stats) {
         stats.inserts += 1;
         self.place(node, f, stats);
         self.open += 1;
     }
 
-    #[inline]
+    #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
+    #[inline(always)]
     fn decrease(&mut self, node: NodeId, f: f64, _g: f64, stats: &mut Stats) {
         stats.relinks += 1;
         self.unlink(node);
         self.place(node, f, stats);
     }
 
-    #[inline]
+    #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
+    #[inline(always)]
     fn pop(&mut self, stats: &mut Stats) -> Option<NodeId> {
         if self.open == 0 || self.overflow != 0 {
             return None;

@@ -2,6 +2,9 @@
 //!
 //! Set `LSTAR_IO_RENDER_DIR` to keep the rendered pictures for a look.
 
+#[path = "../../../testing/external.rs"]
+mod external;
+
 use std::path::{Path, PathBuf};
 
 use lstar_io::export::{parse_csv_path, parse_geojson_path, to_csv, to_geojson};
@@ -226,15 +229,10 @@ fn render_terrain_downsamples_and_checks_inputs() {
 
 #[test]
 fn render_real_dems_when_available() {
-    let Some(data) = std::env::var_os("LSTAR_DATA").map(PathBuf::from) else {
-        println!("SKIP: LSTAR_DATA is not set");
-        return;
-    };
     for name in ["N44W072.hgt", "jacksboro_fault_dem.asc", "aletsch_200m.tif"] {
-        let p = data.join("dem").join(name);
-        if !p.exists() {
+        let Some(p) = external::lstar_data(&format!("dem/{name}")) else {
             continue;
-        }
+        };
         let r = read_raster(&p, &ReadOptions::default()).unwrap();
         let (w, h) = (r.width(), r.height());
         let path: Vec<(usize, usize)> = (0..w.min(h) * 3 / 4)

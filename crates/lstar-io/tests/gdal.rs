@@ -1,7 +1,11 @@
 //! GDAL as the reference: every raster in `$LSTAR_DATA/dem`, and GeoTIFF variants made here with
 //! `gdal_translate` (types, compressions, predictors, tiling, byte order, BigTIFF, PixelIsPoint,
 //! geographic and projected CRSs), must match GDAL's dimensions, geotransform, nodata, CRS and
-//! every cell. Skips with a message when GDAL (or `LSTAR_DATA`) is absent.
+//! every cell. Skips with a message when GDAL (or `LSTAR_DATA`) is absent, and fails then under
+//! `CI=true` (`testing/external.rs`).
+
+#[path = "../../../testing/external.rs"]
+mod external;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -169,11 +173,11 @@ fn compare(path: &Path, scratch: &Path, check_crs: bool) {
 #[test]
 fn shipped_dems_match_gdal() {
     if !gdal_available() {
-        println!("SKIP: gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
+        external::missing("gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
         return;
     }
-    let Some(data) = data_dir() else {
-        println!("SKIP: LSTAR_DATA is not set");
+    let Some(data) = external::lstar_data("dem").and_then(|d| d.parent().map(Path::to_path_buf))
+    else {
         return;
     };
     let scratch = tempfile::tempdir().unwrap();
@@ -203,7 +207,7 @@ fn shipped_dems_match_gdal() {
 #[test]
 fn committed_fixtures_match_gdal() {
     if !gdal_available() {
-        println!("SKIP: gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
+        external::missing("gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
         return;
     }
     let scratch = tempfile::tempdir().unwrap();
@@ -229,7 +233,7 @@ fn translate(src: &Path, dst: &Path, args: &[&str]) {
 #[test]
 fn geotiff_variants_match_gdal() {
     if !gdal_available() {
-        println!("SKIP: gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
+        external::missing("gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
         return;
     }
     let scratch = tempfile::tempdir().unwrap();

@@ -1,6 +1,9 @@
 //! Every Moving AI map and scenario in `$LSTAR_DATA/movingai` parses, including the sets packed
 //! in `more-sets.tgz` (bg512: spaces and 2-decimal lengths; cities: CRLF). Skips without data.
 
+#[path = "../../../testing/external.rs"]
+mod external;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -62,11 +65,9 @@ fn check_tree(root: &Path) -> (usize, usize, usize) {
 
 #[test]
 fn all_benchmark_files_parse() {
-    let Some(data) = std::env::var_os("LSTAR_DATA").map(PathBuf::from) else {
-        println!("SKIP: LSTAR_DATA is not set");
+    let Some(root) = external::lstar_data("movingai") else {
         return;
     };
-    let root = data.join("movingai");
     let (m, s, e) = check_tree(&root);
     assert!(
         m > 100 && s > 100,

@@ -56,6 +56,18 @@ pub enum TerrainError {
         /// What is accepted.
         expected: &'static str,
     },
+    /// Parameters that are valid alone make heights or move costs overflow on this raster.
+    #[error("{what} overflows on this raster: {field} = {value:e}; use {field} <= {max:.3e}")]
+    Overflow {
+        /// What overflows.
+        what: &'static str,
+        /// The parameter to lower.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The largest value that keeps heights and costs finite on this raster.
+        max: f64,
+    },
     /// Two rasters that must align do not.
     #[error("{what} is {got_w} x {got_h} cells but the elevation raster is {want_w} x {want_h}")]
     Misaligned {

@@ -60,6 +60,7 @@ mod error;
 mod metrics;
 mod move_cost;
 mod neighbourhood;
+mod overflow;
 mod raster;
 mod space;
 

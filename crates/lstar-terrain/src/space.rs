@@ -406,6 +406,13 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         } else {
             0.0
         };
+        crate::overflow::check(
+            &model,
+            zmax - zmin,
+            &rough,
+            grid.max_move_cost(neighbourhood, &cost, limit, relief),
+            cells,
+        )?;
         let dg_max = Some(m_max * grid.max_move_cost(neighbourhood, &cost, limit, relief))
             .filter(|v| v.is_finite() && *v > 0.0);
 

@@ -2,6 +2,9 @@
 //! (geographic, White Mountains) and swisstopo's Aletsch DHM at 200 m (EPSG:2056). Skipped with
 //! a message when `LSTAR_DATA` is not set or a file is missing.
 
+#[path = "../../../testing/external.rs"]
+mod external;
+
 use std::path::PathBuf;
 
 use lstar_core::{AStar, Dijkstra, LStar, Limits, NodeId, Scratch};
@@ -11,17 +14,7 @@ use lstar_terrain::{
 };
 
 fn data_file(rel: &str) -> Option<PathBuf> {
-    let Some(dir) = std::env::var_os("LSTAR_DATA") else {
-        eprintln!("skipping: LSTAR_DATA not set");
-        return None;
-    };
-    let path = PathBuf::from(dir).join(rel);
-    if path.is_file() {
-        Some(path)
-    } else {
-        eprintln!("skipping: {} missing", path.display());
-        None
-    }
+    external::lstar_data(rel)
 }
 
 /// An SRTM `.hgt` tile: square, raw big-endian i16, −32768 void, cell centres on whole degrees,

@@ -305,7 +305,9 @@ pub fn load(path: &Path, model: &ModelConfig, quiet: bool) -> Result<Raster<f32>
     let spinner = progress::spinner(&format!("loading {}", path.display()), quiet);
     let raster = lstar_io::read_raster(path, &model.read);
     spinner.finish_and_clear();
-    Ok(raster?)
+    let raster = raster?;
+    crate::flags::check_cell_size(path, model.read.cell_size, &raster)?;
+    Ok(raster)
 }
 
 /// Builds the search space of a raster.
@@ -351,8 +353,8 @@ pub fn print_summary(report: &PlanReport, label: &str) {
                 report.to.1
             );
             println!(
-                "  cost {:.3}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
-                m.cost, m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
+                "  cost {}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
+                crate::output::cost_text(m.cost), m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
             );
         }
         (Outcome::Unreachable, _) => println!(
