@@ -44,6 +44,12 @@ pub trait OpenList {
     }
     /// Bytes of per-node state this list keeps (for memory reports).
     fn bytes_per_node(&self) -> usize;
+    /// Whether the list could not hold a key it was given (a bounded ring outgrown): the search
+    /// must stop, and its result is void. The engine asks at its limit checkpoints (every 1,024
+    /// expansions), so that the hot path pays nothing. The default is `false`.
+    fn overflowed(&self) -> bool {
+        false
+    }
 }
 
 /// The L\* open list: a ring of buckets ("sub-lists") of width `df` over `f`.
@@ -70,7 +76,7 @@ pub struct BucketQueue {
     /// Lowest absolute bucket a push may use.
     floor: u64,
     open: usize,
-    /// Buckets a key needed beyond [`MAX_RING_BUCKETS`] (0 if none): the list then reads as empty.
+    /// Buckets a key needed beyond [`MAX_RING_BUCKETS`] (0 if none).
     overflow: u64,
     /// `[prev, next]` per node, side by side so that a relink touches one cache line.
     links: Vec<[u32; 2]>,
@@ -211,8 +217,9 @@ impl BucketQueue {
     }
 
     /// Buckets a key needed when the ring would have outgrown [`MAX_RING_BUCKETS`], if it did in
-    /// the last search. The search then ended early (the list reads as empty from then on), and
-    /// its result must not be trusted.
+    /// the last search. Keys beyond the ring are then linked into wrapped slots (the lists stay
+    /// consistent, the order does not), the search stops at its next checkpoint, and its result
+    /// must not be trusted.
     #[must_use]
     pub fn overflow(&self) -> Option<u64> {
         (self.overflow != 0).then_some(self.overflow)
@@ -362,7 +369,7 @@ impl OpenList for BucketQueue {
     #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
     #[inline(always)]
     fn pop(&mut self, stats: &mut Stats) -> Option<NodeId> {
-        if self.open == 0 || self.overflow != 0 {
+        if self.open == 0 {
             return None;
         }
         let mut slot = self.slot(self.cur);
@@ -400,6 +407,10 @@ impl OpenList for BucketQueue {
 
     fn bytes_per_node(&self) -> usize {
         2 * core::mem::size_of::<u32>()
+    }
+
+    fn overflowed(&self) -> bool {
+        self.overflow != 0
     }
 }
 

@@ -442,6 +442,10 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
             });
         }
         if stats.expansions == checkpoint {
+            if open.overflowed() {
+                // The result is void; the caller reports the overflow.
+                break Outcome::Unreachable;
+            }
             if stats.expansions >= max_expansions {
                 break Outcome::LimitReached(Limit::Expansions);
             }
@@ -494,6 +498,21 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
     stats.generated = generated;
     stats.peak_open = peak as u64;
     SearchResult { outcome, stats }
+}
+
+/// The engine without reopening, kept out of line so that the exact engine is compiled as it is
+/// alone, inlined into its caller (BENCHMARKS.md, "Approximate L\*": no change per exact search).
+#[inline(never)]
+fn run_approximate<S: Space>(
+    space: &S,
+    start: NodeId,
+    goal: NodeId,
+    w: f64,
+    table: &mut NodeTable,
+    open: &mut BucketQueue,
+    limits: &Limits,
+) -> SearchResult {
+    run::<S, BucketQueue, false>(space, start, goal, w, table, open, limits)
 }
 
 /// How L\* chooses its bucket width `df`.
@@ -684,7 +703,7 @@ impl Search for LStar {
         let result = if exact {
             run::<S, BucketQueue, true>(space, start, goal, self.w, nodes, queue, limits)
         } else {
-            run::<S, BucketQueue, false>(space, start, goal, self.w, nodes, queue, limits)
+            run_approximate(space, start, goal, self.w, nodes, queue, limits)
         };
         match queue.overflow() {
             #[allow(clippy::cast_precision_loss)]
