@@ -39,7 +39,9 @@ pub(crate) fn check(
         });
     }
     let room = room_per_move(cells);
-    if !(costliest <= room) {
+    // False for NaN too: an undefined cost does not fit.
+    let fits = |cost: f64| cost <= room;
+    if !fits(costliest) {
         return Err(weight_overflow(model, costliest, room, vs * span));
     }
     let k = model.roughness.as_ref().map_or(0.0, |r| r.k);
@@ -48,7 +50,7 @@ pub(crate) fn check(
         .map(|&r| f64::from(r))
         .filter(|r| r.is_finite())
         .fold(0.0, f64::max);
-    if !((1.0 + k * r_max) * costliest <= room) {
+    if !fits((1.0 + k * r_max) * costliest) {
         // The costliest move times 1 + k·r_max must stay within room.
         let max_k = (room / costliest.max(f64::MIN_POSITIVE) - 1.0).max(0.0) / r_max;
         return Err(TerrainError::Overflow {
