@@ -48,13 +48,13 @@ pub fn cost_text(cost: f64) -> String {
 /// the message (empty when the error names none).
 #[must_use]
 pub fn flag_hint(err: &anyhow::Error) -> String {
-    let field =
-        err.chain().find_map(
-            |cause| match cause.downcast_ref::<lstar_terrain::TerrainError>() {
-                Some(lstar_terrain::TerrainError::Overflow { field, .. }) => Some(*field),
-                _ => None,
-            },
-        );
+    // The terrain's overflow error reads "… overflows on this raster: FIELD = …", whichever
+    // error type carries it (the terrain's, or the facade's that wraps it).
+    let text = format!("{err:#}");
+    let field = text
+        .split_once("overflows on this raster: ")
+        .and_then(|(_, rest)| rest.split_once(" = "))
+        .map(|(field, _)| field);
     let flags = match field {
         Some("vertical_scale") => "--vertical-scale",
         Some("roughness k") => "--roughness",

@@ -617,7 +617,7 @@ fn unwritable_output_is_an_error_naming_it() {
 fn parameters_out_of_range() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    let cases: [(&[&str], &[&str]); 14] = [
+    let cases: [(&[&str], &[&str]); 13] = [
         (
             &["--w", "1"],
             &["--w 1", "L* weight w = 1 is outside [0, 1)"],
@@ -629,7 +629,6 @@ fn parameters_out_of_range() {
             &["--df", "bucket width df = 0 is not a finite number > 0"],
         ),
         (&["--df", "inf"], &["--df", "not a finite number > 0"]),
-        (&["--approximate"], &["unexpected argument '--approximate'"]),
         (
             &["--algorithm", "astar", "--w", "0.5"],
             &["--w and --df apply to --algorithm lstar only"],
@@ -1277,6 +1276,186 @@ fn plan_property_on_pseudo_random_inputs() {
         plan_check::check(&data);
     }
     assert!(decoded > 500, "{decoded}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Extreme parameter values (issue 17): an answer, or exit 2 naming the flag and the range
+
+/// A 64 × 64 gentle ramp (relief 6.3 m) with ripples, as ESRI ASCII (georeferenced, 1 m cells)
+/// and as `.npy` (no georeferencing).
+fn ramp(dir: &std::path::Path) -> (std::path::PathBuf, std::path::PathBuf) {
+    let z: Vec<f32> = (0..64 * 64)
+        .map(|i| {
+            let (c, r) = ((i % 64) as f32, (i / 64) as f32);
+            0.05 * (c + r) + (c * 0.7).sin() * 0.1
+        })
+        .collect();
+    let asc = write(dir, "ramp.asc", robust_support::asc(64, 64, &z));
+    let npy = write(dir, "ramp.npy", npy(64, 64, &z));
+    (asc, npy)
+}
+
+#[test]
+fn extreme_parameters_give_an_answer_or_name_the_flag() {
+    let dir = tempdir();
+    let (asc, npy) = ramp(dir.path());
+    // (file, flags, exit code, fragments of stdout + stderr)
+    let cases: [(&std::path::Path, &[&str], i32, &[&str]); 13] = [
+        (
+            &asc,
+            &["--roughness", "1e308"],
+            2,
+            &["roughness k", "(set by --roughness)", "use roughness k <="],
+        ),
+        (
+            &asc,
+            &[
+                "--surface",
+                "--roughness",
+                "1e200",
+                "--uphill-weight",
+                "1e200",
+            ],
+            2,
+            &["roughness k = 1e200", "(set by --roughness)"],
+        ),
+        (
+            &asc,
+            &["--roughness", "1e300", "--algorithm", "astar"],
+            0,
+            &["  cost ", "e30"],
+        ),
+        (&asc, &["--roughness", "1e300"], 0, &["  cost ", "e30"]),
+        (
+            &asc,
+            &["--vertical-scale", "1e308"],
+            2,
+            &[
+                "vertical_scale = 1e308",
+                "(set by --vertical-scale)",
+                "use vertical_scale <=",
+            ],
+        ),
+        (
+            &asc,
+            &["--uphill-weight", "1e308"],
+            2,
+            &[
+                "up_weight = 1e308",
+                "(set by --uphill-weight)",
+                "use up_weight <=",
+            ],
+        ),
+        (
+            &asc,
+            &["--downhill-weight", "1e308"],
+            2,
+            &["down_weight = 1e308", "(set by --downhill-weight)"],
+        ),
+        (
+            &asc,
+            &["--uphill-weight", "1e308", "--algorithm", "astar"],
+            2,
+            &["up_weight"],
+        ),
+        (
+            &asc,
+            &["--cell-size", "2"],
+            2,
+            &[
+                "--cell-size 2",
+                "ramp.asc",
+                "carries its own georeferencing",
+            ],
+        ),
+        (&asc, &["--cell-size", "1"], 0, &["  cost "]),
+        (&npy, &["--cell-size", "2"], 0, &["length 17"]),
+        (
+            &asc,
+            &["--approximate", "--df", "100"],
+            2,
+            &["unexpected argument '--approximate'"],
+        ),
+        (&asc, &["--vertical-scale", "5e-324"], 0, &["ascent 0.0 m"]),
+    ];
+    for (file, flags, code, fragments) in cases {
+        let mut args = vec![
+            "plan",
+            file.to_str().unwrap(),
+            "--from",
+            "0,0",
+            "--to",
+            "63,63",
+        ];
+        args.extend_from_slice(flags);
+        let r = run(&args);
+        let text = format!("{}{}", r.stdout, r.stderr);
+        assert_eq!(r.code, code, "{flags:?}: {text}");
+        for frag in fragments {
+            assert!(text.contains(frag), "{flags:?}: lacks {frag:?}: {text}");
+        }
+    }
+}
+
+#[test]
+fn every_float_flag_survives_its_extremes() {
+    let dir = tempdir();
+    let (asc, npy) = ramp(dir.path());
+    let flags = [
+        "--max-slope",
+        "--max-downhill",
+        "--uphill-weight",
+        "--downhill-weight",
+        "--roughness",
+        "--vertical-scale",
+        "--cell-size",
+        "--w",
+        "--df",
+    ];
+    let values = [
+        "0", "-0", "5e-324", "2.2e-308", "1e-300", "1e300", "1e308", "inf", "-inf", "NaN", "-1e308",
+    ];
+    for file in [&asc, &npy] {
+        for flag in flags {
+            for value in values {
+                let flag_value = format!("{flag}={value}");
+                let args = [
+                    "plan",
+                    file.to_str().unwrap(),
+                    "--from",
+                    "0,0",
+                    "--to",
+                    "63,63",
+                    &flag_value,
+                ];
+                let r = run(args);
+                let what = format!("{} {flag} {value}", file.display());
+                assert!(
+                    matches!(r.code, 0..=2),
+                    "{what}: exit {}: {}",
+                    r.code,
+                    r.stderr
+                );
+                assert!(!r.stderr.contains("panicked"), "{what}: {}", r.stderr);
+                if r.code == 2 {
+                    assert!(
+                        r.stderr.starts_with("lstar: error: "),
+                        "{what}: {}",
+                        r.stderr
+                    );
+                }
+                if r.code == 0 {
+                    // A cost line that reads at any magnitude: at most ~14 characters.
+                    let cost = r
+                        .stdout
+                        .split("cost ")
+                        .nth(1)
+                        .and_then(|t| t.split_whitespace().next());
+                    assert!(cost.is_some_and(|c| c.len() <= 16), "{what}: {}", r.stdout);
+                }
+            }
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
