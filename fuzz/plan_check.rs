@@ -82,18 +82,25 @@ pub fn decode(data: &[u8]) -> Option<Problem> {
             .with_slope_limit(slope(data[3]), slope(data[4]))
             .ok()?
     };
+    // data[12] >= 200 draws the weights, roughness and vertical scale from the whole range of
+    // f64 (0, subnormals, 1e±308, f64::MAX), not only plausible values: the space must then be
+    // refused with a typed error or searched correctly.
+    let whole = data[12] >= 200;
+    let param = |b: u8, plausible: f64| if whole { wide(b) } else { plausible };
     model = model
-        .with_up_weight(f64::from(data[5]) / 32.0)
+        .with_up_weight(param(data[5], f64::from(data[5]) / 32.0))
         .ok()?
-        .with_down_weight(f64::from(data[6]) / 32.0)
+        .with_down_weight(param(data[6], f64::from(data[6]) / 32.0))
         .ok()?;
     if flags & 0x10 != 0 {
         model = model.with_length(Length::Surface);
     }
     if data[7] & 1 != 0 {
-        model = model
-            .with_roughness(Roughness::relief(f64::from(data[7] >> 1) / 64.0))
-            .ok()?;
+        let k = param(data[7] >> 1, f64::from(data[7] >> 1) / 64.0);
+        model = model.with_roughness(Roughness::relief(k)).ok()?;
+    }
+    if whole {
+        model = model.with_vertical_scale(wide(data[13])).ok()?;
     }
     let cells = width * height;
     let idx = |lo: u8, hi: u8| usize::from(u16::from_le_bytes([lo, hi])) % cells;
@@ -156,6 +163,28 @@ pub fn decode(data: &[u8]) -> Option<Problem> {
         goal: (g % width, g / width),
         w,
     })
+}
+
+/// A parameter from the whole range: zero, subnormal, tiny, ordinary and huge magnitudes, up to
+/// `f64::MAX`, chosen by `b`.
+fn wide(b: u8) -> f64 {
+    const MAGNITUDES: [f64; 12] = [
+        0.0,
+        5e-324,
+        2.2e-308,
+        1e-300,
+        1e-3,
+        1.0,
+        1e3,
+        1e100,
+        1e200,
+        1e300,
+        1e308,
+        f64::MAX,
+    ];
+    let m = MAGNITUDES[usize::from(b) % MAGNITUDES.len()];
+    // A mantissa in [1, 2) from the high bits, saturating at f64::MAX.
+    (m * (1.0 + f64::from(b / 12) / 32.0)).min(f64::MAX)
 }
 
 fn close(a: f64, b: f64) -> bool {

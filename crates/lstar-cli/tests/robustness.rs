@@ -1243,6 +1243,37 @@ fn sigint_during_scen_exits_130() {
 // ---------------------------------------------------------------------------------------------
 // The `plan` fuzz property on stable
 
+/// The corpus entries that draw parameters from the whole range reach the overflow checks: the
+/// extreme ones are refused with a typed error, the others are searched.
+#[test]
+fn whole_range_plan_inputs_reach_the_overflow_checks() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/plan");
+    for (name, refused) in [
+        ("whole-roughness-1e308", Some("roughness k")),
+        ("whole-surface-rough-1e200-up-1e200", Some("roughness k")),
+        ("whole-vertical-scale-1e308", Some("vertical_scale")),
+        ("whole-up-weight-1e308", Some("up_weight")),
+        ("whole-subnormal-everything", None),
+    ] {
+        let data = std::fs::read(corpus.join(name)).unwrap();
+        let p = plan_check::decode(&data).unwrap_or_else(|| panic!("{name} does not decode"));
+        let built = TerrainSpace::with_options(
+            std::borrow::Cow::Borrowed(&p.raster),
+            p.neighbourhood,
+            p.model.clone(),
+            &p.options,
+        );
+        match (refused, built) {
+            (Some(field), Err(lstar_terrain::TerrainError::Overflow { field: got, .. })) => {
+                assert_eq!(got, field, "{name}");
+            }
+            (None, Ok(_)) => {}
+            (want, got) => panic!("{name}: expected {want:?}, got {:?}", got.map(|_| ())),
+        }
+        plan_check::check(&data);
+    }
+}
+
 #[test]
 fn replay_plan_fuzz_corpus_and_regressions() {
     let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
