@@ -1326,6 +1326,20 @@ fn ramp(dir: &std::path::Path) -> (std::path::PathBuf, std::path::PathBuf) {
     (asc, npy)
 }
 
+/// `lstar plan FILE --from 0,0 --to 63,63 flags…` on the 64 × 64 ramp.
+fn plan_corner_to_corner(file: &std::path::Path, flags: &[&str]) -> robust_support::Run {
+    let mut args = vec![
+        "plan",
+        file.to_str().unwrap(),
+        "--from",
+        "0,0",
+        "--to",
+        "63,63",
+    ];
+    args.extend_from_slice(flags);
+    run(&args)
+}
+
 #[test]
 fn extreme_parameters_give_an_answer_or_name_the_flag() {
     let dir = tempdir();
@@ -1410,16 +1424,7 @@ fn extreme_parameters_give_an_answer_or_name_the_flag() {
         (&asc, &["--vertical-scale", "5e-324"], 0, &["ascent 0.0 m"]),
     ];
     for (file, flags, code, fragments) in cases {
-        let mut args = vec![
-            "plan",
-            file.to_str().unwrap(),
-            "--from",
-            "0,0",
-            "--to",
-            "63,63",
-        ];
-        args.extend_from_slice(flags);
-        let r = run(&args);
+        let r = plan_corner_to_corner(file, flags);
         let text = format!("{}{}", r.stdout, r.stderr);
         assert_eq!(r.code, code, "{flags:?}: {text}");
         for frag in fragments {
@@ -1449,17 +1454,8 @@ fn every_float_flag_survives_its_extremes() {
     for file in [&asc, &npy] {
         for flag in flags {
             for value in values {
-                let flag_value = format!("{flag}={value}");
-                let args = [
-                    "plan",
-                    file.to_str().unwrap(),
-                    "--from",
-                    "0,0",
-                    "--to",
-                    "63,63",
-                    &flag_value,
-                ];
-                let r = run(args);
+                // `--flag=value`, so that clap takes "-inf" as a value.
+                let r = plan_corner_to_corner(file, &[&format!("{flag}={value}")]);
                 let what = format!("{} {flag} {value}", file.display());
                 assert!(
                     matches!(r.code, 0..=2),

@@ -31,8 +31,9 @@ fn too_wide_a_cost_range_is_refused_with_a_weight_that_fits() {
     assert_eq!(found.cost(), Dijkstra.search(&graph, 0, 2).unwrap().cost());
 }
 
-/// A 3-node line `0 → 1 → 2` with edge costs 1e-3 and 1e9, as an `FnSpace`.
-fn wide_line() -> impl lstar_core::Space {
+/// A 3-node line `0 → 1 → 2` with edge costs 1e-3 and 1e9, as an `FnSpace` that reports no
+/// `dg_max`.
+fn wide_line() -> FnSpace<impl Fn(u32, &mut dyn FnMut(u32, f64)), impl Fn(u32, u32) -> f64> {
     FnSpace::new(
         3,
         |node, visit: &mut dyn FnMut(u32, f64)| match node {
@@ -73,7 +74,7 @@ fn a_space_without_dg_max_gets_the_error_instead_of_an_allocation_failure() {
 #[test]
 fn fn_space_with_dg_max_is_refused_before_the_search() {
     let err = LStar::default()
-        .search(&wide_line_with_max(), 0, 2)
+        .search(&wide_line().with_dg_max(1e9), 0, 2)
         .unwrap_err();
     let SearchError::RingTooLarge { buckets, .. } = err else {
         panic!("expected RingTooLarge, got {err:?}");
@@ -96,20 +97,6 @@ fn fn_space_with_dg_max_is_refused_before_the_search() {
         LStar::default().search(&narrow, 0, 2).unwrap().cost(),
         Some(40.5)
     );
-}
-
-fn wide_line_with_max() -> impl lstar_core::Space {
-    FnSpace::new(
-        3,
-        |node, visit: &mut dyn FnMut(u32, f64)| match node {
-            0 => visit(1, 1e-3),
-            1 => visit(2, 1e9),
-            _ => {}
-        },
-        |_, _| 0.0,
-        1e-3,
-    )
-    .with_dg_max(1e9)
 }
 
 #[test]
