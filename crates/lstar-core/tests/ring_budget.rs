@@ -31,19 +31,20 @@ fn too_wide_a_cost_range_is_refused_with_a_weight_that_fits() {
     assert_eq!(found.cost(), Dijkstra.search(&graph, 0, 2).unwrap().cost());
 }
 
+/// An `FnSpace` built from plain functions.
+type FnLine = FnSpace<fn(u32, &mut dyn FnMut(u32, f64)), fn(u32, u32) -> f64>;
+
 /// A 3-node line `0 → 1 → 2` with edge costs 1e-3 and 1e9, as an `FnSpace` that reports no
 /// `dg_max`.
-fn wide_line() -> FnSpace<impl Fn(u32, &mut dyn FnMut(u32, f64)), impl Fn(u32, u32) -> f64> {
-    FnSpace::new(
-        3,
-        |node, visit: &mut dyn FnMut(u32, f64)| match node {
+fn wide_line() -> FnLine {
+    fn edges(node: u32, visit: &mut dyn FnMut(u32, f64)) {
+        match node {
             0 => visit(1, 1e-3),
             1 => visit(2, 1e9),
             _ => {}
-        },
-        |_, _| 0.0,
-        1e-3,
-    )
+        }
+    }
+    FnSpace::new(3, edges, |_, _| 0.0, 1e-3)
 }
 
 #[test]
