@@ -677,84 +677,57 @@ fn parameters_out_of_range() {
             );
         }
     }
-    // --roughness is validated too.
-    let r = run([
-        "plan",
+    // --roughness, flags clap rejects (usage errors) and scen parameters: exit 2, and every
+    // fragment in the message.
+    let (scen, maps) = (fixtures().join("tiny.map.scen"), fixtures());
+    let (f, scen, maps) = (
         f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-        "--roughness",
-        "-2",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr.contains("--roughness") && r.stderr.contains("roughness.k"),
-        "{}",
-        r.stderr
-    );
-    // Flags clap rejects (usage errors, exit 2).
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-        "--connectivity",
-        "6",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr.contains("--connectivity") && r.stderr.contains("expected 4, 8 or 16"),
-        "{}",
-        r.stderr
-    );
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-        "--uphill-weight",
-        "heavy",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(r.stderr.contains("--uphill-weight"), "{}", r.stderr);
-    // scen parameters.
-    let scen = fixtures().join("tiny.map.scen");
-    let maps = fixtures();
-    let r = run([
-        "scen",
         scen.to_str().unwrap(),
-        "--maps",
         maps.to_str().unwrap(),
-        "--jobs",
-        "0",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr.contains("--jobs 0: expected at least 1"),
-        "{}",
-        r.stderr
     );
-    let r = run([
-        "scen",
-        scen.to_str().unwrap(),
-        "--maps",
-        maps.to_str().unwrap(),
-        "--tolerance",
-        "NaN",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr
-            .contains("--tolerance NaN: expected a finite number >= 0"),
-        "{}",
-        r.stderr
-    );
+    let plan_args = |extra: [&'static str; 2]| {
+        let mut args = vec!["plan", f, "--from", "0,0", "--to", "1,1"];
+        args.extend(extra);
+        args
+    };
+    let scen_args = |extra: [&'static str; 2]| {
+        let mut args = vec!["scen", scen, "--maps", maps];
+        args.extend(extra);
+        args
+    };
+    let more: [(Vec<&str>, &[&str]); 5] = [
+        (
+            plan_args(["--roughness", "-2"]),
+            &["--roughness", "roughness.k"],
+        ),
+        (
+            plan_args(["--connectivity", "6"]),
+            &["--connectivity", "expected 4, 8 or 16"],
+        ),
+        (
+            plan_args(["--uphill-weight", "heavy"]),
+            &["--uphill-weight"],
+        ),
+        (
+            scen_args(["--jobs", "0"]),
+            &["--jobs 0: expected at least 1"],
+        ),
+        (
+            scen_args(["--tolerance", "NaN"]),
+            &["--tolerance NaN: expected a finite number >= 0"],
+        ),
+    ];
+    for (args, fragments) in more {
+        let r = run(&args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        for frag in fragments {
+            assert!(
+                r.stderr.contains(frag),
+                "{args:?}: lacks {frag:?}: {}",
+                r.stderr
+            );
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
