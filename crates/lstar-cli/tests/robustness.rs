@@ -17,8 +17,8 @@ use lstar_core::{
 };
 use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
 use robust_support::{
-    assert_error, assert_error_unnamed, fixtures, map, npy, npy_header, peak_rss, plan, png16,
-    pseudo_random, run, tiff, tiff_f32, valid_files, write, write_big_npy,
+    assert_error, assert_error_unnamed, fixtures, map, npy, npy_header, peak_rss, plan,
+    plan_between, png16, pseudo_random, run, tiff, tiff_f32, valid_files, write, write_big_npy,
 };
 use serde_json::Value;
 
@@ -134,6 +134,22 @@ fn random_bytes_under_each_extension() {
     }
 }
 
+/// CRC-32 (IEEE 802.3), as PNG chunks carry it.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = u32::MAX;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
 #[test]
 fn header_claiming_1e9_by_1e9_cells() {
     let dir = tempdir();
@@ -157,10 +173,12 @@ fn header_claiming_1e9_by_1e9_cells() {
         tiff(1_000_000_000, 1_000_000_000, 32, 3, 1, &[0; 16]),
     );
     let png_file = write(dir.path(), "huge.png", png16(4, 4, |_, _| 0));
-    // Patch the PNG's IHDR to claim 10⁹ × 10⁹ (its CRC is then wrong, which must not matter).
+    // Patch the PNG's IHDR to claim 10⁹ × 10⁹, with a CRC that matches (the decoder checks it).
     let mut png_bytes = std::fs::read(&png_file).unwrap();
     png_bytes[16..20].copy_from_slice(&1_000_000_000u32.to_be_bytes());
     png_bytes[20..24].copy_from_slice(&1_000_000_000u32.to_be_bytes());
+    let crc = crc32(&png_bytes[12..29]);
+    png_bytes[29..33].copy_from_slice(&crc.to_be_bytes());
     std::fs::write(&png_file, png_bytes).unwrap();
     let claim = "1000000000 x 1000000000 cells exceeds the cell budget of 268435456 cells";
     for file in [&map_file, &asc_file, &npy_file, &tif_file, &png_file] {
@@ -258,18 +276,10 @@ fn nan_inf_heights_are_nodata_and_negative_zero_is_height_zero() {
         assert_eq!(v["min"], 0.0, "{name}");
         assert_eq!(v["max"], 0.0, "{name}");
         for cell in ["0,0", "1,0", "2,0"] {
-            let r = run(["plan", f.to_str().unwrap(), "--from", "3,3", "--to", cell]);
+            let r = plan_between(&f, "3,3", cell, &[]);
             assert_error(&r, &f, &["goal cell", "is an obstacle (nodata"]);
         }
-        let r = run([
-            "plan",
-            f.to_str().unwrap(),
-            "--from",
-            "3,0",
-            "--to",
-            "0,3",
-            "--json",
-        ]);
+        let r = plan_between(&f, "3,0", "0,3", &["--json"]);
         assert_eq!(r.code, 0, "{name}: {}", r.stderr);
         let v: Value = serde_json::from_str(&r.stdout).unwrap();
         assert_eq!(v["ascent"], 0.0);
@@ -288,15 +298,7 @@ fn nan_inf_heights_are_nodata_and_negative_zero_is_height_zero() {
     let v = info_json(&f);
     assert_eq!(v["nodata_cells"], 4, "{v}");
     assert_eq!(v["min"], 0.0);
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "3,0",
-        "--to",
-        "0,1",
-        "--json",
-    ]);
+    let r = plan_between(&f, "3,0", "0,1", &["--json"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
 }
 
@@ -346,7 +348,7 @@ fn geotiff_lzw_stream_without_end_code_is_an_error_not_a_panic() {
     assert_error(
         &r,
         &f,
-        &["truncated: a chunk, once decompressed, needs at least"],
+        &["truncated: an LZW chunk, once decompressed, needs at least"],
     );
 }
 
@@ -501,17 +503,7 @@ fn start_equal_to_goal_is_a_path_of_one_cell() {
     let dir = tempdir();
     let f = wall_map(dir.path());
     for algo in ["lstar", "astar", "dijkstra"] {
-        let r = run([
-            "plan",
-            f.to_str().unwrap(),
-            "--from",
-            "1,1",
-            "--to",
-            "1,1",
-            "--json",
-            "--algorithm",
-            algo,
-        ]);
+        let r = plan_between(&f, "1,1", "1,1", &["--json", "--algorithm", algo]);
         assert_eq!(r.code, 0, "{}", r.stderr);
         let v: Value = serde_json::from_str(&r.stdout).unwrap();
         assert_eq!(v["found"], true);
@@ -525,16 +517,7 @@ fn unreachable_goal_exits_1_with_a_no_path_message() {
     let dir = tempdir();
     let f = wall_map(dir.path());
     let gj = dir.path().join("out.geojson");
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "4,3",
-        "--geojson",
-        gj.to_str().unwrap(),
-    ]);
+    let r = plan_between(&f, "0,0", "4,3", &["--geojson", gj.to_str().unwrap()]);
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(
         r.stdout
@@ -545,16 +528,7 @@ fn unreachable_goal_exits_1_with_a_no_path_message() {
     assert!(r.stderr.contains("no path, so") && r.stderr.contains("out.geojson was not written"));
     assert!(!gj.exists());
     // --max-expansions: exit 1 too, with its own message.
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,3",
-        "--max-expansions",
-        "1",
-    ]);
+    let r = plan_between(&f, "0,0", "1,3", &["--max-expansions", "1"]);
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(
         r.stdout.contains("no path: stopped at --max-expansions"),
@@ -566,15 +540,7 @@ fn unreachable_goal_exits_1_with_a_no_path_message() {
         .map(|i| if i % 4 >= 2 { 10.0 } else { 0.0 })
         .collect();
     let cliff = write(dir.path(), "cliff.npy", npy(4, 4, &z));
-    let r = run([
-        "plan",
-        cliff.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "3,3",
-        "--json",
-    ]);
+    let r = plan_between(&cliff, "0,0", "3,3", &["--json"]);
     assert_eq!(r.code, 1, "{}", r.stderr);
     let v: Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["outcome"], "unreachable");
@@ -588,16 +554,7 @@ fn unwritable_output_is_an_error_naming_it() {
     // Under /proc nothing can be created, even by root.
     for flag in ["--geojson", "--csv", "--png", "--svg"] {
         let out = format!("/proc/no-such-dir/out{}", flag.trim_start_matches('-'));
-        let r = run([
-            "plan",
-            f.to_str().unwrap(),
-            "--from",
-            "0,0",
-            "--to",
-            "1,1",
-            flag,
-            &out,
-        ]);
+        let r = plan_between(&f, "0,0", "1,1", &[flag, &out]);
         assert_eq!(r.code, 2, "{flag}: {}", r.stderr);
         assert!(
             r.stderr.starts_with("lstar: error: ")
@@ -1468,18 +1425,12 @@ fn extreme_w_and_uphill_weight_do_not_abort() {
         .map(|i| ((i % 64) as f32 * 0.7).sin() * 0.4 + ((i / 64) as f32 * 0.5).cos() * 0.4)
         .collect();
     let f = write(dir.path(), "relief.npy", npy(64, 64, &z));
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
+    let r = plan_between(
+        &f,
         "0,0",
-        "--to",
         "63,63",
-        "--w",
-        "0.99999",
-        "--uphill-weight",
-        "1e6",
-    ]);
+        &["--w", "0.99999", "--uphill-weight", "1e6"],
+    );
     // Either a path, or a clean error naming a weight that fits (or A*); never an abort.
     assert!(
         r.code == 0 || (r.code == 2 && r.stderr.contains("bucket ring") && r.stderr.contains("A*")),

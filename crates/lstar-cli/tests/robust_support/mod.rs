@@ -81,6 +81,13 @@ pub fn plan(file: &Path, extra: &[&str]) -> Run {
     run(args)
 }
 
+/// Runs `lstar plan FILE --from FROM --to TO extra…`.
+pub fn plan_between(file: &Path, from: &str, to: &str, extra: &[&str]) -> Run {
+    let mut args = vec!["plan", file.to_str().unwrap(), "--from", from, "--to", to];
+    args.extend_from_slice(extra);
+    run(args)
+}
+
 /// Asserts an error run: exit 2, one `lstar: error:` line naming `file` and every fragment.
 pub fn assert_error(run: &Run, file: &Path, fragments: &[&str]) {
     assert_eq!(run.code, 2, "exit code; stderr: {}", run.stderr);
