@@ -19,6 +19,7 @@ pub mod commands;
 pub mod config;
 pub mod cost_args;
 pub mod exit;
+pub mod flags;
 pub mod generate;
 pub mod interrupt;
 pub mod output;
@@ -44,7 +45,11 @@ pub fn run(cli: &Cli) -> Exit {
                 eprintln!("lstar: interrupted");
                 return Exit::Interrupted;
             }
-            eprintln!("lstar: error: {}", describe(&err));
+            eprintln!(
+                "lstar: error: {}{}",
+                describe(&err),
+                output::flag_hint(&err)
+            );
             Exit::Error
         }
     }

@@ -17,8 +17,8 @@ use lstar_core::{
 };
 use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
 use robust_support::{
-    assert_error, assert_error_unnamed, fixtures, map, npy, npy_header, peak_rss, plan, png16,
-    pseudo_random, run, tiff, tiff_f32, valid_files, write, write_big_npy,
+    assert_error, assert_error_unnamed, fixtures, map, npy, npy_header, peak_rss, plan,
+    plan_between, png16, pseudo_random, run, tiff, tiff_f32, valid_files, write, write_big_npy,
 };
 use serde_json::Value;
 
@@ -134,6 +134,22 @@ fn random_bytes_under_each_extension() {
     }
 }
 
+/// CRC-32 (IEEE 802.3), as PNG chunks carry it.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = u32::MAX;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
 #[test]
 fn header_claiming_1e9_by_1e9_cells() {
     let dir = tempdir();
@@ -157,10 +173,12 @@ fn header_claiming_1e9_by_1e9_cells() {
         tiff(1_000_000_000, 1_000_000_000, 32, 3, 1, &[0; 16]),
     );
     let png_file = write(dir.path(), "huge.png", png16(4, 4, |_, _| 0));
-    // Patch the PNG's IHDR to claim 10⁹ × 10⁹ (its CRC is then wrong, which must not matter).
+    // Patch the PNG's IHDR to claim 10⁹ × 10⁹, with a CRC that matches (the decoder checks it).
     let mut png_bytes = std::fs::read(&png_file).unwrap();
     png_bytes[16..20].copy_from_slice(&1_000_000_000u32.to_be_bytes());
     png_bytes[20..24].copy_from_slice(&1_000_000_000u32.to_be_bytes());
+    let crc = crc32(&png_bytes[12..29]);
+    png_bytes[29..33].copy_from_slice(&crc.to_be_bytes());
     std::fs::write(&png_file, png_bytes).unwrap();
     let claim = "1000000000 x 1000000000 cells exceeds the cell budget of 268435456 cells";
     for file in [&map_file, &asc_file, &npy_file, &tif_file, &png_file] {
@@ -258,18 +276,10 @@ fn nan_inf_heights_are_nodata_and_negative_zero_is_height_zero() {
         assert_eq!(v["min"], 0.0, "{name}");
         assert_eq!(v["max"], 0.0, "{name}");
         for cell in ["0,0", "1,0", "2,0"] {
-            let r = run(["plan", f.to_str().unwrap(), "--from", "3,3", "--to", cell]);
+            let r = plan_between(&f, "3,3", cell, &[]);
             assert_error(&r, &f, &["goal cell", "is an obstacle (nodata"]);
         }
-        let r = run([
-            "plan",
-            f.to_str().unwrap(),
-            "--from",
-            "3,0",
-            "--to",
-            "0,3",
-            "--json",
-        ]);
+        let r = plan_between(&f, "3,0", "0,3", &["--json"]);
         assert_eq!(r.code, 0, "{name}: {}", r.stderr);
         let v: Value = serde_json::from_str(&r.stdout).unwrap();
         assert_eq!(v["ascent"], 0.0);
@@ -288,15 +298,7 @@ fn nan_inf_heights_are_nodata_and_negative_zero_is_height_zero() {
     let v = info_json(&f);
     assert_eq!(v["nodata_cells"], 4, "{v}");
     assert_eq!(v["min"], 0.0);
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "3,0",
-        "--to",
-        "0,1",
-        "--json",
-    ]);
+    let r = plan_between(&f, "3,0", "0,1", &["--json"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
 }
 
@@ -346,7 +348,7 @@ fn geotiff_lzw_stream_without_end_code_is_an_error_not_a_panic() {
     assert_error(
         &r,
         &f,
-        &["truncated: a chunk, once decompressed, needs at least"],
+        &["truncated: an LZW chunk, once decompressed, needs at least"],
     );
 }
 
@@ -501,17 +503,7 @@ fn start_equal_to_goal_is_a_path_of_one_cell() {
     let dir = tempdir();
     let f = wall_map(dir.path());
     for algo in ["lstar", "astar", "dijkstra"] {
-        let r = run([
-            "plan",
-            f.to_str().unwrap(),
-            "--from",
-            "1,1",
-            "--to",
-            "1,1",
-            "--json",
-            "--algorithm",
-            algo,
-        ]);
+        let r = plan_between(&f, "1,1", "1,1", &["--json", "--algorithm", algo]);
         assert_eq!(r.code, 0, "{}", r.stderr);
         let v: Value = serde_json::from_str(&r.stdout).unwrap();
         assert_eq!(v["found"], true);
@@ -525,16 +517,7 @@ fn unreachable_goal_exits_1_with_a_no_path_message() {
     let dir = tempdir();
     let f = wall_map(dir.path());
     let gj = dir.path().join("out.geojson");
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "4,3",
-        "--geojson",
-        gj.to_str().unwrap(),
-    ]);
+    let r = plan_between(&f, "0,0", "4,3", &["--geojson", gj.to_str().unwrap()]);
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(
         r.stdout
@@ -545,16 +528,7 @@ fn unreachable_goal_exits_1_with_a_no_path_message() {
     assert!(r.stderr.contains("no path, so") && r.stderr.contains("out.geojson was not written"));
     assert!(!gj.exists());
     // --max-expansions: exit 1 too, with its own message.
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,3",
-        "--max-expansions",
-        "1",
-    ]);
+    let r = plan_between(&f, "0,0", "1,3", &["--max-expansions", "1"]);
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(
         r.stdout.contains("no path: stopped at --max-expansions"),
@@ -566,15 +540,7 @@ fn unreachable_goal_exits_1_with_a_no_path_message() {
         .map(|i| if i % 4 >= 2 { 10.0 } else { 0.0 })
         .collect();
     let cliff = write(dir.path(), "cliff.npy", npy(4, 4, &z));
-    let r = run([
-        "plan",
-        cliff.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "3,3",
-        "--json",
-    ]);
+    let r = plan_between(&cliff, "0,0", "3,3", &["--json"]);
     assert_eq!(r.code, 1, "{}", r.stderr);
     let v: Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["outcome"], "unreachable");
@@ -588,16 +554,7 @@ fn unwritable_output_is_an_error_naming_it() {
     // Under /proc nothing can be created, even by root.
     for flag in ["--geojson", "--csv", "--png", "--svg"] {
         let out = format!("/proc/no-such-dir/out{}", flag.trim_start_matches('-'));
-        let r = run([
-            "plan",
-            f.to_str().unwrap(),
-            "--from",
-            "0,0",
-            "--to",
-            "1,1",
-            flag,
-            &out,
-        ]);
+        let r = plan_between(&f, "0,0", "1,1", &[flag, &out]);
         assert_eq!(r.code, 2, "{flag}: {}", r.stderr);
         assert!(
             r.stderr.starts_with("lstar: error: ")
@@ -617,7 +574,7 @@ fn unwritable_output_is_an_error_naming_it() {
 fn parameters_out_of_range() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    let cases: [(&[&str], &[&str]); 14] = [
+    let cases: [(&[&str], &[&str]); 13] = [
         (
             &["--w", "1"],
             &["--w 1", "L* weight w = 1 is outside [0, 1)"],
@@ -629,7 +586,6 @@ fn parameters_out_of_range() {
             &["--df", "bucket width df = 0 is not a finite number > 0"],
         ),
         (&["--df", "inf"], &["--df", "not a finite number > 0"]),
-        (&["--approximate"], &["unexpected argument '--approximate'"]),
         (
             &["--algorithm", "astar", "--w", "0.5"],
             &["--w and --df apply to --algorithm lstar only"],
@@ -678,84 +634,57 @@ fn parameters_out_of_range() {
             );
         }
     }
-    // --roughness is validated too.
-    let r = run([
-        "plan",
+    // --roughness, flags clap rejects (usage errors) and scen parameters: exit 2, and every
+    // fragment in the message.
+    let (scen, maps) = (fixtures().join("tiny.map.scen"), fixtures());
+    let (f, scen, maps) = (
         f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-        "--roughness",
-        "-2",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr.contains("--roughness") && r.stderr.contains("roughness.k"),
-        "{}",
-        r.stderr
-    );
-    // Flags clap rejects (usage errors, exit 2).
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-        "--connectivity",
-        "6",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr.contains("--connectivity") && r.stderr.contains("expected 4, 8 or 16"),
-        "{}",
-        r.stderr
-    );
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-        "--uphill-weight",
-        "heavy",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(r.stderr.contains("--uphill-weight"), "{}", r.stderr);
-    // scen parameters.
-    let scen = fixtures().join("tiny.map.scen");
-    let maps = fixtures();
-    let r = run([
-        "scen",
         scen.to_str().unwrap(),
-        "--maps",
         maps.to_str().unwrap(),
-        "--jobs",
-        "0",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr.contains("--jobs 0: expected at least 1"),
-        "{}",
-        r.stderr
     );
-    let r = run([
-        "scen",
-        scen.to_str().unwrap(),
-        "--maps",
-        maps.to_str().unwrap(),
-        "--tolerance",
-        "NaN",
-    ]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr
-            .contains("--tolerance NaN: expected a finite number >= 0"),
-        "{}",
-        r.stderr
-    );
+    let plan_args = |extra: [&'static str; 2]| {
+        let mut args = vec!["plan", f, "--from", "0,0", "--to", "1,1"];
+        args.extend(extra);
+        args
+    };
+    let scen_args = |extra: [&'static str; 2]| {
+        let mut args = vec!["scen", scen, "--maps", maps];
+        args.extend(extra);
+        args
+    };
+    let more: [(Vec<&str>, &[&str]); 5] = [
+        (
+            plan_args(["--roughness", "-2"]),
+            &["--roughness", "roughness.k"],
+        ),
+        (
+            plan_args(["--connectivity", "6"]),
+            &["--connectivity", "expected 4, 8 or 16"],
+        ),
+        (
+            plan_args(["--uphill-weight", "heavy"]),
+            &["--uphill-weight"],
+        ),
+        (
+            scen_args(["--jobs", "0"]),
+            &["--jobs 0: expected at least 1"],
+        ),
+        (
+            scen_args(["--tolerance", "NaN"]),
+            &["--tolerance NaN: expected a finite number >= 0"],
+        ),
+    ];
+    for (args, fragments) in more {
+        let r = run(&args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        for frag in fragments {
+            assert!(
+                r.stderr.contains(frag),
+                "{args:?}: lacks {frag:?}: {}",
+                r.stderr
+            );
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1244,6 +1173,37 @@ fn sigint_during_scen_exits_130() {
 // ---------------------------------------------------------------------------------------------
 // The `plan` fuzz property on stable
 
+/// The corpus entries that draw parameters from the whole range reach the overflow checks: the
+/// extreme ones are refused with a typed error, the others are searched.
+#[test]
+fn whole_range_plan_inputs_reach_the_overflow_checks() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/plan");
+    for (name, refused) in [
+        ("whole-roughness-1e308", Some("roughness k")),
+        ("whole-surface-rough-1e200-up-1e200", Some("roughness k")),
+        ("whole-vertical-scale-1e308", Some("vertical_scale")),
+        ("whole-up-weight-1e308", Some("up_weight")),
+        ("whole-subnormal-everything", None),
+    ] {
+        let data = std::fs::read(corpus.join(name)).unwrap();
+        let p = plan_check::decode(&data).unwrap_or_else(|| panic!("{name} does not decode"));
+        let built = TerrainSpace::with_options(
+            std::borrow::Cow::Borrowed(&p.raster),
+            p.neighbourhood,
+            p.model.clone(),
+            &p.options,
+        );
+        match (refused, built) {
+            (Some(field), Err(lstar_terrain::TerrainError::Overflow { field: got, .. })) => {
+                assert_eq!(got, field, "{name}");
+            }
+            (None, Ok(_)) => {}
+            (want, got) => panic!("{name}: expected {want:?}, got {:?}", got.map(|_| ())),
+        }
+        plan_check::check(&data);
+    }
+}
+
 #[test]
 fn replay_plan_fuzz_corpus_and_regressions() {
     let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
@@ -1280,7 +1240,183 @@ fn plan_property_on_pseudo_random_inputs() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Known bug, kept as an ignored test until lstar-core bounds the L* bucket ring
+// Extreme parameter values (issue 17): an answer, or exit 2 naming the flag and the range
+
+/// A 64 × 64 gentle ramp (relief 6.3 m) with ripples, as ESRI ASCII (georeferenced, 1 m cells)
+/// and as `.npy` (no georeferencing).
+fn ramp(dir: &std::path::Path) -> (std::path::PathBuf, std::path::PathBuf) {
+    let z: Vec<f32> = (0..64 * 64)
+        .map(|i| {
+            let (c, r) = ((i % 64) as f32, (i / 64) as f32);
+            0.05 * (c + r) + (c * 0.7).sin() * 0.1
+        })
+        .collect();
+    let asc = write(dir, "ramp.asc", robust_support::asc(64, 64, &z));
+    let npy = write(dir, "ramp.npy", npy(64, 64, &z));
+    (asc, npy)
+}
+
+/// `lstar plan FILE --from 0,0 --to 63,63 flags…` on the 64 × 64 ramp.
+fn plan_corner_to_corner(file: &std::path::Path, flags: &[&str]) -> robust_support::Run {
+    let mut args = vec![
+        "plan",
+        file.to_str().unwrap(),
+        "--from",
+        "0,0",
+        "--to",
+        "63,63",
+    ];
+    args.extend_from_slice(flags);
+    run(&args)
+}
+
+#[test]
+fn extreme_parameters_give_an_answer_or_name_the_flag() {
+    let dir = tempdir();
+    let (asc, npy) = ramp(dir.path());
+    // (file, flags, exit code, fragments of stdout + stderr)
+    let cases: [(&std::path::Path, &[&str], i32, &[&str]); 13] = [
+        (
+            &asc,
+            &["--roughness", "1e308"],
+            2,
+            &["roughness k", "(set by --roughness)", "use roughness k <="],
+        ),
+        (
+            &asc,
+            &[
+                "--surface",
+                "--roughness",
+                "1e200",
+                "--uphill-weight",
+                "1e200",
+            ],
+            2,
+            &["roughness k = 1e200", "(set by --roughness)"],
+        ),
+        (
+            &asc,
+            &["--roughness", "1e300", "--algorithm", "astar"],
+            0,
+            &["  cost ", "e30"],
+        ),
+        (&asc, &["--roughness", "1e300"], 0, &["  cost ", "e30"]),
+        (
+            &asc,
+            &["--vertical-scale", "1e308"],
+            2,
+            &[
+                "vertical_scale = 1e308",
+                "(set by --vertical-scale)",
+                "use vertical_scale <=",
+            ],
+        ),
+        (
+            &asc,
+            &["--uphill-weight", "1e308"],
+            2,
+            &[
+                "up_weight = 1e308",
+                "(set by --uphill-weight)",
+                "use up_weight <=",
+            ],
+        ),
+        (
+            &asc,
+            &["--downhill-weight", "1e308"],
+            2,
+            &["down_weight = 1e308", "(set by --downhill-weight)"],
+        ),
+        (
+            &asc,
+            &["--uphill-weight", "1e308", "--algorithm", "astar"],
+            2,
+            &["up_weight"],
+        ),
+        (
+            &asc,
+            &["--cell-size", "2"],
+            2,
+            &[
+                "--cell-size 2",
+                "ramp.asc",
+                "carries its own georeferencing",
+            ],
+        ),
+        (&asc, &["--cell-size", "1"], 0, &["  cost "]),
+        (&npy, &["--cell-size", "2"], 0, &["length 17"]),
+        (
+            &asc,
+            &["--approximate", "--df", "100"],
+            2,
+            &["unexpected argument '--approximate'"],
+        ),
+        (&asc, &["--vertical-scale", "5e-324"], 0, &["ascent 0.0 m"]),
+    ];
+    for (file, flags, code, fragments) in cases {
+        let r = plan_corner_to_corner(file, flags);
+        let text = format!("{}{}", r.stdout, r.stderr);
+        assert_eq!(r.code, code, "{flags:?}: {text}");
+        for frag in fragments {
+            assert!(text.contains(frag), "{flags:?}: lacks {frag:?}: {text}");
+        }
+    }
+}
+
+#[test]
+fn every_float_flag_survives_its_extremes() {
+    let dir = tempdir();
+    let (asc, npy) = ramp(dir.path());
+    let flags = [
+        "--max-slope",
+        "--max-downhill",
+        "--uphill-weight",
+        "--downhill-weight",
+        "--roughness",
+        "--vertical-scale",
+        "--cell-size",
+        "--w",
+        "--df",
+    ];
+    let values = [
+        "0", "-0", "5e-324", "2.2e-308", "1e-300", "1e300", "1e308", "inf", "-inf", "NaN", "-1e308",
+    ];
+    for file in [&asc, &npy] {
+        for flag in flags {
+            for value in values {
+                // `--flag=value`, so that clap takes "-inf" as a value.
+                let r = plan_corner_to_corner(file, &[&format!("{flag}={value}")]);
+                let what = format!("{} {flag} {value}", file.display());
+                assert!(
+                    matches!(r.code, 0..=2),
+                    "{what}: exit {}: {}",
+                    r.code,
+                    r.stderr
+                );
+                assert!(!r.stderr.contains("panicked"), "{what}: {}", r.stderr);
+                if r.code == 2 {
+                    assert!(
+                        r.stderr.starts_with("lstar: error: "),
+                        "{what}: {}",
+                        r.stderr
+                    );
+                }
+                if r.code == 0 {
+                    // A cost line that reads at any magnitude: at most ~14 characters.
+                    let cost = r
+                        .stdout
+                        .split("cost ")
+                        .nth(1)
+                        .and_then(|t| t.split_whitespace().next());
+                    assert!(cost.is_some_and(|c| c.len() <= 16), "{what}: {}", r.stdout);
+                }
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Extreme weights: the L* bucket ring is bounded, so a cost range too wide for w is refused
 
 #[test]
 fn extreme_w_and_uphill_weight_do_not_abort() {
@@ -1289,21 +1425,15 @@ fn extreme_w_and_uphill_weight_do_not_abort() {
         .map(|i| ((i % 64) as f32 * 0.7).sin() * 0.4 + ((i / 64) as f32 * 0.5).cos() * 0.4)
         .collect();
     let f = write(dir.path(), "relief.npy", npy(64, 64, &z));
-    let r = run([
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
+    let r = plan_between(
+        &f,
         "0,0",
-        "--to",
         "63,63",
-        "--w",
-        "0.99999",
-        "--uphill-weight",
-        "1e6",
-    ]);
-    // Either a path, or a clean error naming a weight that fits; never an abort.
+        &["--w", "0.99999", "--uphill-weight", "1e6"],
+    );
+    // Either a path, or a clean error naming a weight that fits (or A*); never an abort.
     assert!(
-        r.code == 0 || (r.code == 2 && r.stderr.contains("use w <=")),
+        r.code == 0 || (r.code == 2 && r.stderr.contains("bucket ring") && r.stderr.contains("A*")),
         "exit {}: {}",
         r.code,
         r.stderr

@@ -4,7 +4,10 @@
 //!
 //! Set `LSTAR_IO_RENDER_DIR` to keep the rendered pictures for a look.
 
-use std::path::{Path, PathBuf};
+#[path = "../../../testing/external.rs"]
+mod external;
+
+use std::path::Path;
 
 use lstar_io::render::paint::Rect;
 use lstar_io::render::{
@@ -453,17 +456,10 @@ fn png_size_sets_the_long_side() {
 
 #[test]
 fn render_real_dems_when_available() {
-    let Some(data) = std::env::var_os("LSTAR_DATA").map(PathBuf::from) else {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "LSTAR_DATA must be set on CI"
-        );
-        println!("SKIP: LSTAR_DATA is not set");
-        return;
-    };
     for name in ["N44W072.hgt", "jacksboro_fault_dem.asc", "aletsch_200m.tif"] {
-        let p = data.join("dem").join(name);
-        assert!(p.exists(), "{} is missing", p.display());
+        let Some(p) = external::lstar_data(&format!("dem/{name}")) else {
+            return;
+        };
         let r = read_raster(&p, &ReadOptions::default()).unwrap();
         let (w, h) = (r.width(), r.height());
         let path: Vec<(usize, usize)> = (0..w.min(h) * 3 / 4)

@@ -61,6 +61,7 @@ pub mod functions;
 mod metrics;
 mod move_cost;
 mod neighbourhood;
+mod overflow;
 mod raster;
 mod space;
 mod surface;

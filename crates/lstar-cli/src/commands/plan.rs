@@ -326,10 +326,12 @@ pub fn load(path: &Path, model: &ModelConfig, quiet: bool) -> Result<Raster<f32>
     let spinner = progress::spinner(&format!("loading {}", path.display()), quiet);
     let raster = lstar_io::read_raster(path, &model.read);
     spinner.finish_and_clear();
-    raster.map_err(|e| match e {
+    let raster = raster.map_err(|e| match e {
         IoError::FileTooLarge { .. } => anyhow!("{e} (the cell budget is --max-cells)"),
         e => e.into(),
-    })
+    })?;
+    crate::flags::check_cell_size(path, model.read.cell_size, &raster)?;
+    Ok(raster)
 }
 
 /// The planner of a raster under the model and search flags. It leaves the path metrics to
@@ -404,8 +406,8 @@ pub fn print_summary(report: &PlanReport, label: &str) {
                 unit => println!("  {}", format_cost(m.cost, unit)),
             }
             println!(
-                "  cost {:.3}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
-                m.cost, m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
+                "  cost {}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
+                crate::output::cost_text(m.cost), m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
             );
         }
         (Outcome::Unreachable, _) => println!(
