@@ -38,6 +38,7 @@
 
 extern crate alloc;
 
+mod dstar;
 mod field;
 mod graph;
 pub mod mem;
@@ -48,6 +49,7 @@ mod search;
 mod space;
 mod stats;
 
+pub use dstar::{DStarError, DStarLite, Replan};
 pub use field::{CostField, Field, FieldError, FieldOutcome, FieldQueue, NO_PARENT, NO_SOURCE};
 pub use graph::{CsrGraph, FnSpace, GraphError, Heuristic, ZeroHeuristic};
 pub use reverse::{ReverseSpace, Reversed};

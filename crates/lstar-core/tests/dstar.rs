@@ -1,0 +1,325 @@
+//! D* Lite against fresh searches: random grids with random sequences of cost changes, blocked
+//! and freed cells and start moves along the current path; every replan is compared with a
+//! textbook Dijkstra and with a fresh L* search on the changed grid.
+
+use lstar_core::{DStarError, DStarLite, LStar, NodeId, ReverseSpace, Space};
+use proptest::prelude::*;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+const TOL: f64 = 1e-9;
+const DIRS: [(i64, i64, f64); 8] = [
+    (1, 0, 1.0),
+    (0, 1, 1.0),
+    (-1, 0, 1.0),
+    (0, -1, 1.0),
+    (1, 1, std::f64::consts::SQRT_2),
+    (-1, 1, std::f64::consts::SQRT_2),
+    (-1, -1, std::f64::consts::SQRT_2),
+    (1, -1, std::f64::consts::SQRT_2),
+];
+
+/// An 8-connected grid; entering cell `v` costs `length · cost[v]`; `None` is blocked.
+#[derive(Clone, Debug)]
+struct Grid {
+    w: usize,
+    h: usize,
+    cost: Vec<Option<f64>>,
+    /// The least cell cost ever allowed, for the octile heuristic (a metric, so D* Lite's
+    /// triangle inequality holds).
+    min_cost: f64,
+    heuristic: bool,
+}
+
+impl Grid {
+    fn step(&self, node: NodeId, d: usize, back: bool) -> Option<(NodeId, f64)> {
+        let (dc, dr, len) = DIRS[d];
+        let (dc, dr) = if back { (-dc, -dr) } else { (dc, dr) };
+        let (c, r) = (
+            (node as usize % self.w) as i64,
+            (node as usize / self.w) as i64,
+        );
+        let (tc, tr) = (c + dc, r + dr);
+        if tc < 0 || tr < 0 || tc >= self.w as i64 || tr >= self.h as i64 {
+            return None;
+        }
+        let j = (tr as usize * self.w + tc as usize) as NodeId;
+        let (from, to) = if back { (j, node) } else { (node, j) };
+        self.cost[from as usize]?;
+        let c = self.cost[to as usize]?;
+        Some((j, len * c))
+    }
+
+    fn neighbours(&self, node: NodeId) -> Vec<NodeId> {
+        let mut out = vec![node];
+        for d in 0..8 {
+            let (dc, dr, _) = DIRS[d];
+            let (c, r) = (
+                (node as usize % self.w) as i64,
+                (node as usize / self.w) as i64,
+            );
+            let (tc, tr) = (c + dc, r + dr);
+            if tc >= 0 && tr >= 0 && tc < self.w as i64 && tr < self.h as i64 {
+                out.push((tr as usize * self.w + tc as usize) as NodeId);
+            }
+        }
+        out
+    }
+}
+
+impl Space for Grid {
+    fn len(&self) -> usize {
+        self.w * self.h
+    }
+    fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
+        for d in 0..8 {
+            if let Some((j, c)) = self.step(node, d, false) {
+                visit(j, c);
+            }
+        }
+    }
+    fn heuristic(&self, a: NodeId, b: NodeId) -> f64 {
+        if !self.heuristic {
+            return 0.0;
+        }
+        let (w, a, b) = (self.w, a as usize, b as usize);
+        let dc = (a % w).abs_diff(b % w) as f64;
+        let dr = (a / w).abs_diff(b / w) as f64;
+        self.min_cost * (dc.max(dr) + (std::f64::consts::SQRT_2 - 1.0) * dc.min(dr))
+    }
+    fn dg_min(&self) -> f64 {
+        self.min_cost
+    }
+    fn dg_max(&self) -> Option<f64> {
+        Some(10.0 * std::f64::consts::SQRT_2)
+    }
+}
+
+impl ReverseSpace for Grid {
+    fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
+        for d in 0..8 {
+            if let Some((j, c)) = self.step(node, d, true) {
+                visit(j, c);
+            }
+        }
+    }
+}
+
+/// Textbook Dijkstra, written here so the reference shares no code with the crate.
+fn dijkstra(space: &Grid, start: NodeId, goal: NodeId) -> Option<f64> {
+    #[derive(PartialEq)]
+    struct Item(f64, NodeId);
+    impl Eq for Item {}
+    impl PartialOrd for Item {
+        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+            Some(self.cmp(other))
+        }
+    }
+    impl Ord for Item {
+        fn cmp(&self, other: &Self) -> Ordering {
+            other.0.total_cmp(&self.0)
+        }
+    }
+    let mut dist = vec![f64::INFINITY; space.len()];
+    let mut heap = BinaryHeap::new();
+    dist[start as usize] = 0.0;
+    heap.push(Item(0.0, start));
+    while let Some(Item(d, u)) = heap.pop() {
+        if u == goal {
+            return Some(d);
+        }
+        if d > dist[u as usize] {
+            continue;
+        }
+        space.for_each_successor(u, |v, c| {
+            if d + c < dist[v as usize] {
+                dist[v as usize] = d + c;
+                heap.push(Item(d + c, v));
+            }
+        });
+    }
+    None
+}
+
+#[derive(Clone, Debug)]
+enum Op {
+    /// Set cell `i % len`'s cost (`None`: block it).
+    Set(usize, Option<f64>),
+    /// Advance the start `k` nodes along the current path.
+    Advance(usize),
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    prop_oneof![
+        (any::<usize>(), prop::option::weighted(0.7, 1.0f64..10.0))
+            .prop_map(|(i, c)| Op::Set(i, c)),
+        (1usize..4).prop_map(Op::Advance),
+    ]
+}
+
+fn check(grid: &Grid, planner: &mut DStarLite) -> Result<(), TestCaseError> {
+    let (start, goal) = (planner.start(), planner.goal());
+    let got = planner.replan(grid).unwrap().cost;
+    let want = dijkstra(grid, start, goal);
+    let lstar = LStar::default().search(grid, start, goal).unwrap().cost();
+    match (got, want, lstar) {
+        (None, None, None) => {}
+        (Some(a), Some(b), Some(c)) => {
+            prop_assert!(
+                (a - b).abs() <= TOL * b.max(1.0),
+                "D* Lite {a} vs Dijkstra {b}"
+            );
+            prop_assert!((c - b).abs() <= TOL * b.max(1.0), "L* {c} vs Dijkstra {b}");
+            let path = planner.path(grid).expect("a path when a cost is known");
+            prop_assert_eq!(path[0], start);
+            prop_assert_eq!(*path.last().unwrap(), goal);
+            let mut sum = 0.0;
+            for e in path.windows(2) {
+                let mut edge = None;
+                grid.for_each_successor(e[0], |v, c| {
+                    if v == e[1] {
+                        edge = Some(c);
+                    }
+                });
+                sum += edge.expect("the path follows edges");
+            }
+            prop_assert!(
+                (sum - b).abs() <= TOL * b.max(1.0),
+                "path sums to {sum}, not {b}"
+            );
+        }
+        other => prop_assert!(false, "reachability differs: {other:?}"),
+    }
+    Ok(())
+}
+
+fn run(mut grid: Grid, start: usize, goal: usize, ops: Vec<Op>) -> Result<(), TestCaseError> {
+    let len = grid.len();
+    let (start, goal) = ((start % len) as NodeId, (goal % len) as NodeId);
+    let mut planner = DStarLite::new(&grid, start, goal).unwrap();
+    check(&grid, &mut planner)?;
+    for op in ops {
+        match op {
+            Op::Set(i, c) => {
+                let i = i % len;
+                grid.cost[i] = c;
+                planner
+                    .notify(&grid, &grid.neighbours(i as NodeId))
+                    .unwrap();
+            }
+            Op::Advance(k) => {
+                if let Some(path) = planner.path(&grid) {
+                    let next = path[k.min(path.len() - 1)];
+                    planner.move_start(&grid, next).unwrap();
+                }
+            }
+        }
+        check(&grid, &mut planner)?;
+    }
+    Ok(())
+}
+
+fn grid() -> impl Strategy<Value = Grid> {
+    (2usize..12, 2usize..12, any::<bool>()).prop_flat_map(|(w, h, heuristic)| {
+        prop::collection::vec(prop::option::weighted(0.8, 1.0f64..10.0), w * h).prop_map(
+            move |cost| Grid {
+                w,
+                h,
+                cost,
+                min_cost: 1.0,
+                heuristic,
+            },
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn replans_equal_fresh_searches(
+        grid in grid(),
+        start in any::<usize>(),
+        goal in any::<usize>(),
+        ops in prop::collection::vec(op(), 0..25),
+    ) {
+        run(grid, start, goal, ops)?;
+    }
+}
+
+#[test]
+fn a_reset_planner_equals_a_new_one() {
+    let mut grid = Grid {
+        w: 6,
+        h: 5,
+        cost: vec![Some(2.0); 30],
+        min_cost: 1.0,
+        heuristic: true,
+    };
+    let mut planner = DStarLite::new(&grid, 0, 29).unwrap();
+    let first = planner.replan(&grid).unwrap();
+    grid.cost[14] = None;
+    planner.reset(&grid);
+    let again = planner.replan(&grid).unwrap();
+    let fresh = DStarLite::new(&grid, 0, 29).unwrap().replan(&grid).unwrap();
+    assert_eq!(again.cost, fresh.cost);
+    assert_eq!(again.stats.expansions, fresh.stats.expansions);
+    assert!(first.cost.unwrap() <= again.cost.unwrap());
+}
+
+#[test]
+fn bad_nodes_are_refused_and_the_planner_stays_usable() {
+    let grid = Grid {
+        w: 4,
+        h: 4,
+        cost: vec![Some(1.0); 16],
+        min_cost: 1.0,
+        heuristic: true,
+    };
+    assert_eq!(
+        DStarLite::new(&grid, 0, 16).unwrap_err(),
+        DStarError::NodeOutOfRange { node: 16, len: 16 }
+    );
+    let mut planner = DStarLite::new(&grid, 0, 15).unwrap();
+    assert!(planner.move_start(&grid, 99).is_err());
+    assert!(planner.notify(&grid, &[3, 40]).is_err());
+    let small = Grid {
+        w: 2,
+        h: 2,
+        cost: vec![Some(1.0); 4],
+        ..grid.clone()
+    };
+    assert_eq!(
+        planner.replan(&small).unwrap_err(),
+        DStarError::SpaceChanged {
+            expected: 16,
+            got: 4
+        }
+    );
+    let cost = planner.replan(&grid).unwrap().cost.unwrap();
+    assert!((cost - 3.0 * std::f64::consts::SQRT_2).abs() < 1e-12);
+    assert_eq!(planner.start(), 0);
+}
+
+#[test]
+fn an_unreachable_goal_is_an_answer_and_replanning_recovers() {
+    let mut grid = Grid {
+        w: 3,
+        h: 3,
+        cost: vec![Some(1.0); 9],
+        min_cost: 1.0,
+        heuristic: true,
+    };
+    let mut planner = DStarLite::new(&grid, 0, 8).unwrap();
+    assert!(planner.replan(&grid).unwrap().cost.is_some());
+    for i in [2u32, 4, 6, 5, 7] {
+        grid.cost[i as usize] = None;
+        planner.notify(&grid, &grid.neighbours(i)).unwrap();
+    }
+    assert_eq!(planner.replan(&grid).unwrap().cost, None);
+    assert_eq!(planner.path(&grid), None);
+    grid.cost[4] = Some(1.0);
+    planner.notify(&grid, &grid.neighbours(4)).unwrap();
+    let cost = planner.replan(&grid).unwrap().cost.unwrap();
+    assert!((cost - 2.0 * std::f64::consts::SQRT_2).abs() < 1e-12);
+}
