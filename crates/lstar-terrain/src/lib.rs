@@ -61,6 +61,7 @@ mod metrics;
 mod move_cost;
 mod neighbourhood;
 mod raster;
+mod replan;
 mod space;
 mod surface;
 
@@ -71,6 +72,8 @@ pub use metrics::{PathMetrics, PathStep};
 pub use move_cost::{CostUnit, MoveCost};
 pub use neighbourhood::{Corners, Neighbourhood};
 pub use raster::{metres_per_degree_lat, metres_per_degree_lon, Crs, GeoTransform, Raster};
+pub use replan::{ReplanError, ReplanStep, Replanner};
+pub use space::update::{CellChange, Change, UpdateError};
 pub use space::{TerrainOptions, TerrainSpace};
 pub use surface::{
     bytes_per_cell, source_nodes, walk_backlinks, Corridor, CostSurface, SurfaceError,

@@ -13,6 +13,7 @@ use crate::neighbourhood::{side_cells, Corners, Neighbourhood, OFFSETS};
 use crate::raster::Raster;
 
 mod reverse;
+pub(crate) mod update;
 
 /// Division by a fixed `u32` through one 64×64→128-bit multiply (Lemire, Kaser & Kurz, "Faster
 /// remainder by direct computation", 2019): with `m = ⌈2⁶⁴/d⌉`, `⌊n/d⌋ = ⌊m·n / 2⁶⁴⌋` for every
