@@ -42,6 +42,9 @@ pub enum Command {
     Info(InfoArgs),
     /// List the cost functions --cost takes, with their units and sources.
     Costs(CostsArgs),
+    /// Drive from A to B while the map changes, replanning incrementally (D* Lite) per step.
+    #[command(after_help = crate::commands::replan::HELP, allow_negative_numbers = true)]
+    Replan(Box<crate::commands::replan::ReplanArgs>),
 }
 
 /// The search algorithm.

@@ -136,11 +136,7 @@ impl SearchConfig {
 ///
 /// # Errors
 /// See [`SearchConfig::from_args`].
-pub fn algorithm(
-    arg: AlgorithmArg,
-    w: Option<f64>,
-    df: Option<f64>,
-) -> Result<Algorithm> {
+pub fn algorithm(arg: AlgorithmArg, w: Option<f64>, df: Option<f64>) -> Result<Algorithm> {
     if arg != AlgorithmArg::Lstar && (w.is_some() || df.is_some()) {
         bail!("--w and --df apply to --algorithm lstar only");
     }

@@ -35,6 +35,7 @@ pub fn run(cli: &Cli) -> Exit {
         Command::Bench(args) => commands::bench::run(args, cli),
         Command::Info(args) => commands::info::run(args, cli),
         Command::Costs(args) => commands::costs::run(args),
+        Command::Replan(args) => commands::replan::run(args, cli),
     };
     match result {
         Ok(exit) => exit,

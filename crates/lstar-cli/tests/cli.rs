@@ -180,7 +180,10 @@ fn plan_rejects_bad_parameters_naming_the_flag() {
         (&["--uphill-weight", "-1"][..], "--uphill-weight"),
         (&["--max-slope", "NaN"][..], "--max-slope"),
         (&["--df", "-0.5"][..], "--df"),
-        (&["--approximate"][..], "unexpected argument '--approximate'"),
+        (
+            &["--approximate"][..],
+            "unexpected argument '--approximate'",
+        ),
         (&["--algorithm", "astar", "--w", "0.5"][..], "lstar only"),
     ] {
         lstar()

@@ -32,6 +32,22 @@ struct Key(f64, f64);
 
 const NOT_QUEUED: u32 = u32::MAX;
 
+/// Relative slack of the stopping test. Along a straight move on even terrain the heuristic
+/// equals the cost, so a node's key can tie with the start's; a rounding error (in the
+/// heuristic, a sum of edge costs, or `km`) then leaves a node that matters unprocessed.
+/// Processing nodes whose keys tie within this slack is always safe, and the rounding errors
+/// are far below it.
+const TIE_SLACK: f64 = 1e-10;
+
+/// Whether `k` should still be processed before the start's key `start`.
+fn before(k: Key, start: Key) -> bool {
+    if start.0.is_finite() {
+        k.0 <= start.0 + TIE_SLACK * start.0.abs()
+    } else {
+        k < start
+    }
+}
+
 /// A binary min-heap of nodes by key that can find, re-key and remove any node.
 #[derive(Clone, Debug, Default)]
 struct KeyHeap {
@@ -469,7 +485,7 @@ impl DStarLite {
     fn compute<S: ReverseSpace>(&mut self, space: &S, stats: &mut Stats) {
         let s = self.start as usize;
         while let Some((k_old, u)) = self.heap.top() {
-            if !(k_old < self.key(space, self.start) || self.rhs[s] > self.g[s]) {
+            if !(before(k_old, self.key(space, self.start)) || self.rhs[s] > self.g[s]) {
                 break;
             }
             let k_new = self.key(space, u);

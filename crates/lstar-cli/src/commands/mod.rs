@@ -5,4 +5,5 @@ pub mod costs;
 pub mod demo;
 pub mod info;
 pub mod plan;
+pub mod replan;
 pub mod scen;
