@@ -1,0 +1,173 @@
+//! `lstar replan`: per-step costs against `lstar plan` on the changed map, the GeoJSON of every
+//! step, replaying a rover's discoveries, and bad input (exit 2 naming the line), an
+//! unreachable goal (exit 1).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+
+fn lstar() -> Command {
+    Command::cargo_bin("lstar").unwrap()
+}
+
+/// An ESRI ASCII grid of 1 m cells; `#` marks nodata.
+fn write_asc(dir: &Path, name: &str, rows: &[&str]) -> PathBuf {
+    let mut text = format!(
+        "ncols {}\nnrows {}\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n",
+        rows[0].len(),
+        rows.len()
+    );
+    for row in rows {
+        let cells: Vec<&str> = row
+            .chars()
+            .map(|c| if c == '#' { "-9999" } else { "0" })
+            .collect();
+        text.push_str(&cells.join(" "));
+        text.push('\n');
+    }
+    let file = dir.join(name);
+    fs::write(&file, text).unwrap();
+    file
+}
+
+/// The `cost X` of each `step N:` line.
+fn step_costs(stdout: &[u8]) -> Vec<Option<f64>> {
+    String::from_utf8_lossy(stdout)
+        .lines()
+        .filter(|l| l.starts_with("step"))
+        .map(|l| {
+            l.split("cost ")
+                .nth(1)
+                .map(|rest| rest.split_whitespace().next().unwrap().parse().unwrap())
+        })
+        .collect()
+}
+
+fn plan_cost(map: &Path, from: &str, to: &str) -> f64 {
+    let out = lstar()
+        .args(["plan", map.to_str().unwrap(), "--from", from, "--to", to, "--json"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    v["cost"].as_f64().unwrap()
+}
+
+const OPEN: [&str; 5] = ["........", "........", "........", "........", "........"];
+const WALLED: [&str; 5] = ["........", "...#....", "...#....", "...#....", "...#...."];
+
+#[test]
+fn every_step_costs_what_plan_gives_on_the_changed_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_asc(dir.path(), "open.asc", &OPEN);
+    let walled = write_asc(dir.path(), "walled.asc", &WALLED);
+    let changes = dir.path().join("changes.csv");
+    fs::write(
+        &changes,
+        "step,col,row,kind,value\n# a wall appears, then the robot is put at (1, 3)\n\
+         1,3,1,obstacle\n1,3,2,obstacle\n1,3,3,obstacle\n1,3,4,obstacle\n2,1,3,start\n",
+    )
+    .unwrap();
+    let geojson = dir.path().join("paths.geojson");
+    let out = lstar()
+        .args(["replan", map.to_str().unwrap(), "--from", "0,3", "--to", "7,3"])
+        .args(["--changes", changes.to_str().unwrap(), "--advance", "1"])
+        .args(["--geojson", geojson.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let costs = step_costs(&out.stdout);
+    assert_eq!(costs.len(), 3, "{}", String::from_utf8_lossy(&out.stdout));
+    let want = [
+        plan_cost(&map, "0,3", "7,3"),
+        plan_cost(&walled, "1,3", "7,3"),
+        plan_cost(&walled, "1,3", "7,3"),
+    ];
+    for (got, want) in costs.iter().zip(want) {
+        let got = got.expect("a path");
+        assert!((got - want).abs() <= 1e-3, "{got} vs {want}");
+    }
+    assert!(want[1] > want[0]);
+    let v: serde_json::Value = serde_json::from_slice(&fs::read(&geojson).unwrap()).unwrap();
+    assert_eq!(v["type"], "FeatureCollection");
+    let features = v["features"].as_array().unwrap();
+    assert_eq!(features.len(), 3);
+    assert_eq!(features[2]["properties"]["step"], 2);
+}
+
+#[test]
+fn a_goal_walled_in_is_an_answer_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_asc(dir.path(), "open.asc", &OPEN);
+    let changes = dir.path().join("changes.csv");
+    let wall: String = (0..5).map(|r| format!("1,6,{r},obstacle\n")).collect();
+    fs::write(&changes, wall).unwrap();
+    let out = lstar()
+        .args(["replan", map.to_str().unwrap(), "--from", "0,3", "--to", "7,3"])
+        .args(["--changes", changes.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(step_costs(&out.stdout).last(), Some(&None));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("no path"));
+}
+
+fn run_bad(changes_text: &str, from: &str) -> (Option<i32>, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_asc(dir.path(), "open.asc", &OPEN);
+    let changes = dir.path().join("changes.csv");
+    fs::write(&changes, changes_text).unwrap();
+    let out = lstar()
+        .args(["replan", map.to_str().unwrap(), "--from", from, "--to", "7,3"])
+        .args(["--changes", changes.to_str().unwrap()])
+        .output()
+        .unwrap();
+    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn bad_input_is_exit_2_naming_the_line_or_cell() {
+    let cases: [(&str, &str, &[&str]); 7] = [
+        ("1,2,2,obstacle\n1,9,1,obstacle\n", "0,3", &["line 2", "(9, 1) is outside"]),
+        ("1,2,2,wall\n", "0,3", &["line 1", "unknown kind \"wall\""]),
+        ("1,2,2,height\n", "0,3", &["line 1", "needs a value"]),
+        ("1,2,x,obstacle\n", "0,3", &["line 1", "row \"x\""]),
+        ("2,2,2,obstacle\n1,2,3,obstacle\n", "0,3", &["line 2", "steps must not decrease"]),
+        ("1,2,2,obstacle\n2,2,2,start\n", "0,3", &["step 2", "(2, 2) is an obstacle"]),
+        ("1,2,2,obstacle\n", "8,3", &["start cell (8, 3) is outside"]),
+    ];
+    for (text, from, needles) in cases {
+        let (code, stderr) = run_bad(text, from);
+        assert_eq!(code, Some(2), "{text:?}: {stderr}");
+        for needle in needles {
+            assert!(stderr.contains(needle), "{text:?}: {stderr} lacks {needle:?}");
+        }
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}
+
+#[test]
+fn a_rover_drive_replays_from_its_changes_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("found.csv");
+    let out = lstar()
+        .args(["replan", "--demo", "--steps", "40", "--density", "20", "--advance", "4"])
+        .args(["--write-changes", log.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let live = step_costs(&out.stdout);
+    assert!(live.len() > 10);
+    let text = fs::read_to_string(&log).unwrap();
+    assert!(text.lines().count() > 10, "the rover found obstacles: {text}");
+    let replay = lstar()
+        .args(["replan", "--demo", "--advance", "4"])
+        .args(["--changes", log.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(replay.status.code(), Some(0));
+    let replayed = step_costs(&replay.stdout);
+    // The replay ends with the last step that found something.
+    assert!(replayed.len() > 1 && replayed.len() <= live.len());
+    assert_eq!(replayed[..], live[..replayed.len()]);
+}
