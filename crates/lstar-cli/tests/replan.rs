@@ -46,7 +46,15 @@ fn step_costs(stdout: &[u8]) -> Vec<Option<f64>> {
 
 fn plan_cost(map: &Path, from: &str, to: &str) -> f64 {
     let out = lstar()
-        .args(["plan", map.to_str().unwrap(), "--from", from, "--to", to, "--json"])
+        .args([
+            "plan",
+            map.to_str().unwrap(),
+            "--from",
+            from,
+            "--to",
+            to,
+            "--json",
+        ])
         .output()
         .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -70,12 +78,24 @@ fn every_step_costs_what_plan_gives_on_the_changed_map() {
     .unwrap();
     let geojson = dir.path().join("paths.geojson");
     let out = lstar()
-        .args(["replan", map.to_str().unwrap(), "--from", "0,3", "--to", "7,3"])
+        .args([
+            "replan",
+            map.to_str().unwrap(),
+            "--from",
+            "0,3",
+            "--to",
+            "7,3",
+        ])
         .args(["--changes", changes.to_str().unwrap(), "--advance", "1"])
         .args(["--geojson", geojson.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let costs = step_costs(&out.stdout);
     assert_eq!(costs.len(), 3, "{}", String::from_utf8_lossy(&out.stdout));
     let want = [
@@ -103,7 +123,14 @@ fn a_goal_walled_in_is_an_answer_exit_1() {
     let wall: String = (0..5).map(|r| format!("1,6,{r},obstacle\n")).collect();
     fs::write(&changes, wall).unwrap();
     let out = lstar()
-        .args(["replan", map.to_str().unwrap(), "--from", "0,3", "--to", "7,3"])
+        .args([
+            "replan",
+            map.to_str().unwrap(),
+            "--from",
+            "0,3",
+            "--to",
+            "7,3",
+        ])
         .args(["--changes", changes.to_str().unwrap()])
         .output()
         .unwrap();
@@ -118,29 +145,54 @@ fn run_bad(changes_text: &str, from: &str) -> (Option<i32>, String) {
     let changes = dir.path().join("changes.csv");
     fs::write(&changes, changes_text).unwrap();
     let out = lstar()
-        .args(["replan", map.to_str().unwrap(), "--from", from, "--to", "7,3"])
+        .args([
+            "replan",
+            map.to_str().unwrap(),
+            "--from",
+            from,
+            "--to",
+            "7,3",
+        ])
         .args(["--changes", changes.to_str().unwrap()])
         .output()
         .unwrap();
-    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
 fn bad_input_is_exit_2_naming_the_line_or_cell() {
     let cases: [(&str, &str, &[&str]); 7] = [
-        ("1,2,2,obstacle\n1,9,1,obstacle\n", "0,3", &["line 2", "(9, 1) is outside"]),
+        (
+            "1,2,2,obstacle\n1,9,1,obstacle\n",
+            "0,3",
+            &["line 2", "(9, 1) is outside"],
+        ),
         ("1,2,2,wall\n", "0,3", &["line 1", "unknown kind \"wall\""]),
         ("1,2,2,height\n", "0,3", &["line 1", "needs a value"]),
         ("1,2,x,obstacle\n", "0,3", &["line 1", "row \"x\""]),
-        ("2,2,2,obstacle\n1,2,3,obstacle\n", "0,3", &["line 2", "steps must not decrease"]),
-        ("1,2,2,obstacle\n2,2,2,start\n", "0,3", &["step 2", "(2, 2) is an obstacle"]),
+        (
+            "2,2,2,obstacle\n1,2,3,obstacle\n",
+            "0,3",
+            &["line 2", "steps must not decrease"],
+        ),
+        (
+            "1,2,2,obstacle\n2,2,2,start\n",
+            "0,3",
+            &["step 2", "(2, 2) is an obstacle"],
+        ),
         ("1,2,2,obstacle\n", "8,3", &["start cell (8, 3) is outside"]),
     ];
     for (text, from, needles) in cases {
         let (code, stderr) = run_bad(text, from);
         assert_eq!(code, Some(2), "{text:?}: {stderr}");
         for needle in needles {
-            assert!(stderr.contains(needle), "{text:?}: {stderr} lacks {needle:?}");
+            assert!(
+                stderr.contains(needle),
+                "{text:?}: {stderr} lacks {needle:?}"
+            );
         }
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
@@ -151,15 +203,32 @@ fn a_rover_drive_replays_from_its_changes_file() {
     let dir = tempfile::tempdir().unwrap();
     let log = dir.path().join("found.csv");
     let out = lstar()
-        .args(["replan", "--demo", "--steps", "40", "--density", "20", "--advance", "4"])
+        .args([
+            "replan",
+            "--demo",
+            "--steps",
+            "40",
+            "--density",
+            "20",
+            "--advance",
+            "4",
+        ])
         .args(["--write-changes", log.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let live = step_costs(&out.stdout);
     assert!(live.len() > 10);
     let text = fs::read_to_string(&log).unwrap();
-    assert!(text.lines().count() > 10, "the rover found obstacles: {text}");
+    assert!(
+        text.lines().count() > 10,
+        "the rover found obstacles: {text}"
+    );
     let replay = lstar()
         .args(["replan", "--demo", "--advance", "4"])
         .args(["--changes", log.to_str().unwrap()])

@@ -175,15 +175,17 @@ fn parse_line(line: &str, (width, height): (usize, usize)) -> Result<Line> {
     Ok((step, None, Some(CellChange { col, row, change })))
 }
 
-/// Hidden obstacles the rover finds when it comes within range.
-struct Hidden {
+/// Hidden obstacles a rover finds when it comes within sensor range (the rover scenario, also
+/// used by the replanning benchmark).
+pub struct Hidden {
     cells: Vec<(usize, usize)>,
     found: Vec<bool>,
 }
 
 impl Hidden {
-    /// Discs of radius 1–5 cells at random places, none on the goal.
-    fn generate(raster: &Raster<f32>, per_10k: f64, seed: u64, goal: (usize, usize)) -> Self {
+    /// Discs of radius 1–5 cells at random places, `per_10k` per 10 000 cells, none on the
+    /// goal.
+    pub fn generate(raster: &Raster<f32>, per_10k: f64, seed: u64, goal: (usize, usize)) -> Self {
         let (w, h) = (raster.width(), raster.height());
         let mut rng = SplitMix64::new(seed);
         #[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation)]
@@ -214,7 +216,7 @@ impl Hidden {
     }
 
     /// The hidden cells within `radius` of `at` not found before, except `at` itself.
-    fn reveal(&mut self, at: (usize, usize), radius: usize) -> Vec<CellChange> {
+    pub fn reveal(&mut self, at: (usize, usize), radius: usize) -> Vec<CellChange> {
         let mut out = Vec::new();
         for (cell, found) in self.cells.iter().zip(&mut self.found) {
             let (dc, dr) = (cell.0.abs_diff(at.0), cell.1.abs_diff(at.1));
