@@ -473,6 +473,8 @@ impl DStarLite {
 
     fn update_vertex<S: Space>(&mut self, space: &S, u: NodeId, stats: &mut Stats) {
         let i = u as usize;
+        // Exact: rhs is always computed by the same additions as the g it is compared with.
+        #[allow(clippy::float_cmp)]
         if self.g[i] == self.rhs[i] {
             self.heap.remove(u, stats);
         } else {
@@ -529,6 +531,8 @@ impl DStarLite {
         from_u.clear();
         space.for_each_predecessor(u, |p, c| {
             stats.generated += 1;
+            // Exact: rhs(p) came from u if and only if it is this very sum.
+            #[allow(clippy::float_cmp)]
             if p != self.goal && self.rhs[p as usize] == c + g_old {
                 from_u.push(p);
             }

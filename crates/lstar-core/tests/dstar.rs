@@ -52,8 +52,7 @@ impl Grid {
 
     fn neighbours(&self, node: NodeId) -> Vec<NodeId> {
         let mut out = vec![node];
-        for d in 0..8 {
-            let (dc, dr, _) = DIRS[d];
+        for &(dc, dr, _) in &DIRS {
             let (c, r) = (
                 (node as usize % self.w) as i64,
                 (node as usize / self.w) as i64,

@@ -109,6 +109,9 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     /// [`ReplanError::OutsideRaster`] or [`ReplanError::Obstacle`] for the start or the goal.
     ///
     /// [`replan`]: Replanner::replan
+    ///
+    /// # Panics
+    /// Never: the planner's nodes and space are its own and keep their size.
     pub fn new(
         space: TerrainSpace<'a, C>,
         start: (usize, usize),
@@ -154,16 +157,19 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     ///
     /// # Errors
     /// [`ReplanError::Update`]; nothing changed then.
+    ///
+    /// # Panics
+    /// Never: the planner's nodes and space are its own and keep their size.
     pub fn update_cells(&mut self, changes: &[CellChange]) -> Result<usize, ReplanError> {
-        let changed = self.space.update_cells(changes)?;
-        self.pending += changed.len();
+        let edited = self.space.update_cells(changes)?;
+        self.pending += edited.len();
         if !self.restarts() {
             // D* Lite counts this work into the next replan's stats.
             self.dstar
-                .notify(&self.space, &changed)
+                .notify(&self.space, &edited)
                 .expect("nodes of the planner's own space");
         }
-        Ok(changed.len())
+        Ok(edited.len())
     }
 
     /// Whether the pending changes make a fresh search cheaper.
@@ -177,6 +183,9 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     ///
     /// # Errors
     /// [`ReplanError::OutsideRaster`] or [`ReplanError::Obstacle`]; the start is unchanged.
+    ///
+    /// # Panics
+    /// Never: the planner's nodes and space are its own and keep their size.
     pub fn move_start(&mut self, cell: (usize, usize)) -> Result<(), ReplanError> {
         let node = free_node(&self.space, "start", cell)?;
         self.dstar
@@ -186,6 +195,9 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     }
 
     /// The least-cost path from the current start to the goal on the terrain as it is now.
+    ///
+    /// # Panics
+    /// Never: the planner's nodes and space are its own and keep their size.
     pub fn replan(&mut self) -> ReplanStep {
         let fresh = self.restarts();
         if fresh {

@@ -127,11 +127,12 @@ pub fn parse_changes(text: &str, file: &Path, size: (usize, usize)) -> Result<Ve
                 ..StepChanges::default()
             }),
         }
-        let last = steps.last_mut().expect("pushed above");
-        if let Some(cell) = start {
-            last.start = Some(cell);
+        if let Some(last) = steps.last_mut() {
+            if let Some(cell) = start {
+                last.start = Some(cell);
+            }
+            last.changes.extend(change);
         }
-        last.changes.extend(change);
     }
     Ok(steps)
 }

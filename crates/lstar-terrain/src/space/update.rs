@@ -108,7 +108,7 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
         self.counts.candidates = self.counts.candidates + after.0 - before.0;
         self.counts.forbidden = self.counts.forbidden + after.1 - before.1;
 
-        let mut changed = Vec::new();
+        let mut edited = Vec::new();
         let mut top = self.dg_max.unwrap_or(0.0);
         for &i in &region {
             let (mask, _, _) = self.decide(i);
@@ -118,7 +118,7 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             if old != mask || reprices {
                 // Cells are < len() < u32::MAX.
                 #[allow(clippy::cast_possible_truncation)]
-                changed.push(i as NodeId);
+                edited.push(i as NodeId);
             }
             for (d, _) in self.targets(i, mask) {
                 top = top.max(self.cost.cost(self.ds_row(i)[d], self.dh(i, d)));
@@ -127,7 +127,7 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
         if self.dg_max.is_some() {
             self.dg_max = Some(top);
         }
-        Ok(changed)
+        Ok(edited)
     }
 
     /// The cells whose moves may change: within the neighbourhood's reach of a changed cell.
