@@ -159,6 +159,9 @@ pub struct DemoArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Long side of the PNG/SVG picture in pixels [default: 1200].
+    #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(240..=16384))]
+    pub png_size: Option<u32>,
     /// The search.
     #[command(flatten)]
     pub search: SearchArgs,
@@ -197,6 +200,12 @@ pub struct PlanArgs {
     /// The terrain and cost model.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The cost function.
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
+    /// Barriers.
+    #[command(flatten)]
+    pub barriers: crate::barrier_args::BarrierArgs,
     /// The search.
     #[command(flatten)]
     pub search: SearchArgs,
@@ -212,6 +221,9 @@ pub struct PlanArgs {
     /// Render the same to SVG.
     #[arg(long, value_name = "F")]
     pub svg: Option<PathBuf>,
+    /// Long side of the PNG/SVG picture in pixels [default: 1200].
+    #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(240..=16384))]
+    pub png_size: Option<u32>,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -277,6 +289,9 @@ pub struct InfoArgs {
     /// The cost function (a table's cut slopes forbid moves too).
     #[command(flatten)]
     pub cost: crate::cost_args::CostArgs,
+    /// Barriers.
+    #[command(flatten)]
+    pub barriers: crate::barrier_args::BarrierArgs,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

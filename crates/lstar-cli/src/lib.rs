@@ -13,6 +13,7 @@
     clippy::doc_markdown
 )]
 
+pub mod barrier_args;
 pub mod cli;
 pub mod commands;
 pub mod config;

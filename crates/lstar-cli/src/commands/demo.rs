@@ -62,6 +62,12 @@ pub fn run(args: &DemoArgs, _cli: &Cli) -> Result<Exit> {
     let outputs = Outputs {
         geojson: Some(args.out.join("lstar-demo.geojson")),
         png: Some(args.out.join("lstar-demo.png")),
+        png_size: args.png_size,
+        title: Some(format!(
+            "Jacksboro fault DEM (USGS): least-cost path, slope limit {limit}"
+        )),
+        // The demo's picture is meant for sharing: a 256-colour PNG is a third of the bytes.
+        png_palette: true,
         ..Outputs::default()
     };
     let report = plan(&limited, DEMO_FROM, DEMO_TO, &outputs)?;

@@ -81,7 +81,8 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
     /// let wall = [0, 1].map(|row| CellChange { col: 1, row, change: Change::Obstacle(true) });
     /// let changed = space.update_cells(&wall).unwrap();
     /// assert!(changed.contains(&a));
-    /// assert_eq!(LStar::default().search(&space, a, b).unwrap().cost(), Some(2.0 * 2f64.sqrt()));
+    /// // Round the wall's end without cutting its corners: down, across, up.
+    /// assert_eq!(LStar::default().search(&space, a, b).unwrap().cost(), Some(4.0));
     /// ```
     pub fn update_cells(&mut self, changes: &[CellChange]) -> Result<Vec<NodeId>, UpdateError> {
         if !self.rough.is_empty() {
