@@ -66,5 +66,7 @@ pub use error::TerrainError;
 pub use metrics::{PathMetrics, PathStep};
 pub use move_cost::{CostUnit, MoveCost};
 pub use neighbourhood::{Corners, Neighbourhood};
-pub use raster::{metres_per_degree_lat, metres_per_degree_lon, Crs, GeoTransform, Raster};
+pub use raster::{
+    metres_per_degree_lat, metres_per_degree_lon, Crs, GeoTransform, Raster, SharedCells,
+};
 pub use space::{TerrainOptions, TerrainSpace};

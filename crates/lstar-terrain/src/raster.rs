@@ -1,5 +1,8 @@
 //! Georeferenced rasters: a grid of cells with an origin, a pixel size and a CRS tag.
 
+use std::fmt;
+use std::sync::Arc;
+
 use crate::error::TerrainError;
 
 /// Metres per degree of latitude at geodetic latitude `lat_deg` on the WGS 84 ellipsoid.
@@ -206,7 +209,7 @@ impl Crs {
 pub struct Raster<T> {
     width: usize,
     height: usize,
-    data: Vec<T>,
+    data: Cells<T>,
     /// Georeferencing.
     pub geotransform: GeoTransform,
     /// Coordinate reference system.
@@ -223,6 +226,10 @@ impl<T> Raster<T> {
     /// [`TerrainError::Empty`] if either dimension is zero,
     /// [`TerrainError::TooManyCells`] if the cell count does not fit `u32` node ids.
     pub fn new(width: usize, height: usize, data: Vec<T>) -> Result<Self, TerrainError> {
+        Self::with_cells(width, height, Cells::Owned(data))
+    }
+
+    fn with_cells(width: usize, height: usize, data: Cells<T>) -> Result<Self, TerrainError> {
         if width == 0 || height == 0 {
             return Err(TerrainError::Empty { width, height });
         }
@@ -305,24 +312,33 @@ impl<T> Raster<T> {
     /// The cells, row-major, row 0 north.
     #[must_use]
     pub fn data(&self) -> &[T] {
-        &self.data
+        self.data.as_slice()
     }
 
-    /// The cells, mutable.
-    pub fn data_mut(&mut self) -> &mut [T] {
-        &mut self.data
+    /// The cells, mutable. A raster over [shared cells](Raster::from_shared) copies them first.
+    pub fn data_mut(&mut self) -> &mut [T]
+    where
+        T: Clone,
+    {
+        self.data.to_mut()
     }
 
-    /// Consumes the raster, returning its cells.
+    /// Consumes the raster, returning its cells (a copy for [shared cells](Raster::from_shared)).
     #[must_use]
-    pub fn into_data(self) -> Vec<T> {
-        self.data
+    pub fn into_data(self) -> Vec<T>
+    where
+        T: Clone,
+    {
+        match self.data {
+            Cells::Owned(v) => v,
+            Cells::Shared(s) => (*s).as_ref().to_vec(),
+        }
     }
 
     /// The cell at (`col`, `row`), if inside.
     #[must_use]
     pub fn get(&self, col: usize, row: usize) -> Option<&T> {
-        (col < self.width && row < self.height).then(|| &self.data[row * self.width + col])
+        (col < self.width && row < self.height).then(|| &self.data()[row * self.width + col])
     }
 
     /// The dense index of (`col`, `row`), if inside: `row * width + col`.
@@ -410,10 +426,90 @@ impl<T> Raster<T> {
         Raster {
             width: self.width,
             height: self.height,
-            data: self.data.iter().map(f).collect(),
+            data: Cells::Owned(self.data().iter().map(f).collect()),
             geotransform: self.geotransform,
             crs: self.crs.clone(),
             nodata: self.nodata,
         }
+    }
+}
+
+/// A read-only buffer of cells owned elsewhere (a numpy array, a memory map), shared with
+/// [`Raster::from_shared`] so that no copy is made.
+pub type SharedCells<T> = Arc<dyn AsRef<[T]> + Send + Sync>;
+
+/// Where a raster's cells live: its own vector, or a buffer it shares.
+#[derive(Clone)]
+enum Cells<T> {
+    Owned(Vec<T>),
+    Shared(SharedCells<T>),
+}
+
+impl<T> Cells<T> {
+    fn as_slice(&self) -> &[T] {
+        match self {
+            Self::Owned(v) => v,
+            Self::Shared(s) => (**s).as_ref(),
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+
+    fn is_empty(&self) -> bool {
+        self.as_slice().is_empty()
+    }
+
+    /// Copy on write: shared cells become owned before the first change.
+    fn to_mut(&mut self) -> &mut [T]
+    where
+        T: Clone,
+    {
+        if let Self::Shared(s) = self {
+            *self = Self::Owned((**s).as_ref().to_vec());
+        }
+        match self {
+            Self::Owned(v) => v,
+            Self::Shared(_) => unreachable!("made owned above"),
+        }
+    }
+}
+
+impl<T: fmt::Debug> fmt::Debug for Cells<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.as_slice().fmt(f)
+    }
+}
+
+impl<T: PartialEq> PartialEq for Cells<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.as_slice() == other.as_slice()
+    }
+}
+
+impl<T> Raster<T> {
+    /// A raster over cells it shares with their owner instead of copying them (the Python
+    /// bindings pass a numpy array's buffer this way). Checked like [`Raster::new`]; changing
+    /// the cells through [`Raster::data_mut`] copies them first.
+    ///
+    /// # Errors
+    /// As [`Raster::new`].
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use lstar_terrain::Raster;
+    ///
+    /// let cells: Arc<Vec<f32>> = Arc::new(vec![1.0, 2.0, 3.0, 4.0]);
+    /// let raster = Raster::from_shared(2, 2, cells.clone()).unwrap();
+    /// assert_eq!(raster.data().as_ptr(), cells.as_ptr()); // no copy
+    /// assert_eq!(raster.get(1, 1), Some(&4.0));
+    /// ```
+    pub fn from_shared(
+        width: usize,
+        height: usize,
+        cells: SharedCells<T>,
+    ) -> Result<Self, TerrainError> {
+        Self::with_cells(width, height, Cells::Shared(cells))
     }
 }
