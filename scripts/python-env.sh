@@ -22,9 +22,9 @@ if [ ! -f "$STAMP" ] || [ "$REQS" -nt "$STAMP" ]; then
   touch "$STAMP"
 fi
 if [ "${1:-}" != "--deps" ]; then
-  # The build reuses the workspace's target directory, so the Rust crates compiled by
-  # `cargo test`/`cargo build --release` are not compiled again.
-  CARGO_TARGET_DIR="$ROOT/target" "$PY" -m pip install -q --no-build-isolation \
+  # maturin from the venv (no build isolation: nothing is downloaded again), and a target
+  # directory that persists under target/, so a rebuild only compiles what changed.
+  PATH="$VENV/bin:$PATH" CARGO_TARGET_DIR="$ROOT/target/python" "$PY" -m pip install -q --no-build-isolation \
     --force-reinstall --no-deps "$ROOT/crates/lstar-py" >&2
 fi
 echo "$PY"

@@ -1,0 +1,331 @@
+//! `lstar._lstar.Terrain`: a prepared terrain (raster, neighbourhood, cost model, search) that
+//! plans one pair or a batch of pairs with the GIL released.
+
+use std::borrow::Cow;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::time::Instant;
+
+use lstar_core::{Algorithm, Limit, Limits, NodeId, Outcome, Scratch, Stats};
+use lstar_terrain::{
+    Crs, GeoTransform, PathMetrics, Raster, TerrainOptions, TerrainSpace,
+};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rayon::prelude::*;
+
+use crate::cells::NumpyCells;
+use crate::errors;
+use crate::interrupt;
+use crate::options::Options;
+
+/// A terrain prepared once for many searches: the elevation array (shared, not copied), the
+/// move masks of the neighbourhood and cost model, and the search to run.
+#[pyclass(module = "lstar._lstar", frozen)]
+pub struct Terrain {
+    space: TerrainSpace<'static>,
+    algorithm: Algorithm,
+    max_expansions: Option<u64>,
+}
+
+/// One search's result, before it is turned into Python objects.
+struct Planned {
+    outcome: Outcome,
+    stats: Stats,
+    metrics: Option<PathMetrics>,
+    search_ms: f64,
+}
+
+#[pymethods]
+impl Terrain {
+    /// Prepares `dem` (a C-contiguous float32 `(rows, cols)` array, NaN = obstacle, used in
+    /// place) with the GDAL `transform` for searches under the given cost model.
+    #[new]
+    #[pyo3(signature = (
+        dem, transform, geographic=false, *, connectivity=8, max_slope=Some(0.85),
+        max_downhill=None, uphill_weight=None, downhill_weight=None, surface=false,
+        roughness=None, vertical_scale=1.0, units="metric".to_owned(), corner_cutting=false,
+        cost="slope".to_owned(), algorithm="lstar".to_owned(), w=None, df=None,
+        approximate=false, max_expansions=None
+    ))]
+    #[allow(clippy::too_many_arguments, clippy::fn_params_excessive_bools)]
+    fn new(
+        py: Python<'_>,
+        dem: &Bound<'_, PyArray2<f32>>,
+        transform: [f64; 6],
+        geographic: bool,
+        connectivity: usize,
+        max_slope: Option<f64>,
+        max_downhill: Option<f64>,
+        uphill_weight: Option<f64>,
+        downhill_weight: Option<f64>,
+        surface: bool,
+        roughness: Option<f64>,
+        vertical_scale: f64,
+        units: String,
+        corner_cutting: bool,
+        cost: String,
+        algorithm: String,
+        w: Option<f64>,
+        df: Option<f64>,
+        approximate: bool,
+        max_expansions: Option<u64>,
+    ) -> PyResult<Self> {
+        let options = Options {
+            connectivity,
+            max_slope,
+            max_downhill,
+            uphill_weight,
+            downhill_weight,
+            surface,
+            roughness,
+            vertical_scale,
+            units,
+            corner_cutting,
+            cost,
+            algorithm,
+            w,
+            df,
+            approximate,
+        };
+        let settings = options.settings()?;
+        let (height, width) = (dem.shape()[0], dem.shape()[1]);
+        let geotransform =
+            GeoTransform::from_gdal(transform).map_err(|e| errors::value("transform", e))?;
+        let raster = Raster::from_shared(width, height, NumpyCells::share(dem)?)
+            .map_err(|e| errors::value("dem", e))?
+            .with_geotransform(geotransform)
+            .map_err(|e| errors::value("transform", e))?
+            .with_crs(Crs {
+                geographic,
+                ..Crs::default()
+            });
+        let terrain_options = TerrainOptions {
+            corners: settings.corners,
+            obstacles: None,
+        };
+        let space = py
+            .detach(|| {
+                TerrainSpace::with_options(
+                    Cow::Owned(raster),
+                    settings.neighbourhood,
+                    settings.model,
+                    &terrain_options,
+                )
+            })
+            .map_err(|e| errors::value("dem", e))?;
+        Ok(Self {
+            space,
+            algorithm: settings.algorithm,
+            max_expansions,
+        })
+    }
+
+    /// The unit of the costs: `cost` for the slope model.
+    #[getter]
+    fn cost_unit(&self) -> &'static str {
+        lstar_terrain::CostUnit::Cost.symbol()
+    }
+
+    /// The width and height in cells.
+    #[getter]
+    fn shape(&self) -> (usize, usize) {
+        (self.space.height(), self.space.width())
+    }
+
+    /// Plans from `start` to `goal`, both `(col, row)`. Returns
+    /// `(outcome, cost, cells, xy, metrics, stats)`.
+    fn plan<'py>(
+        &self,
+        py: Python<'py>,
+        start: (i64, i64),
+        goal: (i64, i64),
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let start = check_cell(&self.space, "start", start).map_err(PyValueError::new_err)?;
+        let goal = check_cell(&self.space, "goal", goal).map_err(PyValueError::new_err)?;
+        let cancel = Arc::new(AtomicBool::new(false));
+        let limits = self.limits(&cancel);
+        let planned = interrupt::run(py, &cancel, || {
+            self.search(start, goal, &mut Scratch::new(), &limits)
+        })??;
+        self.to_python(py, &planned)
+    }
+
+    /// Plans every row `(c0, r0, c1, r1)` of the int64 `pairs` array on `threads` threads
+    /// (None: all cores), the GIL released for the whole batch. Returns a list of the tuples
+    /// `plan` returns, in the order of `pairs`.
+    #[pyo3(signature = (pairs, threads=None))]
+    fn plan_many<'py>(
+        &self,
+        py: Python<'py>,
+        pairs: PyReadonlyArray2<'py, i64>,
+        threads: Option<usize>,
+    ) -> PyResult<Vec<Bound<'py, PyTuple>>> {
+        let nodes = self.pair_nodes(&pairs)?;
+        let pool = match threads {
+            Some(0) => return Err(errors::value("threads 0", "expected at least 1, or None")),
+            Some(n) => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map_err(|e| errors::value("threads", e))?,
+            ),
+            None => None,
+        };
+        let cancel = Arc::new(AtomicBool::new(false));
+        let limits = self.limits(&cancel);
+        let batch = || -> Vec<PyResult<Planned>> {
+            nodes
+                .par_iter()
+                .map_init(Scratch::new, |scratch, &(s, g)| {
+                    self.search(s, g, scratch, &limits)
+                })
+                .collect()
+        };
+        let results = interrupt::run(py, &cancel, || match &pool {
+            Some(pool) => pool.install(batch),
+            None => batch(),
+        })?;
+        results
+            .into_iter()
+            .map(|r| self.to_python(py, &r?))
+            .collect()
+    }
+}
+
+impl Terrain {
+    fn limits(&self, cancel: &Arc<AtomicBool>) -> Limits {
+        Limits {
+            max_expansions: self.max_expansions,
+            cancel: Some(Arc::clone(cancel)),
+        }
+    }
+
+    fn search(
+        &self,
+        start: NodeId,
+        goal: NodeId,
+        scratch: &mut Scratch,
+        limits: &Limits,
+    ) -> PyResult<Planned> {
+        let t = Instant::now();
+        let result = self
+            .algorithm
+            .search_with(&self.space, start, goal, scratch, limits)
+            .map_err(|e| errors::value("search", e))?;
+        let search_ms = t.elapsed().as_secs_f64() * 1e3;
+        let metrics = match &result.outcome {
+            Outcome::Found(path) => Some(
+                PathMetrics::compute(&self.space, &path.nodes)
+                    .map_err(|e| errors::value("path", e))?,
+            ),
+            _ => None,
+        };
+        Ok(Planned {
+            outcome: result.outcome,
+            stats: result.stats,
+            metrics,
+            search_ms,
+        })
+    }
+
+    /// Checks every pair before any search, naming the first bad one.
+    fn pair_nodes(&self, pairs: &PyReadonlyArray2<'_, i64>) -> PyResult<Vec<(NodeId, NodeId)>> {
+        let view = pairs.as_array();
+        if view.ncols() != 4 {
+            return Err(errors::value(
+                "pairs",
+                format!(
+                    "expected (start, goal) pairs of (col, row) cells, got rows of {} numbers",
+                    view.ncols()
+                ),
+            ));
+        }
+        view.rows()
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let bad = |e: String| PyValueError::new_err(format!("pairs[{i}]: {e}"));
+                let s = check_cell(&self.space, "start", (p[0], p[1])).map_err(bad)?;
+                let g = check_cell(&self.space, "goal", (p[2], p[3])).map_err(bad)?;
+                Ok((s, g))
+            })
+            .collect()
+    }
+
+    fn to_python<'py>(&self, py: Python<'py>, planned: &Planned) -> PyResult<Bound<'py, PyTuple>> {
+        let outcome = match planned.outcome {
+            Outcome::Found(_) => "found",
+            Outcome::Unreachable => "unreachable",
+            Outcome::LimitReached(Limit::Expansions) => "max_expansions",
+            Outcome::LimitReached(Limit::Cancelled) => "cancelled",
+        };
+        let steps = planned.metrics.as_ref().map_or(&[][..], |m| &m.steps[..]);
+        let n = steps.len();
+        #[allow(clippy::cast_possible_wrap)]
+        let cells: Vec<i64> = steps
+            .iter()
+            .flat_map(|s| [s.col as i64, s.row as i64])
+            .collect();
+        let xy: Vec<f64> = steps.iter().flat_map(|s| [s.x, s.y]).collect();
+        let cells = PyArray1::from_vec(py, cells).reshape([n, 2])?;
+        let xy = PyArray1::from_vec(py, xy).reshape([n, 2])?;
+        let metrics = PyDict::new(py);
+        if let Some(m) = &planned.metrics {
+            metrics.set_item("length", m.planar_length)?;
+            metrics.set_item("surface_length", m.surface_length)?;
+            metrics.set_item("ascent", m.ascent)?;
+            metrics.set_item("descent", m.descent)?;
+            metrics.set_item("max_slope", m.max_slope)?;
+        }
+        let cost = planned.metrics.as_ref().map(|m| m.cost);
+        let stats = stats_dict(py, &planned.stats, planned.search_ms)?;
+        stats.set_item("algorithm", self.algorithm.name())?;
+        (outcome, cost, cells, xy, metrics, stats).into_pyobject(py)
+    }
+}
+
+/// Every counter of the search, by the names of `lstar plan --json`'s `stats`.
+fn stats_dict<'py>(py: Python<'py>, s: &Stats, search_ms: f64) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, value) in [
+        ("expansions", s.expansions),
+        ("generated", s.generated),
+        ("inserts", s.inserts),
+        ("relinks", s.relinks),
+        ("pops", s.pops),
+        ("stale_pops", s.stale_pops),
+        ("sift_steps", s.sift_steps),
+        ("buckets_visited", s.buckets_visited),
+        ("reexpansions", s.reexpansions),
+        ("peak_open", s.peak_open),
+        ("ring_growths", s.ring_growths),
+        ("list_accesses", s.list_accesses()),
+    ] {
+        d.set_item(name, value)?;
+    }
+    d.set_item("search_ms", search_ms)?;
+    Ok(d)
+}
+
+/// The node of a start or goal cell, or the CLI's message saying why it cannot be one.
+fn check_cell(space: &TerrainSpace<'_>, what: &str, (c, r): (i64, i64)) -> Result<NodeId, String> {
+    let (w, h) = (space.width(), space.height());
+    let node = usize::try_from(c)
+        .ok()
+        .zip(usize::try_from(r).ok())
+        .and_then(|(c, r)| space.node(c, r));
+    let Some(node) = node else {
+        return Err(format!(
+            "{what} cell ({c}, {r}) is outside the {w} x {h} raster (columns 0..{w}, rows 0..{h})"
+        ));
+    };
+    if !space.is_free_node(node) {
+        return Err(format!(
+            "{what} cell ({c}, {r}) is an obstacle (nodata, blocked or masked); choose a free cell"
+        ));
+    }
+    Ok(node)
+}
