@@ -129,6 +129,12 @@ impl Terrain {
         lstar_terrain::CostUnit::Cost.symbol()
     }
 
+    /// The address of the heights the searches read, to check that no copy was made.
+    #[getter]
+    fn data_ptr(&self) -> usize {
+        self.space.raster().data().as_ptr() as usize
+    }
+
     /// The width and height in cells.
     #[getter]
     fn shape(&self) -> (usize, usize) {
@@ -151,6 +157,11 @@ impl Terrain {
             self.search(start, goal, &mut Scratch::new(), &limits)
         })??;
         self.to_python(py, &planned)
+    }
+
+    /// Checks every row `(c0, r0, c1, r1)` of `pairs` as `plan_many` does, without searching.
+    fn check_pairs(&self, pairs: PyReadonlyArray2<'_, i64>) -> PyResult<()> {
+        self.pair_nodes(&pairs).map(drop)
     }
 
     /// Plans every row `(c0, r0, c1, r1)` of the int64 `pairs` array on `threads` threads

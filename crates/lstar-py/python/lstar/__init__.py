@@ -191,6 +191,11 @@ class Terrain:
         raw = self._terrain.plan(_cell(start, "start"), _cell(goal, "goal"))
         return Route(raw, self._terrain.cost_unit, self.raster.crs)
 
+    def check_pairs(self, pairs: Iterable[Tuple[Cell, Cell]]) -> None:
+        """Raises ``ValueError`` naming the first pair whose start or goal is outside the
+        raster or on an obstacle, as :meth:`plan_many` would, without searching."""
+        self._terrain.check_pairs(as_pairs(pairs))
+
     def plan_many(self, pairs: Iterable[Tuple[Cell, Cell]], *, threads: Optional[int] = None) -> list:
         """Routes for every ``(start, goal)`` pair, in order, on ``threads`` threads."""
         raws = self._terrain.plan_many(as_pairs(pairs), threads)
