@@ -69,7 +69,12 @@ impl Options {
         let mut model = match self.units.as_str() {
             "metric" => CostModel::slope_rule(),
             "paper" => CostModel::paper().with_units(DsUnits::Paper),
-            other => return Err(value(&format!("units {other:?}"), "expected metric or paper")),
+            other => {
+                return Err(value(
+                    &format!("units {other:?}"),
+                    "expected metric or paper",
+                ))
+            }
         };
         model = match self.max_slope {
             None => model.without_slope_limit(),
@@ -78,7 +83,9 @@ impl Options {
                 .map_err(|e| value("max_slope / max_downhill", e))?,
         };
         if let Some(k) = self.uphill_weight {
-            model = model.with_up_weight(k).map_err(|e| value("uphill_weight", e))?;
+            model = model
+                .with_up_weight(k)
+                .map_err(|e| value("uphill_weight", e))?;
         }
         if let Some(k) = self.downhill_weight {
             model = model

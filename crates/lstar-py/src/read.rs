@@ -47,15 +47,7 @@ pub fn read<'py>(
     let crs = raster.crs.clone();
     let nodata = raster.nodata;
     let array = PyArray1::from_vec(py, raster.into_data()).reshape([height, width])?;
-    (
-        array,
-        transform,
-        crs.epsg,
-        crs.wkt,
-        crs.geographic,
-        nodata,
-    )
-        .into_pyobject(py)
+    (array, transform, crs.epsg, crs.wkt, crs.geographic, nodata).into_pyobject(py)
 }
 
 fn format_named(name: &str) -> PyResult<Format> {

@@ -2,14 +2,12 @@
 //! plans one pair or a batch of pairs with the GIL released.
 
 use std::borrow::Cow;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
 use lstar_core::{Algorithm, Limit, Limits, NodeId, Outcome, Scratch, Stats};
-use lstar_terrain::{
-    Crs, GeoTransform, PathMetrics, Raster, TerrainOptions, TerrainSpace,
-};
+use lstar_terrain::{Crs, GeoTransform, PathMetrics, Raster, TerrainOptions, TerrainSpace};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -126,7 +124,7 @@ impl Terrain {
     /// The unit of the costs: `cost` for the slope model.
     #[getter]
     fn cost_unit(&self) -> &'static str {
-        lstar_terrain::CostUnit::Cost.symbol()
+        lstar_terrain::MoveCost::unit(self.space.cost_function()).symbol()
     }
 
     /// The address of the heights the searches read, to check that no copy was made.
@@ -186,12 +184,22 @@ impl Terrain {
             None => None,
         };
         let cancel = Arc::new(AtomicBool::new(false));
-        let limits = self.limits(&cancel);
+        let limits = &self.limits(&cancel);
+        // Contiguous runs of pairs, a few per thread, each with one reused scratch (a fresh
+        // scratch costs an allocation of the size of the raster).
+        let workers = pool.as_ref().map_or_else(
+            rayon::current_num_threads,
+            rayon::ThreadPool::current_num_threads,
+        );
+        let run_len = nodes.len().div_ceil(workers * 4).max(1);
         let batch = || -> Vec<PyResult<Planned>> {
             nodes
-                .par_iter()
-                .map_init(Scratch::new, |scratch, &(s, g)| {
-                    self.search(s, g, scratch, &limits)
+                .par_chunks(run_len)
+                .flat_map_iter(|run| {
+                    let mut scratch = Scratch::new();
+                    run.iter()
+                        .map(move |&(s, g)| self.search(s, g, &mut scratch, limits))
+                        .collect::<Vec<_>>()
                 })
                 .collect()
         };
@@ -221,6 +229,19 @@ impl Terrain {
         scratch: &mut Scratch,
         limits: &Limits,
     ) -> PyResult<Planned> {
+        if limits
+            .cancel
+            .as_deref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+        {
+            // Interrupted: the rest of a batch is skipped, the caller raises KeyboardInterrupt.
+            return Ok(Planned {
+                outcome: Outcome::LimitReached(Limit::Cancelled),
+                stats: Stats::default(),
+                metrics: None,
+                search_ms: 0.0,
+            });
+        }
         let t = Instant::now();
         let result = self
             .algorithm
