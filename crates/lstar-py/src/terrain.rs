@@ -3,7 +3,7 @@
 
 use std::borrow::Cow;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use lstar_core::{Algorithm, Limit, Limits, NodeId, Outcome, Scratch, Stats};
@@ -26,6 +26,9 @@ pub struct Terrain {
     space: TerrainSpace<'static>,
     algorithm: Algorithm,
     max_expansions: Option<u64>,
+    /// Search state kept between calls, so a call does not allocate and page in (and later
+    /// free) state the size of the raster again.
+    scratches: Mutex<Vec<Scratch>>,
 }
 
 /// One search's result, before it is turned into Python objects.
@@ -118,6 +121,7 @@ impl Terrain {
             space,
             algorithm: settings.algorithm,
             max_expansions,
+            scratches: Mutex::new(Vec::new()),
         })
     }
 
@@ -152,7 +156,10 @@ impl Terrain {
         let cancel = Arc::new(AtomicBool::new(false));
         let limits = self.limits(&cancel);
         let planned = interrupt::run(py, &cancel, || {
-            self.search(start, goal, &mut Scratch::new(), &limits)
+            let mut scratch = self.take_scratch();
+            let planned = self.search(start, goal, &mut scratch, &limits);
+            self.give_back(scratch);
+            planned
         })??;
         self.to_python(py, &planned)
     }
@@ -196,10 +203,13 @@ impl Terrain {
             nodes
                 .par_chunks(run_len)
                 .flat_map_iter(|run| {
-                    let mut scratch = Scratch::new();
-                    run.iter()
-                        .map(move |&(s, g)| self.search(s, g, &mut scratch, limits))
-                        .collect::<Vec<_>>()
+                    let mut scratch = self.take_scratch();
+                    let planned: Vec<_> = run
+                        .iter()
+                        .map(|&(s, g)| self.search(s, g, &mut scratch, limits))
+                        .collect();
+                    self.give_back(scratch);
+                    planned
                 })
                 .collect()
         };
@@ -215,6 +225,25 @@ impl Terrain {
 }
 
 impl Terrain {
+    /// Most scratches kept: one per thread of a batch is what is ever reused.
+    const KEPT_SCRATCHES: usize = 16;
+
+    fn take_scratch(&self) -> Scratch {
+        self.scratches
+            .lock()
+            .ok()
+            .and_then(|mut kept| kept.pop())
+            .unwrap_or_default()
+    }
+
+    fn give_back(&self, scratch: Scratch) {
+        if let Ok(mut kept) = self.scratches.lock() {
+            if kept.len() < Self::KEPT_SCRATCHES {
+                kept.push(scratch);
+            }
+        }
+    }
+
     fn limits(&self, cancel: &Arc<AtomicBool>) -> Limits {
         Limits {
             max_expansions: self.max_expansions,

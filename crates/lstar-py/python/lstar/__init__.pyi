@@ -1,0 +1,148 @@
+"""Type stubs of the public API of ``lstar`` (every keyword spelled out for editors)."""
+
+from os import PathLike
+from typing import Any, Iterable, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+OPTIONS_DOC: str
+
+Cell = Tuple[int, int]
+Pair = Tuple[Cell, Cell]
+Transform = Union[Sequence[float], Any]  # GDAL order, or an affine.Affine
+CellSize = Union[float, Tuple[float, float]]
+Dem = Union["Raster", npt.NDArray[Any]]
+
+class Raster:
+    array: npt.NDArray[np.float32]
+    transform: Tuple[float, float, float, float, float, float]
+    crs: Union[int, str, None]
+    geographic: bool
+    nodata: Optional[float]
+    def __init__(
+        self,
+        array: npt.NDArray[np.float32],
+        transform: Sequence[float],
+        crs: Union[int, str, None] = None,
+        geographic: bool = False,
+        nodata: Optional[float] = None,
+    ) -> None: ...
+    @property
+    def cell_size(self) -> Tuple[float, float]: ...
+    @property
+    def shape(self) -> Tuple[int, int]: ...
+
+class Route:
+    found: bool
+    outcome: str
+    cost: float
+    cost_unit: str
+    length: float
+    cells: npt.NDArray[np.int64]
+    xy: npt.NDArray[np.float64]
+    metrics: dict[str, float]
+    stats: dict[str, Any]
+    crs: Union[int, str, None]
+    @property
+    def __geo_interface__(self) -> dict[str, Any]: ...
+    def to_geojson(self) -> str: ...
+
+class Terrain:
+    raster: Raster
+    def __init__(
+        self,
+        dem: Dem,
+        *,
+        transform: Optional[Transform] = None,
+        cell_size: Optional[CellSize] = None,
+        geographic: Optional[bool] = None,
+        connectivity: int = 8,
+        max_slope: Optional[float] = 0.85,
+        max_downhill: Optional[float] = None,
+        uphill_weight: Optional[float] = None,
+        downhill_weight: Optional[float] = None,
+        surface: bool = False,
+        roughness: Optional[float] = None,
+        vertical_scale: float = 1.0,
+        units: str = "metric",
+        corner_cutting: bool = False,
+        cost: str = "slope",
+        algorithm: str = "lstar",
+        w: Optional[float] = None,
+        df: Optional[float] = None,
+        approximate: bool = False,
+        max_expansions: Optional[int] = None,
+    ) -> None: ...
+    def plan(self, start: Cell, goal: Cell) -> Route: ...
+    def check_pairs(self, pairs: Union[Iterable[Pair], npt.NDArray[np.integer]]) -> None: ...
+    def plan_many(
+        self, pairs: Union[Iterable[Pair], npt.NDArray[np.integer]], *, threads: Optional[int] = None
+    ) -> list[Route]: ...
+
+def read(
+    path: Union[str, PathLike[str]],
+    *,
+    format: Optional[str] = None,
+    cell_size: Optional[float] = None,
+    max_cells: Optional[int] = None,
+) -> Raster: ...
+def plan(
+    dem: Dem,
+    start: Cell,
+    goal: Cell,
+    *,
+    transform: Optional[Transform] = None,
+    cell_size: Optional[CellSize] = None,
+    geographic: Optional[bool] = None,
+    connectivity: int = 8,
+    max_slope: Optional[float] = 0.85,
+    max_downhill: Optional[float] = None,
+    uphill_weight: Optional[float] = None,
+    downhill_weight: Optional[float] = None,
+    surface: bool = False,
+    roughness: Optional[float] = None,
+    vertical_scale: float = 1.0,
+    units: str = "metric",
+    corner_cutting: bool = False,
+    cost: str = "slope",
+    algorithm: str = "lstar",
+    w: Optional[float] = None,
+    df: Optional[float] = None,
+    approximate: bool = False,
+    max_expansions: Optional[int] = None,
+) -> Route: ...
+def plan_many(
+    dem: Dem,
+    pairs: Union[Iterable[Pair], npt.NDArray[np.integer]],
+    *,
+    threads: Optional[int] = None,
+    transform: Optional[Transform] = None,
+    cell_size: Optional[CellSize] = None,
+    geographic: Optional[bool] = None,
+    connectivity: int = 8,
+    max_slope: Optional[float] = 0.85,
+    max_downhill: Optional[float] = None,
+    uphill_weight: Optional[float] = None,
+    downhill_weight: Optional[float] = None,
+    surface: bool = False,
+    roughness: Optional[float] = None,
+    vertical_scale: float = 1.0,
+    units: str = "metric",
+    corner_cutting: bool = False,
+    cost: str = "slope",
+    algorithm: str = "lstar",
+    w: Optional[float] = None,
+    df: Optional[float] = None,
+    approximate: bool = False,
+    max_expansions: Optional[int] = None,
+) -> list[Route]: ...
+def as_raster(
+    dem: Dem,
+    *,
+    transform: Optional[Transform] = None,
+    cell_size: Optional[CellSize] = None,
+    geographic: Optional[bool] = None,
+) -> Raster: ...
+def as_pairs(pairs: Any) -> npt.NDArray[np.int64]: ...
