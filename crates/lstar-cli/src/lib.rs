@@ -3,6 +3,7 @@
 //! The `lstar` command: `demo`, `plan`, `scen`, `bench` and `info`. Flags are parsed in
 //! [`cli`], validated into the plain configs of [`config`], and each subcommand lives in
 //! [`commands`]. Exit codes are in [`exit::Exit`].
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]
 // Doc comments double as `--help` text, where backticks would show.
@@ -15,6 +16,7 @@
 pub mod cli;
 pub mod commands;
 pub mod config;
+pub mod cost_args;
 pub mod exit;
 pub mod generate;
 pub mod interrupt;
@@ -32,6 +34,7 @@ pub fn run(cli: &Cli) -> Exit {
         Command::Scen(args) => commands::scen::run(args, cli),
         Command::Bench(args) => commands::bench::run(args, cli),
         Command::Info(args) => commands::info::run(args, cli),
+        Command::Costs(args) => commands::costs::run(args),
     };
     match result {
         Ok(exit) => exit,
@@ -62,7 +65,4 @@ fn describe(err: &anyhow::Error) -> String {
     out
 }
 
-/// The README's code examples, compiled and run as doctests so they stay true.
-#[doc = include_str!("../../../README.md")]
-#[cfg(doctest)]
-pub struct ReadmeDoctests;
+// The README's code examples are doctests of the `lstar` crate.

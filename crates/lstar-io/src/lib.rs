@@ -22,7 +22,8 @@
 //! size of the input **before** allocating.
 //!
 //! **Writers** take plain data ([`PathExport`]) so they do not depend on a cost model: GeoJSON
-//! and CSV paths (with readers back), and PNG/SVG pictures ([`render`]).
+//! and CSV paths (with readers back), and PNG/SVG pictures ([`render`]). Rasters aligned with a
+//! DEM (cost surfaces, backlinks, allocations) go to GeoTIFF with [`write_geotiff`].
 //!
 //! # Example
 //! ```
@@ -34,6 +35,7 @@
 //! assert!(raster.get(2, 0).unwrap().is_nan()); // '@' is blocked
 //! assert_eq!(raster.get(0, 1), Some(&0.0)); // 'G' is passable
 //! ```
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]
 #![allow(
@@ -55,7 +57,9 @@ pub mod asc;
 mod error;
 pub mod export;
 pub mod geotiff;
+pub mod geotiff_write;
 pub mod hgt;
+pub mod isochrones;
 pub mod movingai;
 pub mod npy;
 pub mod pngheight;
@@ -70,9 +74,12 @@ pub use export::{
     read_csv_path, read_geojson_path, write_csv_path, write_geojson_path, PathExport,
     PathProperties, StepRecord,
 };
+pub use geotiff_write::{write_geotiff, GeoKeys, GeoTiffOptions};
 pub use lstar_terrain::{Crs, GeoTransform, Raster};
 pub use movingai::{find_scen_map, MovingAiMap, ScenEntry, Scenario};
-pub use render::{render_png, render_svg, write_png, write_svg, RenderInput, RenderOptions};
+pub use render::{
+    render_png, render_svg, write_png, write_svg, PathSummary, RenderInput, RenderOptions,
+};
 
 /// A raster file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
