@@ -23,6 +23,18 @@ pub fn io(error: &IoError) -> PyErr {
     }
 }
 
+/// An error of the facade: files as [`io`], everything else `ValueError`. Cell errors carry
+/// their own words; others are prefixed with `what`.
+pub fn library(what: &str, error: &lstar::Error) -> PyErr {
+    match error {
+        lstar::Error::Io(e) => io(e),
+        lstar::Error::Cell { .. } if !what.starts_with("pairs") => {
+            PyValueError::new_err(error.to_string())
+        }
+        _ => value(what, error),
+    }
+}
+
 /// A panic caught on a worker thread, raised as `RuntimeError` instead of aborting Python.
 pub fn panic(payload: &(dyn std::any::Any + Send)) -> PyErr {
     let message = payload

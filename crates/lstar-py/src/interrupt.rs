@@ -15,7 +15,7 @@ const POLL: Duration = Duration::from_millis(50);
 /// Runs `work` on a scoped thread with the GIL released. Every [`POLL`] the calling thread
 /// runs Python's signal handlers; if one raises (Ctrl-C → `KeyboardInterrupt`), `cancel` is
 /// set, which stops the search within a few thousand expansions, and the exception is
-/// returned. A panic in `work` becomes `RuntimeError`.
+/// returned. The caller clears `cancel` before the next call. A panic in `work` becomes `RuntimeError`.
 ///
 /// # Errors
 /// The exception of a signal handler, or `RuntimeError` for a panic.
@@ -24,7 +24,6 @@ pub fn run<T: Send>(
     cancel: &Arc<AtomicBool>,
     work: impl FnOnce() -> T + Send,
 ) -> PyResult<T> {
-    cancel.store(false, Ordering::Relaxed);
     std::thread::scope(|scope| {
         let (done, mut wait) = mpsc::channel::<()>();
         let handle = scope.spawn(move || {

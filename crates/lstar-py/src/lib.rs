@@ -14,6 +14,7 @@ mod cells;
 mod errors;
 mod interrupt;
 mod options;
+mod prepared;
 mod read;
 mod terrain;
 

@@ -1,7 +1,8 @@
 //! Keyword arguments → the terrain crates' settings, validated with the CLI's words (the
 //! keyword's name stands where the CLI names its flag).
 
-use lstar_core::{AStar, Algorithm, BucketWidth, Dijkstra, LStar};
+use lstar::{AStar, Algorithm, BucketWidth, Dijkstra, LStar};
+use lstar_terrain::functions::CostFunction;
 use lstar_terrain::{Corners, CostModel, DsUnits, Length, Neighbourhood, Roughness};
 use pyo3::PyResult;
 
@@ -33,6 +34,8 @@ pub struct Settings {
     pub model: CostModel,
     pub corners: Corners,
     pub algorithm: Algorithm,
+    /// A named cost function; None for the model's slope cost.
+    pub cost: Option<CostFunction>,
 }
 
 impl Options {
@@ -47,9 +50,11 @@ impl Options {
                 "expected 4, 8 or 16",
             )
         })?;
+        let model = self.model()?;
         Ok(Settings {
             neighbourhood,
-            model: self.model()?,
+            cost: self.cost_function(&model)?,
+            model,
             corners: if self.corner_cutting {
                 Corners::AllowCutting
             } else {
@@ -59,13 +64,31 @@ impl Options {
         })
     }
 
-    fn model(&self) -> PyResult<CostModel> {
-        if self.cost != "slope" {
+    /// The function named by `cost` (`NAME[:k=v,...]`, as the CLI's `--cost`). Plain `slope`
+    /// takes its weights from the model; the slope keywords are refused with other functions.
+    fn cost_function(&self, model: &CostModel) -> PyResult<Option<CostFunction>> {
+        if self.cost == "slope" {
+            return Ok(None);
+        }
+        let f: CostFunction = self
+            .cost
+            .parse()
+            .map_err(|e| value(&format!("cost {}", self.cost), e))?;
+        if !matches!(f, CostFunction::Slope(_))
+            && model.slope_cost() != CostModel::slope_rule().slope_cost()
+        {
             return Err(value(
-                &format!("cost {:?}", self.cost),
-                "expected one of: slope",
+                "uphill_weight, downhill_weight and surface",
+                format!(
+                    "they apply to cost=\"slope\" only, not to cost={:?}",
+                    f.name()
+                ),
             ));
         }
+        Ok(Some(f))
+    }
+
+    fn model(&self) -> PyResult<CostModel> {
         let mut model = match self.units.as_str() {
             "metric" => CostModel::slope_rule(),
             "paper" => CostModel::paper().with_units(DsUnits::Paper),

@@ -1,13 +1,12 @@
 //! `lstar._lstar.Terrain`: a prepared terrain (raster, neighbourhood, cost model, search) that
 //! plans one pair or a batch of pairs with the GIL released.
 
-use std::borrow::Cow;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-use lstar_core::{Algorithm, Limit, Limits, NodeId, Outcome, Scratch, Stats};
-use lstar_terrain::{Crs, GeoTransform, PathMetrics, Raster, TerrainOptions, TerrainSpace};
+use lstar::{CellProblem, Config, Endpoint, Limit, Limits, Outcome, Plan, Scratch, Stats};
+use lstar_terrain::{Crs, GeoTransform, Raster, TerrainOptions};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -18,24 +17,28 @@ use crate::cells::NumpyCells;
 use crate::errors;
 use crate::interrupt;
 use crate::options::Options;
+use crate::prepared::{self, Prepared};
 
 /// A terrain prepared once for many searches: the elevation array (shared, not copied), the
-/// move masks of the neighbourhood and cost model, and the search to run.
+/// move masks of the neighbourhood and cost function, and the search to run.
 #[pyclass(module = "lstar._lstar", frozen)]
 pub struct Terrain {
-    space: TerrainSpace<'static>,
-    algorithm: Algorithm,
-    max_expansions: Option<u64>,
+    planner: Box<dyn Prepared>,
+    /// The planner's cancel flag (its `Limits` hold it), set when Ctrl-C is seen.
+    cancel: Arc<AtomicBool>,
+    /// Calls running now; the flag is cleared when the first one starts.
+    active: AtomicUsize,
     /// Search state kept between calls, so a call does not allocate and page in (and later
     /// free) state the size of the raster again.
     scratches: Mutex<Vec<Scratch>>,
 }
 
+/// A `(col, row)` cell.
+type Cell = (usize, usize);
+
 /// One search's result, before it is turned into Python objects.
 struct Planned {
-    outcome: Outcome,
-    stats: Stats,
-    metrics: Option<PathMetrics>,
+    plan: Plan,
     search_ms: f64,
 }
 
@@ -103,44 +106,47 @@ impl Terrain {
                 geographic,
                 ..Crs::default()
             });
-        let terrain_options = TerrainOptions {
-            corners: settings.corners,
-            obstacles: None,
-        };
-        let space = py
-            .detach(|| {
-                TerrainSpace::with_options(
-                    Cow::Owned(raster),
-                    settings.neighbourhood,
-                    settings.model,
-                    &terrain_options,
-                )
+        let cancel = Arc::new(AtomicBool::new(false));
+        let config = Config::new()
+            .neighbourhood(settings.neighbourhood)
+            .model(settings.model)
+            .options(TerrainOptions {
+                corners: settings.corners,
+                obstacles: None,
             })
-            .map_err(|e| errors::value("dem", e))?;
+            .algorithm(settings.algorithm)
+            .limits(Limits {
+                max_expansions,
+                cancel: Some(Arc::clone(&cancel)),
+            });
+        let planner = py
+            .detach(|| prepared::build(settings.cost.as_ref(), config, raster))
+            .map_err(|e| errors::library("dem", &e))?;
         Ok(Self {
-            space,
-            algorithm: settings.algorithm,
-            max_expansions,
+            planner,
+            cancel,
+            active: AtomicUsize::new(0),
             scratches: Mutex::new(Vec::new()),
         })
     }
 
-    /// The unit of the costs: `cost` for the slope model.
+    /// The unit of the costs: `cost` for the slope model, `s` for walking times, ...
     #[getter]
     fn cost_unit(&self) -> &'static str {
-        lstar_terrain::MoveCost::unit(self.space.cost_function()).symbol()
+        self.planner.unit().symbol()
     }
 
     /// The address of the heights the searches read, to check that no copy was made.
     #[getter]
     fn data_ptr(&self) -> usize {
-        self.space.raster().data().as_ptr() as usize
+        self.planner.raster().data().as_ptr() as usize
     }
 
-    /// The width and height in cells.
+    /// The height and width in cells.
     #[getter]
     fn shape(&self) -> (usize, usize) {
-        (self.space.height(), self.space.width())
+        let raster = self.planner.raster();
+        (raster.height(), raster.width())
     }
 
     /// Plans from `start` to `goal`, both `(col, row)`. Returns
@@ -151,22 +157,26 @@ impl Terrain {
         start: (i64, i64),
         goal: (i64, i64),
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let start = check_cell(&self.space, "start", start).map_err(PyValueError::new_err)?;
-        let goal = check_cell(&self.space, "goal", goal).map_err(PyValueError::new_err)?;
-        let cancel = Arc::new(AtomicBool::new(false));
-        let limits = self.limits(&cancel);
-        let planned = interrupt::run(py, &cancel, || {
+        let from = self
+            .cell(Endpoint::Start, start)
+            .map_err(PyValueError::new_err)?;
+        let to = self
+            .cell(Endpoint::Goal, goal)
+            .map_err(PyValueError::new_err)?;
+        let _call = self.enter();
+        let planned = interrupt::run(py, &self.cancel, || {
             let mut scratch = self.take_scratch();
-            let planned = self.search(start, goal, &mut scratch, &limits);
+            let planned = self.search(from, to, &mut scratch);
             self.give_back(scratch);
             planned
-        })??;
+        })?
+        .map_err(|e| errors::library("plan", &e))?;
         self.to_python(py, &planned)
     }
 
     /// Checks every row `(c0, r0, c1, r1)` of `pairs` as `plan_many` does, without searching.
     fn check_pairs(&self, pairs: PyReadonlyArray2<'_, i64>) -> PyResult<()> {
-        self.pair_nodes(&pairs).map(drop)
+        self.pair_cells(&pairs).map(drop)
     }
 
     /// Plans every row `(c0, r0, c1, r1)` of the int64 `pairs` array on `threads` threads
@@ -179,7 +189,7 @@ impl Terrain {
         pairs: PyReadonlyArray2<'py, i64>,
         threads: Option<usize>,
     ) -> PyResult<Vec<Bound<'py, PyTuple>>> {
-        let nodes = self.pair_nodes(&pairs)?;
+        let cells = self.pair_cells(&pairs)?;
         let pool = match threads {
             Some(0) => return Err(errors::value("threads 0", "expected at least 1, or None")),
             Some(n) => Some(
@@ -190,43 +200,61 @@ impl Terrain {
             ),
             None => None,
         };
-        let cancel = Arc::new(AtomicBool::new(false));
-        let limits = &self.limits(&cancel);
-        // Contiguous runs of pairs, a few per thread, each with one reused scratch (a fresh
-        // scratch costs an allocation of the size of the raster).
+        // Contiguous runs of pairs, a few per thread, each with one reused scratch.
         let workers = pool.as_ref().map_or_else(
             rayon::current_num_threads,
             rayon::ThreadPool::current_num_threads,
         );
-        let run_len = nodes.len().div_ceil(workers * 4).max(1);
-        let batch = || -> Vec<PyResult<Planned>> {
-            nodes
+        let run_len = cells.len().div_ceil(workers * 4).max(1);
+        let batch = || -> Vec<Result<Planned, lstar::Error>> {
+            cells
                 .par_chunks(run_len)
                 .flat_map_iter(|run| {
                     let mut scratch = self.take_scratch();
                     let planned: Vec<_> = run
                         .iter()
-                        .map(|&(s, g)| self.search(s, g, &mut scratch, limits))
+                        .map(|&(from, to)| self.search(from, to, &mut scratch))
                         .collect();
                     self.give_back(scratch);
                     planned
                 })
                 .collect()
         };
-        let results = interrupt::run(py, &cancel, || match &pool {
+        let _call = self.enter();
+        let results = interrupt::run(py, &self.cancel, || match &pool {
             Some(pool) => pool.install(batch),
             None => batch(),
         })?;
         results
             .into_iter()
-            .map(|r| self.to_python(py, &r?))
+            .enumerate()
+            .map(|(i, r)| match r {
+                Ok(planned) => self.to_python(py, &planned),
+                Err(e) => Err(errors::library(&format!("pairs[{i}]"), &e)),
+            })
             .collect()
+    }
+}
+
+/// Counts a running call; the first call to start clears a cancel flag left by an interrupt.
+struct Call<'t>(&'t Terrain);
+
+impl Drop for Call<'_> {
+    fn drop(&mut self) {
+        self.0.active.fetch_sub(1, Ordering::AcqRel);
     }
 }
 
 impl Terrain {
     /// Most scratches kept: one per thread of a batch is what is ever reused.
     const KEPT_SCRATCHES: usize = 16;
+
+    fn enter(&self) -> Call<'_> {
+        if self.active.fetch_add(1, Ordering::AcqRel) == 0 {
+            self.cancel.store(false, Ordering::Relaxed);
+        }
+        Call(self)
+    }
 
     fn take_scratch(&self) -> Scratch {
         self.scratches
@@ -244,56 +272,60 @@ impl Terrain {
         }
     }
 
-    fn limits(&self, cancel: &Arc<AtomicBool>) -> Limits {
-        Limits {
-            max_expansions: self.max_expansions,
-            cancel: Some(Arc::clone(cancel)),
-        }
-    }
-
     fn search(
         &self,
-        start: NodeId,
-        goal: NodeId,
+        from: (usize, usize),
+        to: (usize, usize),
         scratch: &mut Scratch,
-        limits: &Limits,
-    ) -> PyResult<Planned> {
-        if limits
-            .cancel
-            .as_deref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
-        {
+    ) -> Result<Planned, lstar::Error> {
+        if self.cancel.load(Ordering::Relaxed) {
             // Interrupted: the rest of a batch is skipped, the caller raises KeyboardInterrupt.
             return Ok(Planned {
-                outcome: Outcome::LimitReached(Limit::Cancelled),
-                stats: Stats::default(),
-                metrics: None,
+                plan: Plan {
+                    outcome: Outcome::LimitReached(Limit::Cancelled),
+                    metrics: None,
+                    stats: Stats::default(),
+                },
                 search_ms: 0.0,
             });
         }
         let t = Instant::now();
-        let result = self
-            .algorithm
-            .search_with(&self.space, start, goal, scratch, limits)
-            .map_err(|e| errors::value("search", e))?;
-        let search_ms = t.elapsed().as_secs_f64() * 1e3;
-        let metrics = match &result.outcome {
-            Outcome::Found(path) => Some(
-                PathMetrics::compute(&self.space, &path.nodes)
-                    .map_err(|e| errors::value("path", e))?,
-            ),
-            _ => None,
+        let plan = match self.planner.plan(from, to, scratch) {
+            // As the CLI: a start with no move out, or a goal with none in, is no path.
+            Err(lstar::Error::Cell {
+                problem: CellProblem::NoMove,
+                ..
+            }) => Plan {
+                outcome: Outcome::Unreachable,
+                metrics: None,
+                stats: Stats::default(),
+            },
+            other => other?,
         };
-        Ok(Planned {
-            outcome: result.outcome,
-            stats: result.stats,
-            metrics,
-            search_ms,
-        })
+        let search_ms = t.elapsed().as_secs_f64() * 1e3;
+        Ok(Planned { plan, search_ms })
     }
 
-    /// Checks every pair before any search, naming the first bad one.
-    fn pair_nodes(&self, pairs: &PyReadonlyArray2<'_, i64>) -> PyResult<Vec<(NodeId, NodeId)>> {
+    /// A start or goal as the library's cell, or the library's message for one outside.
+    fn cell(&self, endpoint: Endpoint, (c, r): (i64, i64)) -> Result<(usize, usize), String> {
+        let cell = usize::try_from(c).ok().zip(usize::try_from(r).ok());
+        let Some(cell) = cell else {
+            let (w, h) = (
+                self.planner.raster().width(),
+                self.planner.raster().height(),
+            );
+            return Err(format!(
+                "{endpoint} cell ({c}, {r}) is outside the {w} x {h} raster (columns 0..{w}, rows 0..{h})"
+            ));
+        };
+        self.planner
+            .check(endpoint, cell)
+            .map(|()| cell)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Checks every pair (outside, obstacle) before any search, naming the first bad one.
+    fn pair_cells(&self, pairs: &PyReadonlyArray2<'_, i64>) -> PyResult<Vec<(Cell, Cell)>> {
         let view = pairs.as_array();
         if view.ncols() != 4 {
             return Err(errors::value(
@@ -309,21 +341,22 @@ impl Terrain {
             .enumerate()
             .map(|(i, p)| {
                 let bad = |e: String| PyValueError::new_err(format!("pairs[{i}]: {e}"));
-                let s = check_cell(&self.space, "start", (p[0], p[1])).map_err(bad)?;
-                let g = check_cell(&self.space, "goal", (p[2], p[3])).map_err(bad)?;
-                Ok((s, g))
+                let from = self.cell(Endpoint::Start, (p[0], p[1])).map_err(bad)?;
+                let to = self.cell(Endpoint::Goal, (p[2], p[3])).map_err(bad)?;
+                Ok((from, to))
             })
             .collect()
     }
 
     fn to_python<'py>(&self, py: Python<'py>, planned: &Planned) -> PyResult<Bound<'py, PyTuple>> {
-        let outcome = match planned.outcome {
+        let plan = &planned.plan;
+        let outcome = match plan.outcome {
             Outcome::Found(_) => "found",
             Outcome::Unreachable => "unreachable",
             Outcome::LimitReached(Limit::Expansions) => "max_expansions",
             Outcome::LimitReached(Limit::Cancelled) => "cancelled",
         };
-        let steps = planned.metrics.as_ref().map_or(&[][..], |m| &m.steps[..]);
+        let steps = plan.metrics.as_ref().map_or(&[][..], |m| &m.steps[..]);
         let n = steps.len();
         #[allow(clippy::cast_possible_wrap)]
         let cells: Vec<i64> = steps
@@ -334,16 +367,16 @@ impl Terrain {
         let cells = PyArray1::from_vec(py, cells).reshape([n, 2])?;
         let xy = PyArray1::from_vec(py, xy).reshape([n, 2])?;
         let metrics = PyDict::new(py);
-        if let Some(m) = &planned.metrics {
+        if let Some(m) = &plan.metrics {
             metrics.set_item("length", m.planar_length)?;
             metrics.set_item("surface_length", m.surface_length)?;
             metrics.set_item("ascent", m.ascent)?;
             metrics.set_item("descent", m.descent)?;
             metrics.set_item("max_slope", m.max_slope)?;
         }
-        let cost = planned.metrics.as_ref().map(|m| m.cost);
-        let stats = stats_dict(py, &planned.stats, planned.search_ms)?;
-        stats.set_item("algorithm", self.algorithm.name())?;
+        let cost = plan.metrics.as_ref().map(|m| m.cost);
+        let stats = stats_dict(py, &plan.stats, planned.search_ms)?;
+        stats.set_item("algorithm", self.planner.algorithm())?;
         (outcome, cost, cells, xy, metrics, stats).into_pyobject(py)
     }
 }
@@ -369,24 +402,4 @@ fn stats_dict<'py>(py: Python<'py>, s: &Stats, search_ms: f64) -> PyResult<Bound
     }
     d.set_item("search_ms", search_ms)?;
     Ok(d)
-}
-
-/// The node of a start or goal cell, or the CLI's message saying why it cannot be one.
-fn check_cell(space: &TerrainSpace<'_>, what: &str, (c, r): (i64, i64)) -> Result<NodeId, String> {
-    let (w, h) = (space.width(), space.height());
-    let node = usize::try_from(c)
-        .ok()
-        .zip(usize::try_from(r).ok())
-        .and_then(|(c, r)| space.node(c, r));
-    let Some(node) = node else {
-        return Err(format!(
-            "{what} cell ({c}, {r}) is outside the {w} x {h} raster (columns 0..{w}, rows 0..{h})"
-        ));
-    };
-    if !space.is_free_node(node) {
-        return Err(format!(
-            "{what} cell ({c}, {r}) is an obstacle (nodata, blocked or masked); choose a free cell"
-        ));
-    }
-    Ok(node)
 }

@@ -8,11 +8,21 @@ import pytest
 import lstar
 
 
-def random_pairs(dem: lstar.Raster, n: int, seed: int):
+def random_pairs(dem: lstar.Raster, n: int, seed: int, **options):
+    """n random pairs of cells the planner accepts (free, with a move out of / into them)."""
     rng = np.random.default_rng(seed)
+    terrain = lstar.Terrain(dem, **options)
     free = np.argwhere(~np.isnan(dem.array))[:, ::-1]  # (col, row)
-    picks = free[rng.integers(0, len(free), size=(n, 2))]
-    return [(tuple(map(int, a)), tuple(map(int, b))) for a, b in picks]
+    pairs = []
+    while len(pairs) < n:
+        a, b = free[rng.integers(0, len(free), size=2)]
+        pair = (tuple(map(int, a)), tuple(map(int, b)))
+        try:
+            terrain.check_pairs([pair])
+        except ValueError:
+            continue
+        pairs.append(pair)
+    return pairs
 
 
 def same(a: lstar.Route, b: lstar.Route):
@@ -30,8 +40,8 @@ def jdem(jacksboro):
 
 @pytest.mark.parametrize("threads", [1, 2, None])
 def test_plan_many_equals_loop(jdem, threads):
-    pairs = random_pairs(jdem, 60, seed=threads or 0)
     options = {"max_slope": 0.15, "uphill_weight": 2.0}  # steep enough that some pairs fail
+    pairs = random_pairs(jdem, 60, seed=threads or 0, **options)
     batch = lstar.plan_many(jdem, pairs, threads=threads, **options)
     assert len(batch) == len(pairs)
     for (s, g), got in zip(pairs, batch):
@@ -59,7 +69,7 @@ def test_dask_local_cluster_equals_plan_many(jdem):
     distributed = pytest.importorskip("dask.distributed")
     import lstar.dask
 
-    pairs = random_pairs(jdem, 250, seed=11)
+    pairs = random_pairs(jdem, 250, seed=11, max_slope=0.3)
     expected = lstar.plan_many(jdem, pairs, max_slope=0.3)
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None

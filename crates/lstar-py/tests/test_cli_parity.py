@@ -60,13 +60,27 @@ def test_real_dems(cli, data, name, start, goal):
     assert_same(route, out)
 
 
-def test_no_path_matches_cli(cli, data):
-    path = data / "dem" / "aletsch_200m.tif"
-    out = cli("plan", path, "--from", "10,10", "--to", "340,290", "--json", "--max-slope", "0.01")
-    route = lstar.plan(lstar.read(path), (10, 10), (340, 290), max_slope=0.01)
+def test_no_path_matches_cli(cli, tmp_path):
+    island = np.zeros((20, 20), dtype=np.float32)
+    island[:, 10] = np.nan  # a wall from top to bottom
+    path = tmp_path / "island.npy"
+    np.save(path, island)
+    out = cli("plan", path, "--from", "2,2", "--to", "15,15", "--cell-size", "1", "--json")
+    route = lstar.plan(lstar.read(path, cell_size=1.0), (2, 2), (15, 15))
     assert not out["found"] and not route.found
     assert route.outcome == out["outcome"] == "unreachable"
     assert_same(route, out)
+
+
+def test_no_move_is_no_path_like_the_cli(cli, data):
+    # No move out of the start under a 1 % slope limit: the CLI says no path (exit 1).
+    path = data / "dem" / "aletsch_200m.tif"
+    out = cli("plan", path, "--from", "10,10", "--to", "340,290", "--max-slope", "0.01", "--json")
+    route = lstar.plan(lstar.read(path), (10, 10), (340, 290), max_slope=0.01)
+    assert (route.found, route.outcome) == (False, "unreachable")
+    assert_same(route, out)
+    [a, b] = lstar.plan_many(lstar.read(path), [((1, 1), (1, 1)), ((10, 10), (340, 290))], max_slope=0.01)
+    assert a.found and not b.found
 
 
 def test_moving_ai_map(cli, data):

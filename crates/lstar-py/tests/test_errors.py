@@ -47,7 +47,9 @@ def test_bad_option_has_the_cli_words(cli, jacksboro, keywords, flags, flag, key
         ({"algorithm": "bfs"}, "algorithm 'bfs'|algorithm \"bfs\""),
         ({"algorithm": "astar", "w": 0.5}, "apply to algorithm=\"lstar\" only"),
         ({"approximate": True}, "approximate: needs df"),
-        ({"cost": "nope"}, "cost \"nope\": expected one of"),
+        ({"cost": "nope"}, "cost nope: unknown cost function `nope`; known functions: slope, tobler"),
+        ({"cost": "tobler", "uphill_weight": 2.0}, "apply to cost=\"slope\" only, not to cost=\"tobler\""),
+        ({"cost": "rwalk:zz=1"}, "cost rwalk:zz=1: "),
         ({"units": "feet"}, "units \"feet\": expected metric or paper"),
     ],
 )
