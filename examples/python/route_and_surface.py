@@ -4,8 +4,9 @@ Run:  LSTAR_DATA=/path/to/data python examples/python/route_and_surface.py [OUT.
 
 Needs the `lstar` package (pip install ./crates/lstar-py), numpy and matplotlib. It reads
 swisstopo's DHM25 200 m DEM (EPSG:2056), plans one route under the founding paper's slope limit
-and a stricter one, then fans out 24 routes from one village with plan_many, and draws them over
-a hillshade with the elevation profile of the main route.
+and a stricter one, fans out 24 routes from one village with plan_many, computes the
+accumulated-cost surface from that village, and draws it all over a hillshade (cost contours in
+black) with the elevation profile of the main route.
 """
 
 # %% Setup: headless plotting, the DEM
@@ -43,7 +44,12 @@ free = [t for t in targets if not np.isnan(dem.array[t[1], t[0]])]
 fan = lstar.plan_many(dem, [((180, 155), t) for t in free], max_slope=0.5)
 print(f"fan: {sum(r.found for r in fan)} of {len(fan)} targets reachable")
 
-# %% Plot: hillshade, routes, profile
+# %% The accumulated cost from the same place (one search, every cell)
+surface = lstar.cost_surface(dem, [(180, 155)], max_slope=0.5)
+reachable = np.isfinite(surface.cost)
+print(f"surface: {reachable.sum()} cells reachable, max cost {surface.cost[reachable].max():.0f}")
+
+# %% Plot: hillshade, routes, cost surface, profile
 z = np.nan_to_num(dem.array, nan=np.nanmin(dem.array))
 gy, gx = np.gradient(z, dem.cell_size[1], dem.cell_size[0])
 shade = 0.5 + 0.5 * (-gx - gy) / np.sqrt(1 + gx**2 + gy**2)
@@ -53,6 +59,9 @@ extent = (x0, x0 + cols * dx, y0 + rows * dy, y0)
 fig, (ax, prof) = plt.subplots(1, 2, figsize=(13, 6), gridspec_kw={"width_ratios": [3, 2]})
 ax.imshow(shade, cmap="gray", extent=extent)
 ax.imshow(dem.array, cmap="terrain", alpha=0.45, extent=extent)
+levels = np.linspace(0, np.nanpercentile(surface.cost[reachable], 95), 9)[1:]
+ax.contour(np.where(reachable, surface.cost, np.nan), levels=levels, extent=extent,
+           origin="upper", colors="black", linewidths=0.6, alpha=0.7)
 for route in fan:
     if route.found:
         ax.plot(route.xy[:, 0], route.xy[:, 1], color="white", lw=0.8, alpha=0.8)

@@ -16,6 +16,7 @@ mod interrupt;
 mod options;
 mod prepared;
 mod read;
+mod surface;
 mod terrain;
 
 use pyo3::prelude::*;
@@ -25,6 +26,7 @@ use pyo3::prelude::*;
 fn _lstar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read::read, m)?)?;
     m.add_class::<terrain::Terrain>()?;
+    m.add_class::<surface::Surface>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -2,8 +2,9 @@
 //! Python class is not generic: one virtual call per search, monomorphised moves inside.
 
 use lstar::{Builder, Config, Endpoint, Error, Plan, Planner, Raster, Scratch};
+use lstar_core::{CostField, NodeId};
 use lstar_terrain::functions::{CostFunction, CostVisitor};
-use lstar_terrain::{CostUnit, MoveCost};
+use lstar_terrain::{CostSurface, CostUnit, MoveCost, SurfaceError};
 
 /// A planner with its cost function erased.
 pub trait Prepared: Send + Sync {
@@ -22,6 +23,14 @@ pub trait Prepared: Send + Sync {
     fn unit(&self) -> CostUnit;
     /// The search's name.
     fn algorithm(&self) -> &'static str;
+    /// As [`CostSurface::compute`] on this terrain.
+    fn surface(
+        &self,
+        sources: &[(i64, i64)],
+        field: &CostField,
+    ) -> Result<CostSurface, SurfaceError>;
+    /// The node of an inside cell.
+    fn node(&self, col: usize, row: usize) -> Option<NodeId>;
 }
 
 impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
@@ -48,6 +57,18 @@ impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
 
     fn algorithm(&self) -> &'static str {
         Planner::algorithm(self).name()
+    }
+
+    fn surface(
+        &self,
+        sources: &[(i64, i64)],
+        field: &CostField,
+    ) -> Result<CostSurface, SurfaceError> {
+        CostSurface::compute(self.space(), sources, field)
+    }
+
+    fn node(&self, col: usize, row: usize) -> Option<NodeId> {
+        self.space().node(col, row)
     }
 }
 

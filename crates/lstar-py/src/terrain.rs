@@ -18,6 +18,8 @@ use crate::errors;
 use crate::interrupt;
 use crate::options::Options;
 use crate::prepared::{self, Prepared};
+use crate::surface::Surface;
+use lstar_core::CostField;
 
 /// A terrain prepared once for many searches: the elevation array (shared, not copied), the
 /// move masks of the neighbourhood and cost function, and the search to run.
@@ -48,7 +50,7 @@ impl Terrain {
     /// place) with the GDAL `transform` for searches under the given cost model.
     #[new]
     #[pyo3(signature = (
-        dem, transform, geographic=false, *, connectivity=8, max_slope=Some(0.85),
+        dem, transform, geographic=false, epsg=None, *, connectivity=8, max_slope=Some(0.85),
         max_downhill=None, uphill_weight=None, downhill_weight=None, surface=false,
         roughness=None, vertical_scale=1.0, units="metric".to_owned(), corner_cutting=false,
         cost="slope".to_owned(), algorithm="lstar".to_owned(), w=None, df=None,
@@ -60,6 +62,7 @@ impl Terrain {
         dem: &Bound<'_, PyArray2<f32>>,
         transform: [f64; 6],
         geographic: bool,
+        epsg: Option<u32>,
         connectivity: usize,
         max_slope: Option<f64>,
         max_downhill: Option<f64>,
@@ -103,8 +106,9 @@ impl Terrain {
             .with_geotransform(geotransform)
             .map_err(|e| errors::value("transform", e))?
             .with_crs(Crs {
+                epsg,
+                wkt: None,
                 geographic,
-                ..Crs::default()
             });
         let cancel = Arc::new(AtomicBool::new(false));
         let config = Config::new()
@@ -172,6 +176,51 @@ impl Terrain {
         })?
         .map_err(|e| errors::library("plan", &e))?;
         self.to_python(py, &planned)
+    }
+
+    /// The accumulated cost from the `(N, 2)` int64 `sources` (col, row), to exhaustion, up to
+    /// `max_cost`, or until every cell of `targets` is settled; the GIL released.
+    #[pyo3(signature = (sources, max_cost=None, targets=None))]
+    fn cost_surface(
+        &self,
+        py: Python<'_>,
+        sources: PyReadonlyArray2<'_, i64>,
+        max_cost: Option<f64>,
+        targets: Option<PyReadonlyArray2<'_, i64>>,
+    ) -> PyResult<Surface> {
+        let cells = rows_of(&sources, "sources")?;
+        let mut field = CostField::new().with_cancel(Arc::clone(&self.cancel));
+        if let Some(limit) = max_cost {
+            field = field
+                .with_max_cost(limit)
+                .map_err(|e| errors::value(&format!("max_cost {limit}"), e))?;
+        }
+        if let Some(targets) = targets {
+            let nodes = rows_of(&targets, "targets")?
+                .iter()
+                .enumerate()
+                .map(|(i, &(c, r))| {
+                    let cell = usize::try_from(c).ok().zip(usize::try_from(r).ok());
+                    cell.and_then(|(c, r)| self.planner.node(c, r))
+                        .ok_or_else(|| {
+                            errors::value(
+                                &format!("targets[{i}]"),
+                                format!("cell ({c}, {r}) is outside the raster"),
+                            )
+                        })
+                })
+                .collect::<PyResult<Vec<_>>>()?;
+            field = field.with_targets(&nodes);
+        }
+        let _call = self.enter();
+        let surface = interrupt::run(py, &self.cancel, || self.planner.surface(&cells, &field))?
+            .map_err(|e| errors::value("sources", e))?;
+        let raster = self.planner.raster();
+        Ok(Surface {
+            field: surface,
+            geotransform: raster.geotransform,
+            crs: raster.crs.clone(),
+        })
     }
 
     /// Checks every row `(c0, r0, c1, r1)` of `pairs` as `plan_many` does, without searching.
@@ -379,6 +428,15 @@ impl Terrain {
         stats.set_item("algorithm", self.planner.algorithm())?;
         (outcome, cost, cells, xy, metrics, stats).into_pyobject(py)
     }
+}
+
+/// The `(col, row)` rows of an `(N, 2)` array.
+fn rows_of(array: &PyReadonlyArray2<'_, i64>, what: &str) -> PyResult<Vec<(i64, i64)>> {
+    let view = array.as_array();
+    if view.ncols() != 2 {
+        return Err(errors::value(what, "expected (col, row) cells"));
+    }
+    Ok(view.rows().into_iter().map(|r| (r[0], r[1])).collect())
 }
 
 /// Every counter of the search, by the names of `lstar plan --json`'s `stats`.

@@ -30,11 +30,15 @@ from typing import Any, Iterable, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._lstar import Surface
 from ._lstar import Terrain as _Terrain
 from ._lstar import __version__
 from ._lstar import read as _read
 
-__all__ = ["Raster", "Route", "Terrain", "read", "plan", "plan_many", "__version__"]
+__all__ = [
+    "Raster", "Route", "Surface", "Terrain", "read", "plan", "plan_many", "cost_surface",
+    "__version__",
+]
 
 Cell = Tuple[int, int]
 
@@ -184,12 +188,29 @@ class Terrain:
     ) -> None:
         raster = as_raster(dem, transform=transform, cell_size=cell_size, geographic=geographic)
         self.raster = raster
-        self._terrain = _Terrain(raster.array, raster.transform, raster.geographic, **options)
+        epsg = raster.crs if isinstance(raster.crs, int) else None
+        self._terrain = _Terrain(
+            raster.array, raster.transform, raster.geographic, epsg, **options
+        )
 
     def plan(self, start: Cell, goal: Cell) -> Route:
         """The least-cost route from ``start`` to ``goal``, both ``(col, row)``."""
         raw = self._terrain.plan(_cell(start, "start"), _cell(goal, "goal"))
         return Route(raw, self._terrain.cost_unit, self.raster.crs)
+
+    def cost_surface(
+        self,
+        sources: Iterable[Cell],
+        *,
+        max_cost: Optional[float] = None,
+        targets: Optional[Iterable[Cell]] = None,
+    ) -> Surface:
+        """The accumulated cost from ``sources`` (see :func:`cost_surface`)."""
+        return self._terrain.cost_surface(
+            _cells(sources, "sources"),
+            max_cost,
+            None if targets is None else _cells(targets, "targets"),
+        )
 
     def check_pairs(self, pairs: Iterable[Tuple[Cell, Cell]]) -> None:
         """Raises ``ValueError`` naming the first pair whose start or goal is outside the
@@ -271,7 +292,32 @@ def plan_many(
     ).plan_many(pairs, threads=threads)
 
 
-for _documented in (plan, plan_many, Terrain):
+def cost_surface(
+    dem: Union[Raster, np.ndarray],
+    sources: Iterable[Cell],
+    *,
+    max_cost: Optional[float] = None,
+    targets: Optional[Iterable[Cell]] = None,
+    transform: Any = None,
+    cell_size: Union[float, Tuple[float, float], None] = None,
+    geographic: Optional[bool] = None,
+    **options: Any,
+) -> Surface:
+    """The accumulated-cost surface from ``sources`` (``(col, row)`` cells), one search.
+
+    Searches to exhaustion, or up to ``max_cost`` (nothing beyond it is settled), or until every
+    cell of ``targets`` is settled. The :class:`Surface` has ``.cost`` (float64, inf where
+    unreachable), ``.backlinks`` (uint8: 0 at a source, 255 unreachable, else the move into the
+    cell), ``.allocation`` (uint32: 1-based source number, 0 unreachable),
+    ``.path_from((col, row))`` (the cells from the nearest source) and ``.to_geotiff(path)``.
+    Sources outside the raster, on obstacles or repeated raise ``ValueError``.
+    """
+    return Terrain(
+        dem, transform=transform, cell_size=cell_size, geographic=geographic, **options
+    ).cost_surface(sources, max_cost=max_cost, targets=targets)
+
+
+for _documented in (plan, plan_many, cost_surface, Terrain):
     _documented.__doc__ = inspect.cleandoc(_documented.__doc__ or "") + "\n" + OPTIONS_DOC
 
 
@@ -339,6 +385,15 @@ def _transform(transform: Any, cell_size: Any) -> Tuple[float, ...]:
         if not (math.isfinite(v) and v > 0):
             raise ValueError(f"cell_size {v}: expected a finite length > 0")
     return (0.0, float(dx), 0.0, 0.0, 0.0, -float(dy))
+
+
+def _cells(cells: Any, what: str) -> np.ndarray:
+    array = np.asarray(list(cells) if not isinstance(cells, np.ndarray) else cells)
+    if array.size == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    if array.dtype.kind not in "iu" or array.ndim != 2 or array.shape[1] != 2:
+        raise ValueError(f"{what}: expected (col, row) cells of integers, got shape {array.shape}")
+    return np.ascontiguousarray(array, dtype=np.int64)
 
 
 def _cell(cell: Any, what: str) -> Cell:

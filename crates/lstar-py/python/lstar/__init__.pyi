@@ -49,6 +49,8 @@ class Route:
     def __geo_interface__(self) -> dict[str, Any]: ...
     def to_geojson(self) -> str: ...
 
+from ._lstar import Surface as Surface
+
 class Terrain:
     raster: Raster
     def __init__(
@@ -76,6 +78,13 @@ class Terrain:
         max_expansions: Optional[int] = None,
     ) -> None: ...
     def plan(self, start: Cell, goal: Cell) -> Route: ...
+    def cost_surface(
+        self,
+        sources: Iterable[Cell],
+        *,
+        max_cost: Optional[float] = None,
+        targets: Optional[Iterable[Cell]] = None,
+    ) -> Surface: ...
     def check_pairs(self, pairs: Union[Iterable[Pair], npt.NDArray[np.integer]]) -> None: ...
     def plan_many(
         self, pairs: Union[Iterable[Pair], npt.NDArray[np.integer]], *, threads: Optional[int] = None
@@ -138,6 +147,32 @@ def plan_many(
     approximate: bool = False,
     max_expansions: Optional[int] = None,
 ) -> list[Route]: ...
+def cost_surface(
+    dem: Dem,
+    sources: Iterable[Cell],
+    *,
+    max_cost: Optional[float] = None,
+    targets: Optional[Iterable[Cell]] = None,
+    transform: Optional[Transform] = None,
+    cell_size: Optional[CellSize] = None,
+    geographic: Optional[bool] = None,
+    connectivity: int = 8,
+    max_slope: Optional[float] = 0.85,
+    max_downhill: Optional[float] = None,
+    uphill_weight: Optional[float] = None,
+    downhill_weight: Optional[float] = None,
+    surface: bool = False,
+    roughness: Optional[float] = None,
+    vertical_scale: float = 1.0,
+    units: str = "metric",
+    corner_cutting: bool = False,
+    cost: str = "slope",
+    algorithm: str = "lstar",
+    w: Optional[float] = None,
+    df: Optional[float] = None,
+    approximate: bool = False,
+    max_expansions: Optional[int] = None,
+) -> Surface: ...
 def as_raster(
     dem: Dem,
     *,

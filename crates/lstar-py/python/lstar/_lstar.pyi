@@ -25,12 +25,23 @@ def read(
     Optional[float],
 ]: ...
 
+class Surface:
+    @property
+    def cost(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def backlinks(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def allocation(self) -> npt.NDArray[np.uint32]: ...
+    def path_from(self, cell: Tuple[int, int]) -> npt.NDArray[np.int64]: ...
+    def to_geotiff(self, path: Union[str, PathLike[str]]) -> None: ...
+
 class Terrain:
     def __new__(
         cls,
         dem: npt.NDArray[np.float32],
         transform: Tuple[float, float, float, float, float, float],
         geographic: bool = False,
+        epsg: Optional[int] = None,
         *,
         connectivity: int = 8,
         max_slope: Optional[float] = 0.85,
@@ -54,6 +65,12 @@ class Terrain:
     @property
     def shape(self) -> Tuple[int, int]: ...
     def plan(self, start: Tuple[int, int], goal: Tuple[int, int]) -> RawRoute: ...
+    def cost_surface(
+        self,
+        sources: npt.NDArray[np.int64],
+        max_cost: Optional[float] = None,
+        targets: Optional[npt.NDArray[np.int64]] = None,
+    ) -> Surface: ...
     def check_pairs(self, pairs: npt.NDArray[np.int64]) -> None: ...
     def plan_many(
         self, pairs: npt.NDArray[np.int64], threads: Optional[int] = None
