@@ -73,7 +73,9 @@ pub use error::TerrainError;
 pub use metrics::{PathMetrics, PathStep};
 pub use move_cost::{CostUnit, MoveCost};
 pub use neighbourhood::{Corners, Neighbourhood};
-pub use raster::{metres_per_degree_lat, metres_per_degree_lon, Crs, GeoTransform, Raster};
+pub use raster::{
+    metres_per_degree_lat, metres_per_degree_lon, Crs, GeoTransform, Raster, SharedCells,
+};
 pub use replan::{ReplanError, ReplanStep, Replanner};
 pub use space::update::{CellChange, Change, UpdateError};
 pub use space::{TerrainOptions, TerrainSpace};
