@@ -198,9 +198,13 @@ pub struct PlanArgs {
     /// The search.
     #[command(flatten)]
     pub search: SearchArgs,
-    /// Write the path as a GeoJSON Feature.
+    /// Write the path as a GeoJSON Feature (RFC 7946: WGS 84 longitude/latitude).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
+    /// Write the GeoJSON in the raster's map coordinates instead, with a legacy `crs` member
+    /// (GeoJSON 2008, not RFC 7946; GDAL and QGIS read the CRS from it).
+    #[arg(long, requires = "geojson")]
+    pub geojson_native: bool,
     /// Write the path as CSV, one row per step.
     #[arg(long, value_name = "F")]
     pub csv: Option<PathBuf>,

@@ -1,28 +1,42 @@
 //! Path exports: GeoJSON and CSV, with readers back (for round trips and for tools).
 //!
-//! The writers take plain data ([`PathExport`]), so they need no cost model: the caller fills
-//! the per-step slope and cumulative cost as its model computed them.
+//! The writers take the [`PathMetrics`] of a found path (cells, heights, per-step slope and
+//! cumulative cost, totals) and the raster's [`Crs`]:
+//!
+//! - **GeoJSON** ([`to_geojson`], through the `geojson` crate): by default RFC 7946, a Feature
+//!   whose LineString is in WGS 84 longitude/latitude (`[lon, lat, z]`), converted from the
+//!   raster's EPSG code with `proj4rs`; no `crs` member. A raster with no CRS at all (Moving AI
+//!   maps, `.npy`, PNG) keeps its map coordinates, which GIS tools will take for degrees.
+//!   [`GeoJsonCrs::Native`] writes the raster's own map coordinates instead, as a
+//!   FeatureCollection with the legacy GeoJSON 2008 `crs` member
+//!   (`urn:ogc:def:crs:EPSG::<code>`): **not RFC 7946**, but GDAL and QGIS read the CRS from it.
+//!   Compact unless [`GeoJsonOptions::pretty`].
+//! - **CSV** ([`to_csv`]): one row per step in map coordinates.
+//!
+//! Files are written atomically (a temporary file renamed over the target).
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use lstar_terrain::{Crs, Raster};
-use serde_json::{json, Map, Value};
+use geojson::{Feature, FeatureCollection, Geometry, JsonObject};
+use lstar_terrain::{Crs, PathMetrics};
+use serde_json::{json, Value};
 
 use crate::error::NO_PATH;
 use crate::util::{read_file, write_file};
+use crate::wgs84::ToWgs84;
 use crate::IoError;
 
-/// One step (cell) of a path.
+/// One step (cell) of a path read back from a file.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepRecord {
     /// Column.
     pub col: usize,
     /// Row.
     pub row: usize,
-    /// Map x of the cell centre.
+    /// x of the cell centre (longitude in RFC 7946 GeoJSON, map x otherwise).
     pub x: f64,
-    /// Map y of the cell centre.
+    /// y of the cell centre (latitude in RFC 7946 GeoJSON, map y otherwise).
     pub y: f64,
     /// Height (NaN if unknown).
     pub z: f64,
@@ -32,12 +46,12 @@ pub struct StepRecord {
     pub cumulative_cost: f64,
 }
 
-/// Summary of a path.
+/// Summary of a path read back from a GeoJSON file.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PathProperties {
     /// Total cost under the cost model.
     pub cost: f64,
-    /// Planar length (map units, metres for geographic rasters converted by the caller).
+    /// Planar length.
     pub planar_length: f64,
     /// 3-D surface length.
     pub surface_length: f64,
@@ -53,7 +67,7 @@ pub struct PathProperties {
     pub expansions: u64,
 }
 
-/// A path ready to export.
+/// A path read back from a GeoJSON file.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PathExport {
     /// The cells (col, row), start first.
@@ -64,169 +78,154 @@ pub struct PathExport {
     pub properties: PathProperties,
 }
 
-impl PathExport {
-    /// Builds the step records from a raster: map coordinates of cell centres, heights, the
-    /// slope of each move (dh / planar distance in map units — degrees are converted to metres
-    /// by latitude for geographic rasters) and the given cumulative costs; fills `ascent`,
-    /// `descent`, `max_slope`, `planar_length` and `surface_length` of `properties` from them.
-    ///
-    /// # Errors
-    /// [`IoError::InvalidInput`] if a cell is outside the raster or `cumulative_costs` has a
-    /// different length from `cells`.
-    pub fn from_raster(
-        raster: &Raster<f32>,
-        cells: &[(usize, usize)],
-        cumulative_costs: &[f64],
-        mut properties: PathProperties,
-    ) -> Result<Self, IoError> {
-        if cumulative_costs.len() != cells.len() {
-            return Err(IoError::invalid(format!(
-                "{} cumulative costs for {} cells",
-                cumulative_costs.len(),
-                cells.len()
-            )));
-        }
-        let mut steps = Vec::with_capacity(cells.len());
-        let (mut planar, mut surface, mut up, mut down, mut max_slope) =
-            (0.0, 0.0, 0.0, 0.0, 0.0f64);
-        for (i, (&(col, row), &cost)) in cells.iter().zip(cumulative_costs).enumerate() {
-            let z = f64::from(*raster.get(col, row).ok_or_else(|| {
-                IoError::invalid(format!(
-                    "path cell ({col}, {row}) is outside the {} x {} raster",
-                    raster.width(),
-                    raster.height()
-                ))
-            })?);
-            let (x, y) = raster.cell_to_map(col, row);
-            let mut slope = 0.0;
-            if let Some(prev) = i.checked_sub(1).and_then(|p| steps.get(p)) {
-                let prev: &StepRecord = prev;
-                let ds = planar_distance(&raster.crs, (prev.x, prev.y), (x, y));
-                let dh = z - prev.z;
-                if ds > 0.0 && dh.is_finite() {
-                    slope = dh / ds;
-                    max_slope = max_slope.max(slope.abs());
-                    if dh > 0.0 {
-                        up += dh;
-                    } else {
-                        down -= dh;
-                    }
-                    surface += ds.hypot(dh);
-                } else {
-                    surface += ds;
-                }
-                planar += ds;
-            }
-            steps.push(StepRecord {
-                col,
-                row,
-                x,
-                y,
-                z,
-                slope,
-                cumulative_cost: cost,
-            });
-        }
-        properties.planar_length = planar;
-        properties.surface_length = surface;
-        properties.ascent = up;
-        properties.descent = down;
-        properties.max_slope = max_slope;
-        Ok(Self {
-            cells: cells.to_vec(),
-            steps,
-            properties,
-        })
-    }
+/// What a path file says besides its metrics: which search found it and how hard it worked.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SearchLabel<'a> {
+    /// The algorithm's name (`lstar`, `astar`, …).
+    pub algorithm: &'a str,
+    /// Nodes expanded.
+    pub expansions: u64,
 }
 
-/// Planar distance between two map points; metres by latitude for geographic coordinates.
-fn planar_distance(crs: &Crs, a: (f64, f64), b: (f64, f64)) -> f64 {
-    if crs.geographic {
-        let lat = f64::midpoint(a.1, b.1).to_radians();
-        let dx = (b.0 - a.0) * 111_320.0 * lat.cos();
-        let dy = (b.1 - a.1) * 110_574.0;
-        dx.hypot(dy)
-    } else {
-        (b.0 - a.0).hypot(b.1 - a.1)
-    }
+/// The coordinates of a GeoJSON path.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum GeoJsonCrs {
+    /// RFC 7946: WGS 84 longitude/latitude, no `crs` member.
+    #[default]
+    Wgs84,
+    /// The raster's map coordinates with a legacy `crs` member (GeoJSON 2008). Not RFC 7946.
+    Native,
+}
+
+/// How to write GeoJSON.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GeoJsonOptions {
+    /// Which coordinates.
+    pub crs: GeoJsonCrs,
+    /// Indented output (default compact).
+    pub pretty: bool,
 }
 
 fn num(v: f64) -> Value {
     serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number)
 }
 
-/// The path as a GeoJSON Feature (a LineString through the cell centres in the raster's map
-/// coordinates, `[x, y, z]` when every height is finite), with a `crs` member
-/// (`urn:ogc:def:crs:EPSG::<code>`) when the EPSG code is known. Properties: the
-/// [`PathProperties`] fields, plus per-step arrays `cells` (`[col, row]`), `slope` and
-/// `cumulative_cost` (NaN written as `null`).
-#[must_use]
-pub fn to_geojson(path: &PathExport, crs: &Crs) -> Value {
-    let with_z = path.steps.iter().all(|s| s.z.is_finite());
-    let coords: Vec<Value> = path
+fn properties(metrics: &PathMetrics, crs: &Crs, label: &SearchLabel<'_>) -> JsonObject {
+    let steps = &metrics.steps;
+    let mut p = JsonObject::new();
+    p.insert("cost".into(), num(metrics.cost));
+    p.insert("planar_length".into(), num(metrics.planar_length));
+    p.insert("surface_length".into(), num(metrics.surface_length));
+    p.insert("ascent".into(), num(metrics.ascent));
+    p.insert("descent".into(), num(metrics.descent));
+    p.insert("max_slope".into(), num(metrics.max_slope));
+    p.insert("algorithm".into(), Value::from(label.algorithm));
+    p.insert("expansions".into(), json!(label.expansions));
+    p.insert("steps".into(), json!(steps.len()));
+    let cells = steps.iter().map(|s| json!([s.col, s.row])).collect();
+    p.insert("cells".into(), Value::Array(cells));
+    p.insert(
+        "slope".into(),
+        Value::Array(steps.iter().map(|s| num(s.slope)).collect()),
+    );
+    p.insert(
+        "cumulative_cost".into(),
+        Value::Array(steps.iter().map(|s| num(s.cost)).collect()),
+    );
+    if !crs.is_unknown() {
+        p.insert("crs_label".into(), Value::String(crs.label()));
+    }
+    p
+}
+
+/// The LineString's positions: `[x, y, z]` when every height is finite, else `[x, y]`.
+fn positions(metrics: &PathMetrics, convert: Option<&ToWgs84>) -> Result<Vec<Vec<f64>>, IoError> {
+    let with_z = metrics.steps.iter().all(|s| s.z.is_finite());
+    metrics
         .steps
         .iter()
         .map(|s| {
-            if with_z {
-                json!([num(s.x), num(s.y), num(s.z)])
-            } else {
-                json!([num(s.x), num(s.y)])
-            }
+            let (x, y) = match convert {
+                Some(c) => c.lon_lat(s.x, s.y)?,
+                None => (s.x, s.y),
+            };
+            Ok(if with_z { vec![x, y, s.z] } else { vec![x, y] })
         })
-        .collect();
-    let p = &path.properties;
-    let mut props = Map::new();
-    props.insert("cost".into(), num(p.cost));
-    props.insert("planar_length".into(), num(p.planar_length));
-    props.insert("surface_length".into(), num(p.surface_length));
-    props.insert("ascent".into(), num(p.ascent));
-    props.insert("descent".into(), num(p.descent));
-    props.insert("max_slope".into(), num(p.max_slope));
-    props.insert("algorithm".into(), Value::String(p.algorithm.clone()));
-    props.insert("expansions".into(), json!(p.expansions));
-    props.insert("steps".into(), json!(path.steps.len()));
-    props.insert(
-        "cells".into(),
-        Value::Array(path.cells.iter().map(|&(c, r)| json!([c, r])).collect()),
-    );
-    props.insert(
-        "slope".into(),
-        Value::Array(path.steps.iter().map(|s| num(s.slope)).collect()),
-    );
-    props.insert(
-        "cumulative_cost".into(),
-        Value::Array(path.steps.iter().map(|s| num(s.cumulative_cost)).collect()),
-    );
-    if !crs.is_unknown() {
-        props.insert("crs_label".into(), Value::String(crs.label()));
-    }
-    let mut feature = Map::new();
-    feature.insert("type".into(), json!("Feature"));
-    if let Some(code) = crs.epsg {
-        feature.insert(
-            "crs".into(),
-            json!({"type": "name", "properties": {"name": format!("urn:ogc:def:crs:EPSG::{code}")}}),
-        );
-    }
-    feature.insert(
-        "geometry".into(),
-        json!({"type": "LineString", "coordinates": coords}),
-    );
-    feature.insert("properties".into(), Value::Object(props));
-    Value::Object(feature)
+        .collect()
 }
 
-/// Writes [`to_geojson`] to a file (pretty-printed).
+/// The path as GeoJSON text (see the [module docs](self) for the two coordinate choices).
+/// Properties: the totals of [`PathMetrics`], `algorithm` and `expansions` from `label`, the
+/// source CRS as `crs_label`, and per-step arrays `cells` (`[col, row]`), `slope` and
+/// `cumulative_cost` (NaN written as `null`).
 ///
 /// # Errors
-/// [`IoError::Io`] if the file cannot be written.
-pub fn write_geojson_path(file: &Path, path: &PathExport, crs: &Crs) -> Result<(), IoError> {
-    let mut text =
-        serde_json::to_string_pretty(&to_geojson(path, crs)).map_err(|e| IoError::Json {
-            path: file.to_path_buf(),
-            source: e,
-        })?;
+/// For RFC 7946 output, [`IoError::Unsupported`] when the CRS has no EPSG code `proj4rs` knows,
+/// and [`IoError::InvalidInput`] for a point the projection cannot invert.
+pub fn to_geojson(
+    metrics: &PathMetrics,
+    crs: &Crs,
+    label: &SearchLabel<'_>,
+    options: &GeoJsonOptions,
+) -> Result<String, IoError> {
+    let convert = match options.crs {
+        GeoJsonCrs::Wgs84 => ToWgs84::new(crs)?,
+        GeoJsonCrs::Native => None,
+    };
+    let coords = positions(metrics, convert.as_ref())?;
+    let feature = Feature {
+        bbox: None,
+        geometry: Some(Geometry::new_line_string(coords)),
+        id: None,
+        properties: Some(properties(metrics, crs, label)),
+        foreign_members: None,
+    };
+    let out = match options.crs {
+        GeoJsonCrs::Wgs84 => text(&feature, options.pretty),
+        GeoJsonCrs::Native => {
+            let crs_member = crs.epsg.map(|code| {
+                JsonObject::from_iter([(
+                    "crs".to_owned(),
+                    json!({"type": "name", "properties": {"name": format!("urn:ogc:def:crs:EPSG::{code}")}}),
+                )])
+            });
+            let collection = FeatureCollection {
+                bbox: None,
+                features: vec![feature],
+                foreign_members: crs_member,
+            };
+            text(&collection, options.pretty)
+        }
+    };
+    out.map_err(|e| IoError::Json {
+        path: NO_PATH.into(),
+        source: e,
+    })
+}
+
+/// Serialises straight to text, which keeps `type` first (a `serde_json::Value` would sort the
+/// keys, and GDAL does not recognise a file whose first key is not `type`).
+fn text<T: serde::Serialize>(value: &T, pretty: bool) -> serde_json::Result<String> {
+    if pretty {
+        serde_json::to_string_pretty(value)
+    } else {
+        serde_json::to_string(value)
+    }
+}
+
+/// Writes [`to_geojson`] to a file, atomically.
+///
+/// # Errors
+/// As [`to_geojson`], or [`IoError::Io`] if the file cannot be written; each naming `file`.
+pub fn write_geojson_path(
+    file: &Path,
+    metrics: &PathMetrics,
+    crs: &Crs,
+    label: &SearchLabel<'_>,
+    options: &GeoJsonOptions,
+) -> Result<(), IoError> {
+    let mut text = to_geojson(metrics, crs, label, options).map_err(|e| e.with_path(file))?;
     text.push('\n');
     write_file(file, text.as_bytes())
 }
@@ -400,29 +399,30 @@ pub fn read_geojson_path(file: &Path) -> Result<(PathExport, Option<u32>), IoErr
 /// The CSV header line.
 pub const CSV_HEADER: &str = "col,row,x,y,z,slope,cumulative_cost";
 
-/// The steps as CSV: [`CSV_HEADER`], then one row per step. Numbers are written in Rust's
-/// shortest round-trip form, so reading back gives the same values (NaN as `NaN`).
+/// The steps as CSV: [`CSV_HEADER`], then one row per step in map coordinates. Numbers are
+/// written in Rust's shortest round-trip form, so reading back gives the same values (NaN as
+/// `NaN`).
 #[must_use]
-pub fn to_csv(steps: &[StepRecord]) -> String {
-    let mut out = String::with_capacity(64 * (steps.len() + 1));
+pub fn to_csv(metrics: &PathMetrics) -> String {
+    let mut out = String::with_capacity(64 * (metrics.steps.len() + 1));
     out.push_str(CSV_HEADER);
     out.push('\n');
-    for s in steps {
+    for s in &metrics.steps {
         let _ = writeln!(
             out,
             "{},{},{},{},{},{},{}",
-            s.col, s.row, s.x, s.y, s.z, s.slope, s.cumulative_cost
+            s.col, s.row, s.x, s.y, s.z, s.slope, s.cost
         );
     }
     out
 }
 
-/// Writes [`to_csv`] to a file.
+/// Writes [`to_csv`] to a file, atomically.
 ///
 /// # Errors
 /// [`IoError::Io`] if the file cannot be written.
-pub fn write_csv_path(file: &Path, steps: &[StepRecord]) -> Result<(), IoError> {
-    write_file(file, to_csv(steps).as_bytes())
+pub fn write_csv_path(file: &Path, metrics: &PathMetrics) -> Result<(), IoError> {
+    write_file(file, to_csv(metrics).as_bytes())
 }
 
 /// Parses CSV written by [`write_csv_path`] (header required, columns in that order; CRLF ok).

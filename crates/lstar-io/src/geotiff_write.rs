@@ -40,12 +40,13 @@
 
 use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use lstar_terrain::{Crs, GeoTransform, Raster};
 use tiff::encoder::{DirectoryEncoder, TiffEncoder, TiffKind, TiffKindBig, TiffKindStandard};
 use tiff::tags::Tag;
 
+use crate::util::temp_path;
 use crate::IoError;
 
 /// Rasters with at least this many cells (1024²) are written in tiles.
@@ -248,14 +249,6 @@ pub fn write_geotiff<T: Sample>(
         let _ = std::fs::remove_file(&tmp);
     }
     result.map_err(|e| e.with_path(path))
-}
-
-/// A hidden file beside `path`, unique to this process.
-fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
 /// Chunk geometry: `cw × ch` cells per chunk.

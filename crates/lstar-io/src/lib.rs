@@ -21,8 +21,8 @@
 //! checks a header's claimed size against the cell budget ([`ReadOptions::max_cells`]) and the
 //! size of the input **before** allocating.
 //!
-//! **Writers** take plain data ([`PathExport`]) so they do not depend on a cost model: GeoJSON
-//! and CSV paths (with readers back), and PNG/SVG pictures ([`render`]). Rasters aligned with a
+//! **Writers** take a path's [`lstar_terrain::PathMetrics`]: GeoJSON (RFC 7946, WGS 84) and CSV
+//! paths (with readers back), and PNG/SVG pictures ([`render`]). Rasters aligned with a
 //! DEM (cost surfaces, backlinks, allocations) go to GeoTIFF with [`write_geotiff`].
 //!
 //! # Example
@@ -64,13 +64,14 @@ pub mod pngheight;
 pub mod render;
 mod tiff_lzw;
 mod util;
+pub mod wgs84;
 
 use std::path::Path;
 
 pub use error::{IoError, NO_PATH};
 pub use export::{
-    read_csv_path, read_geojson_path, write_csv_path, write_geojson_path, PathExport,
-    PathProperties, StepRecord,
+    read_csv_path, read_geojson_path, write_csv_path, write_geojson_path, GeoJsonCrs,
+    GeoJsonOptions, PathExport, PathProperties, SearchLabel, StepRecord,
 };
 pub use geotiff_write::{write_geotiff, GeoKeys, GeoTiffOptions};
 pub use lstar_terrain::{Crs, GeoTransform, Raster};

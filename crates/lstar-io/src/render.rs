@@ -151,14 +151,10 @@ fn cell_colours(input: &RenderInput<'_>, opts: &RenderOptions) -> Vec<Rgb> {
         Style::Terrain => false,
         Style::Auto => hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater),
     };
-    let gt = r.geotransform;
-    // Cell size in the units of z (metres for geographic rasters, by the central latitude).
-    let (mut dx, mut dy) = (gt.pixel_x.abs(), gt.pixel_y.abs());
-    if r.crs.geographic {
-        let lat = gt.cell_center(0.0, f64_of(h) / 2.0).1.to_radians();
-        dx *= 111_320.0 * lat.cos().abs().max(0.01);
-        dy *= 110_574.0;
-    }
+    // Cell size in the units of z (metres for geographic rasters, by the central latitude;
+    // kept above 1 % of dy near the poles).
+    let (dx, dy) = r.metric_cell_size(f64_of(h) / 2.0);
+    let dx = dx.max(0.01 * dy);
     let (dx, dy) = (
         (dx / opts.z_factor.max(1e-9)) as f32,
         (dy / opts.z_factor.max(1e-9)) as f32,

@@ -47,9 +47,23 @@ pub(crate) fn read_file_within(
     Ok(bytes)
 }
 
-/// Writes a whole file, naming it in the error.
+/// Writes a whole file atomically (a temporary file beside it, then renamed over it), naming it
+/// in the error; nothing is left behind on failure.
 pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
-    std::fs::write(path, bytes).map_err(|e| IoError::io(path, e))
+    let tmp = temp_path(path);
+    let result = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|e| IoError::io(path, e))
+}
+
+/// A hidden file beside `path`, unique to this process.
+pub(crate) fn temp_path(path: &Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
 /// A finite value as itself, anything else as NaN (nodata).

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use lstar_core::{Limit, NodeId, Outcome, Scratch, Space, Stats};
-use lstar_io::{PathExport, PathProperties, RenderInput, RenderOptions, StepRecord};
+use lstar_io::{GeoJsonCrs, GeoJsonOptions, RenderInput, RenderOptions, SearchLabel};
 use lstar_terrain::{reachable, PathMetrics, Raster, TerrainSpace};
 use serde_json::{json, Value};
 
@@ -22,6 +22,8 @@ use crate::progress;
 pub struct Outputs {
     /// GeoJSON Feature of the path.
     pub geojson: Option<PathBuf>,
+    /// Write the GeoJSON in map coordinates (not RFC 7946) instead of WGS 84.
+    pub geojson_native: bool,
     /// CSV, one row per step.
     pub csv: Option<PathBuf>,
     /// PNG render.
@@ -207,36 +209,6 @@ pub fn plan(
     }
 }
 
-fn export_of(metrics: &PathMetrics, report: &PlanReport) -> PathExport {
-    let steps: Vec<StepRecord> = metrics
-        .steps
-        .iter()
-        .map(|s| StepRecord {
-            col: s.col,
-            row: s.row,
-            x: s.x,
-            y: s.y,
-            z: s.z,
-            slope: s.slope,
-            cumulative_cost: s.cost,
-        })
-        .collect();
-    PathExport {
-        cells: steps.iter().map(|s| (s.col, s.row)).collect(),
-        steps,
-        properties: PathProperties {
-            cost: metrics.cost,
-            planar_length: metrics.planar_length,
-            surface_length: metrics.surface_length,
-            ascent: metrics.ascent,
-            descent: metrics.descent,
-            max_slope: metrics.max_slope,
-            algorithm: report.algorithm.to_owned(),
-            expansions: report.stats.expansions,
-        },
-    }
-}
-
 /// Renders every requested output in memory, then writes them only if Ctrl-C has not been
 /// pressed meanwhile. Returns whether they were written.
 fn write_outputs(
@@ -247,16 +219,28 @@ fn write_outputs(
     start: NodeId,
 ) -> Result<bool> {
     let raster = space.raster();
-    let export = report.metrics.as_ref().map(|m| export_of(m, report));
     let mut pending: Vec<(&Path, Vec<u8>)> = Vec::new();
-    match &export {
-        Some(export) => {
+    match &report.metrics {
+        Some(metrics) => {
             if let Some(file) = &outputs.geojson {
-                let value = lstar_io::export::to_geojson(export, &raster.crs);
-                pending.push((file, serde_json::to_string_pretty(&value)?.into_bytes()));
+                let label = SearchLabel {
+                    algorithm: report.algorithm,
+                    expansions: report.stats.expansions,
+                };
+                let options = GeoJsonOptions {
+                    crs: if outputs.geojson_native {
+                        GeoJsonCrs::Native
+                    } else {
+                        GeoJsonCrs::Wgs84
+                    },
+                    ..GeoJsonOptions::default()
+                };
+                let text = lstar_io::export::to_geojson(metrics, &raster.crs, &label, &options)
+                    .map_err(|e| e.with_path(file))?;
+                pending.push((file, text.into_bytes()));
             }
             if let Some(file) = &outputs.csv {
-                pending.push((file, lstar_io::export::to_csv(&export.steps).into_bytes()));
+                pending.push((file, lstar_io::export::to_csv(metrics).into_bytes()));
             }
         }
         None => {
@@ -273,7 +257,11 @@ fn write_outputs(
                 space.is_free(c, r) && !reach[i]
             })
             .collect();
-        let cells = export.as_ref().map(|e| e.cells.clone()).unwrap_or_default();
+        let cells: Vec<(usize, usize)> = report
+            .metrics
+            .iter()
+            .flat_map(|m| m.steps.iter().map(|s| (s.col, s.row)))
+            .collect();
         let input = RenderInput {
             raster,
             path: &cells,
@@ -395,6 +383,7 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
     let space = space_of(&raster, &model)?;
     let outputs = Outputs {
         geojson: args.geojson.clone(),
+        geojson_native: args.geojson_native,
         csv: args.csv.clone(),
         png: args.png.clone(),
         svg: args.svg.clone(),
