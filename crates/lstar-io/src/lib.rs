@@ -35,6 +35,7 @@
 //! assert!(raster.get(2, 0).unwrap().is_nan()); // '@' is blocked
 //! assert_eq!(raster.get(0, 1), Some(&0.0)); // 'G' is passable
 //! ```
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]
 #![allow(
@@ -58,6 +59,7 @@ pub mod export;
 pub mod geotiff;
 pub mod geotiff_write;
 pub mod hgt;
+pub mod isochrones;
 pub mod movingai;
 pub mod npy;
 pub mod pngheight;
@@ -76,7 +78,9 @@ pub use export::{
 pub use geotiff_write::{write_geotiff, GeoKeys, GeoTiffOptions};
 pub use lstar_terrain::{Crs, GeoTransform, Raster};
 pub use movingai::{find_scen_map, MovingAiMap, ScenEntry, Scenario};
-pub use render::{render_png, render_svg, write_png, write_svg, RenderInput, RenderOptions};
+pub use render::{
+    render_png, render_svg, write_png, write_svg, PathSummary, RenderInput, RenderOptions,
+};
 
 /// A raster file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
