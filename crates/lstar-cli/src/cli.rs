@@ -64,21 +64,15 @@ pub enum UnitsArg {
     Paper,
 }
 
-/// The input format, when the extension does not tell it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum FormatArg {
-    /// Moving AI `.map`.
-    Map,
-    /// ESRI ASCII grid `.asc`.
-    Asc,
-    /// GeoTIFF.
-    Tif,
-    /// SRTM `.hgt`.
-    Hgt,
-    /// NumPy `.npy`.
-    Npy,
-    /// PNG heightmap.
-    Png,
+/// `--format`: the names of [`lstar_io::FORMATS`].
+fn format_parser() -> impl clap::builder::TypedValueParser<Value = lstar_io::Format> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(
+        lstar_io::FORMATS
+            .iter()
+            .map(|f| PossibleValue::new(f.name).help(f.description)),
+    )
+    .try_map(|name| lstar_io::Format::from_name(&name).ok_or_else(|| format!("format {name}")))
 }
 
 /// Flags that describe the terrain and the cost model, shared by `plan`, `info` and `demo`.
@@ -121,8 +115,8 @@ pub struct ModelArgs {
     #[arg(long, value_name = "M")]
     pub cell_size: Option<f64>,
     /// Input format (default: from the extension).
-    #[arg(long, value_enum)]
-    pub format: Option<FormatArg>,
+    #[arg(long, value_parser = format_parser())]
+    pub format: Option<lstar_io::Format>,
 }
 
 /// Flags that choose and tune the search.

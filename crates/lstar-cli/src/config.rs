@@ -4,12 +4,12 @@ use std::sync::Arc;
 
 use anyhow::{bail, Context, Result};
 use lstar_core::{AStar, Algorithm, BucketWidth, Dijkstra, LStar, Limits};
-use lstar_io::{Format, ReadOptions};
+use lstar_io::ReadOptions;
 use lstar_terrain::{
     Corners, CostModel, DsUnits, Length, Neighbourhood, Roughness, TerrainOptions,
 };
 
-use crate::cli::{AlgorithmArg, FormatArg, ModelArgs, SearchArgs, UnitsArg};
+use crate::cli::{AlgorithmArg, ModelArgs, SearchArgs, UnitsArg};
 
 /// Everything that turns a raster into a search space.
 #[derive(Clone, Debug)]
@@ -69,7 +69,7 @@ impl ModelConfig {
             }
         }
         let read = ReadOptions {
-            format: args.format.map(format_of),
+            format: args.format,
             max_cells,
             cell_size: args.cell_size,
             vertical_scale: 1.0,
@@ -88,17 +88,6 @@ impl ModelConfig {
             model,
             options,
         })
-    }
-}
-
-fn format_of(arg: FormatArg) -> Format {
-    match arg {
-        FormatArg::Map => Format::MovingAi,
-        FormatArg::Asc => Format::EsriAscii,
-        FormatArg::Tif => Format::GeoTiff,
-        FormatArg::Hgt => Format::Hgt,
-        FormatArg::Npy => Format::Npy,
-        FormatArg::Png => Format::Png,
     }
 }
 

@@ -91,7 +91,7 @@ pub enum IoError {
         hint: String,
     },
     /// The extension does not name a known format; pass [`crate::ReadOptions::format`].
-    #[error("{}: cannot tell the format from the extension (known: .map .asc .tif .tiff .hgt .npy .png); set the format explicitly", path.display())]
+    #[error("{}: cannot tell the format from the extension (known: {}); set the format explicitly", path.display(), crate::known_extensions())]
     UnknownFormat {
         /// The file.
         path: PathBuf,

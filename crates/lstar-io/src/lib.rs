@@ -56,6 +56,7 @@
 pub mod asc;
 mod error;
 pub mod export;
+mod format;
 pub mod geotiff;
 pub mod geotiff_write;
 pub mod hgt;
@@ -75,53 +76,13 @@ pub use export::{
     read_csv_path, read_geojson_path, write_csv_path, write_geojson_path, GeoJsonCrs,
     GeoJsonOptions, PathExport, PathProperties, SearchLabel, StepRecord,
 };
+pub use format::{known_extensions, Format, FormatInfo, FORMATS};
 pub use geotiff_write::{write_geotiff, GeoKeys, GeoTiffOptions};
 pub use lstar_terrain::{Crs, GeoTransform, Raster};
 pub use movingai::{find_scen_map, MovingAiMap, ScenEntry, Scenario};
 pub use render::{
     render_png, render_svg, write_png, write_svg, PathSummary, RenderInput, RenderOptions,
 };
-
-/// A raster file format.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Format {
-    /// Moving AI `.map` grid: passable cells read as 0.0, blocked as NaN.
-    MovingAi,
-    /// ESRI ASCII grid (`.asc`), with an optional `.prj` beside it.
-    EsriAscii,
-    /// GeoTIFF (`.tif`, `.tiff`).
-    GeoTiff,
-    /// SRTM `.hgt` tile.
-    Hgt,
-    /// NumPy `.npy` 2-D array.
-    Npy,
-    /// PNG grayscale heightmap.
-    Png,
-}
-
-impl Format {
-    /// The format named by a path's extension (case-insensitive), if any.
-    ///
-    /// ```
-    /// use lstar_io::Format;
-    /// assert_eq!(Format::from_path("dem/N44W072.HGT".as_ref()), Some(Format::Hgt));
-    /// assert_eq!(Format::from_path("a.tiff".as_ref()), Some(Format::GeoTiff));
-    /// assert_eq!(Format::from_path("a.txt".as_ref()), None);
-    /// ```
-    #[must_use]
-    pub fn from_path(path: &Path) -> Option<Self> {
-        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        Some(match ext.as_str() {
-            "map" => Self::MovingAi,
-            "asc" => Self::EsriAscii,
-            "tif" | "tiff" => Self::GeoTiff,
-            "hgt" => Self::Hgt,
-            "npy" => Self::Npy,
-            "png" => Self::Png,
-            _ => return None,
-        })
-    }
-}
 
 /// How to read a raster.
 #[derive(Clone, Debug, PartialEq)]
@@ -171,21 +132,5 @@ pub fn read_raster(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, Io
         .ok_or_else(|| IoError::UnknownFormat {
             path: path.to_path_buf(),
         })?;
-    match format {
-        Format::MovingAi => {
-            let map = movingai::MovingAiMap::read(path, options.max_cells)?;
-            let mut raster = map.to_raster().map_err(|e| e.with_path(path))?;
-            if let Some(size) = options.cell_size {
-                raster = raster
-                    .with_geotransform(GeoTransform::unit(size))
-                    .map_err(|e| IoError::raster(e).with_path(path))?;
-            }
-            Ok(raster)
-        }
-        Format::EsriAscii => asc::read(path, options),
-        Format::GeoTiff => geotiff::read(path, options),
-        Format::Hgt => hgt::read(path, options),
-        Format::Npy => npy::read(path, options),
-        Format::Png => pngheight::read(path, options),
-    }
+    (format.info().read)(path, options)
 }

@@ -11,11 +11,11 @@
 
 use std::path::{Path, PathBuf};
 
-use lstar_terrain::Raster;
+use lstar_terrain::{GeoTransform, Raster};
 
 use crate::error::check_cells;
 use crate::util::{read_file, read_file_within};
-use crate::IoError;
+use crate::{IoError, ReadOptions};
 
 /// A Moving AI grid: `passable[y * width + x]`, (0, 0) top-left.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -202,6 +202,22 @@ impl MovingAiMap {
             .map(|&p| if p { 0.0 } else { f32::NAN })
             .collect();
         Raster::new(self.width, self.height, data).map_err(IoError::raster)
+    }
+}
+
+/// Reads a `.map` file as a raster ([`MovingAiMap::to_raster`]), with the cells of
+/// [`ReadOptions::cell_size`] if given: the `(path, &ReadOptions)` shape every reader has.
+///
+/// # Errors
+/// As [`MovingAiMap::read`], naming `path`.
+pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
+    let map = MovingAiMap::read(path, options.max_cells)?;
+    let raster = map.to_raster().map_err(|e| e.with_path(path))?;
+    match options.cell_size {
+        Some(size) => raster
+            .with_geotransform(GeoTransform::unit(size))
+            .map_err(|e| IoError::raster(e).with_path(path)),
+        None => Ok(raster),
     }
 }
 

@@ -550,3 +550,33 @@ fn tiff_crate_still_refuses_lzw_edge_tile() {
     assert_eq!((ours.width(), ours.height()), (52, 16));
     assert_eq!(ours.data(), text.data());
 }
+
+#[test]
+fn one_format_table() {
+    for f in lstar_io::FORMATS {
+        assert_eq!(lstar_io::Format::from_name(f.name), Some(f.format));
+        assert_eq!(f.format.info().name, f.name);
+        for ext in f.extensions {
+            let file = PathBuf::from(format!("x.{}", ext.to_uppercase()));
+            assert_eq!(lstar_io::Format::from_path(&file), Some(f.format));
+        }
+    }
+    let e = read_raster(Path::new("dem.xyz"), &opts()).unwrap_err();
+    let text = e.to_string();
+    for f in lstar_io::FORMATS {
+        for ext in f.extensions {
+            assert!(text.contains(&format!(".{ext}")), "{text}");
+        }
+    }
+    // Moving AI has the reader shape of the others: cell size from the options.
+    let options = ReadOptions {
+        cell_size: Some(2.5),
+        ..opts()
+    };
+    let r = lstar_io::movingai::read(&fixture("tiny.map"), &options).unwrap();
+    assert_eq!(r.geotransform.pixel_x, 2.5);
+    let same = read_raster(&fixture("tiny.map"), &options).unwrap();
+    assert_eq!(r.geotransform, same.geotransform);
+    let bits = |r: &lstar_io::Raster<f32>| r.data().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&r), bits(&same));
+}
