@@ -107,71 +107,9 @@ fn read_geo<R: std::io::Read + std::io::Seek>(dec: &mut Decoder<R>) -> Result<Ge
         None => Vec::new(),
     };
     let key = |id: u16| keys.iter().find(|k| k.0 == id).map(|k| k.1);
-    let pixel_is_point = key(1025) == Some(2);
-    let model = key(1024);
-    let projected = key(3072).filter(|&c| c != 0 && c != 32767);
-    let geographic_code = key(2048).filter(|&c| c != 0 && c != 32767);
-    let geographic = match model {
-        Some(2) => true,
-        Some(_) => false,
-        None => key(3072).is_none() && key(2048).is_some(),
-    };
-    let epsg = if geographic {
-        geographic_code.or(projected)
-    } else {
-        projected.or(None)
-    };
-    let crs = Crs {
-        epsg: epsg.map(u32::from),
-        wkt: None,
-        geographic,
-    };
-
-    let scale = f64_tag(dec, 33550)?;
-    let tie = f64_tag(dec, 33922)?;
-    let transform = f64_tag(dec, 34264)?;
-    let mut gdal = if let Some(m) = transform {
-        if m.len() < 16 {
-            return Err(IoError::malformed(
-                "tag 34264 (ModelTransformation)",
-                "16 doubles",
-                format!("{} values", m.len()),
-            ));
-        }
-        Some([m[3], m[0], m[1], m[7], m[4], m[5]])
-    } else if let (Some(s), Some(t)) = (scale, tie) {
-        if s.len() < 2 {
-            return Err(IoError::malformed(
-                "tag 33550 (ModelPixelScale)",
-                "3 doubles (sx, sy, sz)",
-                format!("{} values", s.len()),
-            ));
-        }
-        if t.len() < 6 {
-            return Err(IoError::malformed(
-                "tag 33922 (ModelTiepoint)",
-                "6 doubles (i, j, k, x, y, z)",
-                format!("{} values", t.len()),
-            ));
-        }
-        if t.len() > 6 {
-            return Err(IoError::unsupported(
-                "georeferencing by several tie points (GCPs)",
-                "warp the raster to a north-up grid first (gdalwarp)",
-            ));
-        }
-        Some([
-            t[3] - t[0] * s[0],
-            s[0],
-            0.0,
-            t[4] + t[1] * s[1],
-            0.0,
-            -s[1],
-        ])
-    } else {
-        None
-    };
-    if let (Some(g), true) = (gdal.as_mut(), pixel_is_point) {
+    let mut gdal = model_transform(dec)?;
+    // GTRasterTypeGeoKey (1025) = PixelIsPoint: the tie point is a cell centre.
+    if let (Some(g), Some(2)) = (gdal.as_mut(), key(1025)) {
         g[0] -= g[1] * 0.5 + g[2] * 0.5;
         g[3] -= g[4] * 0.5 + g[5] * 0.5;
     }
@@ -179,7 +117,80 @@ fn read_geo<R: std::io::Read + std::io::Seek>(dec: &mut Decoder<R>) -> Result<Ge
         Some(g) => Some(GeoTransform::from_gdal(g).map_err(IoError::raster)?),
         None => None,
     };
-    Ok(GeoInfo { geotransform, crs })
+    Ok(GeoInfo {
+        geotransform,
+        crs: crs_of(key),
+    })
+}
+
+/// The CRS the GeoKeys name: the EPSG code of ProjectedCSTypeGeoKey (3072) or else
+/// GeographicTypeGeoKey (2048), geographic when GTModelTypeGeoKey (1024) is 2 (or, without it,
+/// when only 2048 is given).
+fn crs_of(key: impl Fn(u16) -> Option<u16>) -> Crs {
+    let projected = key(3072).filter(|&c| c != 0 && c != 32767);
+    let geographic_code = key(2048).filter(|&c| c != 0 && c != 32767);
+    let geographic = match key(1024) {
+        Some(2) => true,
+        Some(_) => false,
+        None => key(3072).is_none() && key(2048).is_some(),
+    };
+    let epsg = if geographic {
+        geographic_code.or(projected)
+    } else {
+        projected
+    };
+    Crs {
+        epsg: epsg.map(u32::from),
+        wkt: None,
+        geographic,
+    }
+}
+
+/// GDAL's six coefficients from ModelTransformation, or ModelPixelScale + one ModelTiepoint.
+fn model_transform<R: std::io::Read + std::io::Seek>(
+    dec: &mut Decoder<R>,
+) -> Result<Option<[f64; 6]>, IoError> {
+    if let Some(m) = f64_tag(dec, 34264)? {
+        if m.len() < 16 {
+            return Err(IoError::malformed(
+                "tag 34264 (ModelTransformation)",
+                "16 doubles",
+                format!("{} values", m.len()),
+            ));
+        }
+        return Ok(Some([m[3], m[0], m[1], m[7], m[4], m[5]]));
+    }
+    let (Some(s), Some(t)) = (f64_tag(dec, 33550)?, f64_tag(dec, 33922)?) else {
+        return Ok(None);
+    };
+    if s.len() < 2 {
+        return Err(IoError::malformed(
+            "tag 33550 (ModelPixelScale)",
+            "3 doubles (sx, sy, sz)",
+            format!("{} values", s.len()),
+        ));
+    }
+    if t.len() < 6 {
+        return Err(IoError::malformed(
+            "tag 33922 (ModelTiepoint)",
+            "6 doubles (i, j, k, x, y, z)",
+            format!("{} values", t.len()),
+        ));
+    }
+    if t.len() > 6 {
+        return Err(IoError::unsupported(
+            "georeferencing by several tie points (GCPs)",
+            "warp the raster to a north-up grid first (gdalwarp)",
+        ));
+    }
+    Ok(Some([
+        t[3] - t[0] * s[0],
+        s[0],
+        0.0,
+        t[4] + t[1] * s[1],
+        0.0,
+        -s[1],
+    ]))
 }
 
 /// Appends the converted samples of one decoded chunk row range into `out`.
