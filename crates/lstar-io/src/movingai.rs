@@ -41,6 +41,96 @@ fn text(line: &[u8]) -> String {
     String::from_utf8_lossy(line).into_owned()
 }
 
+/// The header up to its `map` line: (width, height, line number of `map`).
+fn header<'a>(
+    it: &mut impl Iterator<Item = (usize, &'a [u8])>,
+) -> Result<(u64, u64, usize), IoError> {
+    let (mut width, mut height) = (None, None);
+    let mut header_end = None;
+    for (n, line) in it {
+        let s = text(line);
+        let mut words = s.split_whitespace();
+        let Some(key) = words.next() else { continue };
+        let value = words.next();
+        let key_lc = key.to_ascii_lowercase();
+        let number = |slot: &mut Option<u64>| -> Result<(), IoError> {
+            let v = value.and_then(|v| v.parse::<u64>().ok()).ok_or_else(|| {
+                IoError::malformed(format!("line {n} ({key_lc})"), "a non-negative integer", &s)
+            })?;
+            if slot.replace(v).is_some() {
+                return Err(IoError::malformed(
+                    format!("line {n}"),
+                    format!("a single `{key_lc}` line"),
+                    &s,
+                ));
+            }
+            Ok(())
+        };
+        match key_lc.as_str() {
+            "type" => {}
+            "height" => number(&mut height)?,
+            "width" => number(&mut width)?,
+            "map" => {
+                header_end = Some(n);
+                break;
+            }
+            _ => {
+                return Err(IoError::malformed(
+                    format!("line {n}"),
+                    "a header line `type`, `height H`, `width W` or `map`",
+                    &s,
+                ))
+            }
+        }
+    }
+    let Some(map_line) = header_end else {
+        return Err(IoError::malformed(
+            "header",
+            "a `map` line after `type`, `height` and `width`",
+            "end of file",
+        ));
+    };
+    let width = width.ok_or_else(|| IoError::malformed("header", "a `width W` line", "none"))?;
+    let height = height.ok_or_else(|| IoError::malformed("header", "a `height H` line", "none"))?;
+    Ok((width, height, map_line))
+}
+
+/// Appends map row `rows` (line `n`, `w` cells) to `passable`.
+fn grid_row(
+    n: usize,
+    rows: usize,
+    line: &[u8],
+    w: usize,
+    passable: &mut Vec<bool>,
+) -> Result<(), IoError> {
+    // Some files pad lines with trailing spaces.
+    let trimmed = line
+        .iter()
+        .rposition(|&b| b != b' ' && b != b'\t')
+        .map_or(&line[..0], |p| &line[..=p]);
+    if trimmed.len() != w {
+        return Err(IoError::malformed(
+            format!("line {n} (map row {rows})"),
+            format!("{w} cells (header width)"),
+            format!("{} cells: {}", trimmed.len(), text(trimmed)),
+        ));
+    }
+    for (col, &c) in trimmed.iter().enumerate() {
+        passable.push(match c {
+            b'.' | b'G' | b'S' => true,
+            b'@' | b'O' | b'T' | b'W' => false,
+            _ => {
+                return Err(IoError::malformed(
+                    format!("line {n}, column {}", col + 1),
+                    "a terrain character . G S @ O T W",
+                    text(&[c]),
+                ))
+            }
+        });
+    }
+    Ok(())
+}
+
 impl MovingAiMap {
     /// Parses a `.map` file's bytes with the default cell budget.
     ///
@@ -59,55 +149,7 @@ impl MovingAiMap {
     #[allow(clippy::too_many_lines)]
     pub fn parse_with_budget(bytes: &[u8], max_cells: u64) -> Result<Self, IoError> {
         let mut it = lines(bytes);
-        let (mut width, mut height) = (None, None);
-        let mut header_end = None;
-        for (n, line) in it.by_ref() {
-            let s = text(line);
-            let mut words = s.split_whitespace();
-            let Some(key) = words.next() else { continue };
-            let value = words.next();
-            let key_lc = key.to_ascii_lowercase();
-            let number = |slot: &mut Option<u64>| -> Result<(), IoError> {
-                let v = value.and_then(|v| v.parse::<u64>().ok()).ok_or_else(|| {
-                    IoError::malformed(format!("line {n} ({key_lc})"), "a non-negative integer", &s)
-                })?;
-                if slot.replace(v).is_some() {
-                    return Err(IoError::malformed(
-                        format!("line {n}"),
-                        format!("a single `{key_lc}` line"),
-                        &s,
-                    ));
-                }
-                Ok(())
-            };
-            match key_lc.as_str() {
-                "type" => {}
-                "height" => number(&mut height)?,
-                "width" => number(&mut width)?,
-                "map" => {
-                    header_end = Some(n);
-                    break;
-                }
-                _ => {
-                    return Err(IoError::malformed(
-                        format!("line {n}"),
-                        "a header line `type`, `height H`, `width W` or `map`",
-                        &s,
-                    ))
-                }
-            }
-        }
-        let Some(map_line) = header_end else {
-            return Err(IoError::malformed(
-                "header",
-                "a `map` line after `type`, `height` and `width`",
-                "end of file",
-            ));
-        };
-        let width =
-            width.ok_or_else(|| IoError::malformed("header", "a `width W` line", "none"))?;
-        let height =
-            height.ok_or_else(|| IoError::malformed("header", "a `height H` line", "none"))?;
+        let (width, height, map_line) = header(&mut it)?;
         // Each map cell takes at least one byte of the file.
         let cells = check_cells(width, height, max_cells, bytes.len() as u64, 1, 1)?;
         let (w, h) = (
@@ -128,31 +170,7 @@ impl MovingAiMap {
                     text(line),
                 ));
             }
-            // Some files pad lines with trailing spaces.
-            let trimmed = line
-                .iter()
-                .rposition(|&b| b != b' ' && b != b'\t')
-                .map_or(&line[..0], |p| &line[..=p]);
-            if trimmed.len() != w {
-                return Err(IoError::malformed(
-                    format!("line {n} (map row {rows})"),
-                    format!("{w} cells (header width)"),
-                    format!("{} cells: {}", trimmed.len(), text(trimmed)),
-                ));
-            }
-            for (col, &c) in trimmed.iter().enumerate() {
-                passable.push(match c {
-                    b'.' | b'G' | b'S' => true,
-                    b'@' | b'O' | b'T' | b'W' => false,
-                    _ => {
-                        return Err(IoError::malformed(
-                            format!("line {n}, column {}", col + 1),
-                            "a terrain character . G S @ O T W",
-                            text(&[c]),
-                        ))
-                    }
-                });
-            }
+            grid_row(n, rows, line, w, &mut passable)?;
             rows += 1;
         }
         if rows < h {
