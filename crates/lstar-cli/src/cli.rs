@@ -67,21 +67,15 @@ pub enum UnitsArg {
     Paper,
 }
 
-/// The input format, when the extension does not tell it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum FormatArg {
-    /// Moving AI `.map`.
-    Map,
-    /// ESRI ASCII grid `.asc`.
-    Asc,
-    /// GeoTIFF.
-    Tif,
-    /// SRTM `.hgt`.
-    Hgt,
-    /// NumPy `.npy`.
-    Npy,
-    /// PNG heightmap.
-    Png,
+/// `--format`: the names of [`lstar_io::FORMATS`].
+fn format_parser() -> impl clap::builder::TypedValueParser<Value = lstar_io::Format> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(
+        lstar_io::FORMATS
+            .iter()
+            .map(|f| PossibleValue::new(f.name).help(f.description)),
+    )
+    .try_map(|name| lstar_io::Format::from_name(&name).ok_or_else(|| format!("format {name}")))
 }
 
 /// Flags that describe the terrain and the cost model, shared by `plan`, `info` and `demo`.
@@ -124,8 +118,8 @@ pub struct ModelArgs {
     #[arg(long, value_name = "M")]
     pub cell_size: Option<f64>,
     /// Input format (default: from the extension).
-    #[arg(long, value_enum)]
-    pub format: Option<FormatArg>,
+    #[arg(long, value_parser = format_parser())]
+    pub format: Option<lstar_io::Format>,
 }
 
 /// Flags that choose and tune the search.
@@ -209,9 +203,13 @@ pub struct PlanArgs {
     /// The search.
     #[command(flatten)]
     pub search: SearchArgs,
-    /// Write the path as a GeoJSON Feature.
+    /// Write the path as a GeoJSON Feature (RFC 7946: WGS 84 longitude/latitude).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
+    /// Write the GeoJSON in the raster's map coordinates instead, with a legacy `crs` member
+    /// (GeoJSON 2008, not RFC 7946; GDAL and QGIS read the CRS from it).
+    #[arg(long, requires = "geojson")]
+    pub geojson_native: bool,
     /// Write the path as CSV, one row per step.
     #[arg(long, value_name = "F")]
     pub csv: Option<PathBuf>,

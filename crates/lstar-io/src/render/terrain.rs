@@ -57,17 +57,12 @@ fn flag(mask: Option<&[bool]>, i: usize) -> bool {
     mask.and_then(|m| m.get(i)).copied().unwrap_or(false)
 }
 
-/// Cell size in the units of z (metres for geographic rasters, by the central latitude).
+/// Cell size in the units of z (metres for geographic rasters, by the central latitude; dx kept
+/// above 1 % of dy near the poles).
 pub(super) fn cell_metres(input: &RenderInput<'_>) -> (f64, f64) {
     let r = input.raster;
-    let gt = r.geotransform;
-    let (mut dx, mut dy) = (gt.pixel_x.abs(), gt.pixel_y.abs());
-    if r.crs.geographic {
-        let lat = gt.cell_center(0.0, f64_of(r.height()) / 2.0).1.to_radians();
-        dx *= 111_320.0 * lat.cos().abs().max(0.01);
-        dy *= 110_574.0;
-    }
-    (dx, dy)
+    let (dx, dy) = r.metric_cell_size(f64_of(r.height()) / 2.0);
+    (dx.max(0.01 * dy), dy)
 }
 
 /// Hillshade (Horn's method, light from azimuth 315°, altitude 45°) of cell (`col`, `row`), in
