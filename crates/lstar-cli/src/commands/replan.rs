@@ -19,8 +19,8 @@ use std::time::Instant;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use lstar_core::rng::SplitMix64;
-use lstar_io::{PathExport, PathProperties};
-use lstar_terrain::{CellChange, Change, Raster, ReplanStep, Replanner, TerrainSpace};
+use lstar_io::export::{to_geojson, GeoJsonOptions, SearchLabel};
+use lstar_terrain::{CellChange, Change, PathMetrics, Raster, ReplanStep, Replanner, TerrainSpace};
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, ModelArgs};
@@ -245,29 +245,21 @@ struct StepRecord {
 }
 
 fn feature_of(space: &TerrainSpace<'_>, step: usize, result: &ReplanStep) -> Result<Option<Value>> {
-    let (Some(path), Some(cost)) = (&result.path, result.cost) else {
+    let Some(path) = &result.path else {
         return Ok(None);
     };
-    let cells: Vec<(usize, usize)> = path.iter().map(|&n| space.cell(n)).collect();
-    let mut cumulative = vec![0.0];
-    for e in path.windows(2) {
-        let c = space
-            .move_cost(e[0], e[1])
-            .ok_or_else(|| anyhow!("the path uses a move the terrain does not accept"))?;
-        cumulative.push(cumulative.last().copied().unwrap_or(0.0) + c);
-    }
-    let properties = PathProperties {
-        cost,
-        planar_length: 0.0,
-        surface_length: 0.0,
-        ascent: 0.0,
-        descent: 0.0,
-        max_slope: 0.0,
-        algorithm: "dstar-lite".to_owned(),
+    let metrics = PathMetrics::compute(space, path)?;
+    let label = SearchLabel {
+        algorithm: "dstar-lite",
         expansions: result.stats.expansions,
     };
-    let export = PathExport::from_raster(space.raster(), &cells, &cumulative, properties)?;
-    let mut value = lstar_io::export::to_geojson(&export, &space.raster().crs);
+    let text = to_geojson(
+        &metrics,
+        &space.raster().crs,
+        &label,
+        &GeoJsonOptions::default(),
+    )?;
+    let mut value: Value = serde_json::from_str(&text)?;
     if let Some(props) = value.get_mut("properties").and_then(Value::as_object_mut) {
         props.insert("step".into(), json!(step));
         props.insert("fresh".into(), json!(result.fresh));
