@@ -40,6 +40,15 @@ pub enum Command {
     /// Describe a map: size, CRS, elevation range, and what the slope rule forbids.
     #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Info(InfoArgs),
+    /// Accumulated cost from many sources, with backlinks, allocation and isochrones.
+    #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
+    Cost(Box<CostArgs>),
+    /// Walk a backlink raster of `lstar cost` from a cell back to its source.
+    #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
+    Path(Box<PathArgs>),
+    /// The corridor between two cells: the extra cost of passing through each cell.
+    #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
+    Corridor(Box<CorridorArgs>),
 }
 
 /// The search algorithm.
@@ -273,6 +282,144 @@ pub struct InfoArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The sample type of a cost raster.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CostTypeArg {
+    /// 64-bit floats (the default).
+    F64,
+    /// 32-bit floats: half the file, about 7 significant digits.
+    F32,
+}
+
+/// The open list of a cost search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum QueueArg {
+    /// Dial's bucket queue (L* with w = 0): exact, O(1) per operation.
+    Buckets,
+    /// A binary heap, for comparison.
+    Heap,
+}
+
+/// `lstar cost`.
+#[derive(Debug, Args)]
+pub struct CostArgs {
+    /// The DEM.
+    pub dem: PathBuf,
+    /// A source cell as COL,ROW (repeatable).
+    #[arg(long, value_name = "C,R")]
+    pub from: Vec<String>,
+    /// A source in map coordinates X,Y (repeatable).
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub from_xy: Vec<String>,
+    /// Sources from a file: CSV of col,row (or x,y under an `x,y` header), or GeoJSON points.
+    #[arg(long, value_name = "FILE")]
+    pub sources: Option<PathBuf>,
+    /// The accumulated-cost GeoTIFF to write (nodata -1 where not reached).
+    #[arg(long, value_name = "COST.tif")]
+    pub out: PathBuf,
+    /// Also write the backlinks (u8: 0 source, 1-16 the move taken, 255 not reached).
+    #[arg(long, value_name = "B.tif")]
+    pub backlinks: Option<PathBuf>,
+    /// Also write the allocation (u32: 1-based source number, 0 not reached).
+    #[arg(long, value_name = "A.tif")]
+    pub allocation: Option<PathBuf>,
+    /// Settle nothing beyond this cost.
+    #[arg(long, value_name = "X")]
+    pub max_cost: Option<f64>,
+    /// Stop once these cells are settled (repeatable).
+    #[arg(long, value_name = "C,R")]
+    pub to: Vec<String>,
+    /// Targets in map coordinates (repeatable).
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub to_xy: Vec<String>,
+    /// Sample type of the cost raster.
+    #[arg(long, value_enum, default_value_t = CostTypeArg::F64)]
+    pub cost_type: CostTypeArg,
+    /// Write isochrones (contour lines of the cost) as GeoJSON.
+    #[arg(long, value_name = "F.geojson")]
+    pub isochrones: Option<PathBuf>,
+    /// Isochrone levels, increasing.
+    #[arg(long, value_name = "L1,L2,…", value_delimiter = ',')]
+    pub levels: Vec<f64>,
+    /// Isochrones as bands (polygons between levels) instead of lines.
+    #[arg(long)]
+    pub bands: bool,
+    /// The open list.
+    #[arg(long, value_enum, default_value_t = QueueArg::Buckets)]
+    pub queue: QueueArg,
+    /// Refuse rasters whose run would need more memory than this, in GiB.
+    #[arg(long, default_value_t = 24.0, value_name = "GIB")]
+    pub max_memory: f64,
+    /// The terrain and cost model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `lstar path`.
+#[derive(Debug, Args)]
+pub struct PathArgs {
+    /// A backlink GeoTIFF written by `lstar cost --backlinks`.
+    pub backlinks: PathBuf,
+    /// The DEM the backlinks were computed on (for heights, costs and georeferencing).
+    #[arg(long, value_name = "DEM")]
+    pub dem: PathBuf,
+    /// The cell to walk back from, COL,ROW.
+    #[arg(long, value_name = "C,R", conflicts_with = "from_xy", required_unless_present = "from_xy")]
+    pub from: Option<String>,
+    /// The same in map coordinates.
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub from_xy: Option<String>,
+    /// Write the path as a GeoJSON Feature (the properties `plan` writes).
+    #[arg(long, value_name = "F")]
+    pub geojson: Option<PathBuf>,
+    /// The cost model the backlinks were computed with.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `lstar corridor`.
+#[derive(Debug, Args)]
+pub struct CorridorArgs {
+    /// The DEM.
+    pub dem: PathBuf,
+    /// One end, COL,ROW.
+    #[arg(long, value_name = "C,R", conflicts_with = "from_xy", required_unless_present = "from_xy")]
+    pub from: Option<String>,
+    /// The same in map coordinates.
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub from_xy: Option<String>,
+    /// The other end, COL,ROW.
+    #[arg(long, value_name = "C,R", conflicts_with = "to_xy", required_unless_present = "to_xy")]
+    pub to: Option<String>,
+    /// The same in map coordinates.
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub to_xy: Option<String>,
+    /// The corridor GeoTIFF: cost(A→u) + cost(u→B) − cost(A→B) per cell (nodata -1).
+    #[arg(long, value_name = "C.tif")]
+    pub out: PathBuf,
+    /// Keep only cells within this percentage of the optimum (others nodata).
+    #[arg(long, value_name = "PCT")]
+    pub within: Option<f64>,
+    /// Also write the mask of those cells (u8: 1 within, 0 not).
+    #[arg(long, value_name = "M.tif", requires = "within")]
+    pub mask: Option<PathBuf>,
+    /// Refuse rasters whose run would need more memory than this, in GiB.
+    #[arg(long, default_value_t = 24.0, value_name = "GIB")]
+    pub max_memory: f64,
+    /// The terrain and cost model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
 }

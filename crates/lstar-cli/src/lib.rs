@@ -32,6 +32,9 @@ pub fn run(cli: &Cli) -> Exit {
         Command::Scen(args) => commands::scen::run(args, cli),
         Command::Bench(args) => commands::bench::run(args, cli),
         Command::Info(args) => commands::info::run(args, cli),
+        Command::Cost(args) => commands::cost::run(args, cli),
+        Command::Path(args) => commands::path::run(args, cli),
+        Command::Corridor(args) => commands::corridor::run(args, cli),
     };
     match result {
         Ok(exit) => exit,

@@ -206,6 +206,11 @@ impl CostSurface {
         &self.field.g
     }
 
+    /// The costs, to move them out (`std::mem::take`) when the surface is written.
+    pub fn cost_mut(&mut self) -> &mut Vec<f64> {
+        &mut self.field.g
+    }
+
     /// The field the search left (cost, parent, source per node, counters).
     pub fn field(&self) -> &Field {
         &self.field

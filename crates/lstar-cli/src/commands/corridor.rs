@@ -1,0 +1,104 @@
+//! `lstar corridor`: per cell, how much more the best route from A to B through it costs than
+//! the optimum; forward from A and over reversed moves from B, so climbing and descending keep
+//! their own costs.
+
+use anyhow::{bail, Context, Result};
+use lstar_core::CostField;
+use lstar_terrain::{Corridor, Raster};
+use serde_json::json;
+
+use crate::cli::{Cli, CorridorArgs};
+use crate::commands::cost::{aligned, check_memory_per_cell, cost_output, write_all, Pending, Source};
+use crate::commands::plan::{load, space_of};
+use crate::config::{parse_pair, ModelConfig};
+use crate::exit::Exit;
+
+/// Bytes per cell of a corridor run: heights and moves (6.1), two fields of cost and parent
+/// (24), the excess (8).
+const CORRIDOR_BYTES_PER_CELL: f64 = 38.4;
+
+fn end(raster: &Raster<f32>, flag: &str, cell: Option<&String>, xy: Option<&String>) -> Result<Source> {
+    match (cell, xy) {
+        (Some(text), _) => Ok(Source {
+            cell: parse_pair(flag, text)?,
+            origin: format!("{flag} {text}"),
+        }),
+        (None, Some(text)) => {
+            let (x, y): (f64, f64) = parse_pair(&format!("{flag}-xy"), text)?;
+            let origin = format!("{flag}-xy {text}");
+            Ok(Source {
+                cell: crate::commands::cost::cell_of_point(raster, &origin, x, y)?,
+                origin,
+            })
+        }
+        (None, None) => bail!("give {flag} C,R or {flag}-xy X,Y"),
+    }
+}
+
+/// Runs `lstar corridor`.
+///
+/// # Errors
+/// Bad flags or ends, unreadable input, unwritable outputs.
+pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
+    if let Some(p) = args.within {
+        if !(p.is_finite() && p > 0.0) {
+            bail!("--within {p}: expected a percentage > 0");
+        }
+    }
+    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let dem = load(&args.dem, &model, cli.quiet)?;
+    check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)
+        .with_context(|| args.dem.display().to_string())?;
+    let a = end(&dem, "--from", args.from.as_ref(), args.from_xy.as_ref())?;
+    let b = end(&dem, "--to", args.to.as_ref(), args.to_xy.as_ref())?;
+    let space = space_of(&dem, &model)?;
+    let ends = [a, b];
+    // Both ends are checked as sources, so errors name the flag.
+    crate::commands::cost::source_nodes(&space, &ends[..1])?;
+    crate::commands::cost::source_nodes(&space, &ends[1..])?;
+    let search = CostField::new().with_cancel(crate::interrupt::flag());
+    let t = std::time::Instant::now();
+    let corridor = Corridor::compute(&space, ends[0].cell, ends[1].cell, &search)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let search_ms = t.elapsed().as_secs_f64() * 1e3;
+    if crate::interrupt::interrupted() {
+        eprintln!("lstar: interrupted; nothing written");
+        return Ok(Exit::Interrupted);
+    }
+    if !corridor.optimum.is_finite() {
+        println!("no corridor: {} cannot be reached from {}", ends[1].origin, ends[0].origin);
+        return Ok(Exit::NoPath);
+    }
+    let mut pending = Vec::new();
+    let mask = args.within.map(|p| corridor.within(p));
+    if let (Some(file), Some(mask)) = (&args.mask, &mask) {
+        let bytes: Vec<u8> = mask.iter().map(|&m| u8::from(m)).collect();
+        pending.push(Pending::U8(file.clone(), aligned(&dem, bytes)?, None));
+    }
+    let inside = mask.as_ref().map_or(corridor.excess.len(), |m| m.iter().filter(|&&x| x).count());
+    let mut excess = corridor.excess;
+    if let Some(mask) = &mask {
+        for (e, &keep) in excess.iter_mut().zip(mask) {
+            if !keep {
+                *e = f64::INFINITY;
+            }
+        }
+    }
+    pending.push(cost_output(&args.out, &dem, excess, false)?);
+    if !write_all(&pending, &args.dem)? {
+        eprintln!("lstar: interrupted; nothing written");
+        return Ok(Exit::Interrupted);
+    }
+    if args.json {
+        println!(
+            "{}",
+            json!({"optimum": corridor.optimum, "within": args.within, "cells_within": mask.is_some().then_some(inside), "search_ms": search_ms})
+        );
+    } else {
+        println!("corridor: optimum {:.3}, search {search_ms:.1} ms", corridor.optimum);
+        if let Some(p) = args.within {
+            println!("  {inside} cells within {p} % of the optimum");
+        }
+    }
+    Ok(Exit::Ok)
+}

@@ -1,0 +1,418 @@
+//! `lstar cost`: the accumulated-cost surface of many sources, with backlinks, allocation and
+//! isochrones, as GeoTIFF and GeoJSON aligned with the DEM.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context, Result};
+use lstar_core::{CostField, FieldOutcome, FieldQueue, NodeId};
+use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions, Sample};
+use lstar_io::isochrones::{check_levels, isochrones, Isochrones};
+use lstar_terrain::{bytes_per_cell, CostSurface, Raster, SurfaceError, TerrainSpace};
+use serde_json::{json, Value};
+
+use crate::cli::{Cli, CostArgs, CostTypeArg, QueueArg};
+use crate::commands::plan::{check_cell, load, space_of};
+use crate::config::{parse_pair, ModelConfig};
+use crate::exit::Exit;
+use crate::interrupt;
+use crate::output::write_atomic;
+use crate::progress;
+
+/// The nodata value of cost rasters (costs are never negative).
+pub const COST_NODATA: f64 = -1.0;
+
+/// One source and where it was given, for error messages.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Source {
+    /// Column and row (signed, so that a cell left of the raster can be reported).
+    pub cell: (i64, i64),
+    /// Where it came from: `--from 3,4`, `sources.csv line 5`, …
+    pub origin: String,
+}
+
+/// A map point as the cell containing it, or an error naming `origin` and the raster's extent.
+///
+/// # Errors
+/// The point lies outside the raster.
+pub fn cell_of_point(raster: &Raster<f32>, origin: &str, x: f64, y: f64) -> Result<(i64, i64)> {
+    let Some((c, r)) = raster.map_to_cell(x, y) else {
+        let gt = raster.geotransform;
+        #[allow(clippy::cast_precision_loss)]
+        let (x1, y1) = (
+            gt.origin_x + raster.width() as f64 * gt.pixel_x,
+            gt.origin_y + raster.height() as f64 * gt.pixel_y,
+        );
+        bail!(
+            "{origin}: the point ({x}, {y}) is outside the raster, which spans x {} .. {x1}, y {y1} .. {}",
+            gt.origin_x,
+            gt.origin_y
+        );
+    };
+    Ok((i64::try_from(c)?, i64::try_from(r)?))
+}
+
+/// The sources of `--from`, `--from-xy` and `--sources`, in that order.
+///
+/// # Errors
+/// A flag or file line that does not hold a point.
+pub fn gather_sources(
+    raster: &Raster<f32>,
+    cells: &[String],
+    points: &[String],
+    file: Option<&Path>,
+) -> Result<Vec<Source>> {
+    let mut out = Vec::new();
+    for text in cells {
+        out.push(Source {
+            cell: parse_pair("--from", text)?,
+            origin: format!("--from {text}"),
+        });
+    }
+    for text in points {
+        let (x, y): (f64, f64) = parse_pair("--from-xy", text)?;
+        let origin = format!("--from-xy {text}");
+        out.push(Source {
+            cell: cell_of_point(raster, &origin, x, y)?,
+            origin,
+        });
+    }
+    if let Some(file) = file {
+        out.extend(crate::commands::sources::read_sources(file, raster)?);
+    }
+    Ok(out)
+}
+
+/// Node ids of checked sources; errors name the flag or line the bad source came from.
+///
+/// # Errors
+/// No source, a source outside the raster, on an obstacle, or given twice.
+pub fn source_nodes(space: &TerrainSpace<'_>, sources: &[Source]) -> Result<Vec<NodeId>> {
+    let cells: Vec<(i64, i64)> = sources.iter().map(|s| s.cell).collect();
+    lstar_terrain::source_nodes(space, &cells).map_err(|e| explain(&e, sources))
+}
+
+/// An error about sources, naming where each offending one was given.
+pub fn explain(err: &SurfaceError, sources: &[Source]) -> anyhow::Error {
+    let origin = |n: usize| sources.get(n - 1).map_or("?", |s| s.origin.as_str());
+    match err {
+        SurfaceError::NoSource => {
+            anyhow::anyhow!("no source given: use --from C,R, --from-xy X,Y or --sources FILE")
+        }
+        SurfaceError::OutsideRaster { number, .. } | SurfaceError::OnObstacle { number, .. } => {
+            anyhow::anyhow!("{}: {err}", origin(*number))
+        }
+        SurfaceError::Duplicate { first, second, .. } => {
+            anyhow::anyhow!("{} and {}: {err}", origin(*first), origin(*second))
+        }
+        _ => anyhow::anyhow!("{err}"),
+    }
+}
+
+/// Refuses a raster whose cost run would need more than `budget_gib` GiB.
+///
+/// # Errors
+/// The raster is too large, with the size that fits.
+pub fn check_memory(cells: usize, allocation: bool, budget_gib: f64) -> Result<()> {
+    check_memory_per_cell(cells, bytes_per_cell(allocation), budget_gib)
+}
+
+/// Refuses `cells` cells at `per_cell` bytes each beyond `budget_gib` GiB.
+///
+/// # Errors
+/// The raster is too large, with the size that fits.
+pub fn check_memory_per_cell(cells: usize, per_cell: f64, budget_gib: f64) -> Result<()> {
+    let budget = budget_gib * f64::from(1u32 << 30);
+    #[allow(clippy::cast_precision_loss)]
+    let need = cells as f64 * per_cell;
+    if need > budget {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let side = (budget / per_cell).sqrt() as u64;
+        bail!(
+            "the raster has {cells} cells; at {per_cell:.2} bytes per cell the cost surface needs \
+             {:.1} GiB, more than --max-memory {budget_gib} GiB (which fits about {side} x {side} \
+             cells); raise --max-memory or crop the DEM",
+            need / f64::from(1u32 << 30)
+        );
+    }
+    Ok(())
+}
+
+/// Checks the flags that need no input file.
+fn check_flags(args: &CostArgs) -> Result<()> {
+    if let Some(c) = args.max_cost {
+        if !(c.is_finite() && c > 0.0) {
+            bail!("--max-cost {c}: expected a finite cost > 0");
+        }
+    }
+    match (&args.isochrones, args.levels.is_empty()) {
+        (Some(_), true) => bail!("--isochrones needs --levels L1,L2,…"),
+        (None, false) => bail!("--levels applies to --isochrones only"),
+        _ => {}
+    }
+    if args.isochrones.is_some() {
+        check_levels(&args.levels).context("--levels")?;
+    }
+    if !(args.max_memory.is_finite() && args.max_memory > 0.0) {
+        bail!("--max-memory {}: expected a size in GiB > 0", args.max_memory);
+    }
+    Ok(())
+}
+
+/// Runs a field search with a progress bar of settled cells over the free cells.
+fn settle(
+    space: &TerrainSpace<'_>,
+    sources: &[NodeId],
+    search: CostField,
+    quiet: bool,
+) -> Result<(CostSurface, f64)> {
+    let free = (0..space.len())
+        .filter(|&n| space.is_free_node(NodeId::try_from(n).unwrap_or(NodeId::MAX)))
+        .count() as u64;
+    let counter = Arc::new(AtomicU64::new(0));
+    let done = Arc::new(AtomicBool::new(false));
+    let bar = progress::bar(free, "settled", quiet);
+    let ticker = {
+        let (counter, done, bar) = (Arc::clone(&counter), Arc::clone(&done), bar.clone());
+        std::thread::spawn(move || {
+            while !done.load(Ordering::Relaxed) {
+                bar.set_position(counter.load(Ordering::Relaxed));
+                std::thread::sleep(Duration::from_millis(100));
+            }
+        })
+    };
+    let search = search
+        .with_progress(counter)
+        .with_cancel(interrupt::flag());
+    let cells: Vec<(i64, i64)> = sources
+        .iter()
+        .map(|&n| {
+            let (c, r) = space.cell(n);
+            (i64::try_from(c).unwrap_or(-1), i64::try_from(r).unwrap_or(-1))
+        })
+        .collect();
+    let t = Instant::now();
+    let result = CostSurface::compute(space, &cells, &search);
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    done.store(true, Ordering::Relaxed);
+    let _ = ticker.join();
+    bar.finish_and_clear();
+    Ok((result.map_err(|e| anyhow::anyhow!("{e}"))?, ms))
+}
+
+/// A raster aligned with `dem` holding `data`.
+///
+/// # Errors
+/// Only if `data` does not have one value per cell.
+pub fn aligned<T>(dem: &Raster<f32>, data: Vec<T>) -> Result<Raster<T>> {
+    Ok(Raster::new(dem.width(), dem.height(), data)?
+        .with_geotransform(dem.geotransform)?
+        .with_crs(dem.crs.clone()))
+}
+
+/// A file waiting to be written: every output is prepared first, so that an error or Ctrl-C
+/// leaves none behind.
+pub enum Pending {
+    /// A GeoTIFF of `f64` cells.
+    F64(PathBuf, Raster<f64>, Option<f64>),
+    /// A GeoTIFF of `f32` cells.
+    F32(PathBuf, Raster<f32>, Option<f64>),
+    /// A GeoTIFF of `u8` cells.
+    U8(PathBuf, Raster<u8>, Option<f64>),
+    /// A GeoTIFF of `u32` cells.
+    U32(PathBuf, Raster<u32>, Option<f64>),
+    /// Bytes (GeoJSON, PNG).
+    Bytes(PathBuf, Vec<u8>),
+}
+
+impl Pending {
+    fn path(&self) -> &Path {
+        match self {
+            Self::F64(p, ..) | Self::F32(p, ..) | Self::U8(p, ..) | Self::U32(p, ..) => p,
+            Self::Bytes(p, _) => p,
+        }
+    }
+
+    fn write(&self, like: &Path) -> Result<()> {
+        fn tif<T: Sample>(p: &Path, r: &Raster<T>, nodata: Option<f64>, like: &Path) -> Result<()> {
+            let options = GeoTiffOptions {
+                nodata,
+                ..GeoTiffOptions::like(like)?
+            };
+            Ok(write_geotiff(p, r, &options)?)
+        }
+        match self {
+            Self::F64(p, r, nd) => tif(p, r, *nd, like),
+            Self::F32(p, r, nd) => tif(p, r, *nd, like),
+            Self::U8(p, r, nd) => tif(p, r, *nd, like),
+            Self::U32(p, r, nd) => tif(p, r, *nd, like),
+            Self::Bytes(p, bytes) => write_atomic(p, bytes),
+        }
+    }
+}
+
+/// Writes every pending output (GeoKeys copied from `like`), unless Ctrl-C comes first; after
+/// Ctrl-C, removes those already written. Returns whether all were written.
+///
+/// # Errors
+/// A file that cannot be written (those written before it are removed).
+pub fn write_all(pending: &[Pending], like: &Path) -> Result<bool> {
+    let mut written: Vec<&Path> = Vec::new();
+    for item in pending {
+        if interrupt::interrupted() {
+            break;
+        }
+        if let Err(e) = item.write(like) {
+            for p in &written {
+                let _ = std::fs::remove_file(p);
+            }
+            return Err(e);
+        }
+        written.push(item.path());
+    }
+    if interrupt::interrupted() {
+        for p in &written {
+            let _ = std::fs::remove_file(p);
+        }
+        return Ok(false);
+    }
+    Ok(true)
+}
+
+/// The cost raster to write: `+∞` becomes NaN (written as the nodata value).
+pub fn cost_output(path: &Path, dem: &Raster<f32>, mut cost: Vec<f64>, f32_out: bool) -> Result<Pending> {
+    for v in &mut cost {
+        if !v.is_finite() {
+            *v = f64::NAN;
+        }
+    }
+    Ok(if f32_out {
+        #[allow(clippy::cast_possible_truncation)]
+        let narrow: Vec<f32> = cost.iter().map(|&v| v as f32).collect();
+        drop(cost);
+        Pending::F32(path.to_path_buf(), aligned(dem, narrow)?, Some(COST_NODATA))
+    } else {
+        Pending::F64(path.to_path_buf(), aligned(dem, cost)?, Some(COST_NODATA))
+    })
+}
+
+/// The summary of a run, for `--json` and the human report.
+fn summary(surface: &CostSurface, search_ms: f64, targets: &[NodeId], space: &TerrainSpace<'_>) -> Value {
+    let field = surface.field();
+    let max_cost = surface
+        .cost()
+        .iter()
+        .copied()
+        .filter(|c| c.is_finite())
+        .fold(0.0, f64::max);
+    let targets: Vec<Value> = targets
+        .iter()
+        .map(|&t| {
+            let (c, r) = space.cell(t);
+            let g = surface.cost()[t as usize];
+            json!({"cell": [c, r], "cost": g.is_finite().then_some(g)})
+        })
+        .collect();
+    json!({
+        "outcome": match field.outcome {
+            FieldOutcome::Exhausted => "exhausted",
+            FieldOutcome::TargetsSettled => "targets_settled",
+            FieldOutcome::Cancelled => "cancelled",
+        },
+        "reachable_cells": field.settled,
+        "max_cost": max_cost,
+        "per_source": surface.per_source(),
+        "targets": targets,
+        "generated": field.generated,
+        "search_ms": search_ms,
+        "cells_per_second": field.settled as f64 / (search_ms / 1e3).max(1e-9),
+    })
+}
+
+/// Runs `lstar cost`.
+///
+/// # Errors
+/// Bad flags or sources, unreadable input, unwritable outputs.
+pub fn run(args: &CostArgs, cli: &Cli) -> Result<Exit> {
+    check_flags(args)?;
+    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let raster = load(&args.dem, &model, cli.quiet)?;
+    let allocation = args.allocation.is_some();
+    check_memory(raster.len(), allocation || args.json, args.max_memory)
+        .with_context(|| args.dem.display().to_string())?;
+    let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
+    let space = space_of(&raster, &model)?;
+    let nodes = source_nodes(&space, &sources)?;
+    let mut targets = Vec::new();
+    for text in &args.to {
+        let (c, r) = parse_pair("--to", text)?;
+        targets.push(check_cell(&space, &format!("--to {text}: target"), (c, r))?);
+    }
+    for text in &args.to_xy {
+        let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
+        let origin = format!("--to-xy {text}");
+        let (c, r) = cell_of_point(&raster, &origin, x, y)?;
+        targets.push(check_cell(&space, &format!("{origin}: target"), (c as usize, r as usize))?);
+    }
+    let mut search = CostField::new()
+        .with_sources(allocation || args.json)
+        .with_targets(&targets)
+        .with_queue(match args.queue {
+            QueueArg::Buckets => FieldQueue::Buckets,
+            QueueArg::Heap => FieldQueue::Heap,
+        });
+    if let Some(c) = args.max_cost {
+        search = search.with_max_cost(c).context("--max-cost")?;
+    }
+    let (mut surface, search_ms) = settle(&space, &nodes, search, cli.quiet)?;
+    if surface.field().outcome == FieldOutcome::Cancelled || interrupt::interrupted() {
+        eprintln!("lstar: interrupted; nothing written");
+        return Ok(Exit::Interrupted);
+    }
+    let report = summary(&surface, search_ms, &targets, &space);
+    let pending = outputs(args, &raster, &mut surface)?;
+    if !write_all(&pending, &args.dem)? {
+        eprintln!("lstar: interrupted; nothing written");
+        return Ok(Exit::Interrupted);
+    }
+    if args.json {
+        println!("{report}");
+    } else {
+        println!(
+            "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
+            args.dem.display(),
+            report["reachable_cells"],
+            nodes.len(),
+            report["max_cost"].as_f64().unwrap_or(0.0),
+            search_ms
+        );
+    }
+    Ok(Exit::Ok)
+}
+
+/// Prepares every requested output in memory, giving up the search's parents once the
+/// backlinks are made.
+fn outputs(args: &CostArgs, dem: &Raster<f32>, surface: &mut CostSurface) -> Result<Vec<Pending>> {
+    let mut pending = Vec::new();
+    if let Some(file) = &args.backlinks {
+        let codes = surface.backlinks();
+        pending.push(Pending::U8(file.clone(), aligned(dem, codes)?, None));
+    }
+    drop(surface.take_parents());
+    if let Some(file) = &args.allocation {
+        pending.push(Pending::U32(file.clone(), aligned(dem, surface.allocation())?, Some(0.0)));
+    }
+    if let Some(file) = &args.isochrones {
+        let kind = if args.bands { Isochrones::Bands } else { Isochrones::Lines };
+        let value = isochrones(dem, surface.cost(), &args.levels, kind)
+            .with_context(|| file.display().to_string())?;
+        let mut text = serde_json::to_string(&value)?;
+        text.push('\n');
+        pending.push(Pending::Bytes(file.clone(), text.into_bytes()));
+    }
+    let cost = std::mem::take(surface.cost_mut());
+    pending.push(cost_output(&args.out, dem, cost, args.cost_type == CostTypeArg::F32)?);
+    Ok(pending)
+}

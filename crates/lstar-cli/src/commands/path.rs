@@ -1,0 +1,172 @@
+//! `lstar path`: the least-cost path from a cell back to its source, walking the backlinks of
+//! `lstar cost` (GRASS r.path), written as the GeoJSON `plan` writes.
+
+use anyhow::{bail, Context, Result};
+use lstar_io::{PathExport, PathProperties, ReadOptions, StepRecord};
+use lstar_terrain::{walk_backlinks, PathMetrics, Raster, BACKLINK_NONE};
+use serde_json::json;
+
+use crate::cli::{Cli, PathArgs};
+use crate::commands::cost::cell_of_point;
+use crate::commands::plan::{load, space_of};
+use crate::config::{parse_pair, ModelConfig};
+use crate::exit::Exit;
+use crate::output::write_atomic;
+
+/// Checks that `links` is a backlink raster of `lstar cost` aligned with `dem`, and returns its
+/// codes.
+///
+/// # Errors
+/// A size or georeferencing that differs from the DEM, or a value that is not a backlink code.
+pub fn backlink_codes(links: &Raster<f32>, dem: &Raster<f32>, name: &str) -> Result<Vec<u8>> {
+    if (links.width(), links.height()) != (dem.width(), dem.height()) {
+        bail!(
+            "{name} is {} x {} cells but the DEM is {} x {}: not the backlinks of this DEM",
+            links.width(),
+            links.height(),
+            dem.width(),
+            dem.height()
+        );
+    }
+    if links.geotransform != dem.geotransform {
+        bail!(
+            "{name}: its georeferencing {:?} differs from the DEM's {:?}: not the backlinks of this DEM",
+            links.geotransform.to_gdal(),
+            dem.geotransform.to_gdal()
+        );
+    }
+    let mut sources = 0usize;
+    let mut codes = Vec::with_capacity(links.len());
+    for (i, &v) in links.data().iter().enumerate() {
+        let code = match v {
+            v if v == f32::from(BACKLINK_NONE) => BACKLINK_NONE,
+            v if (0.0..=16.0).contains(&v) && v.fract() == 0.0 => {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let c = v as u8;
+                c
+            }
+            _ => {
+                let (c, r) = links.cell_of(i);
+                bail!(
+                    "{name}: value {v} at ({c}, {r}) is not a backlink code (0 source, 1-16 a \
+                     move, 255 not reached): not a backlink raster of lstar cost"
+                );
+            }
+        };
+        sources += usize::from(code == 0);
+        codes.push(code);
+    }
+    if sources == 0 {
+        bail!("{name}: no source cell (code 0): not a backlink raster of lstar cost");
+    }
+    Ok(codes)
+}
+
+/// Runs `lstar path`.
+///
+/// # Errors
+/// Bad flags, unreadable or mismatched rasters, a cell not reached.
+pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
+    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let dem = load(&args.dem, &model, cli.quiet)?;
+    let read = ReadOptions {
+        max_cells: cli.max_cells,
+        ..ReadOptions::default()
+    };
+    let name = args.backlinks.display().to_string();
+    let links = lstar_io::read_raster(&args.backlinks, &read)?;
+    let codes = backlink_codes(&links, &dem, &name)?;
+    drop(links);
+    let (col, row) = match (&args.from, &args.from_xy) {
+        (Some(text), _) => parse_pair::<i64>("--from", text)?,
+        (None, Some(text)) => {
+            let (x, y): (f64, f64) = parse_pair("--from-xy", text)?;
+            cell_of_point(&dem, &format!("--from-xy {text}"), x, y)?
+        }
+        (None, None) => bail!("give the cell with --from C,R or --from-xy X,Y"),
+    };
+    let (Ok(c), Ok(r)) = (usize::try_from(col), usize::try_from(row)) else {
+        bail!(
+            "--from ({col}, {row}) is outside the {} x {} raster",
+            dem.width(),
+            dem.height()
+        );
+    };
+    let cells = walk_backlinks(&codes, dem.width(), dem.height(), c, r)
+        .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    if cells.len() == 1 && codes[r * dem.width() + c] != 0 {
+        bail!("{name}: cell ({c}, {r}) was not reached");
+    }
+    let space = space_of(&dem, &model)?;
+    let nodes: Vec<u32> = cells
+        .iter()
+        .map(|&(c, r)| space.node(c, r).context("cell inside the raster"))
+        .collect::<Result<_>>()?;
+    let metrics = PathMetrics::compute(&space, &nodes).with_context(|| {
+        format!("{name}: the backlinks do not follow accepted moves of this cost model (were they made with other model flags?)")
+    })?;
+    let export = export_of(&metrics);
+    if let Some(file) = &args.geojson {
+        let value = lstar_io::export::to_geojson(&export, &dem.crs);
+        write_atomic(file, serde_json::to_string_pretty(&value)?.as_bytes())?;
+    }
+    let source = cells[0];
+    if args.json {
+        println!(
+            "{}",
+            json!({
+                "from": [c, r],
+                "source": [source.0, source.1],
+                "cost": metrics.cost,
+                "length": metrics.planar_length,
+                "surface_length": metrics.surface_length,
+                "ascent": metrics.ascent,
+                "descent": metrics.descent,
+                "max_slope": metrics.max_slope,
+                "steps": cells.len(),
+                "path": cells.iter().map(|&(c, r)| [c, r]).collect::<Vec<_>>(),
+            })
+        );
+    } else {
+        println!(
+            "path of {} cells from source ({}, {}) to ({c}, {r}): cost {:.3}, length {:.1}",
+            cells.len(),
+            source.0,
+            source.1,
+            metrics.cost,
+            metrics.planar_length
+        );
+    }
+    Ok(Exit::Ok)
+}
+
+/// The path in the form the GeoJSON writer takes (the same properties as `plan`).
+pub fn export_of(metrics: &PathMetrics) -> PathExport {
+    let steps: Vec<StepRecord> = metrics
+        .steps
+        .iter()
+        .map(|s| StepRecord {
+            col: s.col,
+            row: s.row,
+            x: s.x,
+            y: s.y,
+            z: s.z,
+            slope: s.slope,
+            cumulative_cost: s.cost,
+        })
+        .collect();
+    PathExport {
+        cells: steps.iter().map(|s| (s.col, s.row)).collect(),
+        steps,
+        properties: PathProperties {
+            cost: metrics.cost,
+            planar_length: metrics.planar_length,
+            surface_length: metrics.surface_length,
+            ascent: metrics.ascent,
+            descent: metrics.descent,
+            max_slope: metrics.max_slope,
+            algorithm: "backlinks".to_owned(),
+            expansions: 0,
+        },
+    }
+}
