@@ -7,7 +7,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
-use lstar_core::{CostField, FieldOutcome, FieldQueue, NodeId};
+use lstar_core::{CostField, FieldOutcome, FieldQueue, NodeId, Space};
 use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions, Sample};
 use lstar_io::isochrones::{check_levels, isochrones, Isochrones};
 use lstar_terrain::{bytes_per_cell, CostSurface, Raster, SurfaceError, TerrainSpace};
