@@ -371,7 +371,12 @@ pub struct PathArgs {
     #[arg(long, value_name = "DEM")]
     pub dem: PathBuf,
     /// The cell to walk back from, COL,ROW.
-    #[arg(long, value_name = "C,R", conflicts_with = "from_xy", required_unless_present = "from_xy")]
+    #[arg(
+        long,
+        value_name = "C,R",
+        conflicts_with = "from_xy",
+        required_unless_present = "from_xy"
+    )]
     pub from: Option<String>,
     /// The same in map coordinates.
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
@@ -393,13 +398,23 @@ pub struct CorridorArgs {
     /// The DEM.
     pub dem: PathBuf,
     /// One end, COL,ROW.
-    #[arg(long, value_name = "C,R", conflicts_with = "from_xy", required_unless_present = "from_xy")]
+    #[arg(
+        long,
+        value_name = "C,R",
+        conflicts_with = "from_xy",
+        required_unless_present = "from_xy"
+    )]
     pub from: Option<String>,
     /// The same in map coordinates.
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub from_xy: Option<String>,
     /// The other end, COL,ROW.
-    #[arg(long, value_name = "C,R", conflicts_with = "to_xy", required_unless_present = "to_xy")]
+    #[arg(
+        long,
+        value_name = "C,R",
+        conflicts_with = "to_xy",
+        required_unless_present = "to_xy"
+    )]
     pub to: Option<String>,
     /// The same in map coordinates.
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]

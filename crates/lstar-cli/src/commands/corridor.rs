@@ -8,7 +8,9 @@ use lstar_terrain::{Corridor, Raster};
 use serde_json::json;
 
 use crate::cli::{Cli, CorridorArgs};
-use crate::commands::cost::{aligned, check_memory_per_cell, cost_output, write_all, Pending, Source};
+use crate::commands::cost::{
+    aligned, check_memory_per_cell, cost_output, write_all, Pending, Source,
+};
 use crate::commands::plan::{load, space_of};
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
@@ -17,7 +19,12 @@ use crate::exit::Exit;
 /// (24), the excess (8).
 const CORRIDOR_BYTES_PER_CELL: f64 = 38.4;
 
-fn end(raster: &Raster<f32>, flag: &str, cell: Option<&String>, xy: Option<&String>) -> Result<Source> {
+fn end(
+    raster: &Raster<f32>,
+    flag: &str,
+    cell: Option<&String>,
+    xy: Option<&String>,
+) -> Result<Source> {
     match (cell, xy) {
         (Some(text), _) => Ok(Source {
             cell: parse_pair(flag, text)?,
@@ -66,7 +73,10 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
         return Ok(Exit::Interrupted);
     }
     if !corridor.optimum.is_finite() {
-        println!("no corridor: {} cannot be reached from {}", ends[1].origin, ends[0].origin);
+        println!(
+            "no corridor: {} cannot be reached from {}",
+            ends[1].origin, ends[0].origin
+        );
         return Ok(Exit::NoPath);
     }
     let mut pending = Vec::new();
@@ -75,7 +85,9 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
         let bytes: Vec<u8> = mask.iter().map(|&m| u8::from(m)).collect();
         pending.push(Pending::U8(file.clone(), aligned(&dem, bytes)?, None));
     }
-    let inside = mask.as_ref().map_or(corridor.excess.len(), |m| m.iter().filter(|&&x| x).count());
+    let inside = mask
+        .as_ref()
+        .map_or(corridor.excess.len(), |m| m.iter().filter(|&&x| x).count());
     let mut excess = corridor.excess;
     if let Some(mask) = &mask {
         for (e, &keep) in excess.iter_mut().zip(mask) {
@@ -95,7 +107,10 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
             json!({"optimum": corridor.optimum, "within": args.within, "cells_within": mask.is_some().then_some(inside), "search_ms": search_ms})
         );
     } else {
-        println!("corridor: optimum {:.3}, search {search_ms:.1} ms", corridor.optimum);
+        println!(
+            "corridor: optimum {:.3}, search {search_ms:.1} ms",
+            corridor.optimum
+        );
         if let Some(p) = args.within {
             println!("  {inside} cells within {p} % of the optimum");
         }

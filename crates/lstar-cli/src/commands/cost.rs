@@ -153,10 +153,16 @@ fn check_flags(args: &CostArgs) -> Result<()> {
         _ => {}
     }
     if args.isochrones.is_some() {
-        check_levels(&args.levels).context("--levels")?;
+        check_levels(&args.levels).map_err(|e| match e {
+            lstar_io::IoError::InvalidInput { what, .. } => anyhow::anyhow!("--levels: {what}"),
+            other => other.into(),
+        })?;
     }
     if !(args.max_memory.is_finite() && args.max_memory > 0.0) {
-        bail!("--max-memory {}: expected a size in GiB > 0", args.max_memory);
+        bail!(
+            "--max-memory {}: expected a size in GiB > 0",
+            args.max_memory
+        );
     }
     Ok(())
 }
@@ -183,14 +189,15 @@ fn settle(
             }
         })
     };
-    let search = search
-        .with_progress(counter)
-        .with_cancel(interrupt::flag());
+    let search = search.with_progress(counter).with_cancel(interrupt::flag());
     let cells: Vec<(i64, i64)> = sources
         .iter()
         .map(|&n| {
             let (c, r) = space.cell(n);
-            (i64::try_from(c).unwrap_or(-1), i64::try_from(r).unwrap_or(-1))
+            (
+                i64::try_from(c).unwrap_or(-1),
+                i64::try_from(r).unwrap_or(-1),
+            )
         })
         .collect();
     let t = Instant::now();
@@ -230,8 +237,11 @@ pub enum Pending {
 impl Pending {
     fn path(&self) -> &Path {
         match self {
-            Self::F64(p, ..) | Self::F32(p, ..) | Self::U8(p, ..) | Self::U32(p, ..) => p,
-            Self::Bytes(p, _) => p,
+            Self::F64(p, ..)
+            | Self::F32(p, ..)
+            | Self::U8(p, ..)
+            | Self::U32(p, ..)
+            | Self::Bytes(p, _) => p,
         }
     }
 
@@ -282,7 +292,15 @@ pub fn write_all(pending: &[Pending], like: &Path) -> Result<bool> {
 }
 
 /// The cost raster to write: `+∞` becomes NaN (written as the nodata value).
-pub fn cost_output(path: &Path, dem: &Raster<f32>, mut cost: Vec<f64>, f32_out: bool) -> Result<Pending> {
+///
+/// # Errors
+/// Only if `cost` does not have one value per cell of `dem`.
+pub fn cost_output(
+    path: &Path,
+    dem: &Raster<f32>,
+    mut cost: Vec<f64>,
+    f32_out: bool,
+) -> Result<Pending> {
     for v in &mut cost {
         if !v.is_finite() {
             *v = f64::NAN;
@@ -299,7 +317,12 @@ pub fn cost_output(path: &Path, dem: &Raster<f32>, mut cost: Vec<f64>, f32_out: 
 }
 
 /// The summary of a run, for `--json` and the human report.
-fn summary(surface: &CostSurface, search_ms: f64, targets: &[NodeId], space: &TerrainSpace<'_>) -> Value {
+fn summary(
+    surface: &CostSurface,
+    search_ms: f64,
+    targets: &[NodeId],
+    space: &TerrainSpace<'_>,
+) -> Value {
     let field = surface.field();
     let max_cost = surface
         .cost()
@@ -307,6 +330,8 @@ fn summary(surface: &CostSurface, search_ms: f64, targets: &[NodeId], space: &Te
         .copied()
         .filter(|c| c.is_finite())
         .fold(0.0, f64::max);
+    #[allow(clippy::cast_precision_loss)]
+    let rate = field.settled as f64 / (search_ms / 1e3).max(1e-9);
     let targets: Vec<Value> = targets
         .iter()
         .map(|&t| {
@@ -327,7 +352,7 @@ fn summary(surface: &CostSurface, search_ms: f64, targets: &[NodeId], space: &Te
         "targets": targets,
         "generated": field.generated,
         "search_ms": search_ms,
-        "cells_per_second": field.settled as f64 / (search_ms / 1e3).max(1e-9),
+        "cells_per_second": rate,
     })
 }
 
@@ -354,7 +379,8 @@ pub fn run(args: &CostArgs, cli: &Cli) -> Result<Exit> {
         let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
         let origin = format!("--to-xy {text}");
         let (c, r) = cell_of_point(&raster, &origin, x, y)?;
-        targets.push(check_cell(&space, &format!("{origin}: target"), (c as usize, r as usize))?);
+        let cell = (usize::try_from(c)?, usize::try_from(r)?);
+        targets.push(check_cell(&space, &format!("{origin}: target"), cell)?);
     }
     let mut search = CostField::new()
         .with_sources(allocation || args.json)
@@ -402,10 +428,18 @@ fn outputs(args: &CostArgs, dem: &Raster<f32>, surface: &mut CostSurface) -> Res
     }
     drop(surface.take_parents());
     if let Some(file) = &args.allocation {
-        pending.push(Pending::U32(file.clone(), aligned(dem, surface.allocation())?, Some(0.0)));
+        pending.push(Pending::U32(
+            file.clone(),
+            aligned(dem, surface.allocation())?,
+            Some(0.0),
+        ));
     }
     if let Some(file) = &args.isochrones {
-        let kind = if args.bands { Isochrones::Bands } else { Isochrones::Lines };
+        let kind = if args.bands {
+            Isochrones::Bands
+        } else {
+            Isochrones::Lines
+        };
         let value = isochrones(dem, surface.cost(), &args.levels, kind)
             .with_context(|| file.display().to_string())?;
         let mut text = serde_json::to_string(&value)?;
@@ -413,6 +447,11 @@ fn outputs(args: &CostArgs, dem: &Raster<f32>, surface: &mut CostSurface) -> Res
         pending.push(Pending::Bytes(file.clone(), text.into_bytes()));
     }
     let cost = std::mem::take(surface.cost_mut());
-    pending.push(cost_output(&args.out, dem, cost, args.cost_type == CostTypeArg::F32)?);
+    pending.push(cost_output(
+        &args.out,
+        dem,
+        cost,
+        args.cost_type == CostTypeArg::F32,
+    )?);
     Ok(pending)
 }

@@ -39,8 +39,11 @@ pub fn backlink_codes(links: &Raster<f32>, dem: &Raster<f32>, name: &str) -> Res
     let mut codes = Vec::with_capacity(links.len());
     for (i, &v) in links.data().iter().enumerate() {
         let code = match v {
-            v if v == f32::from(BACKLINK_NONE) => BACKLINK_NONE,
-            v if (0.0..=16.0).contains(&v) && v.fract() == 0.0 => {
+            v if (0.0..=16.0).contains(&v) || v.to_bits() == f32::from(BACKLINK_NONE).to_bits() => {
+                if v.fract() != 0.0 {
+                    let (c, r) = links.cell_of(i);
+                    bail!("{name}: value {v} at ({c}, {r}) is not a backlink code: not a backlink raster of lstar cost");
+                }
                 #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
                 let c = v as u8;
                 c

@@ -1,0 +1,682 @@
+//! End-to-end tests of `lstar cost`, `lstar path` and `lstar corridor` on a small generated DEM
+//! (40 × 30 cells of 30 m, with nodata holes): outputs checked against single-pair `plan` runs
+//! and L* searches, read back by our reader and by GDAL; every bad input exits 2 and writes
+//! nothing.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command as Process;
+
+use assert_cmd::Command;
+use lstar_core::LStar;
+use lstar_io::ReadOptions;
+use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
+use serde_json::Value;
+
+const W: usize = 40;
+const H: usize = 30;
+/// Flags of a direction-dependent model: climbing weighs 2, descending 0.5.
+const MODEL: [&str; 4] = ["--uphill-weight", "2", "--downhill-weight", "0.5"];
+
+fn lstar() -> Command {
+    Command::cargo_bin("lstar").expect("the lstar binary is built")
+}
+
+fn height(c: usize, r: usize) -> Option<f64> {
+    #[allow(clippy::cast_precision_loss)]
+    let (x, y) = (c as f64, r as f64);
+    let hole = (c % 11 == 5 && r % 7 < 3) || (c, r) == (3, 3);
+    (!hole).then(|| 40.0 * (x / 6.0).sin() * (y / 5.0).cos() + 2.0 * x)
+}
+
+/// Writes the DEM as ESRI ASCII (origin 500000, 4000000; 30 m cells).
+fn dem(dir: &Path) -> PathBuf {
+    let mut text = format!(
+        "ncols {W}\nnrows {H}\nxllcorner 500000\nyllcorner 4000000\ncellsize 30\nNODATA_value -9999\n"
+    );
+    for r in 0..H {
+        let row: Vec<String> = (0..W)
+            .map(|c| height(c, r).map_or("-9999".into(), |z| format!("{z:.3}")))
+            .collect();
+        writeln!(text, "{}", row.join(" ")).unwrap();
+    }
+    let path = dir.join("dem.asc");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The same terrain and model as the command line, for reference searches.
+fn space_of(raster: &Raster<f32>) -> TerrainSpace<'_> {
+    let model = CostModel::slope_rule()
+        .with_up_weight(2.0)
+        .unwrap()
+        .with_down_weight(0.5)
+        .unwrap();
+    TerrainSpace::new(raster, Neighbourhood::Eight, model).unwrap()
+}
+
+fn read(path: &Path) -> Raster<f32> {
+    lstar_io::read_raster(path, &ReadOptions::default()).unwrap()
+}
+
+fn json(out: &[u8]) -> Value {
+    serde_json::from_slice(out)
+        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(out)))
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(1.0)
+}
+
+fn gdal_or_skip() -> bool {
+    let ok = |tool: &str| {
+        Process::new(tool)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if ok("gdalinfo") && ok("gdal_translate") {
+        return true;
+    }
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "GDAL tools missing on CI (apt-get install gdal-bin)"
+    );
+    println!("SKIP: gdalinfo/gdal_translate not found (apt-get install gdal-bin)");
+    false
+}
+
+/// Band 1 as GDAL reads it, as f64 (exact for every type written).
+fn gdal_band(path: &Path, dir: &Path) -> Vec<f64> {
+    let raw = dir.join(format!(
+        "{}.bin",
+        path.file_name().unwrap().to_string_lossy()
+    ));
+    let out = Process::new("gdal_translate")
+        .args(["-q", "-of", "ENVI", "-ot", "Float64"])
+        .arg(path)
+        .arg(&raw)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::read(&raw)
+        .unwrap()
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+        .collect()
+}
+
+const SOURCES: [(usize, usize); 3] = [(1, 1), (37, 2), (20, 27)];
+
+/// Runs `cost` from the three sources with every raster output.
+fn run_cost(dir: &Path, extra: &[&str]) -> Value {
+    let dem = dem(dir);
+    let out = lstar()
+        .arg("cost")
+        .arg(&dem)
+        .args(["--from", "1,1", "--from", "37,2", "--from", "20,27"])
+        .args(MODEL)
+        .arg("--out")
+        .arg(dir.join("cost.tif"))
+        .arg("--backlinks")
+        .arg(dir.join("back.tif"))
+        .arg("--allocation")
+        .arg(dir.join("alloc.tif"))
+        .arg("--json")
+        .args(extra)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    json(&out.stdout)
+}
+
+#[test]
+fn surface_and_allocation_equal_single_pair_searches() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = run_cost(dir.path(), &[]);
+    let raster = read(&dem(dir.path()));
+    let space = space_of(&raster);
+    let cost = read(&dir.path().join("cost.tif"));
+    let alloc = read(&dir.path().join("alloc.tif"));
+    assert_eq!((cost.width(), cost.height()), (W, H));
+    assert_eq!(cost.geotransform, raster.geotransform);
+    let search = LStar::default();
+    let mut reached = 0u64;
+    for r in 0..H {
+        for c in 0..W {
+            let Some(goal) = space.node(c, r) else {
+                continue;
+            };
+            // Each source alone, by single-pair L* searches.
+            let per: Vec<Option<f64>> = SOURCES
+                .iter()
+                .map(|&(sc, sr)| {
+                    let start = space.node(sc, sr).unwrap();
+                    space
+                        .is_free(c, r)
+                        .then(|| search.search(&space, start, goal).unwrap().cost())
+                        .flatten()
+                })
+                .collect();
+            let best = per.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+            let got = f64::from(*cost.get(c, r).unwrap());
+            let a = *alloc.get(c, r).unwrap();
+            if best.is_finite() {
+                reached += 1;
+                assert!(
+                    rel(got, best) < 1e-6,
+                    "({c}, {r}): surface {got}, best single pair {best}"
+                );
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let s = a as usize;
+                assert!((1..=3).contains(&s), "({c}, {r}) allocated to {a}");
+                let own = per[s - 1].expect("the allocated source reaches the cell");
+                assert!(
+                    rel(own, best) < 1e-9,
+                    "({c}, {r}): source {s} costs {own}, best {best}"
+                );
+            } else {
+                assert!(got.is_nan(), "({c}, {r}) unreachable but {got}");
+                // 0, the allocation's nodata value, reads back as NaN.
+                assert!(a.is_nan(), "({c}, {r}) unreachable but allocated to {a}");
+            }
+        }
+    }
+    assert_eq!(report["reachable_cells"], reached);
+    let per_source: u64 = report["per_source"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    assert_eq!(per_source, reached);
+    assert!(report["search_ms"].as_f64().unwrap() >= 0.0);
+    assert_eq!(report["outcome"], "exhausted");
+}
+
+#[test]
+fn gdal_reads_the_same_values_and_georeferencing() {
+    if !gdal_or_skip() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    run_cost(dir.path(), &[]);
+    let cost_tif = dir.path().join("cost.tif");
+    let info: Value = json(
+        &Process::new("gdalinfo")
+            .args(["-json", "-stats"])
+            .arg(&cost_tif)
+            .output()
+            .unwrap()
+            .stdout,
+    );
+    assert_eq!(info["size"], serde_json::json!([W, H]));
+    assert_eq!(
+        info["geoTransform"],
+        serde_json::json!([500000.0, 30.0, 0.0, 4000900.0, 0.0, -30.0])
+    );
+    let band = &info["bands"][0];
+    assert_eq!(band["type"], "Float64");
+    assert_eq!(band["noDataValue"], -1.0);
+    // Exact values: GDAL's band equals what the search computed (our reader gives f32).
+    let values = gdal_band(&cost_tif, dir.path());
+    let raster = read(&dem(dir.path()));
+    let space = space_of(&raster);
+    let s = space.node(1, 1).unwrap();
+    for (c, r) in [(5, 5), (30, 20), (12, 28)] {
+        let from_each: f64 = SOURCES
+            .iter()
+            .filter_map(|&(sc, sr)| {
+                LStar::default()
+                    .search(
+                        &space,
+                        space.node(sc, sr).unwrap(),
+                        space.node(c, r).unwrap(),
+                    )
+                    .unwrap()
+                    .cost()
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(rel(values[r * W + c], from_each) < 1e-9, "({c}, {r})");
+    }
+    assert_eq!(values[s as usize], 0.0);
+    let max = values.iter().copied().fold(f64::MIN, f64::max);
+    let stat_max: f64 = band["metadata"][""]["STATISTICS_MAXIMUM"]
+        .as_str()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        rel(stat_max, max) < 1e-9,
+        "GDAL's maximum {stat_max}, ours {max}"
+    );
+    // Backlinks: u8 with 0 at the sources; allocation: u32.
+    let links = json(
+        &Process::new("gdalinfo")
+            .arg("-json")
+            .arg(dir.path().join("back.tif"))
+            .output()
+            .unwrap()
+            .stdout,
+    );
+    assert_eq!(links["bands"][0]["type"], "Byte");
+    let alloc = json(
+        &Process::new("gdalinfo")
+            .arg("-json")
+            .arg(dir.path().join("alloc.tif"))
+            .output()
+            .unwrap()
+            .stdout,
+    );
+    assert_eq!(alloc["bands"][0]["type"], "UInt32");
+    assert_eq!(alloc["bands"][0]["noDataValue"], 0.0);
+}
+
+#[test]
+fn path_from_backlinks_costs_the_surface_value() {
+    let dir = tempfile::tempdir().unwrap();
+    run_cost(dir.path(), &["--cost-type", "f32"]);
+    let dem = dem(dir.path());
+    let cost = read(&dir.path().join("cost.tif"));
+    for (c, r) in [(10, 10), (35, 25), (0, 29)] {
+        let geojson = dir.path().join(format!("p{c}_{r}.geojson"));
+        let out = lstar()
+            .arg("path")
+            .arg(dir.path().join("back.tif"))
+            .arg("--dem")
+            .arg(&dem)
+            .args(["--from", &format!("{c},{r}")])
+            .args(MODEL)
+            .arg("--geojson")
+            .arg(&geojson)
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let report = json(&out.stdout);
+        let surface = f64::from(*cost.get(c, r).unwrap());
+        let walked = report["cost"].as_f64().unwrap();
+        assert!(
+            rel(walked, surface) < 1e-6,
+            "({c}, {r}): path {walked}, surface {surface}"
+        );
+        let source = report["source"].as_array().unwrap();
+        let source = (
+            source[0].as_u64().unwrap() as usize,
+            source[1].as_u64().unwrap() as usize,
+        );
+        assert!(SOURCES.contains(&source));
+        // The GeoJSON carries plan's properties.
+        let feature = json(&std::fs::read(&geojson).unwrap());
+        assert_eq!(feature["geometry"]["type"], "LineString");
+        for key in [
+            "cost",
+            "planar_length",
+            "surface_length",
+            "ascent",
+            "descent",
+            "max_slope",
+            "cells",
+            "cumulative_cost",
+        ] {
+            assert!(!feature["properties"][key].is_null(), "property {key}");
+        }
+        assert!(rel(feature["properties"]["cost"].as_f64().unwrap(), walked) < 1e-12);
+        // And `plan` between the same cells finds the same cost.
+        let plan = lstar()
+            .arg("plan")
+            .arg(&dem)
+            .args([
+                "--from",
+                &format!("{},{}", source.0, source.1),
+                "--to",
+                &format!("{c},{r}"),
+            ])
+            .args(MODEL)
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert!(rel(json(&plan.stdout)["cost"].as_f64().unwrap(), walked) < 1e-9);
+    }
+}
+
+#[test]
+fn max_cost_and_targets_stop_early() {
+    let dir = tempfile::tempdir().unwrap();
+    let full = run_cost(dir.path(), &[]);
+    let full_cost = read(&dir.path().join("cost.tif"));
+    let limited = run_cost(dir.path(), &["--max-cost", "300"]);
+    assert!(limited["reachable_cells"].as_u64() < full["reachable_cells"].as_u64());
+    assert!(limited["max_cost"].as_f64().unwrap() <= 300.0);
+    let cost = read(&dir.path().join("cost.tif"));
+    for (a, b) in cost.data().iter().zip(full_cost.data()) {
+        if *b <= 299.9 {
+            assert!(rel(f64::from(*a), f64::from(*b)) < 1e-6);
+        } else {
+            assert!(a.is_nan() || *a <= 300.0, "{a} beyond --max-cost");
+        }
+    }
+    let targets = run_cost(dir.path(), &["--to", "5,5", "--to", "30,20"]);
+    assert_eq!(targets["outcome"], "targets_settled");
+    assert!(targets["reachable_cells"].as_u64() <= full["reachable_cells"].as_u64());
+    for t in targets["targets"].as_array().unwrap() {
+        let cell = t["cell"].as_array().unwrap();
+        let (c, r) = (
+            cell[0].as_u64().unwrap() as usize,
+            cell[1].as_u64().unwrap() as usize,
+        );
+        let want = f64::from(*full_cost.get(c, r).unwrap());
+        assert!(rel(t["cost"].as_f64().unwrap(), want) < 1e-6);
+    }
+}
+
+#[test]
+fn isochrones_and_sources_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("sources.csv");
+    // Map coordinates of the centres of (1, 1) and (37, 2).
+    std::fs::write(&csv, "x,y\n500045,4000855\n# a comment\n\n501125,4000825\n").unwrap();
+    let iso = dir.path().join("iso.geojson");
+    let out = lstar()
+        .arg("cost")
+        .arg(dem(dir.path()))
+        .arg("--sources")
+        .arg(&csv)
+        .args(["--from", "20,27"])
+        .args(MODEL)
+        .arg("--out")
+        .arg(dir.path().join("c.tif"))
+        .arg("--isochrones")
+        .arg(&iso)
+        .args(["--levels", "300,600,1200", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Same sources as run_cost (the --from source comes first here).
+    let per = json(&out.stdout)["per_source"].clone();
+    let reference = run_cost(dir.path(), &[])["per_source"].clone();
+    let (a, b) = (per.as_array().unwrap(), reference.as_array().unwrap());
+    assert_eq!((&a[0], &a[1], &a[2]), (&b[2], &b[0], &b[1]));
+    let lines = json(&std::fs::read(&iso).unwrap());
+    let features = lines["features"].as_array().unwrap();
+    assert_eq!(features.len(), 3);
+    assert_eq!(features[1]["properties"]["level"], 600.0);
+    // Vertices lie inside the raster's extent.
+    for f in features {
+        for line in f["geometry"]["coordinates"].as_array().unwrap() {
+            for p in line.as_array().unwrap() {
+                let (x, y) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+                assert!(
+                    (500_000.0..=501_200.0).contains(&x)
+                        && (4_000_000.0..=4_000_900.0).contains(&y)
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn corridor_equals_two_single_pair_plans() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let out = lstar()
+        .arg("corridor")
+        .arg(&dem)
+        .args(["--from", "1,1", "--to", "38,27"])
+        .args(MODEL)
+        .arg("--out")
+        .arg(dir.path().join("cor.tif"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let optimum = json(&out.stdout)["optimum"].as_f64().unwrap();
+    let raster = read(&dem);
+    let space = space_of(&raster);
+    let search = LStar::default();
+    let (a, b) = (space.node(1, 1).unwrap(), space.node(38, 27).unwrap());
+    assert!(
+        rel(
+            search.search(&space, a, b).unwrap().cost().unwrap(),
+            optimum
+        ) < 1e-9
+    );
+    let excess = read(&dir.path().join("cor.tif"));
+    for (c, r) in [(10, 10), (20, 5), (30, 25), (2, 28)] {
+        let u = space.node(c, r).unwrap();
+        let via = search
+            .search(&space, a, u)
+            .unwrap()
+            .cost()
+            .zip(search.search(&space, u, b).unwrap().cost());
+        let got = f64::from(*excess.get(c, r).unwrap());
+        match via {
+            Some((x, y)) => assert!(
+                (got - (x + y - optimum)).abs() < 1e-6 * optimum,
+                "({c}, {r})"
+            ),
+            None => assert!(got.is_nan()),
+        }
+    }
+    // --within keeps the cells near the optimum, and the mask marks the same ones.
+    let out = lstar()
+        .arg("corridor")
+        .arg(&dem)
+        .args(["--from", "1,1", "--to", "38,27", "--within", "5"])
+        .args(MODEL)
+        .arg("--out")
+        .arg(dir.path().join("near.tif"))
+        .arg("--mask")
+        .arg(dir.path().join("mask.tif"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let near = read(&dir.path().join("near.tif"));
+    let mask = read(&dir.path().join("mask.tif"));
+    for ((n, m), e) in near.data().iter().zip(mask.data()).zip(excess.data()) {
+        // Cells at the 5 % edge (within float32 rounding of it) may go either way.
+        let e = f64::from(*e);
+        let near_edge = (e - 0.05 * optimum).abs() <= 1e-6 * optimum;
+        if !near_edge {
+            let inside = e <= 0.05 * optimum; // false for NaN (not reached)
+            assert_eq!(*m == 1.0, inside);
+            assert_eq!(n.is_nan(), !inside);
+        }
+    }
+    assert_eq!(*mask.get(1, 1).unwrap(), 1.0);
+}
+
+/// Runs a command that must fail with exit 2, a message containing `needle`, and no output.
+fn refused(dir: &Path, args: &[&str], needle: &str) {
+    let out_file = dir.join("out.tif");
+    let out = lstar()
+        .args(args)
+        .arg("--out")
+        .arg(&out_file)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(
+        stderr.contains(needle),
+        "{args:?}: {stderr:?} lacks {needle:?}"
+    );
+    assert!(!out_file.exists(), "{args:?} wrote a file");
+    let leftovers: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tif") || n.contains("tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{args:?} left {leftovers:?}");
+}
+
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let d = dem.to_str().unwrap();
+    let bad_csv = dir.path().join("bad.csv");
+    std::fs::write(&bad_csv, "col,row\n1,1\n2;3\n").unwrap();
+    let far_csv = dir.path().join("far.csv");
+    std::fs::write(&far_csv, "4,4\n99,2\n").unwrap();
+    let b = bad_csv.to_str().unwrap();
+    let f = far_csv.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["cost", d], "no source given"),
+        (
+            vec!["cost", d, "--from", "40,0"],
+            "--from 40,0: source 1 (40, 0) is outside the 40 x 30 raster",
+        ),
+        (
+            vec!["cost", d, "--from", "1,1", "--from", "3,3"],
+            "--from 3,3: source 2 (3, 3) is an obstacle",
+        ),
+        (
+            vec!["cost", d, "--from", "1,1", "--from", "2,2", "--from", "1,1"],
+            "sources 1 and 3 are the same cell (1, 1)",
+        ),
+        (
+            vec!["cost", d, "--sources", b],
+            "bad.csv line 3: expected two comma-separated values",
+        ),
+        (
+            vec!["cost", d, "--sources", f],
+            "far.csv line 2: source 2 (99, 2) is outside",
+        ),
+        (
+            vec!["cost", d, "--from-xy", "0,0"],
+            "--from-xy 0,0: the point (0, 0) is outside the raster",
+        ),
+        (
+            vec!["cost", d, "--from", "1,1", "--max-cost", "0"],
+            "--max-cost 0: expected a finite cost > 0",
+        ),
+        (
+            vec!["cost", d, "--from", "1,1", "--max-cost", "NaN"],
+            "--max-cost NaN",
+        ),
+        (
+            vec![
+                "cost",
+                d,
+                "--from",
+                "1,1",
+                "--isochrones",
+                "i.geojson",
+                "--levels",
+                "5,5",
+            ],
+            "--levels: isochrone levels must increase",
+        ),
+        (
+            vec!["cost", d, "--from", "1,1", "--isochrones", "i.geojson"],
+            "--isochrones needs --levels",
+        ),
+        (
+            vec!["cost", d, "--from", "1,1", "--to", "3,3"],
+            "--to 3,3: target cell (3, 3) is an obstacle",
+        ),
+        (
+            vec!["cost", d, "--from", "1,1", "--max-memory", "0.00001"],
+            "fits about",
+        ),
+        (
+            vec![
+                "corridor", d, "--from", "1,1", "--to", "2,2", "--within", "0",
+            ],
+            "--within 0: expected a percentage > 0",
+        ),
+        (
+            vec!["corridor", d, "--from", "1,1", "--to", "3,3"],
+            "--to 3,3: source 1 (3, 3) is an obstacle",
+        ),
+    ];
+    for (args, needle) in cases {
+        refused(dir.path(), &args, needle);
+    }
+    // A backlink raster that is not one of ours, or not of this DEM.
+    let other = dir.path().join("other.asc");
+    std::fs::write(
+        &other,
+        "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 1\n1 1\n",
+    )
+    .unwrap();
+    for (links, needle) in [
+        (d, "is not a backlink code"),
+        (
+            other.to_str().unwrap(),
+            "is 2 x 2 cells but the DEM is 40 x 30",
+        ),
+    ] {
+        let out = lstar()
+            .args(["path", links, "--dem", d, "--from", "1,1", "--geojson"])
+            .arg(dir.path().join("p.geojson"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(needle),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!dir.path().join("p.geojson").exists());
+    }
+}
+
+#[test]
+fn unreachable_cell_and_no_corridor() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    // A cost limit leaves far cells unreached: walking from one is an error naming it.
+    let out = lstar()
+        .arg("cost")
+        .arg(&dem)
+        .args(["--from", "1,1", "--max-cost", "100"])
+        .arg("--out")
+        .arg(dir.path().join("c.tif"))
+        .arg("--backlinks")
+        .arg(dir.path().join("b.tif"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let out = lstar()
+        .arg("path")
+        .arg(dir.path().join("b.tif"))
+        .arg("--dem")
+        .arg(&dem)
+        .args(["--from", "39,29"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("(39, 29) was not reached"));
+}
