@@ -14,7 +14,7 @@ use lstar_terrain::{bytes_per_cell, CostSurface, Raster, SurfaceError, TerrainSp
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, CostArgs, CostTypeArg, QueueArg};
-use crate::commands::plan::{check_cell, load, space_of};
+use crate::commands::plan::{load, space_of};
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
 use crate::interrupt;
@@ -109,6 +109,28 @@ pub fn explain(err: &SurfaceError, sources: &[Source]) -> anyhow::Error {
         }
         _ => anyhow::anyhow!("{err}"),
     }
+}
+
+/// A target cell, checked to be inside the raster and free.
+///
+/// # Errors
+/// Outside the raster or an obstacle, naming `origin`.
+pub fn target_node(
+    space: &TerrainSpace<'_>,
+    origin: &str,
+    (c, r): (usize, usize),
+) -> Result<NodeId> {
+    let Some(node) = space.node(c, r) else {
+        bail!(
+            "{origin}: target cell ({c}, {r}) is outside the {} x {} raster",
+            space.width(),
+            space.height()
+        );
+    };
+    if !space.is_free_node(node) {
+        bail!("{origin}: target cell ({c}, {r}) is an obstacle (nodata or masked)");
+    }
+    Ok(node)
 }
 
 /// Refuses a raster whose cost run would need more than `budget_gib` GiB.
@@ -372,15 +394,15 @@ pub fn run(args: &CostArgs, cli: &Cli) -> Result<Exit> {
     let nodes = source_nodes(&space, &sources)?;
     let mut targets = Vec::new();
     for text in &args.to {
-        let (c, r) = parse_pair("--to", text)?;
-        targets.push(check_cell(&space, &format!("--to {text}: target"), (c, r))?);
+        let cell = parse_pair("--to", text)?;
+        targets.push(target_node(&space, &format!("--to {text}"), cell)?);
     }
     for text in &args.to_xy {
         let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
         let origin = format!("--to-xy {text}");
         let (c, r) = cell_of_point(&raster, &origin, x, y)?;
         let cell = (usize::try_from(c)?, usize::try_from(r)?);
-        targets.push(check_cell(&space, &format!("{origin}: target"), cell)?);
+        targets.push(target_node(&space, &origin, cell)?);
     }
     let mut search = CostField::new()
         .with_sources(allocation || args.json)

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod corridor;
 pub mod cost;
+pub mod costs;
 pub mod demo;
 pub mod info;
 pub mod path;
