@@ -42,7 +42,7 @@ pub enum Command {
     Info(InfoArgs),
     /// Accumulated cost from many sources, with backlinks, allocation and isochrones.
     #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
-    Cost(Box<CostArgs>),
+    Cost(Box<SurfaceArgs>),
     /// Walk a backlink raster of `lstar cost` from a cell back to its source.
     #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Path(Box<PathArgs>),
@@ -308,7 +308,7 @@ pub enum QueueArg {
 
 /// `lstar cost`.
 #[derive(Debug, Args)]
-pub struct CostArgs {
+pub struct SurfaceArgs {
     /// The DEM.
     pub dem: PathBuf,
     /// A source cell as COL,ROW (repeatable).
@@ -359,6 +359,9 @@ pub struct CostArgs {
     /// The terrain and cost model.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The cost function.
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -389,6 +392,9 @@ pub struct PathArgs {
     /// The cost model the backlinks were computed with.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The cost function.
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -436,6 +442,9 @@ pub struct CorridorArgs {
     /// The terrain and cost model.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The cost function.
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

@@ -680,3 +680,70 @@ fn unreachable_cell_and_no_corridor() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("(39, 29) was not reached"));
 }
+
+#[test]
+fn cost_function_flag_gives_times_in_seconds() {
+    // Tobler's walking time is direction-dependent; the corridor's reverse search must honour it.
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let out = lstar()
+        .arg("cost")
+        .arg(&dem)
+        .args(["--from", "1,1", "--cost", "tobler", "--json", "--out"])
+        .arg(dir.path().join("t.tif"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(json(&out.stdout)["unit"], "s");
+    let raster = read(&dem);
+    let space = TerrainSpace::with_cost(
+        std::borrow::Cow::Borrowed(&raster),
+        Neighbourhood::Eight,
+        CostModel::slope_rule(),
+        lstar_terrain::functions::Tobler::on_path(),
+        &lstar_terrain::TerrainOptions::default(),
+    )
+    .unwrap();
+    let cost = read(&dir.path().join("t.tif"));
+    let (a, b) = (space.node(1, 1).unwrap(), space.node(30, 20).unwrap());
+    let single = LStar::default()
+        .search(&space, a, b)
+        .unwrap()
+        .cost()
+        .unwrap();
+    assert!(rel(f64::from(*cost.get(30, 20).unwrap()), single) < 1e-6);
+    let out = lstar()
+        .arg("corridor")
+        .arg(&dem)
+        .args([
+            "--from", "1,1", "--to", "30,20", "--cost", "tobler", "--json", "--out",
+        ])
+        .arg(dir.path().join("c.tif"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(rel(json(&out.stdout)["optimum"].as_f64().unwrap(), single) < 1e-9);
+    let u = space.node(10, 12).unwrap();
+    let via = LStar::default()
+        .search(&space, a, u)
+        .unwrap()
+        .cost()
+        .unwrap()
+        + LStar::default()
+            .search(&space, u, b)
+            .unwrap()
+            .cost()
+            .unwrap();
+    let corridor = read(&dir.path().join("c.tif"));
+    assert!((f64::from(*corridor.get(10, 12).unwrap()) - (via - single)).abs() < 1e-3);
+}

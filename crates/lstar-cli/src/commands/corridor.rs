@@ -4,14 +4,16 @@
 
 use anyhow::{bail, Context, Result};
 use lstar_core::CostField;
-use lstar_terrain::{Corridor, Raster};
+use lstar_terrain::functions::CostVisitor;
+use lstar_terrain::{Corridor, MoveCost, Raster};
 use serde_json::json;
 
 use crate::cli::{Cli, CorridorArgs};
+use crate::commands::cost::space_with;
 use crate::commands::cost::{
     aligned, check_memory_per_cell, cost_output, write_all, Pending, Source,
 };
-use crate::commands::plan::{load, space_of};
+use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
 
@@ -42,6 +44,27 @@ fn end(
     }
 }
 
+/// Computes the corridor under the chosen cost function, with the time it took.
+struct Between<'a> {
+    dem: &'a Raster<f32>,
+    model: &'a ModelConfig,
+    ends: &'a [Source; 2],
+}
+
+impl CostVisitor<Result<(Corridor, f64)>> for Between<'_> {
+    fn visit<C: MoveCost + 'static>(self, cost: C) -> Result<(Corridor, f64)> {
+        let space = space_with(self.dem, self.model, cost)?;
+        // Both ends are checked as sources, so errors name the flag.
+        crate::commands::cost::source_nodes(&space, &self.ends[..1])?;
+        crate::commands::cost::source_nodes(&space, &self.ends[1..])?;
+        let search = CostField::new().with_cancel(crate::interrupt::flag());
+        let t = std::time::Instant::now();
+        let corridor = Corridor::compute(&space, self.ends[0].cell, self.ends[1].cell, &search)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        Ok((corridor, t.elapsed().as_secs_f64() * 1e3))
+    }
+}
+
 /// Runs `lstar corridor`.
 ///
 /// # Errors
@@ -58,16 +81,12 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
         .with_context(|| args.dem.display().to_string())?;
     let a = end(&dem, "--from", args.from.as_ref(), args.from_xy.as_ref())?;
     let b = end(&dem, "--to", args.to.as_ref(), args.to_xy.as_ref())?;
-    let space = space_of(&dem, &model)?;
     let ends = [a, b];
-    // Both ends are checked as sources, so errors name the flag.
-    crate::commands::cost::source_nodes(&space, &ends[..1])?;
-    crate::commands::cost::source_nodes(&space, &ends[1..])?;
-    let search = CostField::new().with_cancel(crate::interrupt::flag());
-    let t = std::time::Instant::now();
-    let corridor = Corridor::compute(&space, ends[0].cell, ends[1].cell, &search)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
-    let search_ms = t.elapsed().as_secs_f64() * 1e3;
+    let (corridor, search_ms) = args.cost.resolve(&model.model)?.with_cost(Between {
+        dem: &dem,
+        model: &model,
+        ends: &ends,
+    })?;
     if crate::interrupt::interrupted() {
         eprintln!("lstar: interrupted; nothing written");
         return Ok(Exit::Interrupted);

@@ -10,11 +10,12 @@ use anyhow::{bail, Context, Result};
 use lstar_core::{CostField, FieldOutcome, FieldQueue, NodeId, Space};
 use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions, Sample};
 use lstar_io::isochrones::{check_levels, isochrones, Isochrones};
-use lstar_terrain::{bytes_per_cell, CostSurface, Raster, SurfaceError, TerrainSpace};
+use lstar_terrain::functions::CostVisitor;
+use lstar_terrain::{bytes_per_cell, CostSurface, MoveCost, Raster, SurfaceError, TerrainSpace};
 use serde_json::{json, Value};
 
-use crate::cli::{Cli, CostArgs, CostTypeArg, QueueArg};
-use crate::commands::plan::{load, space_of};
+use crate::cli::{Cli, CostTypeArg, QueueArg, SurfaceArgs};
+use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
 use crate::interrupt;
@@ -89,7 +90,10 @@ pub fn gather_sources(
 ///
 /// # Errors
 /// No source, a source outside the raster, on an obstacle, or given twice.
-pub fn source_nodes(space: &TerrainSpace<'_>, sources: &[Source]) -> Result<Vec<NodeId>> {
+pub fn source_nodes<C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
+    sources: &[Source],
+) -> Result<Vec<NodeId>> {
     let cells: Vec<(i64, i64)> = sources.iter().map(|s| s.cell).collect();
     lstar_terrain::source_nodes(space, &cells).map_err(|e| explain(&e, sources))
 }
@@ -115,8 +119,8 @@ pub fn explain(err: &SurfaceError, sources: &[Source]) -> anyhow::Error {
 ///
 /// # Errors
 /// Outside the raster or an obstacle, naming `origin`.
-pub fn target_node(
-    space: &TerrainSpace<'_>,
+pub fn target_node<C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
     origin: &str,
     (c, r): (usize, usize),
 ) -> Result<NodeId> {
@@ -163,7 +167,7 @@ pub fn check_memory_per_cell(cells: usize, per_cell: f64, budget_gib: f64) -> Re
 }
 
 /// Checks the flags that need no input file.
-fn check_flags(args: &CostArgs) -> Result<()> {
+fn check_flags(args: &SurfaceArgs) -> Result<()> {
     if let Some(c) = args.max_cost {
         if !(c.is_finite() && c > 0.0) {
             bail!("--max-cost {c}: expected a finite cost > 0");
@@ -190,8 +194,8 @@ fn check_flags(args: &CostArgs) -> Result<()> {
 }
 
 /// Runs a field search with a progress bar of settled cells over the free cells.
-fn settle(
-    space: &TerrainSpace<'_>,
+fn settle<C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
     sources: &[NodeId],
     search: CostField,
     quiet: bool,
@@ -339,11 +343,11 @@ pub fn cost_output(
 }
 
 /// The summary of a run, for `--json` and the human report.
-fn summary(
+fn summary<C: MoveCost>(
     surface: &CostSurface,
     search_ms: f64,
     targets: &[NodeId],
-    space: &TerrainSpace<'_>,
+    space: &TerrainSpace<'_, C>,
 ) -> Value {
     let field = surface.field();
     let max_cost = surface
@@ -369,6 +373,7 @@ fn summary(
             FieldOutcome::Cancelled => "cancelled",
         },
         "reachable_cells": field.settled,
+        "unit": space.cost_function().unit().symbol(),
         "max_cost": max_cost,
         "per_source": surface.per_source(),
         "targets": targets,
@@ -382,7 +387,7 @@ fn summary(
 ///
 /// # Errors
 /// Bad flags or sources, unreadable input, unwritable outputs.
-pub fn run(args: &CostArgs, cli: &Cli) -> Result<Exit> {
+pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     check_flags(args)?;
     let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
     let raster = load(&args.dem, &model, cli.quiet)?;
@@ -390,59 +395,111 @@ pub fn run(args: &CostArgs, cli: &Cli) -> Result<Exit> {
     check_memory(raster.len(), allocation || args.json, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
-    let space = space_of(&raster, &model)?;
-    let nodes = source_nodes(&space, &sources)?;
-    let mut targets = Vec::new();
-    for text in &args.to {
-        let cell = parse_pair("--to", text)?;
-        targets.push(target_node(&space, &format!("--to {text}"), cell)?);
+    let cost = args.cost.resolve(&model.model)?;
+    cost.with_cost(Run {
+        args,
+        cli,
+        raster: &raster,
+        model: &model,
+        sources: &sources,
+    })
+}
+
+/// The rest of `lstar cost`, monomorphised on the chosen cost function.
+struct Run<'a> {
+    args: &'a SurfaceArgs,
+    cli: &'a Cli,
+    raster: &'a Raster<f32>,
+    model: &'a ModelConfig,
+    sources: &'a [Source],
+}
+
+impl CostVisitor<Result<Exit>> for Run<'_> {
+    fn visit<C: MoveCost + 'static>(self, cost: C) -> Result<Exit> {
+        let Run {
+            args,
+            cli,
+            raster,
+            model,
+            sources,
+        } = self;
+        let space = space_with(raster, model, cost)?;
+        let allocation = args.allocation.is_some();
+        let nodes = source_nodes(&space, sources)?;
+        let mut targets = Vec::new();
+        for text in &args.to {
+            let cell = parse_pair("--to", text)?;
+            targets.push(target_node(&space, &format!("--to {text}"), cell)?);
+        }
+        for text in &args.to_xy {
+            let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
+            let origin = format!("--to-xy {text}");
+            let (c, r) = cell_of_point(raster, &origin, x, y)?;
+            let cell = (usize::try_from(c)?, usize::try_from(r)?);
+            targets.push(target_node(&space, &origin, cell)?);
+        }
+        let mut search = CostField::new()
+            .with_sources(allocation || args.json)
+            .with_targets(&targets)
+            .with_queue(match args.queue {
+                QueueArg::Buckets => FieldQueue::Buckets,
+                QueueArg::Heap => FieldQueue::Heap,
+            });
+        if let Some(c) = args.max_cost {
+            search = search.with_max_cost(c).context("--max-cost")?;
+        }
+        let (mut surface, search_ms) = settle(&space, &nodes, search, cli.quiet)?;
+        if surface.field().outcome == FieldOutcome::Cancelled || interrupt::interrupted() {
+            eprintln!("lstar: interrupted; nothing written");
+            return Ok(Exit::Interrupted);
+        }
+        let report = summary(&surface, search_ms, &targets, &space);
+        let pending = outputs(args, raster, &mut surface)?;
+        if !write_all(&pending, &args.dem)? {
+            eprintln!("lstar: interrupted; nothing written");
+            return Ok(Exit::Interrupted);
+        }
+        if args.json {
+            println!("{report}");
+        } else {
+            println!(
+                "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
+                args.dem.display(),
+                report["reachable_cells"],
+                nodes.len(),
+                report["max_cost"].as_f64().unwrap_or(0.0),
+                search_ms
+            );
+        }
+        Ok(Exit::Ok)
     }
-    for text in &args.to_xy {
-        let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
-        let origin = format!("--to-xy {text}");
-        let (c, r) = cell_of_point(&raster, &origin, x, y)?;
-        let cell = (usize::try_from(c)?, usize::try_from(r)?);
-        targets.push(target_node(&space, &origin, cell)?);
-    }
-    let mut search = CostField::new()
-        .with_sources(allocation || args.json)
-        .with_targets(&targets)
-        .with_queue(match args.queue {
-            QueueArg::Buckets => FieldQueue::Buckets,
-            QueueArg::Heap => FieldQueue::Heap,
-        });
-    if let Some(c) = args.max_cost {
-        search = search.with_max_cost(c).context("--max-cost")?;
-    }
-    let (mut surface, search_ms) = settle(&space, &nodes, search, cli.quiet)?;
-    if surface.field().outcome == FieldOutcome::Cancelled || interrupt::interrupted() {
-        eprintln!("lstar: interrupted; nothing written");
-        return Ok(Exit::Interrupted);
-    }
-    let report = summary(&surface, search_ms, &targets, &space);
-    let pending = outputs(args, &raster, &mut surface)?;
-    if !write_all(&pending, &args.dem)? {
-        eprintln!("lstar: interrupted; nothing written");
-        return Ok(Exit::Interrupted);
-    }
-    if args.json {
-        println!("{report}");
-    } else {
-        println!(
-            "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
-            args.dem.display(),
-            report["reachable_cells"],
-            nodes.len(),
-            report["max_cost"].as_f64().unwrap_or(0.0),
-            search_ms
-        );
-    }
-    Ok(Exit::Ok)
+}
+
+/// The space of `raster` under the model flags and the cost function `cost`.
+///
+/// # Errors
+/// Invalid model parameters for this raster.
+pub fn space_with<'r, C: MoveCost>(
+    raster: &'r Raster<f32>,
+    model: &ModelConfig,
+    cost: C,
+) -> Result<TerrainSpace<'r, C>> {
+    Ok(TerrainSpace::with_cost(
+        std::borrow::Cow::Borrowed(raster),
+        model.neighbourhood,
+        model.model.clone(),
+        cost,
+        &model.options,
+    )?)
 }
 
 /// Prepares every requested output in memory, giving up the search's parents once the
 /// backlinks are made.
-fn outputs(args: &CostArgs, dem: &Raster<f32>, surface: &mut CostSurface) -> Result<Vec<Pending>> {
+fn outputs(
+    args: &SurfaceArgs,
+    dem: &Raster<f32>,
+    surface: &mut CostSurface,
+) -> Result<Vec<Pending>> {
     let mut pending = Vec::new();
     if let Some(file) = &args.backlinks {
         let codes = surface.backlinks();

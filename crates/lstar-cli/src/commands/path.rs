@@ -3,12 +3,14 @@
 
 use anyhow::{bail, Context, Result};
 use lstar_io::{PathExport, PathProperties, ReadOptions, StepRecord};
-use lstar_terrain::{walk_backlinks, PathMetrics, Raster, BACKLINK_NONE};
+use lstar_terrain::functions::CostVisitor;
+use lstar_terrain::{walk_backlinks, MoveCost, PathMetrics, Raster, BACKLINK_NONE};
 use serde_json::json;
 
 use crate::cli::{Cli, PathArgs};
 use crate::commands::cost::cell_of_point;
-use crate::commands::plan::{load, space_of};
+use crate::commands::cost::space_with;
+use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
 use crate::output::write_atomic;
@@ -100,14 +102,20 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     if cells.len() == 1 && codes[r * dem.width() + c] != 0 {
         bail!("{name}: cell ({c}, {r}) was not reached");
     }
-    let space = space_of(&dem, &model)?;
-    let nodes: Vec<u32> = cells
-        .iter()
-        .map(|&(c, r)| space.node(c, r).context("cell inside the raster"))
-        .collect::<Result<_>>()?;
-    let metrics = PathMetrics::compute(&space, &nodes).with_context(|| {
-        format!("{name}: the backlinks do not follow accepted moves of this cost model (were they made with other model flags?)")
-    })?;
+    let metrics = args
+        .cost
+        .resolve(&model.model)?
+        .with_cost(Measure {
+            dem: &dem,
+            model: &model,
+            cells: &cells,
+        })
+        .with_context(|| {
+            format!(
+                "{name}: the backlinks do not follow accepted moves of this cost model (were \
+                 they made with other model flags?)"
+            )
+        })?;
     let export = export_of(&metrics);
     if let Some(file) = &args.geojson {
         let value = lstar_io::export::to_geojson(&export, &dem.crs);
@@ -141,6 +149,25 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
         );
     }
     Ok(Exit::Ok)
+}
+
+/// Measures a path of cells under the chosen cost function.
+struct Measure<'a> {
+    dem: &'a Raster<f32>,
+    model: &'a ModelConfig,
+    cells: &'a [(usize, usize)],
+}
+
+impl CostVisitor<Result<PathMetrics>> for Measure<'_> {
+    fn visit<C: MoveCost + 'static>(self, cost: C) -> Result<PathMetrics> {
+        let space = space_with(self.dem, self.model, cost)?;
+        let nodes: Vec<u32> = self
+            .cells
+            .iter()
+            .map(|&(c, r)| space.node(c, r).context("cell inside the raster"))
+            .collect::<Result<_>>()?;
+        Ok(PathMetrics::compute(&space, &nodes)?)
+    }
 }
 
 /// The path in the form the GeoJSON writer takes (the same properties as `plan`).
