@@ -36,6 +36,9 @@ pub fn run(cli: &Cli) -> Exit {
         Command::Scen(args) => commands::scen::run(args, cli),
         Command::Bench(args) => commands::bench::run(args, cli),
         Command::Info(args) => commands::info::run(args, cli),
+        Command::Cost(args) => commands::cost::run(args, cli),
+        Command::Path(args) => commands::path::run(args, cli),
+        Command::Corridor(args) => commands::corridor::run(args, cli),
         Command::Costs(args) => commands::costs::run(args),
         Command::Replan(args) => commands::replan::run(args, cli),
     };
