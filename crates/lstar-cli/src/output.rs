@@ -44,6 +44,32 @@ pub fn cost_text(cost: f64) -> String {
     }
 }
 
+/// Writes command output to stdout. A reader that closed the pipe early (`lstar demo | head`)
+/// ends the output quietly instead of panicking as `println!` does; the command still finishes
+/// and exits with its own code. Any other write error is reported once on stderr.
+pub fn write_stdout(args: std::fmt::Arguments<'_>) {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    static CLOSED: AtomicBool = AtomicBool::new(false);
+    if CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
+    if let Err(err) = std::io::stdout().lock().write_fmt(args) {
+        CLOSED.store(true, Ordering::Relaxed);
+        if err.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("lstar: cannot write to stdout: {err}");
+        }
+    }
+}
+
+/// `println!` through [`write_stdout`].
+macro_rules! outln {
+    () => { crate::output::write_stdout(format_args!("\n")) };
+    ($($arg:tt)*) => {
+        crate::output::write_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+pub(crate) use outln;
+
 /// The command-line flags that set the library parameter an error names, as a hint to append to
 /// the message (empty when the error names none).
 #[must_use]

@@ -1170,6 +1170,43 @@ fn sigint_during_scen_exits_130() {
     assert!(latency < Duration::from_secs(5), "took {latency:?} to stop");
 }
 
+/// Runs `lstar` with its stdout pipe closed before anything is read, as `lstar … | head -0`.
+fn run_with_stdout_closed(args: &[&str]) -> (Option<i32>, String) {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lstar"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn closed_stdout_is_a_quiet_exit_not_a_panic() {
+    let dir = tempdir();
+    let out = dir.path().to_str().unwrap();
+    let f = wall_map(dir.path());
+    let f = f.to_str().unwrap();
+    let cases: [(&[&str], i32); 5] = [
+        (&["costs"], 0),
+        (&["plan", f, "--from", "0,0", "--to", "1,1"], 0),
+        (&["demo", "--out", out], 0),
+        (&["info", f], 0),
+        (&["plan", f, "--from", "0,0", "--to", "4,0"], 1),
+    ];
+    for (args, expected) in cases {
+        let (code, stderr) = run_with_stdout_closed(args);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(code, Some(expected), "{args:?}: {stderr}");
+        assert!(!stderr.contains("stdout"), "{args:?}: {stderr}");
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The `plan` fuzz property on stable
 

@@ -337,7 +337,7 @@ pub fn plot_svg(rows: &[Row], title: &str, y_label: &str, y: impl Fn(&Row) -> f6
 }
 
 fn print_table(rows: &[Row]) {
-    println!(
+    crate::output::outln!(
         "{:<6} {:>6} {:>10} {:<12} {:>12} {:>14} {:>10} {:>9} {:>10}",
         "part",
         "side",
@@ -352,7 +352,7 @@ fn print_table(rows: &[Row]) {
     for r in rows {
         #[allow(clippy::cast_precision_loss)]
         let per_cell = r.stats.list_accesses() as f64 / r.cells as f64;
-        println!(
+        crate::output::outln!(
             "{:<6} {:>6} {:>10} {:<12} {:>12} {:>14} {:>10.3} {:>9.1} {:>10.3}",
             r.part,
             r.side,
@@ -444,11 +444,11 @@ pub fn run(args: &BenchArgs, cli: &Cli) -> Result<Exit> {
                        "ns_per_expansion": r.ns_per_expansion(), "bytes_per_cell": r.bytes_per_cell})
             })
             .collect();
-        println!("{}", json!(items));
+        crate::output::outln!("{}", json!(items));
     } else {
-        println!("Generated terrain (seed {}), corner-to-corner queries, medians of {repeat} runs (paper part: {}).", args.seed, repeat.max(5));
+        crate::output::outln!("Generated terrain (seed {}), corner-to-corner queries, medians of {repeat} runs (paper part: {}).", args.seed, repeat.max(5));
         print_table(&rows);
-        println!(
+        crate::output::outln!(
             "wrote {}/bench.csv, bench-accesses.svg, bench-accesses-per-cell.svg, bench-time.svg",
             out.display()
         );

@@ -92,9 +92,10 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
         return Ok(Exit::Interrupted);
     }
     if !corridor.optimum.is_finite() {
-        println!(
+        crate::output::outln!(
             "no corridor: {} cannot be reached from {}",
-            ends[1].origin, ends[0].origin
+            ends[1].origin,
+            ends[0].origin
         );
         return Ok(Exit::NoPath);
     }
@@ -121,17 +122,17 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
         return Ok(Exit::Interrupted);
     }
     if args.json {
-        println!(
+        crate::output::outln!(
             "{}",
             json!({"optimum": corridor.optimum, "within": args.within, "cells_within": mask.is_some().then_some(inside), "search_ms": search_ms})
         );
     } else {
-        println!(
+        crate::output::outln!(
             "corridor: optimum {:.3}, search {search_ms:.1} ms",
             corridor.optimum
         );
         if let Some(p) = args.within {
-            println!("  {inside} cells within {p} % of the optimum");
+            crate::output::outln!("  {inside} cells within {p} % of the optimum");
         }
     }
     Ok(Exit::Ok)

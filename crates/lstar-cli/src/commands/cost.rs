@@ -460,9 +460,9 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             return Ok(Exit::Interrupted);
         }
         if args.json {
-            println!("{report}");
+            crate::output::outln!("{report}");
         } else {
-            println!(
+            crate::output::outln!(
                 "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
                 args.dem.display(),
                 report["reachable_cells"],

@@ -25,17 +25,19 @@ pub fn run(args: &CostsArgs) -> Result<Exit> {
                 })
             })
             .collect();
-        println!("{}", json!(list));
+        crate::output::outln!("{}", json!(list));
         return Ok(Exit::Ok);
     }
     let width = FUNCTIONS.iter().map(|f| f.name.len()).max().unwrap_or(0) + 2;
-    println!("{:width$}{:11}what (source)", "name", "unit");
+    crate::output::outln!("{:width$}{:11}what (source)", "name", "unit");
     for f in FUNCTIONS {
-        println!("{:width$}{:11}{} ({})", f.name, f.unit, f.summary, f.source);
+        crate::output::outln!("{:width$}{:11}{} ({})", f.name, f.unit, f.summary, f.source);
         if !f.params.is_empty() {
-            println!("{:width$}{:11}parameters: {}", "", "", f.params);
+            crate::output::outln!("{:width$}{:11}parameters: {}", "", "", f.params);
         }
     }
-    println!("\nUse: --cost NAME[:k=v,...], e.g. --cost rwalk:b=7 or --cost table:vf.csv");
+    crate::output::outln!(
+        "\nUse: --cost NAME[:k=v,...], e.g. --cost rwalk:b=7 or --cost table:vf.csv"
+    );
     Ok(Exit::Ok)
 }

@@ -76,16 +76,16 @@ pub fn run(args: &DemoArgs, _cli: &Cli) -> Result<Exit> {
         let mut value = report.to_json(limited.space());
         value["max_slope_limit"] = serde_json::json!(limit);
         value["cost_at_0_85"] = serde_json::json!(paper.metrics.as_ref().map(|m| m.cost));
-        println!("{value}");
+        crate::output::outln!("{value}");
     } else {
-        println!(
+        crate::output::outln!(
             "Jacksboro fault DEM (USGS, {} x {} cells, 3\" ≈ 92 m x 74 m), 8 neighbours, cost = ds + climb",
             raster.width(),
             raster.height()
         );
         print_summary(&report, &format!("slope limit {limit}"));
         if let (Some(a), Some(b)) = (&paper.metrics, &report.metrics) {
-            println!(
+            crate::output::outln!(
                 "  with the paper's 0.85 limit the route is {:.1} km for cost {:.0}; limit {limit} makes it {:.1} km ({:+.1} %) for cost {:.0}",
                 a.planar_length / 1e3,
                 a.cost,
@@ -96,7 +96,7 @@ pub fn run(args: &DemoArgs, _cli: &Cli) -> Result<Exit> {
         }
         for file in [&outputs.png, &outputs.geojson].into_iter().flatten() {
             if file.exists() {
-                println!("  wrote {}", file.display());
+                crate::output::outln!("  wrote {}", file.display());
             }
         }
     }

@@ -90,15 +90,17 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
         value["barrier_moves_removed"] = json!(count(&free).saturating_sub(count(&value)));
     }
     if args.json {
-        println!("{value}");
+        crate::output::outln!("{value}");
     } else {
         let v = &value;
-        println!("{}", args.map.display());
-        println!(
+        crate::output::outln!("{}", args.map.display());
+        crate::output::outln!(
             "  size        {} x {} cells ({} cells)",
-            v["width"], v["height"], v["cells"]
+            v["width"],
+            v["height"],
+            v["cells"]
         );
-        println!(
+        crate::output::outln!(
             "  cell size   {} x {} ({})",
             v["cell_size"][0],
             v["cell_size"][1],
@@ -108,21 +110,22 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
                 "map units"
             }
         );
-        println!("  crs         {}", raster.crs.label());
-        println!("  elevation   {} .. {}", v["min"], v["max"]);
-        println!("  nodata      {} cells", v["nodata_cells"]);
+        crate::output::outln!("  crs         {}", raster.crs.label());
+        crate::output::outln!("  elevation   {} .. {}", v["min"], v["max"]);
+        crate::output::outln!("  nodata      {} cells", v["nodata_cells"]);
         if args.barriers.barrier_mask.is_some() {
-            println!(
+            crate::output::outln!(
                 "  barriers    {} cells blocked, {} moves removed",
-                v["barrier_cells"], v["barrier_moves_removed"]
+                v["barrier_cells"],
+                v["barrier_moves_removed"]
             );
         }
-        println!(
+        crate::output::outln!(
             "  cost        {} ({})",
             v["cost_function"].as_str().unwrap_or(""),
             v["cost_unit"].as_str().unwrap_or("")
         );
-        println!(
+        crate::output::outln!(
             "  slope rule  forbids {:.2} % of {} candidate moves; {:.2} % of cells are obstacles, {:.2} % are stranded (no allowed move out)",
             100.0 * info_f(v, "forbidden_move_share"),
             v["candidate_moves"],

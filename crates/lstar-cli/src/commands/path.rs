@@ -128,7 +128,7 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     }
     let source = cells[0];
     if args.json {
-        println!(
+        crate::output::outln!(
             "{}",
             json!({
                 "from": [c, r],
@@ -144,7 +144,7 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
             })
         );
     } else {
-        println!(
+        crate::output::outln!(
             "path of {} cells from source ({}, {}) to ({c}, {r}): cost {:.3}, length {:.1}",
             cells.len(),
             source.0,

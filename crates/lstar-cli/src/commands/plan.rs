@@ -378,7 +378,7 @@ pub fn print_summary(report: &PlanReport, label: &str) {
     let s = &report.stats;
     match (&report.outcome, &report.metrics) {
         (Outcome::Found(path), Some(m)) => {
-            println!(
+            crate::output::outln!(
                 "{label}: path of {} cells from ({}, {}) to ({}, {})",
                 path.nodes.len(),
                 report.from.0,
@@ -388,17 +388,21 @@ pub fn print_summary(report: &PlanReport, label: &str) {
             );
             match report.unit {
                 CostUnit::Seconds => {
-                    println!("  {} ({:.1} s)", format_cost(m.cost, report.unit), m.cost);
+                    crate::output::outln!(
+                        "  {} ({:.1} s)",
+                        format_cost(m.cost, report.unit),
+                        m.cost
+                    );
                 }
                 CostUnit::Cost => {}
-                unit => println!("  {}", format_cost(m.cost, unit)),
+                unit => crate::output::outln!("  {}", format_cost(m.cost, unit)),
             }
-            println!(
+            crate::output::outln!(
                 "  cost {}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
                 crate::output::cost_text(m.cost), m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
             );
         }
-        (Outcome::Unreachable, _) => println!(
+        (Outcome::Unreachable, _) => crate::output::outln!(
             "{label}: no path: {}",
             report
                 .no_move
@@ -406,13 +410,13 @@ pub fn print_summary(report: &PlanReport, label: &str) {
                 .unwrap_or("the goal cannot be reached from the start under this cost model")
         ),
         (Outcome::LimitReached(Limit::Expansions), _) => {
-            println!("{label}: no path: stopped at --max-expansions");
+            crate::output::outln!("{label}: no path: stopped at --max-expansions");
         }
-        _ => println!("{label}: interrupted"),
+        _ => crate::output::outln!("{label}: interrupted"),
     }
     #[allow(clippy::cast_precision_loss)]
     let rate = s.expansions as f64 / (report.search_ms / 1e3).max(1e-9) / 1e6;
-    println!(
+    crate::output::outln!(
         "  {}: {} expansions, {} list accesses, {:.2} ms ({rate:.1} M expansions/s)",
         report.algorithm,
         s.expansions,
@@ -490,7 +494,7 @@ impl CostVisitor<Result<Exit>> for PlanRun<'_> {
             return Ok(Exit::Interrupted);
         }
         if args.json {
-            println!("{}", report.to_json(planner.space()));
+            crate::output::outln!("{}", report.to_json(planner.space()));
         } else {
             print_summary(&report, &args.map.display().to_string());
         }

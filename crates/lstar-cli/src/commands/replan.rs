@@ -420,7 +420,7 @@ fn print_step(r: &StepRecord) {
         .result
         .cost
         .map_or_else(|| "no path".to_owned(), |c| format!("cost {c:.3}"));
-    println!(
+    crate::output::outln!(
         "step {:>3}: at ({}, {})  {cost}  touched {}  changed {}  {:.3} ms{}",
         r.step,
         r.start.0,

@@ -355,7 +355,7 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
         let total = summarize(results);
         any_mismatch |= total.mismatches > 0;
         if !args.json {
-            println!(
+            crate::output::outln!(
                 "{} ({} maps; match when {tolerance_note})",
                 algo.name(),
                 results.len()
@@ -366,15 +366,15 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
                     .scen
                     .file_name()
                     .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-                println!(
+                crate::output::outln!(
                     "  {name:<32} {:>6} queries {:>4} mismatches {:>4} invalid  max err {:.2e}  mean {:>9.1} µs  median {:>9.1} µs  {:>7.1} M exp/s",
                     s.queries, s.mismatches, s.invalid, s.max_abs_error, s.mean_us, s.median_us, s.expansions_per_s / 1e6
                 );
                 if let Some(m) = &r.first_mismatch {
-                    println!("    first mismatch: {m}");
+                    crate::output::outln!("    first mismatch: {m}");
                 }
             }
-            println!(
+            crate::output::outln!(
                 "  total: {} queries, {} mismatches, {} invalid, max abs error {:.2e}, mean {:.1} µs, median {:.1} µs, {:.1} M expansions/s",
                 total.queries, total.mismatches, total.invalid, total.max_abs_error, total.mean_us, total.median_us, total.expansions_per_s / 1e6
             );
@@ -399,7 +399,7 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
         if json_rows.len() > 1 {
             top["by_algorithm"] = json!(json_rows);
         }
-        println!("{top}");
+        crate::output::outln!("{top}");
     }
     Ok(if any_mismatch {
         Exit::Mismatch
