@@ -65,7 +65,10 @@ impl ModelConfig {
             .context("--vertical-scale")?;
         if let Some(size) = args.cell_size {
             if !(size.is_finite() && size > 0.0) {
-                bail!("--cell-size {size}: expected a finite length > 0");
+                bail!(
+                    "--cell-size {}: expected a finite length > 0",
+                    lstar_core::Readable(size)
+                );
             }
         }
         let read = ReadOptions {
@@ -131,8 +134,12 @@ pub fn algorithm(arg: AlgorithmArg, w: Option<f64>, df: Option<f64>) -> Result<A
     }
     Ok(match arg {
         AlgorithmArg::Lstar => {
-            let lstar = LStar::new(w.unwrap_or(LStar::DEFAULT_W))
-                .with_context(|| format!("--w {}", w.unwrap_or(LStar::DEFAULT_W)))?;
+            let lstar = LStar::new(w.unwrap_or(LStar::DEFAULT_W)).with_context(|| {
+                format!(
+                    "--w {}",
+                    lstar_core::Readable(w.unwrap_or(LStar::DEFAULT_W))
+                )
+            })?;
             // No approximate width: it was not faster than the exact one (BENCHMARKS.md).
             let width = df.map_or(BucketWidth::Safe, BucketWidth::Exact);
             Algorithm::LStar(lstar.with_bucket_width(width).context("--df")?)

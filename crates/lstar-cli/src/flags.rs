@@ -20,9 +20,10 @@ pub fn check_cell_size(path: &Path, requested: Option<f64>, raster: &Raster<f32>
     #[allow(clippy::float_cmp)] // the reader copies the flag's value exactly when it uses it
     if gt.pixel_x.abs() != size || gt.pixel_y.abs() != size {
         bail!(
-            "--cell-size {size}: {} carries its own georeferencing (cells of {} x {} map units), \
+            "--cell-size {}: {} carries its own georeferencing (cells of {} x {} map units), \
              which the reader uses; --cell-size applies only to files without it (.npy, .png, \
              .map, a GeoTIFF without a geotransform): drop the flag",
+            lstar_core::Readable(size),
             path.display(),
             gt.pixel_x.abs(),
             gt.pixel_y.abs()

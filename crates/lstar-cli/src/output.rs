@@ -77,6 +77,12 @@ pub fn flag_hint(err: &anyhow::Error) -> String {
     // The terrain's overflow error reads "… overflows on this raster: FIELD = …", whichever
     // error type carries it (the terrain's, or the facade's that wraps it).
     let text = format!("{err:#}");
+    if text.contains("bucket ring") && text.contains("use df >= ") {
+        return " (set by --df)".into();
+    }
+    if text.contains("cell size = ") {
+        return " (the raster's pixel size, or --cell-size)".into();
+    }
     let field = text
         .split_once("overflows on this raster: ")
         .and_then(|(_, rest)| rest.split_once(" = "))
@@ -135,5 +141,14 @@ mod tests {
         .context("dem.tif");
         assert_eq!(super::flag_hint(&err), " (set by --vertical-scale)");
         assert_eq!(super::flag_hint(&anyhow::anyhow!("other")), "");
+        let ring = lstar_core::SearchError::RingTooLarge {
+            buckets: f64::INFINITY,
+            max_w: 0.0,
+            min_df: Some(4e-8),
+        };
+        assert_eq!(
+            super::flag_hint(&anyhow::Error::new(ring)),
+            " (set by --df)"
+        );
     }
 }

@@ -574,7 +574,7 @@ fn unwritable_output_is_an_error_naming_it() {
 fn parameters_out_of_range() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    let cases: [(&[&str], &[&str]); 13] = [
+    let cases: [(&[&str], &[&str]); 18] = [
         (
             &["--w", "1"],
             &["--w 1", "L* weight w = 1 is outside [0, 1)"],
@@ -615,6 +615,22 @@ fn parameters_out_of_range() {
             &["--cell-size", "0"],
             &["--cell-size 0: expected a finite length > 0"],
         ),
+        // Extreme values print in scientific notation, not as 300-digit numbers.
+        (
+            &["--w", "1e308"],
+            &["--w 1e308: L* weight w = 1e308 is outside [0, 1)"],
+        ),
+        (&["--max-slope", "-1e308"], &["max_up = -1e308 is invalid"]),
+        (
+            &["--cell-size", "1e308"],
+            &["cell size = inf is invalid", "--cell-size"],
+        ),
+        (
+            &["--cell-size", "-1e308"],
+            &["--cell-size -1e308: expected"],
+        ),
+        // Too narrow a bucket width: the width that fits, and the flag.
+        (&["--df", "5e-324"], &["use df >= ", "(set by --df)"]),
     ];
     for (flags, fragments) in cases {
         let mut args = vec!["plan", f.to_str().unwrap(), "--from", "0,0", "--to", "1,1"];
@@ -633,6 +649,11 @@ fn parameters_out_of_range() {
                 r.stderr
             );
         }
+        assert!(
+            !r.stderr.contains("0000000000"),
+            "{flags:?}: a number printed in full: {}",
+            r.stderr
+        );
     }
     // --roughness, flags clap rejects (usage errors) and scen parameters: exit 2, and every
     // fragment in the message.

@@ -43,6 +43,7 @@ mod field;
 mod graph;
 pub mod mem;
 pub mod queue;
+mod readable;
 mod reverse;
 pub mod rng;
 mod search;
@@ -52,6 +53,7 @@ mod stats;
 pub use dstar::{DStarError, DStarLite, Replan};
 pub use field::{CostField, Field, FieldError, FieldOutcome, FieldQueue, NO_PARENT, NO_SOURCE};
 pub use graph::{CsrGraph, FnSpace, GraphError, Heuristic, ZeroHeuristic};
+pub use readable::Readable;
 pub use reverse::{ReverseSpace, Reversed};
 pub use search::{
     AStar, Algorithm, BucketWidth, Dijkstra, HeapKind, LStar, Limit, Limits, Outcome, Path,

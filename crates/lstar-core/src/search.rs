@@ -6,6 +6,7 @@ use core::fmt;
 use core::sync::atomic::{AtomicBool, Ordering};
 
 use crate::queue::{BucketQueue, DecreaseKeyHeap, LazyHeap, OpenList, MAX_RING_BUCKETS};
+use crate::readable::Readable;
 use crate::space::{NodeId, Space};
 use crate::stats::Stats;
 
@@ -121,20 +122,29 @@ pub enum SearchError {
         buckets: f64,
         /// The largest weight whose ring fits (0 if none does: then only A\* helps).
         max_w: f64,
+        /// With a given bucket width, the smallest width whose ring fits (`None` with the safe
+        /// width, which only a smaller `w` widens).
+        min_df: Option<f64>,
     },
 }
 
 impl fmt::Display for SearchError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::InvalidWeight(w) => write!(f, "L* weight w = {w} is outside [0, 1)"),
-            Self::InvalidBucketWidth(df) => {
-                write!(f, "bucket width df = {df} is not a finite number > 0")
+            Self::InvalidWeight(w) => {
+                write!(f, "L* weight w = {} is outside [0, 1)", Readable(*w))
             }
+            Self::InvalidBucketWidth(df) => write!(
+                f,
+                "bucket width df = {} is not a finite number > 0",
+                Readable(*df)
+            ),
             Self::BucketTooWide { df, bound } => write!(
                 f,
-                "bucket width df = {df} exceeds the exact bound (1 - w)*dg_min = {bound}; \
-                 ask for an approximate search to allow it"
+                "bucket width df = {} exceeds the exact bound (1 - w)*dg_min = {}; \
+                 ask for an approximate search to allow it",
+                Readable(*df),
+                Readable(*bound)
             ),
             Self::InvalidDgMin(d) => write!(
                 f,
@@ -144,13 +154,20 @@ impl fmt::Display for SearchError {
                 write!(f, "node {node} is out of range (the space has {len} nodes)")
             }
             Self::TooManyNodes(n) => write!(f, "{n} nodes exceed the u32 id range"),
-            Self::RingTooLarge { buckets, max_w } => {
+            Self::RingTooLarge {
+                buckets,
+                max_w,
+                min_df,
+            } => {
                 write!(
                     f,
                     "the L* bucket ring would need {buckets:.3e} buckets (more than {}): the edge \
                      costs span too wide a range for ",
                     LStar::MAX_RING_BUCKETS
                 )?;
+                if let Some(min_df) = min_df {
+                    return write!(f, "this bucket width; use df >= {min_df:.3e} or A*");
+                }
                 // Below 1e-4 the advice would print as "w <= 0.0000": only A* helps then.
                 if *max_w >= 1e-4 {
                     write!(f, "this w; use w <= {max_w:.4} or A*")
@@ -658,15 +675,27 @@ impl LStar {
 
     /// [`SearchError::RingTooLarge`] for a ring of `buckets` buckets of width `df`, with the
     /// largest weight whose ring fits.
-    fn ring_too_large(&self, buckets: f64, df: f64, dg_min: f64) -> SearchError {
+    fn ring_too_large(&self, buckets: f64, span: f64, dg_min: f64) -> SearchError {
         // The ring spans (1 + w)·dg_max / df buckets. With r = dg_max/dg_min and the safe width,
         // (1 + w)/(1 − w)·r ≤ B gives w ≤ (B − r)/(B + r); a hair below the bound, so that the
         // suggested weight passes the check.
         #[allow(clippy::cast_precision_loss)]
         let fit = MAX_RING_BUCKETS as f64 * 0.999;
-        let ratio = buckets * df / (1.0 + self.w) / dg_min;
+        let ratio = span / (1.0 + self.w) / dg_min;
         let max_w = ((fit - ratio) / (fit + ratio)).max(0.0);
-        SearchError::RingTooLarge { buckets, max_w }
+        // A given width: a ring of width d spans span / d buckets, so d ≥ span / fit.
+        // An exact width above (1 − w)·dg_min is refused, so then only a smaller w can help.
+        let wide_enough = span / fit;
+        let min_df = match self.width {
+            BucketWidth::Exact(_) if wide_enough > (1.0 - self.w) * dg_min => None,
+            BucketWidth::Exact(_) | BucketWidth::Approximate(_) => Some(wide_enough),
+            BucketWidth::Safe => None,
+        };
+        SearchError::RingTooLarge {
+            buckets,
+            max_w,
+            min_df,
+        }
     }
 }
 
@@ -692,7 +721,7 @@ impl Search for LStar {
         let buckets = span / df;
         #[allow(clippy::cast_precision_loss)]
         if buckets > MAX_RING_BUCKETS as f64 {
-            return Err(self.ring_too_large(buckets, df, space.dg_min()));
+            return Err(self.ring_too_large(buckets, span, space.dg_min()));
         }
         let queue = scratch
             .buckets
@@ -707,7 +736,9 @@ impl Search for LStar {
         };
         match queue.overflow() {
             #[allow(clippy::cast_precision_loss)]
-            Some(needed) => Err(self.ring_too_large(needed as f64, df, space.dg_min())),
+            Some(needed) => {
+                Err(self.ring_too_large(needed as f64, needed as f64 * df, space.dg_min()))
+            }
             None => Ok(result),
         }
     }

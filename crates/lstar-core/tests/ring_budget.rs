@@ -8,7 +8,7 @@ fn too_wide_a_cost_range_is_refused_with_a_weight_that_fits() {
     // Costs from 1e-3 to 1e6: at w = 0.99 the ring would need 199 · 1e9 buckets.
     let graph = CsrGraph::from_edges(3, &[(0, 1, 1e-3), (1, 2, 1e6), (0, 2, 2e6)]).unwrap();
     let err = LStar::default().search(&graph, 0, 2).unwrap_err();
-    let SearchError::RingTooLarge { buckets, max_w } = err else {
+    let SearchError::RingTooLarge { buckets, max_w, .. } = err else {
         panic!("expected RingTooLarge, got {err:?}");
     };
     assert!(buckets > 1e11, "{buckets}");
@@ -51,7 +51,7 @@ fn wide_line() -> FnLine {
 fn a_space_without_dg_max_gets_the_error_instead_of_an_allocation_failure() {
     // Without dg_max the ring grows on demand; it used to grow to 2^41 buckets and abort.
     let err = LStar::default().search(&wide_line(), 0, 2).unwrap_err();
-    let SearchError::RingTooLarge { buckets, max_w } = err else {
+    let SearchError::RingTooLarge { buckets, max_w, .. } = err else {
         panic!("expected RingTooLarge, got {err:?}");
     };
     assert!(buckets > 1e13, "{buckets}");
@@ -105,6 +105,7 @@ fn the_advice_names_a_w_only_when_one_fits() {
     let none = SearchError::RingTooLarge {
         buckets: 1e15,
         max_w: 0.0,
+        min_df: None,
     };
     let text = none.to_string();
     assert!(text.ends_with("use A*"), "{text}");
@@ -112,9 +113,36 @@ fn the_advice_names_a_w_only_when_one_fits() {
     let some = SearchError::RingTooLarge {
         buckets: 1e9,
         max_w: 0.97,
+        min_df: None,
     };
     assert!(
         some.to_string().ends_with("use w <= 0.9700 or A*"),
         "{some}"
     );
+}
+
+#[test]
+fn a_given_width_too_narrow_is_told_the_width_that_fits() {
+    use lstar_core::BucketWidth;
+    let graph = CsrGraph::from_edges(3, &[(0, 1, 1.0), (1, 2, 1.0)]).unwrap();
+    let lstar = LStar::new(0.0)
+        .unwrap()
+        .with_bucket_width(BucketWidth::Approximate(5e-324))
+        .unwrap();
+    let err = lstar.search(&graph, 0, 2).unwrap_err();
+    let SearchError::RingTooLarge {
+        min_df: Some(min_df),
+        ..
+    } = err
+    else {
+        panic!("expected RingTooLarge with a width, got {err:?}");
+    };
+    assert!(err.to_string().contains("use df >= "), "{err}");
+    assert!(!err.to_string().contains("w <="), "{err}");
+    // The advised width is enough.
+    let wider = LStar::new(0.0)
+        .unwrap()
+        .with_bucket_width(BucketWidth::Approximate(min_df))
+        .unwrap();
+    assert!(wider.search(&graph, 0, 2).is_ok());
 }

@@ -40,7 +40,7 @@ pub enum TerrainError {
         col_rotation: f64,
     },
     /// A cell size or origin is zero, negative where it must be positive, or not finite.
-    #[error("{field} = {value} is not a valid cell size or origin")]
+    #[error("{field} = {} is not a valid cell size or origin", lstar_core::Readable(*.value))]
     InvalidCellSize {
         /// Which field.
         field: &'static str,
@@ -48,7 +48,7 @@ pub enum TerrainError {
         value: f64,
     },
     /// A cost-model parameter is out of range.
-    #[error("{field} = {value} is invalid: expected {expected}")]
+    #[error("{field} = {} is invalid: expected {expected}", lstar_core::Readable(*.value))]
     InvalidParameter {
         /// Which parameter.
         field: &'static str,

@@ -221,7 +221,7 @@ fn ds_table(raster: &Raster<f32>, units: DsUnits) -> Result<(Vec<f64>, bool), Te
                     } else if dc == 0 {
                         y
                     } else {
-                        (x * x + y * y).sqrt()
+                        x.hypot(y)
                     }
                 }
             };
