@@ -51,6 +51,7 @@ pub enum FieldOutcome {
 
 /// Why a field search could not start.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum FieldError {
     /// No source was given.
     NoSource,

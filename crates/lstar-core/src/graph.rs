@@ -68,6 +68,7 @@ impl<F: Fn(NodeId, NodeId) -> f64> Heuristic for F {
 
 /// Why a graph could not be built.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum GraphError {
     /// An edge names a node `>= nodes`.
     NodeOutOfRange {

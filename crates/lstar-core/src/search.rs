@@ -86,6 +86,7 @@ impl SearchResult {
 
 /// Why a search could not start. Each variant names the offending value.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum SearchError {
     /// The L\* weight must lie in `[0, 1)`.
     InvalidWeight(f64),

@@ -26,6 +26,7 @@ pub const BACKLINK_NONE: u8 = 255;
 
 /// Why a surface could not be computed or walked. Sources are numbered from 1 in the order given.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SurfaceError {
     /// No source was given.
     #[error("no source given")]
