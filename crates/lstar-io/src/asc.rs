@@ -28,18 +28,105 @@ use crate::{IoError, ReadOptions};
 /// [`IoError::Truncated`] if fewer values than `nrows × ncols` follow,
 /// [`IoError::TooLarge`] if the header claims more cells than the budget or the file can hold,
 /// [`IoError::Raster`] for a zero or non-finite cell size.
-#[allow(clippy::too_many_lines)]
 pub fn parse(
     bytes: &[u8],
     prj: Option<&str>,
     options: &ReadOptions,
 ) -> Result<Raster<f32>, IoError> {
+    let (fields, pos, line_no) = read_header(bytes)?;
+    let header = fields.resolve()?;
+    let data = bytes.get(pos..).unwrap_or_default();
+    // Each value takes at least one character and one separator (the last needs none).
+    let cells = check_cells(
+        header.ncols,
+        header.nrows,
+        options.max_cells,
+        data.len() as u64 + 1,
+        2,
+        1,
+    )?;
+    let (w, h) = (
+        usize::try_from(header.ncols).unwrap_or(usize::MAX),
+        usize::try_from(header.nrows).unwrap_or(usize::MAX),
+    );
+    let (px, py) = (header.px, header.py);
+    let rows_f = crate::util::f64_of(h);
+    let origin_x = if header.x_center {
+        header.x0 - px / 2.0
+    } else {
+        header.x0
+    };
+    let origin_y = if header.y_center {
+        header.y0 - py / 2.0 + rows_f * py
+    } else {
+        header.y0 + rows_f * py
+    };
+    let values = read_values(data, line_no, cells, (w, h), header.nodata)?;
+    let crs = match prj {
+        Some(text) => crs_from_wkt(text),
+        None => {
+            let x1 = origin_x + crate::util::f64_of(w) * px;
+            let geographic = px < 1.0
+                && py < 1.0
+                && origin_x >= -180.0
+                && x1 <= 360.0
+                && header.y0 >= -90.0
+                && origin_y <= 90.0;
+            Crs {
+                epsg: None,
+                wkt: None,
+                geographic,
+            }
+        }
+    };
+    let raster = Raster::new(w, h, values)
+        .and_then(|r| {
+            r.with_geotransform(GeoTransform {
+                origin_x,
+                origin_y,
+                pixel_x: px,
+                pixel_y: -py,
+            })
+        })
+        .map_err(IoError::raster)?;
+    let mut raster = raster.with_crs(crs);
+    raster.nodata = header.nodata;
+    Ok(raster)
+}
+
+/// The header fields as read, any of them possibly missing.
+#[derive(Default)]
+struct HeaderFields {
+    ncols: Option<u64>,
+    nrows: Option<u64>,
+    /// Coordinate, and whether it is a cell centre (`xllcenter`) rather than a corner.
+    xll: Option<(f64, bool)>,
+    yll: Option<(f64, bool)>,
+    cellsize: Option<f64>,
+    dx: Option<f64>,
+    dy: Option<f64>,
+    nodata: Option<f64>,
+}
+
+/// A complete header.
+struct Header {
+    ncols: u64,
+    nrows: u64,
+    x0: f64,
+    x_center: bool,
+    y0: f64,
+    y_center: bool,
+    px: f64,
+    py: f64,
+    nodata: Option<f64>,
+}
+
+/// Reads the header lines (those whose first word is a key); returns the fields, the byte offset
+/// of the data and its line number.
+fn read_header(bytes: &[u8]) -> Result<(HeaderFields, usize, usize), IoError> {
+    let mut fields = HeaderFields::default();
     let mut pos = 0usize;
     let mut line_no = 1usize;
-    let (mut ncols, mut nrows) = (None::<u64>, None::<u64>);
-    let (mut xll, mut yll) = (None::<(f64, bool)>, None::<(f64, bool)>);
-    let (mut cellsize, mut dx, mut dy, mut nodata) = (None, None, None, None);
-    // Header: lines whose first word is a key.
     loop {
         let rest = bytes.get(pos..).unwrap_or_default();
         let end = rest
@@ -63,7 +150,16 @@ pub fn parse(
         {
             break; // first data line
         }
-        let value = words.next().unwrap_or("");
+        fields.set(key, &key_lc, words.next().unwrap_or(""), line_no)?;
+        pos += end;
+        line_no += 1;
+    }
+    Ok((fields, pos, line_no))
+}
+
+impl HeaderFields {
+    /// Sets the field `key` (lower-cased: `key_lc`) from its text `value` on line `line_no`.
+    fn set(&mut self, key: &str, key_lc: &str, value: &str, line_no: usize) -> Result<(), IoError> {
         let at = || format!("line {line_no}, header field {key_lc}");
         let float = || -> Result<f64, IoError> {
             value
@@ -75,69 +171,80 @@ pub fn parse(
                 .parse::<u64>()
                 .map_err(|_| IoError::malformed(at(), "a positive integer", value))
         };
-        match key_lc.as_str() {
-            "ncols" => ncols = Some(int()?),
-            "nrows" => nrows = Some(int()?),
-            "xllcorner" => xll = Some((float()?, false)),
-            "xllcenter" => xll = Some((float()?, true)),
-            "yllcorner" => yll = Some((float()?, false)),
-            "yllcenter" => yll = Some((float()?, true)),
-            "cellsize" => cellsize = Some(float()?),
-            "dx" => dx = Some(float()?),
-            "dy" => dy = Some(float()?),
-            "nodata_value" => nodata = Some(float()?),
+        match key_lc {
+            "ncols" => self.ncols = Some(int()?),
+            "nrows" => self.nrows = Some(int()?),
+            "xllcorner" => self.xll = Some((float()?, false)),
+            "xllcenter" => self.xll = Some((float()?, true)),
+            "yllcorner" => self.yll = Some((float()?, false)),
+            "yllcenter" => self.yll = Some((float()?, true)),
+            "cellsize" => self.cellsize = Some(float()?),
+            "dx" => self.dx = Some(float()?),
+            "dy" => self.dy = Some(float()?),
+            "nodata_value" => self.nodata = Some(float()?),
             _ => return Err(IoError::malformed(
                 format!("line {line_no}"),
                 "a header key (ncols, nrows, xllcorner, yllcorner, cellsize, nodata_value) or data",
                 key,
             )),
         }
-        pos += end;
-        line_no += 1;
+        Ok(())
     }
-    let missing = |f: &str| {
-        IoError::malformed(
-            format!("header field {f}"),
-            "the field to be present",
-            "none",
-        )
-    };
-    let ncols = ncols.ok_or_else(|| missing("ncols"))?;
-    let nrows = nrows.ok_or_else(|| missing("nrows"))?;
-    let (x0, x_center) = xll.ok_or_else(|| missing("xllcorner"))?;
-    let (y0, y_center) = yll.ok_or_else(|| missing("yllcorner"))?;
-    let (px, py) = match (cellsize, dx, dy) {
-        (Some(c), _, _) => (c, c),
-        (None, Some(x), Some(y)) => (x, y),
-        (None, Some(x), None) => (x, x),
-        _ => return Err(missing("cellsize")),
-    };
-    for (field, v) in [("cellsize", px), ("dy", py)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(IoError::malformed(
-                format!("header field {field}"),
-                "a positive cell size",
-                v.to_string(),
-            ));
+
+    /// The complete header, or an error naming the first missing or invalid field.
+    fn resolve(self) -> Result<Header, IoError> {
+        let missing = |f: &str| {
+            IoError::malformed(
+                format!("header field {f}"),
+                "the field to be present",
+                "none",
+            )
+        };
+        let ncols = self.ncols.ok_or_else(|| missing("ncols"))?;
+        let nrows = self.nrows.ok_or_else(|| missing("nrows"))?;
+        let (x0, x_center) = self.xll.ok_or_else(|| missing("xllcorner"))?;
+        let (y0, y_center) = self.yll.ok_or_else(|| missing("yllcorner"))?;
+        let (px, py) = match (self.cellsize, self.dx, self.dy) {
+            (Some(c), _, _) => (c, c),
+            (None, Some(x), Some(y)) => (x, y),
+            (None, Some(x), None) => (x, x),
+            _ => return Err(missing("cellsize")),
+        };
+        for (field, v) in [("cellsize", px), ("dy", py)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(IoError::malformed(
+                    format!("header field {field}"),
+                    "a positive cell size",
+                    v.to_string(),
+                ));
+            }
         }
+        Ok(Header {
+            ncols,
+            nrows,
+            x0,
+            x_center,
+            y0,
+            y_center,
+            px,
+            py,
+            nodata: self.nodata,
+        })
     }
-    let data = bytes.get(pos..).unwrap_or_default();
-    // Each value takes at least one character and one separator (the last needs none).
-    let cells = check_cells(ncols, nrows, options.max_cells, data.len() as u64 + 1, 2, 1)?;
-    let (w, h) = (
-        usize::try_from(ncols).unwrap_or(usize::MAX),
-        usize::try_from(nrows).unwrap_or(usize::MAX),
-    );
-    let rows_f = crate::util::f64_of(h);
-    let origin_x = if x_center { x0 - px / 2.0 } else { x0 };
-    let origin_y = if y_center {
-        y0 - py / 2.0 + rows_f * py
-    } else {
-        y0 + rows_f * py
-    };
+}
+
+/// Reads exactly `cells` values of a `w × h` grid from `data`, which starts on line `line`.
+/// Cells equal to `nodata` (in f64 or after rounding to f32), and non-finite values, read as NaN.
+fn read_values(
+    data: &[u8],
+    mut line: usize,
+    cells: usize,
+    (w, h): (usize, usize),
+    nodata: Option<f64>,
+) -> Result<Vec<f32>, IoError> {
     let mut values = Vec::with_capacity(cells);
+    #[allow(clippy::cast_possible_truncation)]
     let nodata32 = nodata.map(|v| v as f32);
-    let mut line = line_no;
     let mut i = 0usize;
     while i < data.len() {
         let b = data[i];
@@ -188,36 +295,7 @@ pub fn parse(
             unit: "values",
         });
     }
-    let crs = match prj {
-        Some(text) => crs_from_wkt(text),
-        None => {
-            let x1 = origin_x + crate::util::f64_of(w) * px;
-            let geographic = px < 1.0
-                && py < 1.0
-                && origin_x >= -180.0
-                && x1 <= 360.0
-                && y0 >= -90.0
-                && origin_y <= 90.0;
-            Crs {
-                epsg: None,
-                wkt: None,
-                geographic,
-            }
-        }
-    };
-    let raster = Raster::new(w, h, values)
-        .and_then(|r| {
-            r.with_geotransform(GeoTransform {
-                origin_x,
-                origin_y,
-                pixel_x: px,
-                pixel_y: -py,
-            })
-        })
-        .map_err(IoError::raster)?;
-    let mut raster = raster.with_crs(crs);
-    raster.nodata = nodata;
-    Ok(raster)
+    Ok(values)
 }
 
 /// Reads an `.asc` file and the `.prj` beside it (same stem), if any.
