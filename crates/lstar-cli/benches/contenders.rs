@@ -1185,6 +1185,7 @@ fn ours_on(
     let options = TerrainOptions {
         corners,
         obstacles: None,
+        friction: None,
     };
     let space = TerrainSpace::with_options(
         std::borrow::Cow::Borrowed(raster),

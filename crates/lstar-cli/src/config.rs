@@ -81,6 +81,7 @@ impl ModelConfig {
                 Corners::default()
             },
             obstacles: None,
+            friction: None,
         };
         Ok(Self {
             read,

@@ -57,6 +57,20 @@ pub enum TerrainError {
         /// What is accepted.
         expected: &'static str,
     },
+    /// A cell of an input raster holds a value out of range.
+    #[error("{what}: cell ({col}, {row}) is {value}: expected {expected}")]
+    BadCell {
+        /// Which raster.
+        what: &'static str,
+        /// The cell's column.
+        col: usize,
+        /// The cell's row.
+        row: usize,
+        /// Its value.
+        value: f64,
+        /// What is accepted.
+        expected: &'static str,
+    },
     /// Two rasters that must align do not.
     #[error("{what} is {got_w} x {got_h} cells but the elevation raster is {want_w} x {want_h}")]
     Misaligned {

@@ -57,6 +57,7 @@
 mod analysis;
 mod cost;
 mod error;
+mod friction;
 pub mod functions;
 mod metrics;
 mod move_cost;
@@ -68,6 +69,7 @@ mod surface;
 pub use analysis::{reachable, TerrainInfo};
 pub use cost::{CostModel, DsUnits, Length, Roughness, RoughnessSource, SlopeCost, SlopeLimit};
 pub use error::TerrainError;
+pub use friction::{Friction, FrictionMode};
 pub use metrics::{PathMetrics, PathStep};
 pub use move_cost::{CostUnit, MoveCost};
 pub use neighbourhood::{Corners, Neighbourhood};

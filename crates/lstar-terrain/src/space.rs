@@ -57,6 +57,8 @@ pub struct TerrainOptions {
     /// Extra obstacles: `true` marks a blocked cell. Must have the elevation raster's width and
     /// height (its georeferencing is not compared).
     pub obstacles: Option<Raster<bool>>,
+    /// A friction raster on the elevation raster's grid; its NaN cells are obstacles.
+    pub friction: Option<crate::friction::Friction>,
 }
 
 /// The heuristic's planar part, with the smallest move lengths over all rows.
@@ -160,6 +162,10 @@ pub struct TerrainSpace<'a, C: MoveCost = SlopeCost> {
     free: Vec<u64>,
     /// Roughness per cell when the model has a roughness term, else empty.
     rough: Vec<f32>,
+    /// Friction per cell, when given.
+    fric: crate::friction::FrictionTerm,
+    /// The least friction factor on lower bounds (1 without a multiplying friction).
+    fric_min: f64,
     /// Planar lengths: 16 per row (geographic) or 16 in all (`uniform`); `∞` where the move
     /// would leave the raster.
     ds: Vec<f64>,
@@ -318,6 +324,13 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         if let Some(mask) = &options.obstacles {
             aligned("obstacle mask", mask.width(), mask.height())?;
         }
+        let fric = match &options.friction {
+            Some(f) => {
+                aligned("friction raster", f.raster().width(), f.raster().height())?;
+                f.term()
+            }
+            None => crate::friction::FrictionTerm::default(),
+        };
         let (ds, uniform) = ds_table(&raster, model.ds)?;
         let z = raster.data();
         let vs = model.vertical_scale;
@@ -348,7 +361,9 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         let mut m_max: f64 = 1.0;
         let k = model.roughness.as_ref().map_or(0.0, |r| r.k);
         for (i, &h) in z.iter().enumerate() {
-            let mut ok = h.is_finite() && !options.obstacles.as_ref().is_some_and(|m| m.data()[i]);
+            let mut ok = h.is_finite()
+                && !options.obstacles.as_ref().is_some_and(|m| m.data()[i])
+                && fric.free(i);
             if ok && !rough.is_empty() {
                 let r = f64::from(rough[i]);
                 ok = r.is_finite() && rough_limit.is_none_or(|l| r <= l);
@@ -393,13 +408,14 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         let per_metre = cost.min_cost_per_metre(limit);
         let climb_in_heuristic = cost.lower_bound_uses_dz();
         let (heuristic, shortest) = grid.heuristic(neighbourhood);
+        let fric_min = fric.min_factor(|i| bit(&free, i));
         let heuristic = if climb_in_heuristic {
             heuristic
         } else {
-            heuristic.scaled(per_metre)
+            heuristic.scaled(per_metre * fric_min)
         };
         let dg_min = if shortest.is_finite() {
-            shortest * per_metre * m_min
+            shortest * per_metre * m_min * fric_min
         } else {
             1.0
         };
@@ -408,8 +424,13 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         } else {
             0.0
         };
-        let dg_max = Some(m_max * grid.max_move_cost(neighbourhood, &cost, limit, relief))
-            .filter(|v| v.is_finite() && *v > 0.0);
+        let longest = ds
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        let max_move = m_max * grid.max_move_cost(neighbourhood, &cost, limit, relief);
+        let dg_max = Some(fric.max_cost(max_move, longest)).filter(|v| v.is_finite() && *v > 0.0);
 
         Ok(Self {
             vs,
@@ -429,6 +450,8 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             moves,
             free,
             rough,
+            fric,
+            fric_min,
             ds,
             uniform,
             heuristic,
@@ -575,9 +598,14 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         let (ds, dh) = self.move_geometry(from, to)?;
         let cost = self.cost.cost(ds, dh);
         // The same operations as the hot loop, so the same bits.
-        Some(match self.roughness(to) {
+        let cost = match self.roughness(to) {
             Some(r) => cost * (1.0 + self.k * r),
             None => cost,
+        };
+        Some(if self.fric.is_on() {
+            self.fric.apply(cost, ds, from as usize, to as usize)
+        } else {
+            cost
         })
     }
 
@@ -635,7 +663,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         if self.climb_in_heuristic {
             // NaN for a nodata start or goal: lower_bound ignores it.
             let dz = self.vs * (zg - f64::from(self.raster.data()[node as usize]));
-            self.cost.lower_bound(planar, dz, self.limit)
+            self.cost.lower_bound(planar, dz, self.limit) * self.fric_min
         } else {
             planar
         }
@@ -667,6 +695,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         // Tested per move rather than by one loop per variant: `visit` (the search's successor
         // test) then has a single call site and is inlined; the branches always go the same way.
         let rough = !self.rough.is_empty();
+        let fric = self.fric.is_on();
         while bits != 0 {
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
@@ -680,6 +709,9 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             let mut cost = cost_fn.cost(ds[d], dh);
             if rough {
                 cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
+            }
+            if fric {
+                cost = self.fric.apply(cost, ds[d], i, j);
             }
             // j < len() < u32::MAX.
             #[allow(clippy::cast_possible_truncation)]

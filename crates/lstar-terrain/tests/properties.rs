@@ -179,6 +179,7 @@ fn space<'a>(case: &Case, dem: &'a Raster<f32>, model: CostModel) -> TerrainSpac
     let options = TerrainOptions {
         corners: case.corners,
         obstacles: None,
+        friction: None,
     };
     TerrainSpace::with_options(Cow::Borrowed(dem), case.neighbourhood, model, &options).unwrap()
 }

@@ -35,6 +35,7 @@ fn with_mask<'a>(
     let options = TerrainOptions {
         corners,
         obstacles: Some(mask),
+        friction: None,
     };
     TerrainSpace::with_options(Cow::Borrowed(dem), nb, CostModel::distance(), &options).unwrap()
 }
