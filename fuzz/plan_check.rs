@@ -146,6 +146,7 @@ pub fn decode(data: &[u8]) -> Option<Problem> {
         } else {
             None
         },
+        friction: None,
     };
     Some(Problem {
         raster,

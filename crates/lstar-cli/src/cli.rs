@@ -203,6 +203,9 @@ pub struct PlanArgs {
     /// Barriers.
     #[command(flatten)]
     pub barriers: crate::barrier_args::BarrierArgs,
+    /// Friction.
+    #[command(flatten)]
+    pub friction: crate::friction_args::FrictionArgs,
     /// The search.
     #[command(flatten)]
     pub search: SearchArgs,
@@ -289,6 +292,9 @@ pub struct InfoArgs {
     /// Barriers.
     #[command(flatten)]
     pub barriers: crate::barrier_args::BarrierArgs,
+    /// Friction.
+    #[command(flatten)]
+    pub friction: crate::friction_args::FrictionArgs,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

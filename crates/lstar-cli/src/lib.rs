@@ -19,6 +19,7 @@ pub mod commands;
 pub mod config;
 pub mod cost_args;
 pub mod exit;
+pub mod friction_args;
 pub mod generate;
 pub mod interrupt;
 pub mod output;

@@ -74,6 +74,9 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
     let barrier_cells = args
         .barriers
         .apply(&raster, &model.read, &mut model.options)?;
+    let friction = args
+        .friction
+        .apply(&raster, &model.read, cli.quiet, &mut model.options)?;
     let mut value = cost.with_cost(Describe {
         raster: &raster,
         model: &model,
@@ -88,6 +91,19 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
         })?;
         let count = |v: &Value| v["candidate_moves"].as_u64().unwrap_or(0);
         value["barrier_moves_removed"] = json!(count(&free).saturating_sub(count(&value)));
+    }
+    if let Some((lo, hi)) = friction {
+        let cells = model.options.friction.as_ref().map_or(0, |f| {
+            f.raster()
+                .data()
+                .iter()
+                .zip(raster.data())
+                .filter(|(f, z)| !f.is_nan() && z.is_finite())
+                .count()
+        });
+        value["friction_cells"] = json!(cells);
+        value["friction_min"] = json!(lo);
+        value["friction_max"] = json!(hi);
     }
     if args.json {
         println!("{value}");
@@ -115,6 +131,12 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
             println!(
                 "  barriers    {} cells blocked, {} moves removed",
                 v["barrier_cells"], v["barrier_moves_removed"]
+            );
+        }
+        if friction.is_some() {
+            println!(
+                "  friction    {} cells, {} .. {}",
+                v["friction_cells"], v["friction_min"], v["friction_max"]
             );
         }
         println!(

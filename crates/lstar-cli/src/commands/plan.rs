@@ -447,6 +447,8 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
     let mut model = model;
     args.barriers
         .apply(&raster, &model.read, &mut model.options)?;
+    args.friction
+        .apply(&raster, &model.read, cli.quiet, &mut model.options)?;
     let outputs = Outputs {
         geojson: args.geojson.clone(),
         csv: args.csv.clone(),
