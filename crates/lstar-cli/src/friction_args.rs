@@ -147,7 +147,7 @@ mod tests {
     fn resamples_by_nearest_neighbour() {
         let dem = Raster::filled(4, 2, 0.0f32)
             .unwrap()
-            .with_geotransform(GeoTransform::unit(1.0))
+            .with_geotransform(GeoTransform::unit(10.0))
             .unwrap();
         // Cells twice as large, covering the DEM's first two columns pairwise.
         let f = Raster::new(2, 1, vec![1.0f32, 2.0])
@@ -155,8 +155,8 @@ mod tests {
             .with_geotransform(GeoTransform {
                 origin_x: 0.0,
                 origin_y: 0.0,
-                pixel_x: 2.0,
-                pixel_y: -2.0,
+                pixel_x: 20.0,
+                pixel_y: -20.0,
             })
             .unwrap();
         let r = align(Path::new("f.asc"), f, &dem, true).unwrap();
