@@ -181,3 +181,24 @@ fn another_grid_is_resampled_with_a_warning_and_nan_blocks() {
     assert_eq!(v["friction_max"], 1.0);
     assert_eq!(v["obstacle_cells"], 5);
 }
+
+#[test]
+fn route_geojson_carries_the_cost_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dem(dir.path());
+    for (cost, unit) in [
+        ("tobler", "s"),
+        ("slope", "cost"),
+        ("llobera-sluckin", "kJ"),
+    ] {
+        let out = dir.path().join(format!("{cost}.geojson"));
+        let run = plan(&map, &["--cost", cost, "--geojson", out.to_str().unwrap()]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+        assert_eq!(v["properties"]["cost_unit"], unit, "{cost}");
+    }
+}

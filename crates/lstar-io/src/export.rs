@@ -51,6 +51,8 @@ pub struct PathProperties {
     pub algorithm: String,
     /// Nodes expanded.
     pub expansions: u64,
+    /// The unit of `cost` (`s`, `kJ`, `cost`, …); empty when unknown, and then not written.
+    pub cost_unit: String,
 }
 
 /// A path ready to export.
@@ -178,6 +180,9 @@ pub fn to_geojson(path: &PathExport, crs: &Crs) -> Value {
     let p = &path.properties;
     let mut props = Map::new();
     props.insert("cost".into(), num(p.cost));
+    if !p.cost_unit.is_empty() {
+        props.insert("cost_unit".into(), Value::String(p.cost_unit.clone()));
+    }
     props.insert("planar_length".into(), num(p.planar_length));
     props.insert("surface_length".into(), num(p.surface_length));
     props.insert("ascent".into(), num(p.ascent));
@@ -320,6 +325,11 @@ pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoEr
             .unwrap_or_default()
             .to_owned(),
         expansions: props.get("expansions").and_then(Value::as_u64).unwrap_or(0),
+        cost_unit: props
+            .get("cost_unit")
+            .and_then(Value::as_str)
+            .unwrap_or_default()
+            .to_owned(),
     };
     let array = |key: &str| -> Result<Option<&Vec<Value>>, IoError> {
         match props.get(key) {

@@ -100,7 +100,7 @@ proptest! {
         let p = PathExport {
             cells: steps.iter().map(|s| (s.col, s.row)).collect(),
             steps,
-            properties: PathProperties { cost: 1.5, planar_length: 2.0, surface_length: 3.0, ascent: 4.0, descent: 5.0, max_slope: 0.5, algorithm: "astar".into(), expansions: 99 },
+            properties: PathProperties { cost: 1.5, planar_length: 2.0, surface_length: 3.0, ascent: 4.0, descent: 5.0, max_slope: 0.5, algorithm: "astar".into(), expansions: 99, cost_unit: "s".into() },
         };
         let text = serde_json::to_vec(&to_geojson(&p, &Crs::epsg(2056, false))).unwrap();
         let (back, epsg) = parse_geojson_path(&text).unwrap();

@@ -237,6 +237,7 @@ fn export_of(metrics: &PathMetrics, report: &PlanReport) -> PathExport {
             max_slope: metrics.max_slope,
             algorithm: report.algorithm.to_owned(),
             expansions: report.stats.expansions,
+            cost_unit: report.unit.symbol().to_owned(),
         },
     }
 }
