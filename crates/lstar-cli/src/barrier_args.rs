@@ -15,15 +15,55 @@ pub struct BarrierArgs {
     /// nodata cells stay free. Any format the DEM may have.
     #[arg(long, value_name = "F.tif")]
     pub barrier_mask: Option<PathBuf>,
+    /// Block the cells under the polygons and lines of this GeoJSON file (in the DEM's map
+    /// coordinates); lines are closed so that no diagonal move slips through them.
+    #[arg(long, value_name = "F.geojson")]
+    pub barriers: Option<PathBuf>,
 }
 
 impl BarrierArgs {
+    /// Whether any barrier flag is given.
+    #[must_use]
+    pub fn any(&self) -> bool {
+        self.barrier_mask.is_some() || self.barriers.is_some()
+    }
+
     /// Adds the barrier cells to `options.obstacles`, and returns how many cells it blocks
     /// that were free of other obstacles (0 without a mask).
     ///
     /// # Errors
-    /// An unreadable mask, or one whose size is not the DEM's (naming the file and both sizes).
+    /// An unreadable mask, or one whose size is not the DEM's (naming the file and both sizes);
+    /// a barrier file that is not GeoJSON or holds no polygon or line.
     pub fn apply(
+        &self,
+        dem: &Raster<f32>,
+        read: &ReadOptions,
+        options: &mut TerrainOptions,
+    ) -> Result<u64> {
+        let mut added = self.apply_mask(dem, read, options)?;
+        if let Some(path) = &self.barriers {
+            let shapes = lstar_io::barriers::read_barriers(
+                path,
+                dem.width(),
+                dem.height(),
+                dem.geotransform,
+            )
+            .with_context(|| format!("--barriers {}", path.display()))?;
+            let blocked = shapes
+                .data()
+                .iter()
+                .map(|&b| if b { 1.0 } else { 0.0 })
+                .collect();
+            added += block(
+                dem,
+                &Raster::new(dem.width(), dem.height(), blocked)?,
+                options,
+            )?;
+        }
+        Ok(added)
+    }
+
+    fn apply_mask(
         &self,
         dem: &Raster<f32>,
         read: &ReadOptions,
@@ -50,21 +90,27 @@ impl BarrierArgs {
                 dem.height()
             );
         }
-        let mut blocked = match options.obstacles.take() {
-            Some(m) => m.data().to_vec(),
-            None => vec![false; dem.len()],
-        };
-        let mut added = 0;
-        for ((b, &m), &z) in blocked.iter_mut().zip(mask.data()).zip(dem.data()) {
-            if m != 0.0 && !m.is_nan() && !*b {
-                *b = true;
-                added += u64::from(z.is_finite());
-            }
-        }
-        let obstacles = Raster::new(dem.width(), dem.height(), blocked)?;
-        options.obstacles = Some(obstacles);
-        Ok(added)
+        block(dem, &mask, options)
     }
+}
+
+/// Blocks the cells where `mask` is non-zero and not NaN; returns how many finite cells of the
+/// DEM that blocks that were free of other obstacles.
+fn block(dem: &Raster<f32>, mask: &Raster<f32>, options: &mut TerrainOptions) -> Result<u64> {
+    let mut blocked = match options.obstacles.take() {
+        Some(m) => m.data().to_vec(),
+        None => vec![false; dem.len()],
+    };
+    let mut added = 0;
+    for ((b, &m), &z) in blocked.iter_mut().zip(mask.data()).zip(dem.data()) {
+        if m != 0.0 && !m.is_nan() && !*b {
+            *b = true;
+            added += u64::from(z.is_finite());
+        }
+    }
+    let obstacles = Raster::new(dem.width(), dem.height(), blocked)?;
+    options.obstacles = Some(obstacles);
+    Ok(added)
 }
 
 #[cfg(test)]
@@ -85,6 +131,7 @@ mod tests {
         let dem = Raster::new(3, 2, vec![0.0f32; 6]).unwrap();
         let args = BarrierArgs {
             barrier_mask: Some(mask.clone()),
+            barriers: None,
         };
         let mut options = TerrainOptions::default();
         let added = args

@@ -202,3 +202,72 @@ fn route_geojson_carries_the_cost_unit() {
         assert_eq!(v["properties"]["cost_unit"], unit, "{cost}");
     }
 }
+
+#[test]
+fn geojson_barriers_block_and_combine_with_a_mask() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dem(dir.path());
+    // The DEM spans x 0..60, y 0..50: a wall down x = 25 (column 2).
+    let wall = dir.path().join("wall.geojson");
+    std::fs::write(
+        &wall,
+        r#"{"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
+            "geometry": {"type": "LineString", "coordinates": [[25.0, -5.0], [25.0, 55.0]]}}]}"#,
+    )
+    .unwrap();
+    let out = plan(&map, &["--barriers", wall.to_str().unwrap()]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let info = |extra: &[&str]| -> serde_json::Value {
+        let out = lstar()
+            .arg("info")
+            .arg(&map)
+            .arg("--json")
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = info(&["--barriers", wall.to_str().unwrap()]);
+    assert_eq!(v["barrier_cells"], 5);
+    assert!(v["barrier_moves_removed"].as_u64().unwrap() > 0);
+    // A mask blocking column 4 adds 5 more cells.
+    let mask = dir.path().join("mask.asc");
+    grid(&mask, 6, 5, 10, |c, _| {
+        if c == 4 {
+            "1".into()
+        } else {
+            "0".into()
+        }
+    });
+    let v = info(&[
+        "--barriers",
+        wall.to_str().unwrap(),
+        "--barrier-mask",
+        mask.to_str().unwrap(),
+    ]);
+    assert_eq!(v["barrier_cells"], 10);
+    // Bad files.
+    let points = dir.path().join("points.geojson");
+    std::fs::write(&points, r#"{"type": "Point", "coordinates": [1.0, 2.0]}"#).unwrap();
+    let text = dir.path().join("text.geojson");
+    std::fs::write(&text, "hello").unwrap();
+    for bad in [&points, &text] {
+        let out = plan(&map, &["--barriers", bad.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(bad.file_name().unwrap().to_str().unwrap()),
+            "{err}"
+        );
+    }
+}

@@ -54,6 +54,7 @@
 )]
 
 pub mod asc;
+pub mod barriers;
 mod error;
 pub mod export;
 pub mod geotiff;

@@ -83,7 +83,7 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
     })?;
     value["cost_function"] = json!(cost.to_string());
     value["barrier_cells"] = json!(barrier_cells);
-    if args.barriers.barrier_mask.is_some() {
+    if args.barriers.any() {
         // The moves the barriers remove: candidates without them minus candidates with them.
         let free = cost.with_cost(Describe {
             raster: &raster,
@@ -127,7 +127,7 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
         println!("  crs         {}", raster.crs.label());
         println!("  elevation   {} .. {}", v["min"], v["max"]);
         println!("  nodata      {} cells", v["nodata_cells"]);
-        if args.barriers.barrier_mask.is_some() {
+        if args.barriers.any() {
             println!(
                 "  barriers    {} cells blocked, {} moves removed",
                 v["barrier_cells"], v["barrier_moves_removed"]
