@@ -162,4 +162,27 @@ mod tests {
         let r = align(Path::new("f.asc"), f, &dem, true).unwrap();
         assert_eq!(r.data(), &[1.0, 1.0, 2.0, 2.0, 1.0, 1.0, 2.0, 2.0]);
     }
+
+    #[test]
+    fn refuses_other_crs_and_unreferenced_grids() {
+        let mut dem = Raster::filled(4, 2, 0.0f32)
+            .unwrap()
+            .with_geotransform(GeoTransform::unit(10.0))
+            .unwrap();
+        dem.crs = lstar_terrain::Crs::epsg(2056, false);
+        let mut other = Raster::filled(2, 1, 1.0f32)
+            .unwrap()
+            .with_geotransform(GeoTransform::unit(20.0))
+            .unwrap();
+        other.crs = lstar_terrain::Crs::epsg(32632, false);
+        let e = align(Path::new("utm.tif"), other, &dem, true)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("utm.tif") && e.contains("CRS"), "{e}");
+        let bare = Raster::filled(2, 1, 1.0f32).unwrap();
+        let e = align(Path::new("bare.npy"), bare, &dem, true)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bare.npy") && e.contains("2 x 1"), "{e}");
+    }
 }
