@@ -19,6 +19,7 @@ pub mod commands;
 pub mod config;
 pub mod cost_args;
 pub mod exit;
+pub mod flags;
 pub mod friction_args;
 pub mod generate;
 pub mod interrupt;
@@ -36,7 +37,11 @@ pub fn run(cli: &Cli) -> Exit {
         Command::Scen(args) => commands::scen::run(args, cli),
         Command::Bench(args) => commands::bench::run(args, cli),
         Command::Info(args) => commands::info::run(args, cli),
+        Command::Cost(args) => commands::cost::run(args, cli),
+        Command::Path(args) => commands::path::run(args, cli),
+        Command::Corridor(args) => commands::corridor::run(args, cli),
         Command::Costs(args) => commands::costs::run(args),
+        Command::Replan(args) => commands::replan::run(args, cli),
     };
     match result {
         Ok(exit) => exit,
@@ -45,7 +50,11 @@ pub fn run(cli: &Cli) -> Exit {
                 eprintln!("lstar: interrupted");
                 return Exit::Interrupted;
             }
-            eprintln!("lstar: error: {}", describe(&err));
+            eprintln!(
+                "lstar: error: {}{}",
+                describe(&err),
+                output::flag_hint(&err)
+            );
             Exit::Error
         }
     }

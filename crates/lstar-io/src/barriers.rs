@@ -11,7 +11,7 @@ use std::path::Path;
 
 use geo_rasterize::BinaryBuilder;
 use geo_types::{Coord, LineString, Polygon};
-use geojson::{GeoJson, Geometry, Value};
+use geojson::{GeoJson, Geometry, GeometryValue as Value, Position};
 use lstar_terrain::{GeoTransform, Raster};
 
 use crate::error::IoError;
@@ -147,7 +147,7 @@ pub fn rasterize_barriers(
 
 /// Adds the polygons and lines of one geometry, in pixel coordinates.
 fn collect(g: &Geometry, gt: GeoTransform, out: &mut Shapes) {
-    let line = |ring: &[Vec<f64>]| -> LineString<f64> {
+    let line = |ring: &[Position]| -> LineString<f64> {
         ring.iter()
             .filter(|p| p.len() >= 2)
             .map(|p| {
@@ -156,7 +156,7 @@ fn collect(g: &Geometry, gt: GeoTransform, out: &mut Shapes) {
             })
             .collect()
     };
-    let polygon = |rings: &[Vec<Vec<f64>>]| -> Option<Polygon<f64>> {
+    let polygon = |rings: &[Vec<Position>]| -> Option<Polygon<f64>> {
         let (outer, inner) = rings.split_first()?;
         Some(Polygon::new(
             line(outer),
@@ -164,16 +164,22 @@ fn collect(g: &Geometry, gt: GeoTransform, out: &mut Shapes) {
         ))
     };
     match &g.value {
-        Value::Polygon(rings) => out.polygons.extend(polygon(rings)),
-        Value::MultiPolygon(polys) => out.polygons.extend(polys.iter().filter_map(|p| polygon(p))),
-        Value::LineString(points) => out.lines.push(line(points)),
-        Value::MultiLineString(lines) => out.lines.extend(lines.iter().map(|l| line(l))),
-        Value::GeometryCollection(gs) => {
+        Value::Polygon { coordinates: rings } => out.polygons.extend(polygon(rings)),
+        Value::MultiPolygon { coordinates: polys } => {
+            out.polygons.extend(polys.iter().filter_map(|p| polygon(p)))
+        }
+        Value::LineString {
+            coordinates: points,
+        } => out.lines.push(line(points)),
+        Value::MultiLineString { coordinates: lines } => {
+            out.lines.extend(lines.iter().map(|l| line(l)))
+        }
+        Value::GeometryCollection { geometries: gs } => {
             for g in gs {
                 collect(g, gt, out);
             }
         }
-        Value::Point(_) | Value::MultiPoint(_) => {}
+        Value::Point { .. } | Value::MultiPoint { .. } => {}
     }
 }
 

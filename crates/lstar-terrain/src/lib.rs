@@ -62,7 +62,9 @@ pub mod functions;
 mod metrics;
 mod move_cost;
 mod neighbourhood;
+mod overflow;
 mod raster;
+mod replan;
 mod space;
 mod surface;
 
@@ -73,7 +75,11 @@ pub use friction::{Friction, FrictionMode};
 pub use metrics::{PathMetrics, PathStep};
 pub use move_cost::{CostUnit, MoveCost};
 pub use neighbourhood::{Corners, Neighbourhood};
-pub use raster::{metres_per_degree_lat, metres_per_degree_lon, Crs, GeoTransform, Raster};
+pub use raster::{
+    metres_per_degree_lat, metres_per_degree_lon, Crs, GeoTransform, Raster, SharedCells,
+};
+pub use replan::{ReplanError, ReplanStep, Replanner};
+pub use space::update::{CellChange, Change, UpdateError};
 pub use space::{TerrainOptions, TerrainSpace};
 pub use surface::{
     bytes_per_cell, source_nodes, walk_backlinks, Corridor, CostSurface, SurfaceError,

@@ -10,6 +10,9 @@
 //! cell is settled, over the successors and costs of a `TerrainSpace<Rwalk>` (no slope limit:
 //! r.walk has none; no corner rule matters, as this DEM has no nodata cell).
 
+#[path = "../../../testing/external.rs"]
+mod external;
+
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::path::{Path, PathBuf};
@@ -22,11 +25,7 @@ use lstar_terrain::functions::Rwalk;
 use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainOptions, TerrainSpace};
 
 fn skip_or_fail(why: &str) {
-    assert!(
-        std::env::var("CI").as_deref() != Ok("true"),
-        "CI=true and {why}"
-    );
-    eprintln!("skipped: {why}");
+    external::missing(why);
 }
 
 /// A GRASS ASCII grid (`r.out.ascii`): header `north: … cols:` then rows of values, `*` null.

@@ -8,7 +8,7 @@ use anyhow::{anyhow, bail, Context, Result};
 use lstar::{CellProblem, Endpoint, Error as PlanError, Planner};
 use lstar_core::{Limit, NodeId, Outcome, Scratch, Space, Stats};
 use lstar_io::{
-    IoError, PathExport, PathProperties, PathSummary, RenderInput, RenderOptions, StepRecord,
+    GeoJsonCrs, GeoJsonOptions, IoError, PathSummary, RenderInput, RenderOptions, SearchLabel,
 };
 use lstar_terrain::functions::{format_cost, CostVisitor};
 use lstar_terrain::{reachable, CostUnit, MoveCost, PathMetrics, Raster, TerrainSpace};
@@ -26,6 +26,8 @@ use crate::progress;
 pub struct Outputs {
     /// GeoJSON Feature of the path.
     pub geojson: Option<PathBuf>,
+    /// Write the GeoJSON in map coordinates (not RFC 7946) instead of WGS 84.
+    pub geojson_native: bool,
     /// CSV, one row per step.
     pub csv: Option<PathBuf>,
     /// PNG render.
@@ -55,7 +57,7 @@ pub struct PlanReport {
     pub stats: Stats,
     /// Metrics of the path, if found.
     pub metrics: Option<PathMetrics>,
-    /// The search alone, in milliseconds.
+    /// The search (with the O(1) start and goal checks), in milliseconds.
     pub search_ms: f64,
     /// The algorithm's name.
     pub algorithm: &'static str,
@@ -160,7 +162,7 @@ pub fn plan<C: MoveCost>(
     let t = Instant::now();
     let result = planner.plan(from, to, &mut scratch);
     let search_ms = t.elapsed().as_secs_f64() * 1e3;
-    let (plan, no_move) = match result {
+    let (mut plan, no_move) = match result {
         Ok(plan) => (plan, None),
         Err(
             err @ PlanError::Cell {
@@ -177,6 +179,10 @@ pub fn plan<C: MoveCost>(
         ),
         Err(err) => return Err(err.into()),
     };
+    // Measured after the timing, so that `search_ms` is the search's.
+    if let Some(path) = plan.path() {
+        plan.metrics = Some(PathMetrics::compute(space, &path.nodes)?);
+    }
     let start = planner.node(Endpoint::Start, from)?;
     let expanded: Option<Vec<bool>> = outputs.wants_render().then(|| {
         (0..space.len())
@@ -211,37 +217,6 @@ pub fn plan<C: MoveCost>(
     }
 }
 
-fn export_of(metrics: &PathMetrics, report: &PlanReport) -> PathExport {
-    let steps: Vec<StepRecord> = metrics
-        .steps
-        .iter()
-        .map(|s| StepRecord {
-            col: s.col,
-            row: s.row,
-            x: s.x,
-            y: s.y,
-            z: s.z,
-            slope: s.slope,
-            cumulative_cost: s.cost,
-        })
-        .collect();
-    PathExport {
-        cells: steps.iter().map(|s| (s.col, s.row)).collect(),
-        steps,
-        properties: PathProperties {
-            cost: metrics.cost,
-            planar_length: metrics.planar_length,
-            surface_length: metrics.surface_length,
-            ascent: metrics.ascent,
-            descent: metrics.descent,
-            max_slope: metrics.max_slope,
-            algorithm: report.algorithm.to_owned(),
-            expansions: report.stats.expansions,
-            cost_unit: report.unit.symbol().to_owned(),
-        },
-    }
-}
-
 /// Renders every requested output in memory, then writes them only if Ctrl-C has not been
 /// pressed meanwhile. Returns whether they were written.
 fn write_outputs<C: MoveCost>(
@@ -252,16 +227,29 @@ fn write_outputs<C: MoveCost>(
     start: NodeId,
 ) -> Result<bool> {
     let raster = space.raster();
-    let export = report.metrics.as_ref().map(|m| export_of(m, report));
     let mut pending: Vec<(&Path, Vec<u8>)> = Vec::new();
-    match &export {
-        Some(export) => {
+    match &report.metrics {
+        Some(metrics) => {
             if let Some(file) = &outputs.geojson {
-                let value = lstar_io::export::to_geojson(export, &raster.crs);
-                pending.push((file, serde_json::to_string_pretty(&value)?.into_bytes()));
+                let label = SearchLabel {
+                    algorithm: report.algorithm,
+                    expansions: report.stats.expansions,
+                };
+                let options = GeoJsonOptions {
+                    crs: if outputs.geojson_native {
+                        GeoJsonCrs::Native
+                    } else {
+                        GeoJsonCrs::Wgs84
+                    },
+                    cost_unit: Some(report.unit.symbol()),
+                    ..GeoJsonOptions::default()
+                };
+                let text = lstar_io::export::to_geojson(metrics, &raster.crs, &label, &options)
+                    .map_err(|e| e.with_path(file))?;
+                pending.push((file, text.into_bytes()));
             }
             if let Some(file) = &outputs.csv {
-                pending.push((file, lstar_io::export::to_csv(&export.steps).into_bytes()));
+                pending.push((file, lstar_io::export::to_csv(metrics).into_bytes()));
             }
         }
         None => {
@@ -278,7 +266,11 @@ fn write_outputs<C: MoveCost>(
                 space.is_free(c, r) && !reach[i]
             })
             .collect();
-        let cells = export.as_ref().map(|e| e.cells.clone()).unwrap_or_default();
+        let cells: Vec<(usize, usize)> = report
+            .metrics
+            .iter()
+            .flat_map(|m| m.steps.iter().map(|s| (s.col, s.row)))
+            .collect();
         let summary = report.metrics.as_ref().map(|m| {
             PathSummary::of(
                 m,
@@ -323,13 +315,16 @@ pub fn load(path: &Path, model: &ModelConfig, quiet: bool) -> Result<Raster<f32>
     let spinner = progress::spinner(&format!("loading {}", path.display()), quiet);
     let raster = lstar_io::read_raster(path, &model.read);
     spinner.finish_and_clear();
-    raster.map_err(|e| match e {
+    let raster = raster.map_err(|e| match e {
         IoError::FileTooLarge { .. } => anyhow!("{e} (the cell budget is --max-cells)"),
         e => e.into(),
-    })
+    })?;
+    crate::flags::check_cell_size(path, model.read.cell_size, &raster)?;
+    Ok(raster)
 }
 
-/// The planner of a raster under the model and search flags.
+/// The planner of a raster under the model and search flags. It leaves the path metrics to
+/// [`plan`], which measures them outside the search's time.
 ///
 /// # Errors
 /// Invalid model parameters for this raster.
@@ -346,6 +341,7 @@ pub fn planner_of<'r, C: MoveCost>(
         .algorithm(search.algorithm)
         .limits(search.limits.clone())
         .cost(cost)
+        .metrics(false)
         .build_ref(raster)?)
 }
 
@@ -399,8 +395,8 @@ pub fn print_summary(report: &PlanReport, label: &str) {
                 unit => println!("  {}", format_cost(m.cost, unit)),
             }
             println!(
-                "  cost {:.3}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
-                m.cost, m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
+                "  cost {}  length {:.1} m (surface {:.1} m)  ascent {:.1} m  descent {:.1} m  max slope {:.3}",
+                crate::output::cost_text(m.cost), m.planar_length, m.surface_length, m.ascent, m.descent, m.max_slope
             );
         }
         (Outcome::Unreachable, _) => println!(
@@ -452,6 +448,7 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
         .apply(&raster, &model.read, cli.quiet, &mut model.options)?;
     let outputs = Outputs {
         geojson: args.geojson.clone(),
+        geojson_native: args.geojson_native,
         csv: args.csv.clone(),
         png: args.png.clone(),
         svg: args.svg.clone(),
