@@ -166,13 +166,13 @@ fn collect(g: &Geometry, gt: GeoTransform, out: &mut Shapes) {
     match &g.value {
         Value::Polygon { coordinates: rings } => out.polygons.extend(polygon(rings)),
         Value::MultiPolygon { coordinates: polys } => {
-            out.polygons.extend(polys.iter().filter_map(|p| polygon(p)))
+            out.polygons.extend(polys.iter().filter_map(|p| polygon(p)));
         }
         Value::LineString {
             coordinates: points,
         } => out.lines.push(line(points)),
         Value::MultiLineString { coordinates: lines } => {
-            out.lines.extend(lines.iter().map(|l| line(l)))
+            out.lines.extend(lines.iter().map(|l| line(l)));
         }
         Value::GeometryCollection { geometries: gs } => {
             for g in gs {
