@@ -82,6 +82,10 @@ fn reference<C: MoveCost>(space: &TerrainSpace<'_, C>, start: NodeId, goal: Node
             o.0.total_cmp(&self.0)
         }
     }
+    // The searches report start = goal as a one-cell path, obstacle or not.
+    if start == goal {
+        return Some(0.0);
+    }
     if !space.is_free_node(start) {
         return None;
     }
