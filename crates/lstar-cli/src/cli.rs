@@ -209,6 +209,9 @@ pub struct PlanArgs {
     /// Barriers.
     #[command(flatten)]
     pub barriers: crate::barrier_args::BarrierArgs,
+    /// Friction.
+    #[command(flatten)]
+    pub friction: crate::friction_args::FrictionArgs,
     /// The search.
     #[command(flatten)]
     pub search: SearchArgs,
@@ -299,6 +302,9 @@ pub struct InfoArgs {
     /// Barriers.
     #[command(flatten)]
     pub barriers: crate::barrier_args::BarrierArgs,
+    /// Friction.
+    #[command(flatten)]
+    pub friction: crate::friction_args::FrictionArgs,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

@@ -84,6 +84,7 @@ impl ModelConfig {
                 Corners::default()
             },
             obstacles: None,
+            friction: None,
         };
         Ok(Self {
             read,

@@ -105,16 +105,27 @@ pub struct GeoJsonOptions {
     pub crs: GeoJsonCrs,
     /// Indented output (default compact).
     pub pretty: bool,
+    /// The unit of the costs (`s`, `kJ`, `cost`, …), written as the `cost_unit` property when
+    /// given.
+    pub cost_unit: Option<&'static str>,
 }
 
 fn num(v: f64) -> Value {
     serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number)
 }
 
-fn properties(metrics: &PathMetrics, crs: &Crs, label: &SearchLabel<'_>) -> JsonObject {
+fn properties(
+    metrics: &PathMetrics,
+    crs: &Crs,
+    label: &SearchLabel<'_>,
+    cost_unit: Option<&str>,
+) -> JsonObject {
     let steps = &metrics.steps;
     let mut p = JsonObject::new();
     p.insert("cost".into(), num(metrics.cost));
+    if let Some(unit) = cost_unit {
+        p.insert("cost_unit".into(), Value::from(unit));
+    }
     p.insert("planar_length".into(), num(metrics.planar_length));
     p.insert("surface_length".into(), num(metrics.surface_length));
     p.insert("ascent".into(), num(metrics.ascent));
@@ -157,7 +168,7 @@ fn positions(metrics: &PathMetrics, convert: Option<&ToWgs84>) -> Result<Vec<Vec
 
 /// The path as GeoJSON text (see the [module docs](self) for the two coordinate choices).
 /// Properties: the totals of [`PathMetrics`], `algorithm` and `expansions` from `label`, the
-/// source CRS as `crs_label`, and per-step arrays `cells` (`[col, row]`), `slope` and
+/// source CRS as `crs_label`, `cost_unit` when [`GeoJsonOptions::cost_unit`] is set, and per-step arrays `cells` (`[col, row]`), `slope` and
 /// `cumulative_cost` (NaN written as `null`).
 ///
 /// # Errors
@@ -178,7 +189,7 @@ pub fn to_geojson(
         bbox: None,
         geometry: Some(Geometry::new_line_string(coords)),
         id: None,
-        properties: Some(properties(metrics, crs, label)),
+        properties: Some(properties(metrics, crs, label, options.cost_unit)),
         foreign_members: None,
     };
     let out = match options.crs {

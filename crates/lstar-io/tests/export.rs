@@ -37,6 +37,7 @@ fn sample() -> (Raster<f32>, PathMetrics) {
 const NATIVE: GeoJsonOptions = GeoJsonOptions {
     crs: GeoJsonCrs::Native,
     pretty: false,
+    cost_unit: None,
 };
 
 #[test]

@@ -117,6 +117,7 @@ impl Terrain {
             .options(TerrainOptions {
                 corners: settings.corners,
                 obstacles: None,
+                friction: None,
             })
             .algorithm(settings.algorithm)
             .limits(Limits {

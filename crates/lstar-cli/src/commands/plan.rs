@@ -241,6 +241,7 @@ fn write_outputs<C: MoveCost>(
                     } else {
                         GeoJsonCrs::Wgs84
                     },
+                    cost_unit: Some(report.unit.symbol()),
                     ..GeoJsonOptions::default()
                 };
                 let text = lstar_io::export::to_geojson(metrics, &raster.crs, &label, &options)
@@ -447,6 +448,8 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
     let mut model = model;
     args.barriers
         .apply(&raster, &model.read, &mut model.options)?;
+    args.friction
+        .apply(&raster, &model.read, cli.quiet, &mut model.options)?;
     let outputs = Outputs {
         geojson: args.geojson.clone(),
         geojson_native: args.geojson_native,
