@@ -224,7 +224,7 @@ pub struct Replan {
 /// [`move_start`](DStarLite::move_start); replan again. Always pass the same (changed) space.
 ///
 /// Exact: each replan gives the cost a fresh search on the current space gives, to rounding.
-/// Memory: see the [module docs](self) (20 bytes per node and 24 per queued node).
+/// Memory: 20 bytes per node (`g`, `rhs`, heap position) and 24 per queued node.
 ///
 /// # Example
 /// ```

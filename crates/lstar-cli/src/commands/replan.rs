@@ -55,7 +55,7 @@ pub struct ReplanArgs {
     /// Goal cell as COL,ROW.
     #[arg(long, value_name = "C,R")]
     pub to: Option<String>,
-    /// The changes per step (CSV: step,col,row,kind[,value]; see `lstar replan --help`).
+    /// The changes per step (CSV: `step,col,row,kind[,value]`; see `lstar replan --help`).
     #[arg(long, value_name = "FILE", conflicts_with = "rover")]
     pub changes: Option<PathBuf>,
     /// Simulate a rover that discovers hidden obstacles within --sensor cells as it drives.
