@@ -366,6 +366,12 @@ pub struct SurfaceArgs {
     /// Isochrones as bands (polygons between levels) instead of lines.
     #[arg(long)]
     pub bands: bool,
+    /// Render the surface over the hillshade, with isochrones and sources, to PNG.
+    #[arg(long, value_name = "F.png")]
+    pub png: Option<PathBuf>,
+    /// Long side of the PNG picture in pixels [default: 1200].
+    #[arg(long, value_name = "PX", requires = "png", value_parser = clap::value_parser!(u32).range(240..=16384))]
+    pub png_size: Option<u32>,
     /// The open list.
     #[arg(long, value_enum, default_value_t = QueueArg::Buckets)]
     pub queue: QueueArg,
@@ -452,6 +458,12 @@ pub struct CorridorArgs {
     /// Also write the mask of those cells (u8: 1 within, 0 not).
     #[arg(long, value_name = "M.tif", requires = "within")]
     pub mask: Option<PathBuf>,
+    /// Render the corridor over the hillshade, with A and B, to PNG.
+    #[arg(long, value_name = "F.png")]
+    pub png: Option<PathBuf>,
+    /// Long side of the PNG picture in pixels [default: 1200].
+    #[arg(long, value_name = "PX", requires = "png", value_parser = clap::value_parser!(u32).range(240..=16384))]
+    pub png_size: Option<u32>,
     /// Refuse rasters whose run would need more memory than this, in GiB.
     #[arg(long, default_value_t = 24.0, value_name = "GIB")]
     pub max_memory: f64,

@@ -747,3 +747,59 @@ fn cost_function_flag_gives_times_in_seconds() {
     let corridor = read(&dir.path().join("c.tif"));
     assert!((f64::from(*corridor.get(10, 12).unwrap()) - (via - single)).abs() < 1e-3);
 }
+
+/// Width, height and RGB pixels of a PNG.
+fn decode_png(path: &Path) -> (usize, usize, Vec<u8>) {
+    let file = std::fs::File::open(path).unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width as usize, info.height as usize, buf)
+}
+
+#[test]
+fn cost_and_corridor_write_their_pictures() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("cost.png");
+    let png_arg = png.to_str().unwrap();
+    run_cost(
+        dir.path(),
+        &["--png", png_arg, "--png-size", "640", "--levels", "100,200"],
+    );
+    let (w, h, rgb) = decode_png(&png);
+    assert_eq!(w.max(h), 640, "{w} x {h}");
+    assert_eq!(rgb.len(), w * h * 3);
+    let distinct: std::collections::HashSet<&[u8]> = rgb.chunks_exact(3).collect();
+    assert!(distinct.len() > 200, "a coloured map, not a blank page");
+    let dem = dem(dir.path());
+    let cor = dir.path().join("cor.png");
+    let out = lstar()
+        .arg("corridor")
+        .arg(&dem)
+        .args(["--from", "1,1", "--to", "38,27", "--within", "20"])
+        .arg("--out")
+        .arg(dir.path().join("cor.tif"))
+        .arg("--png")
+        .arg(&cor)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let (w, h, _) = decode_png(&cor);
+    assert_eq!(w.max(h), 1200);
+    // Bad levels: exit 2, no picture.
+    let bad = dir.path().join("bad.png");
+    let out = lstar()
+        .arg("cost")
+        .arg(&dem)
+        .args(["--from", "1,1", "--levels", "5,2", "--png"])
+        .arg(&bad)
+        .arg("--out")
+        .arg(dir.path().join("bad.tif"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!bad.exists());
+}

@@ -20,6 +20,7 @@
 
 pub mod annotate;
 pub mod paint;
+pub mod surface;
 mod terrain;
 
 use std::fmt::Write as _;

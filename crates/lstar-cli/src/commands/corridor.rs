@@ -4,6 +4,8 @@
 
 use anyhow::{bail, Context, Result};
 use lstar_core::CostField;
+use lstar_io::render::surface::{surface_png, SurfaceInput, SurfacePoint, SOURCE, TARGET};
+use lstar_io::render::DEFAULT_SIZE;
 use lstar_terrain::functions::CostVisitor;
 use lstar_terrain::{Corridor, MoveCost, Raster};
 use serde_json::json;
@@ -65,6 +67,39 @@ impl CostVisitor<Result<(Corridor, f64)>> for Between<'_> {
     }
 }
 
+/// The PNG of the corridor (the excess, last of `pending`) with A and B marked.
+fn picture(
+    dem: &Raster<f32>,
+    pending: &[Pending],
+    ends: &[Source; 2],
+    lines: &[String],
+    size: Option<u32>,
+    unit: &str,
+) -> Result<Vec<u8>> {
+    let Some(Pending::F64(_, excess, _)) = pending.last() else {
+        bail!("internal: no corridor raster to draw");
+    };
+    let point = |s: &Source, label: &str, colour| -> Result<SurfacePoint> {
+        Ok(SurfacePoint {
+            cell: (usize::try_from(s.cell.0)?, usize::try_from(s.cell.1)?),
+            label: label.to_owned(),
+            colour,
+        })
+    };
+    let points = [point(&ends[0], "A", SOURCE)?, point(&ends[1], "B", TARGET)?];
+    let input = SurfaceInput {
+        dem,
+        cost: excess.data(),
+        unit,
+        levels: None,
+        points: &points,
+        title: "lstar corridor: extra cost of passing through each cell",
+        caption: "Extra cost",
+        lines,
+    };
+    Ok(surface_png(&input, size.unwrap_or(DEFAULT_SIZE))?)
+}
+
 /// Runs `lstar corridor`.
 ///
 /// # Errors
@@ -82,7 +117,9 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     let a = end(&dem, "--from", args.from.as_ref(), args.from_xy.as_ref())?;
     let b = end(&dem, "--to", args.to.as_ref(), args.to_xy.as_ref())?;
     let ends = [a, b];
-    let (corridor, search_ms) = args.cost.resolve(&model.model)?.with_cost(Between {
+    let resolved = args.cost.resolve(&model.model)?;
+    let unit = resolved.unit().symbol().to_owned();
+    let (corridor, search_ms) = resolved.with_cost(Between {
         dem: &dem,
         model: &model,
         ends: &ends,
@@ -116,6 +153,15 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
         }
     }
     pending.push(cost_output(&args.out, &dem, excess, false)?);
+    if let Some(file) = &args.png {
+        let lines = vec![format!(
+            "excess over the optimum {:.2} {unit} · {inside} cells shown",
+            corridor.optimum
+        )];
+        let bytes = picture(&dem, &pending, &ends, &lines, args.png_size, &unit)
+            .with_context(|| file.display().to_string())?;
+        pending.push(Pending::Bytes(file.clone(), bytes));
+    }
     if !write_all(&pending, &args.dem)? {
         eprintln!("lstar: interrupted; nothing written");
         return Ok(Exit::Interrupted);

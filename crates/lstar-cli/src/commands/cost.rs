@@ -10,6 +10,8 @@ use anyhow::{bail, Context, Result};
 use lstar_core::{CostField, FieldOutcome, FieldQueue, NodeId, Space};
 use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions, Sample};
 use lstar_io::isochrones::{check_levels, isochrones, Isochrones};
+use lstar_io::render::surface::{surface_png, SurfaceInput, SurfacePoint, SOURCE};
+use lstar_io::render::DEFAULT_SIZE;
 use lstar_terrain::functions::CostVisitor;
 use lstar_terrain::{bytes_per_cell, CostSurface, MoveCost, Raster, SurfaceError, TerrainSpace};
 use serde_json::{json, Value};
@@ -175,10 +177,12 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
     }
     match (&args.isochrones, args.levels.is_empty()) {
         (Some(_), true) => bail!("--isochrones needs --levels L1,L2,…"),
-        (None, false) => bail!("--levels applies to --isochrones only"),
+        (None, false) if args.png.is_none() => {
+            bail!("--levels applies to --isochrones and --png only")
+        }
         _ => {}
     }
-    if args.isochrones.is_some() {
+    if !args.levels.is_empty() {
         check_levels(&args.levels).map_err(|e| match e {
             lstar_io::IoError::InvalidInput { what, .. } => anyhow::anyhow!("--levels: {what}"),
             other => other.into(),
@@ -454,7 +458,18 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             return Ok(Exit::Interrupted);
         }
         let report = summary(&surface, search_ms, &targets, &space);
-        let pending = outputs(args, raster, &mut surface)?;
+        let mut pending = outputs(args, raster, &mut surface)?;
+        if let Some(file) = &args.png {
+            let bytes = picture(
+                args,
+                raster,
+                &pending,
+                &report,
+                &source_points(&space, &nodes),
+            )
+            .with_context(|| file.display().to_string())?;
+            pending.push(Pending::Bytes(file.clone(), bytes));
+        }
         if !write_all(&pending, &args.dem)? {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
@@ -472,6 +487,67 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             );
         }
         Ok(Exit::Ok)
+    }
+}
+
+/// The PNG of the surface (the cost raster, last of `pending`) with the sources marked.
+fn picture(
+    args: &SurfaceArgs,
+    dem: &Raster<f32>,
+    pending: &[Pending],
+    report: &Value,
+    points: &[SurfacePoint],
+) -> Result<Vec<u8>> {
+    let unit = report["unit"].as_str().unwrap_or("cost");
+    let lines = picture_lines(report, unit, points.len());
+    let cost = pending_cost(pending);
+    let input = SurfaceInput {
+        dem,
+        cost: &cost,
+        unit,
+        levels: (!args.levels.is_empty()).then_some(&args.levels[..]),
+        points,
+        title: "lstar cost: accumulated cost",
+        caption: "Accumulated cost",
+        lines: &lines,
+    };
+    Ok(surface_png(&input, args.png_size.unwrap_or(DEFAULT_SIZE))?)
+}
+
+/// The sources as labelled markers (numbered from 1 in the order given).
+fn source_points<C: MoveCost>(space: &TerrainSpace<'_, C>, nodes: &[NodeId]) -> Vec<SurfacePoint> {
+    let label = nodes.len() <= 12;
+    nodes
+        .iter()
+        .enumerate()
+        .map(|(k, &n)| SurfacePoint {
+            cell: space.cell(n),
+            label: if label {
+                format!("S{}", k + 1)
+            } else {
+                String::new()
+            },
+            colour: SOURCE,
+        })
+        .collect()
+}
+
+/// The title lines of the picture: unit, max cost and reachable cells.
+fn picture_lines(report: &Value, unit: &str, sources: usize) -> Vec<String> {
+    vec![format!(
+        "unit {unit} · max cost {:.2} {unit} · {} reachable cells · {} sources",
+        report["max_cost"].as_f64().unwrap_or(0.0),
+        report["reachable_cells"],
+        sources
+    )]
+}
+
+/// The cost values of the pending cost raster (NaN where not reached).
+fn pending_cost(pending: &[Pending]) -> std::borrow::Cow<'_, [f64]> {
+    match pending.last() {
+        Some(Pending::F64(_, r, _)) => std::borrow::Cow::Borrowed(r.data()),
+        Some(Pending::F32(_, r, _)) => r.data().iter().map(|&v| f64::from(v)).collect(),
+        _ => std::borrow::Cow::Borrowed(&[]),
     }
 }
 

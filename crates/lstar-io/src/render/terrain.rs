@@ -72,7 +72,13 @@ pub(super) fn cell_metres(input: &RenderInput<'_>) -> (f64, f64) {
     clippy::cast_sign_loss,
     clippy::many_single_char_names
 )]
-fn shade(z: &[f32], w: usize, h: usize, (col, row): (usize, usize), (dx, dy): (f32, f32)) -> f32 {
+pub(super) fn shade(
+    z: &[f32],
+    w: usize,
+    h: usize,
+    (col, row): (usize, usize),
+    (dx, dy): (f32, f32),
+) -> f32 {
     let v = z[row * w + col];
     let n = |a: isize, b: isize| {
         let c = (col as isize + a).clamp(0, w as isize - 1) as usize;
