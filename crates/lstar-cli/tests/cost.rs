@@ -803,3 +803,67 @@ fn cost_and_corridor_write_their_pictures() {
     assert_eq!(out.status.code(), Some(2));
     assert!(!bad.exists());
 }
+
+/// `lstar path`'s GeoJSON on a DEM with a `.prj` (EPSG:32611) opens in GDAL: one feature, a
+/// 3D line string with one vertex per path cell, in WGS 84 (RFC 7946; EPSG:4979 with heights).
+#[test]
+fn gdal_opens_the_path_geojson() {
+    if !gdal_or_skip() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    run_cost(dir.path(), &[]);
+    let dem = dem(dir.path());
+    let prj = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lstar-io/tests/fixtures/tiny.prj");
+    std::fs::copy(prj, dir.path().join("dem.prj")).unwrap();
+    let geojson = dir.path().join("path.geojson");
+    let out = lstar()
+        .arg("path")
+        .arg(dir.path().join("back.tif"))
+        .arg("--dem")
+        .arg(&dem)
+        .args(["--from", "35,25"])
+        .args(MODEL)
+        .arg("--geojson")
+        .arg(&geojson)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let cells = json(&std::fs::read(&geojson).unwrap())["geometry"]["coordinates"]
+        .as_array()
+        .unwrap()
+        .len();
+    assert!(cells > 10);
+    let summary = Process::new("ogrinfo")
+        .args(["-ro", "-al", "-so"])
+        .arg(&geojson)
+        .output()
+        .unwrap();
+    let summary = String::from_utf8_lossy(&summary.stdout).into_owned();
+    assert!(summary.contains("Feature Count: 1"), "{summary}");
+    // With heights: a 3D line string in WGS 84 with ellipsoidal heights.
+    assert!(summary.contains("Geometry: 3D Line String"), "{summary}");
+    assert!(summary.contains("ID[\"EPSG\",4979]"), "{summary}");
+    let full = Process::new("ogrinfo")
+        .args(["-ro", "-al"])
+        .arg(&geojson)
+        .output()
+        .unwrap();
+    let full = String::from_utf8_lossy(&full.stdout).into_owned();
+    let line = full
+        .lines()
+        .map(str::trim)
+        .find(|l| l.starts_with("LINESTRING"))
+        .unwrap_or_else(|| panic!("no LINESTRING in {full}"));
+    assert_eq!(line.matches(',').count() + 1, cells, "{line}");
+    // WGS 84 longitudes near UTM zone 11's centre (−117°).
+    let first = &line[line.find('(').unwrap() + 1..];
+    let lon: f64 = first.split_whitespace().next().unwrap().parse().unwrap();
+    assert!((-120.0..-114.0).contains(&lon), "{line}");
+}
