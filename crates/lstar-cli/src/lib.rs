@@ -20,6 +20,7 @@ pub mod config;
 pub mod cost_args;
 pub mod exit;
 pub mod flags;
+pub mod friction_args;
 pub mod generate;
 pub mod interrupt;
 pub mod output;

@@ -574,7 +574,7 @@ fn unwritable_output_is_an_error_naming_it() {
 fn parameters_out_of_range() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    let cases: [(&[&str], &[&str]); 13] = [
+    let cases: [(&[&str], &[&str]); 18] = [
         (
             &["--w", "1"],
             &["--w 1", "L* weight w = 1 is outside [0, 1)"],
@@ -615,6 +615,22 @@ fn parameters_out_of_range() {
             &["--cell-size", "0"],
             &["--cell-size 0: expected a finite length > 0"],
         ),
+        // Extreme values print in scientific notation, not as 300-digit numbers.
+        (
+            &["--w", "1e308"],
+            &["--w 1e308: L* weight w = 1e308 is outside [0, 1)"],
+        ),
+        (&["--max-slope", "-1e308"], &["max_up = -1e308 is invalid"]),
+        (
+            &["--cell-size", "1e308"],
+            &["cell size = inf is invalid", "--cell-size"],
+        ),
+        (
+            &["--cell-size", "-1e308"],
+            &["--cell-size -1e308: expected"],
+        ),
+        // Too narrow a bucket width: the width that fits, and the flag.
+        (&["--df", "5e-324"], &["use df >= ", "(set by --df)"]),
     ];
     for (flags, fragments) in cases {
         let mut args = vec!["plan", f.to_str().unwrap(), "--from", "0,0", "--to", "1,1"];
@@ -633,6 +649,11 @@ fn parameters_out_of_range() {
                 r.stderr
             );
         }
+        assert!(
+            !r.stderr.contains("0000000000"),
+            "{flags:?}: a number printed in full: {}",
+            r.stderr
+        );
     }
     // --roughness, flags clap rejects (usage errors) and scen parameters: exit 2, and every
     // fragment in the message.
@@ -1168,6 +1189,43 @@ fn sigint_during_scen_exits_130() {
     assert_eq!(code, Some(130), "{stderr}");
     assert!(stderr.contains("lstar: interrupted"), "{stderr}");
     assert!(latency < Duration::from_secs(5), "took {latency:?} to stop");
+}
+
+/// Runs `lstar` with its stdout pipe closed before anything is read, as `lstar … | head -0`.
+fn run_with_stdout_closed(args: &[&str]) -> (Option<i32>, String) {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lstar"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn closed_stdout_is_a_quiet_exit_not_a_panic() {
+    let dir = tempdir();
+    let out = dir.path().to_str().unwrap();
+    let f = wall_map(dir.path());
+    let f = f.to_str().unwrap();
+    let cases: [(&[&str], i32); 5] = [
+        (&["costs"], 0),
+        (&["plan", f, "--from", "0,0", "--to", "1,1"], 0),
+        (&["demo", "--out", out], 0),
+        (&["info", f], 0),
+        (&["plan", f, "--from", "0,0", "--to", "4,0"], 1),
+    ];
+    for (args, expected) in cases {
+        let (code, stderr) = run_with_stdout_closed(args);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(code, Some(expected), "{args:?}: {stderr}");
+        assert!(!stderr.contains("stdout"), "{args:?}: {stderr}");
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -40,7 +40,7 @@ pub enum TerrainError {
         col_rotation: f64,
     },
     /// A cell size or origin is zero, negative where it must be positive, or not finite.
-    #[error("{field} = {value} is not a valid cell size or origin")]
+    #[error("{field} = {} is not a valid cell size or origin", lstar_core::Readable(*.value))]
     InvalidCellSize {
         /// Which field.
         field: &'static str,
@@ -48,10 +48,24 @@ pub enum TerrainError {
         value: f64,
     },
     /// A cost-model parameter is out of range.
-    #[error("{field} = {value} is invalid: expected {expected}")]
+    #[error("{field} = {} is invalid: expected {expected}", lstar_core::Readable(*.value))]
     InvalidParameter {
         /// Which parameter.
         field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is accepted.
+        expected: &'static str,
+    },
+    /// A cell of an input raster holds a value out of range.
+    #[error("{what}: cell ({col}, {row}) is {value}: expected {expected}")]
+    BadCell {
+        /// Which raster.
+        what: &'static str,
+        /// The cell's column.
+        col: usize,
+        /// The cell's row.
+        row: usize,
         /// Its value.
         value: f64,
         /// What is accepted.

@@ -32,6 +32,7 @@ impl Setup {
         let options = TerrainOptions {
             corners: self.corners,
             obstacles: Some(Raster::new(self.w, self.h, self.mask.clone()).unwrap()),
+            friction: None,
         };
         TerrainSpace::with_options(
             Cow::Owned(dem),

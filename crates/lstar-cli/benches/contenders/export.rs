@@ -58,6 +58,7 @@ pub(super) fn ours_on(
     let options = TerrainOptions {
         corners,
         obstacles: None,
+        friction: None,
     };
     let space = TerrainSpace::with_options(
         std::borrow::Cow::Borrowed(raster),

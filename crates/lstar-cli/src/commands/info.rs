@@ -74,13 +74,16 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
     let barrier_cells = args
         .barriers
         .apply(&raster, &model.read, &mut model.options)?;
+    let friction = args
+        .friction
+        .apply(&raster, &model.read, cli.quiet, &mut model.options)?;
     let mut value = cost.with_cost(Describe {
         raster: &raster,
         model: &model,
     })?;
     value["cost_function"] = json!(cost.to_string());
     value["barrier_cells"] = json!(barrier_cells);
-    if args.barriers.barrier_mask.is_some() {
+    if args.barriers.any() {
         // The moves the barriers remove: candidates without them minus candidates with them.
         let free = cost.with_cost(Describe {
             raster: &raster,
@@ -89,16 +92,31 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
         let count = |v: &Value| v["candidate_moves"].as_u64().unwrap_or(0);
         value["barrier_moves_removed"] = json!(count(&free).saturating_sub(count(&value)));
     }
+    if let Some((lo, hi)) = friction {
+        let cells = model.options.friction.as_ref().map_or(0, |f| {
+            f.raster()
+                .data()
+                .iter()
+                .zip(raster.data())
+                .filter(|(f, z)| !f.is_nan() && z.is_finite())
+                .count()
+        });
+        value["friction_cells"] = json!(cells);
+        value["friction_min"] = json!(lo);
+        value["friction_max"] = json!(hi);
+    }
     if args.json {
-        println!("{value}");
+        crate::output::outln!("{value}");
     } else {
         let v = &value;
-        println!("{}", args.map.display());
-        println!(
+        crate::output::outln!("{}", args.map.display());
+        crate::output::outln!(
             "  size        {} x {} cells ({} cells)",
-            v["width"], v["height"], v["cells"]
+            v["width"],
+            v["height"],
+            v["cells"]
         );
-        println!(
+        crate::output::outln!(
             "  cell size   {} x {} ({})",
             v["cell_size"][0],
             v["cell_size"][1],
@@ -108,21 +126,30 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
                 "map units"
             }
         );
-        println!("  crs         {}", raster.crs.label());
-        println!("  elevation   {} .. {}", v["min"], v["max"]);
-        println!("  nodata      {} cells", v["nodata_cells"]);
-        if args.barriers.barrier_mask.is_some() {
-            println!(
+        crate::output::outln!("  crs         {}", raster.crs.label());
+        crate::output::outln!("  elevation   {} .. {}", v["min"], v["max"]);
+        crate::output::outln!("  nodata      {} cells", v["nodata_cells"]);
+        if args.barriers.any() {
+            crate::output::outln!(
                 "  barriers    {} cells blocked, {} moves removed",
-                v["barrier_cells"], v["barrier_moves_removed"]
+                v["barrier_cells"],
+                v["barrier_moves_removed"]
             );
         }
-        println!(
+        if friction.is_some() {
+            crate::output::outln!(
+                "  friction    {} cells, {} .. {}",
+                v["friction_cells"],
+                v["friction_min"],
+                v["friction_max"]
+            );
+        }
+        crate::output::outln!(
             "  cost        {} ({})",
             v["cost_function"].as_str().unwrap_or(""),
             v["cost_unit"].as_str().unwrap_or("")
         );
-        println!(
+        crate::output::outln!(
             "  slope rule  forbids {:.2} % of {} candidate moves; {:.2} % of cells are obstacles, {:.2} % are stranded (no allowed move out)",
             100.0 * info_f(v, "forbidden_move_share"),
             v["candidate_moves"],
