@@ -338,3 +338,64 @@ fn movingai_maps_with_obstacles_dropped_in_replan_exactly() {
     }
     assert!(checked > 10, "only {checked} replans checked");
 }
+
+/// GDAL opens the replan GeoJSON of a projected raster (UTM 11N from a `.prj`): one RFC 7946
+/// feature per step, 3-D line strings in WGS 84 (EPSG:4979, since heights are written).
+#[test]
+fn gdal_opens_the_replan_geojson() {
+    let has_ogrinfo = std::process::Command::new("ogrinfo")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_ogrinfo {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "ogrinfo missing on CI (apt-get install gdal-bin)"
+        );
+        println!("SKIP: ogrinfo not found (apt-get install gdal-bin)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut text =
+        String::from("ncols 8\nnrows 5\nxllcorner 500000\nyllcorner 4000000\ncellsize 30\n");
+    for _ in 0..5 {
+        text.push_str("0 0 0 0 0 0 0 0\n");
+    }
+    let map = dir.path().join("utm.asc");
+    fs::write(&map, text).unwrap();
+    let prj = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lstar-io/tests/fixtures/tiny.prj");
+    fs::copy(prj, dir.path().join("utm.prj")).unwrap();
+    let changes = dir.path().join("changes.csv");
+    fs::write(&changes, "1,3,2,obstacle\n1,3,3,obstacle\n2,1,3,start\n").unwrap();
+    let geojson = dir.path().join("paths.geojson");
+    let out = lstar()
+        .arg("replan")
+        .arg(&map)
+        .args(["--from", "0,3", "--to", "7,3", "--advance", "1"])
+        .arg("--changes")
+        .arg(&changes)
+        .arg("--geojson")
+        .arg(&geojson)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = std::process::Command::new("ogrinfo")
+        .args(["-ro", "-al", "-so"])
+        .arg(&geojson)
+        .output()
+        .unwrap();
+    let summary = String::from_utf8_lossy(&summary.stdout).into_owned();
+    assert!(summary.contains("Feature Count: 3"), "{summary}");
+    assert!(summary.contains("Geometry: 3D Line String"), "{summary}");
+    assert!(summary.contains("ID[\"EPSG\",4979]"), "{summary}");
+    let v: serde_json::Value = serde_json::from_slice(&fs::read(&geojson).unwrap()).unwrap();
+    let first = &v["features"][0]["geometry"]["coordinates"][0];
+    // UTM zone 11's central meridian is −117°; easting 500,000 lies on it.
+    let lon = first[0].as_f64().unwrap();
+    assert!((lon + 117.0).abs() < 0.01, "{first}");
+}
