@@ -315,3 +315,34 @@ fn roughness_models_are_refused() {
     );
     assert_eq!(space.z(4), 0.0);
 }
+
+#[test]
+fn friction_rasters_are_refused() {
+    let dem = Raster::new(3, 3, vec![0.0f32; 9]).unwrap();
+    let friction = lstar_terrain::Friction::new(
+        Raster::new(3, 3, vec![2.0f32; 9]).unwrap(),
+        lstar_terrain::FrictionMode::Multiply,
+    )
+    .unwrap();
+    let options = lstar_terrain::TerrainOptions {
+        friction: Some(friction),
+        ..lstar_terrain::TerrainOptions::default()
+    };
+    let mut space = TerrainSpace::with_options(
+        std::borrow::Cow::Borrowed(&dem),
+        Neighbourhood::Eight,
+        CostModel::slope_rule(),
+        &options,
+    )
+    .unwrap();
+    let change = CellChange {
+        col: 1,
+        row: 1,
+        change: Change::Obstacle(true),
+    };
+    assert_eq!(
+        space.update_cells(&[change]).unwrap_err(),
+        UpdateError::Friction
+    );
+    assert!(space.has_moves_in(4));
+}

@@ -51,6 +51,10 @@ pub enum UpdateError {
     /// The cost model has a roughness term, which cell updates do not recompute.
     #[error("cell updates do not support a cost model with a roughness term")]
     Roughness,
+    /// The space has a friction raster, which cell updates do not recompute (its bounds and its
+    /// obstacle cells are decided when the space is built).
+    #[error("cell updates do not support a space with a friction raster")]
+    Friction,
 }
 
 impl<C: MoveCost> TerrainSpace<'_, C> {
@@ -66,8 +70,9 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
     /// upper bound; `dg_min` and the heuristic do not depend on heights.
     ///
     /// # Errors
-    /// [`UpdateError::OutsideRaster`] for a change outside the raster and
-    /// [`UpdateError::Roughness`] with a roughness term; the space is unchanged then.
+    /// [`UpdateError::OutsideRaster`] for a change outside the raster,
+    /// [`UpdateError::Roughness`] with a roughness term and [`UpdateError::Friction`] with a
+    /// friction raster; the space is unchanged then.
     ///
     /// # Example
     /// ```
@@ -87,6 +92,9 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
     pub fn update_cells(&mut self, changes: &[CellChange]) -> Result<Vec<NodeId>, UpdateError> {
         if !self.rough.is_empty() {
             return Err(UpdateError::Roughness);
+        }
+        if self.fric.is_on() {
+            return Err(UpdateError::Friction);
         }
         let (width, height) = (self.width, self.height);
         if let Some((index, c)) = changes
