@@ -13,7 +13,9 @@
 //! `node`. Beyond the [`Space`] contract, D\* Lite needs the heuristic to obey the triangle
 //! inequality, `h(a, c) ≤ h(a, b) + h(b, c)`, and `h(a, b) ≤ c(a, b)` for every edge. Every
 //! heuristic of the form "lower bound of a metric" does (a zero heuristic, grid distances, the
-//! terrain heuristics whose lower bound is subadditive).
+//! terrain heuristics whose lower bound is subadditive). And it must not change when edges do:
+//! keys queued earlier stay in the queue and must stay lower bounds, so a heuristic that reads
+//! what an update changes (a climb term reading heights) can end a replan above the optimum.
 //!
 //! # Memory
 //! 20 bytes per node (`g`, `rhs` as `f64`, a heap position as `u32`), plus 24 bytes per node in

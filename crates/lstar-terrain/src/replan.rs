@@ -2,6 +2,9 @@
 
 use lstar_core::{DStarLite, NodeId, Stats};
 
+mod height_free;
+use height_free::HeightFree;
+
 use crate::cost::SlopeCost;
 use crate::move_cost::MoveCost;
 use crate::space::update::{CellChange, UpdateError};
@@ -119,7 +122,7 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     ) -> Result<Self, ReplanError> {
         let s = free_node(&space, "start", start)?;
         let g = free_node(&space, "goal", goal)?;
-        let dstar = DStarLite::new(&space, s, g).expect("checked nodes");
+        let dstar = DStarLite::new(&HeightFree(&space), s, g).expect("checked nodes");
         Ok(Self {
             space,
             dstar,
@@ -166,7 +169,7 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
         if !self.restarts() {
             // D* Lite counts this work into the next replan's stats.
             self.dstar
-                .notify(&self.space, &edited)
+                .notify(&HeightFree(&self.space), &edited)
                 .expect("nodes of the planner's own space");
         }
         Ok(edited.len())
@@ -189,7 +192,7 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     pub fn move_start(&mut self, cell: (usize, usize)) -> Result<(), ReplanError> {
         let node = free_node(&self.space, "start", cell)?;
         self.dstar
-            .move_start(&self.space, node)
+            .move_start(&HeightFree(&self.space), node)
             .expect("a node of the planner's own space");
         Ok(())
     }
@@ -201,11 +204,11 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     pub fn replan(&mut self) -> ReplanStep {
         let fresh = self.restarts();
         if fresh {
-            self.dstar.reset(&self.space);
+            self.dstar.reset(&HeightFree(&self.space));
         }
         let done = self
             .dstar
-            .replan(&self.space)
+            .replan(&HeightFree(&self.space))
             .expect("the planner's own space");
         let stats = done.stats;
         if fresh {
@@ -213,7 +216,9 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
         }
         self.pending = 0;
         ReplanStep {
-            path: done.cost.and_then(|_| self.dstar.path(&self.space)),
+            path: done
+                .cost
+                .and_then(|_| self.dstar.path(&HeightFree(&self.space))),
             cost: done.cost,
             stats,
             fresh,

@@ -176,6 +176,9 @@ pub struct TerrainSpace<'a, C: MoveCost = SlopeCost> {
     heuristic: Heuristic,
     /// Whether the heuristic is `C::lower_bound(planar, dz)` rather than the scaled planar part.
     climb_in_heuristic: bool,
+    /// What turns `heuristic`'s planar part into a bound that reads no height: the least cost
+    /// per metre when `climb_in_heuristic`, else 1 (already scaled).
+    flat_scale: f64,
     vs: f64,
     k: f64,
     dg_min: f64,
@@ -444,6 +447,11 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             vs,
             k,
             climb_in_heuristic,
+            flat_scale: if climb_in_heuristic {
+                per_metre * fric_min
+            } else {
+                1.0
+            },
             cost,
             limit,
             #[allow(clippy::cast_possible_truncation)]
@@ -652,22 +660,38 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         self.counts
     }
 
-    /// The heuristic from `node` to a goal at (`c2`, `r2`) with height `zg` (unscaled, as
-    /// stored; NaN for an obstacle goal), one formula for [`Space::heuristic`] and
-    /// [`Space::heuristic_to`] so that both give the same bits.
+    /// The planar part of the heuristic between `node` and cell (`c2`, `r2`).
     #[inline]
-    fn heuristic_from(&self, node: NodeId, c2: u32, r2: u32, zg: f64) -> f64 {
+    fn planar_from(&self, node: NodeId, c2: u32, r2: u32) -> f64 {
         let (c1, r1) = self.div.divmod(node);
         let dc = f64::from(c1.abs_diff(c2));
         let dr = f64::from(r1.abs_diff(r2));
-        let planar = match self.heuristic {
+        match self.heuristic {
             Heuristic::Manhattan { a, b } => a * dc + b * dr,
             Heuristic::Octile { a, b, e } => a * dc + b * dr + e * dc.min(dr),
             Heuristic::Euclid { a, b, c } => {
                 let (x, y) = (a * dc, b * dr);
                 c * (x * x + y * y).sqrt()
             }
-        };
+        }
+    }
+
+    /// A lower bound of the least cost between `node` and `goal` (either way) that reads no
+    /// height: the planar distance times the least cost per metre. Weaker than
+    /// [`Space::heuristic`] when the cost function bounds climbs, but it stays valid while
+    /// heights change, which is what an incremental search that keeps old keys needs.
+    #[must_use]
+    pub fn height_free_heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
+        let (c2, r2) = self.div.divmod(goal);
+        self.planar_from(node, c2, r2) * self.flat_scale
+    }
+
+    /// The heuristic from `node` to a goal at (`c2`, `r2`) with height `zg` (unscaled, as
+    /// stored; NaN for an obstacle goal), one formula for [`Space::heuristic`] and
+    /// [`Space::heuristic_to`] so that both give the same bits.
+    #[inline]
+    fn heuristic_from(&self, node: NodeId, c2: u32, r2: u32, zg: f64) -> f64 {
+        let planar = self.planar_from(node, c2, r2);
         if self.climb_in_heuristic {
             // NaN for a nodata start or goal: lower_bound ignores it.
             let dz = self.vs * (zg - f64::from(self.raster.data()[node as usize]));
