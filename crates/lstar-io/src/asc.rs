@@ -24,10 +24,10 @@ use crate::{IoError, ReadOptions};
 /// Parses the bytes of an `.asc` file; `prj` is the text of the `.prj` beside it, if any.
 ///
 /// # Errors
-/// [`IoError::Malformed`] naming the header field or the line of a bad value,
-/// [`IoError::Truncated`] if fewer values than `nrows × ncols` follow,
-/// [`IoError::TooLarge`] if the header claims more cells than the budget or the file can hold,
-/// [`IoError::Raster`] for a zero or non-finite cell size.
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the header field or the line of a bad value,
+/// [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if fewer values than `nrows × ncols` follow,
+/// [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the header claims more cells than the budget or the file can hold,
+/// [`IoErrorKind::Raster`](crate::IoErrorKind::Raster) for a zero or non-finite cell size.
 pub fn parse(
     bytes: &[u8],
     prj: Option<&str>,
@@ -287,13 +287,12 @@ fn read_values(
         });
     }
     if values.len() < cells {
-        return Err(IoError::Truncated {
-            path: std::path::PathBuf::from(crate::NO_PATH),
+        return Err(IoError::bytes(crate::IoErrorKind::Truncated {
             at: format!("data section ({w} x {h} values)"),
             expected: cells as u64,
             actual: values.len() as u64,
             unit: "values",
-        });
+        }));
     }
     Ok(values)
 }
@@ -301,7 +300,7 @@ fn read_values(
 /// Reads an `.asc` file and the `.prj` beside it (same stem), if any.
 ///
 /// # Errors
-/// [`IoError::Io`] if a file cannot be read; else as [`parse`], naming `path`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if a file cannot be read; else as [`parse`], naming `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let bytes = read_file_within(path, options.max_cells, 64, "ESRI ASCII")?;
     let prj_path = ["prj", "PRJ"]

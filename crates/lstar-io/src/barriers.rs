@@ -28,36 +28,16 @@ struct Shapes {
 /// polygons and lines onto a `width` × `height` grid placed by `gt`.
 ///
 /// # Errors
-/// [`IoError::Io`] for an unreadable file, [`IoError::Malformed`] when it is not GeoJSON or
-/// holds no polygon or line, [`IoError::InvalidInput`] when rasterising fails.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) for an unreadable file, [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) when it is not GeoJSON or
+/// holds no polygon or line, [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) when rasterising fails.
 pub fn read_barriers(
     path: &Path,
     width: usize,
     height: usize,
     gt: GeoTransform,
 ) -> Result<Raster<bool>, IoError> {
-    let text = std::fs::read_to_string(path).map_err(|source| IoError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    rasterize_barriers(&text, width, height, gt).map_err(|e| match e {
-        IoError::Malformed {
-            at,
-            expected,
-            found,
-            ..
-        } => IoError::Malformed {
-            path: path.to_owned(),
-            at,
-            expected,
-            found,
-        },
-        IoError::InvalidInput { what, .. } => IoError::InvalidInput {
-            path: path.to_owned(),
-            what,
-        },
-        other => other,
-    })
+    let text = std::fs::read_to_string(path).map_err(|source| IoError::io(path, source))?;
+    rasterize_barriers(&text, width, height, gt).map_err(|e| e.with_path(path))
 }
 
 /// [`read_barriers`] on GeoJSON text (errors name [`crate::NO_PATH`]).
@@ -82,11 +62,12 @@ pub fn rasterize_barriers(
     height: usize,
     gt: GeoTransform,
 ) -> Result<Raster<bool>, IoError> {
-    let malformed = |expected: &str, found: String| IoError::Malformed {
-        path: crate::NO_PATH.into(),
-        at: "GeoJSON".into(),
-        expected: expected.into(),
-        found,
+    let malformed = |expected: &str, found: String| {
+        IoError::bytes(crate::IoErrorKind::Malformed {
+            at: "GeoJSON".into(),
+            expected: expected.into(),
+            found,
+        })
     };
     let json: GeoJson = text
         .parse()
@@ -111,9 +92,8 @@ pub fn rasterize_barriers(
             "none".into(),
         ));
     }
-    let invalid = |e: geo_rasterize::RasterizeError| IoError::InvalidInput {
-        path: crate::NO_PATH.into(),
-        what: format!("rasterising the barriers: {e}"),
+    let invalid = |e: geo_rasterize::RasterizeError| {
+        IoError::invalid(format!("rasterising the barriers: {e}"))
     };
     let grid = || {
         BinaryBuilder::new()
@@ -139,10 +119,7 @@ pub fn rasterize_barriers(
         .zip(&line_cells)
         .map(|(&p, &l)| p || l)
         .collect();
-    Raster::new(width, height, blocked).map_err(|e| IoError::InvalidInput {
-        path: crate::NO_PATH.into(),
-        what: e.to_string(),
-    })
+    Raster::new(width, height, blocked).map_err(|e| IoError::invalid(e.to_string()))
 }
 
 /// Adds the polygons and lines of one geometry, in pixel coordinates.

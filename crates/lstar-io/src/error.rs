@@ -9,28 +9,58 @@ use thiserror::Error;
 /// The file-level readers replace it with the real path (see [`IoError::with_path`]).
 pub const NO_PATH: &str = "<bytes>";
 
-/// Why a file could not be read or written.
+/// Why a file could not be read or written: which file ([`IoError::path`]) and what went wrong
+/// ([`IoError::kind`], an enum to match on). The message is `"{path}: {kind}"`.
 ///
-/// Every variant names the file; parse errors also name where in the file (`at`: a line, a header
-/// field, a TIFF tag, a byte offset) and what was expected there.
+/// ```
+/// use lstar_io::{read_raster, IoErrorKind, ReadOptions};
+///
+/// let err = read_raster("no/such/dem.asc".as_ref(), &ReadOptions::default()).unwrap_err();
+/// assert!(err.path().ends_with("dem.asc"));
+/// assert!(matches!(err.kind(), IoErrorKind::Io { source } if source.kind() == std::io::ErrorKind::NotFound));
+/// assert!(err.to_string().starts_with("no/such/dem.asc: "));
+/// ```
+#[derive(Debug)]
+#[non_exhaustive]
+pub struct IoError {
+    /// The file (for a scenario whose map is missing, the scenario file; [`NO_PATH`] for bytes
+    /// parsed without a file).
+    pub path: PathBuf,
+    /// What went wrong.
+    pub kind: IoErrorKind,
+}
+
+impl std::fmt::Display for IoError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.path.display(), self.kind)
+    }
+}
+
+// The kind's own source (the OS or codec error), so a chain of causes does not repeat the kind.
+impl std::error::Error for IoError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        std::error::Error::source(&self.kind)
+    }
+}
+
+/// What went wrong with a file: the part of an [`IoError`] a program matches on.
+///
+/// Parse errors name where in the file (`at`: a line, a header field, a TIFF tag, a byte offset)
+/// and what was expected there.
 #[derive(Debug, Error)]
 #[non_exhaustive]
-pub enum IoError {
+pub enum IoErrorKind {
     /// The operating system refused to open, read or write the file.
-    #[error("{}: {source}", path.display())]
+    #[error("{source}")]
     Io {
-        /// The file.
-        path: PathBuf,
         /// The OS error.
         #[source]
         source: std::io::Error,
     },
     /// The content does not follow the format. Fix the file, or check that the extension (or
     /// [`crate::ReadOptions::format`]) names the right format.
-    #[error("{}: {at}: expected {expected}, found {found}", path.display())]
+    #[error("{at}: expected {expected}, found {found}")]
     Malformed {
-        /// The file.
-        path: PathBuf,
         /// Where: `line 3`, `header field ncols`, `tag 33550 (ModelPixelScale)`, …
         at: String,
         /// What the reader expected there.
@@ -39,10 +69,8 @@ pub enum IoError {
         found: String,
     },
     /// The file ends before the data its header announces.
-    #[error("{}: truncated: {at} needs at least {expected} {unit} but only {actual} are present", path.display())]
+    #[error("truncated: {at} needs at least {expected} {unit} but only {actual} are present")]
     Truncated {
-        /// The file.
-        path: PathBuf,
         /// Which part of the file.
         at: String,
         /// Bytes (or values) needed.
@@ -52,11 +80,10 @@ pub enum IoError {
         /// What is counted: `bytes`, or `values` for a text format.
         unit: &'static str,
     },
-    /// The header claims more cells than the cell budget allows. Nothing was allocated. Raise [`crate::ReadOptions::max_cells`] if the file is genuine.
-    #[error("{}: {width} x {height} cells exceeds {limit}", path.display())]
+    /// The header claims more cells than the cell budget allows. Nothing was allocated. Raise
+    /// [`crate::ReadOptions::max_cells`] if the file is genuine.
+    #[error("{width} x {height} cells exceeds {limit}")]
     TooLarge {
-        /// The file.
-        path: PathBuf,
         /// Claimed columns.
         width: u64,
         /// Claimed rows.
@@ -67,10 +94,8 @@ pub enum IoError {
     /// The file is larger than any file of its format within the cell budget can be, so it was
     /// refused before being read (this also bounds what a device or pipe can make a reader
     /// load). Raise [`crate::ReadOptions::max_cells`] if the file is genuine.
-    #[error("{}: {bytes} bytes is more than a {format} file within the cell budget of {max_cells} cells can take (at most {limit} bytes): raise the cell budget if the file is genuine", path.display())]
+    #[error("{bytes} bytes is more than a {format} file within the cell budget of {max_cells} cells can take (at most {limit} bytes): raise the cell budget if the file is genuine")]
     FileTooLarge {
-        /// The file.
-        path: PathBuf,
         /// Its size in bytes (or the bytes read before giving up, for a pipe or device).
         bytes: u64,
         /// The largest size accepted.
@@ -81,117 +106,95 @@ pub enum IoError {
         format: &'static str,
     },
     /// A valid file using a feature this reader does not support.
-    #[error("{}: unsupported {feature}: {hint}", path.display())]
+    #[error("unsupported {feature}: {hint}")]
     Unsupported {
-        /// The file.
-        path: PathBuf,
         /// The feature (`Fortran-order array`, `3-band image`, …).
         feature: String,
         /// What to do instead.
         hint: String,
     },
     /// The extension does not name a known format; pass [`crate::ReadOptions::format`].
-    #[error("{}: cannot tell the format from the extension (known: {}); set the format explicitly", path.display(), crate::known_extensions())]
-    UnknownFormat {
-        /// The file.
-        path: PathBuf,
-    },
-    /// No map file was found for a scenario.
-    #[error("{}: no map named {map_name} found; searched {}", scen.display(), searched.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
+    #[error(
+        "cannot tell the format from the extension (known: {}); set the format explicitly",
+        crate::known_extensions()
+    )]
+    UnknownFormat,
+    /// No map file was found for a scenario (the error's path is the scenario file).
+    #[error("no map named {map_name} found; searched {}", searched.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
     MapNotFound {
-        /// The scenario file.
-        scen: PathBuf,
         /// The map file name looked for.
         map_name: String,
         /// Every path tried.
         searched: Vec<PathBuf>,
     },
     /// The TIFF decoder failed.
-    #[error("{}: TIFF: {source}", path.display())]
+    #[error("TIFF: {source}")]
     Tiff {
-        /// The file.
-        path: PathBuf,
         /// The decoder's error.
         #[source]
         source: tiff::TiffError,
     },
     /// The PNG decoder or encoder failed.
-    #[error("{}: PNG: {message}", path.display())]
+    #[error("PNG: {message}")]
     Png {
-        /// The file.
-        path: PathBuf,
         /// The codec's message.
         message: String,
     },
     /// The JSON is not valid, or not the GeoJSON this crate writes.
-    #[error("{}: JSON: {source}", path.display())]
+    #[error("JSON: {source}")]
     Json {
-        /// The file.
-        path: PathBuf,
         /// The parser's error.
         #[source]
         source: serde_json::Error,
     },
     /// The values read do not make a valid raster (zero size, bad cell size, rotation, …).
-    #[error("{}: {source}", path.display())]
+    #[error("{source}")]
     Raster {
-        /// The file.
-        path: PathBuf,
         /// Why.
         #[source]
         source: TerrainError,
     },
     /// An argument given to a writer does not fit the raster (path cell outside it, mask of the
     /// wrong length, …).
-    #[error("{}: {what}", path.display())]
+    #[error("{what}")]
     InvalidInput {
-        /// The file being written (or [`NO_PATH`]).
-        path: PathBuf,
         /// What is wrong.
         what: String,
     },
 }
 
 impl IoError {
+    /// An error about `path`.
+    #[must_use]
+    pub fn new(path: impl Into<PathBuf>, kind: IoErrorKind) -> Self {
+        Self {
+            path: path.into(),
+            kind,
+        }
+    }
+
     /// The file the error is about.
     #[must_use]
     pub fn path(&self) -> &Path {
-        match self {
-            Self::Io { path, .. }
-            | Self::Malformed { path, .. }
-            | Self::Truncated { path, .. }
-            | Self::TooLarge { path, .. }
-            | Self::FileTooLarge { path, .. }
-            | Self::Unsupported { path, .. }
-            | Self::UnknownFormat { path }
-            | Self::Tiff { path, .. }
-            | Self::Png { path, .. }
-            | Self::Json { path, .. }
-            | Self::Raster { path, .. }
-            | Self::InvalidInput { path, .. } => path,
-            Self::MapNotFound { scen, .. } => scen,
-        }
+        &self.path
+    }
+
+    /// What went wrong.
+    #[must_use]
+    pub fn kind(&self) -> &IoErrorKind {
+        &self.kind
     }
 
     /// The same error, naming `new_path` instead of the file it named.
     #[must_use]
     pub fn with_path(mut self, new_path: &Path) -> Self {
-        match &mut self {
-            Self::Io { path, .. }
-            | Self::Malformed { path, .. }
-            | Self::Truncated { path, .. }
-            | Self::TooLarge { path, .. }
-            | Self::FileTooLarge { path, .. }
-            | Self::Unsupported { path, .. }
-            | Self::UnknownFormat { path }
-            | Self::Tiff { path, .. }
-            | Self::Png { path, .. }
-            | Self::Json { path, .. }
-            | Self::Raster { path, .. }
-            | Self::InvalidInput { path, .. } => *path = new_path.to_path_buf(),
-            Self::MapNotFound { scen, .. } => *scen = new_path.to_path_buf(),
-        }
+        new_path.clone_into(&mut self.path);
         self
+    }
+
+    /// An error of a `parse`/`from_bytes` entry point, which has no file yet.
+    pub(crate) fn bytes(kind: IoErrorKind) -> Self {
+        Self::new(NO_PATH, kind)
     }
 
     pub(crate) fn malformed(
@@ -199,51 +202,53 @@ impl IoError {
         expected: impl Into<String>,
         found: impl AsRef<str>,
     ) -> Self {
-        Self::Malformed {
-            path: PathBuf::from(NO_PATH),
+        Self::bytes(IoErrorKind::Malformed {
             at: at.into(),
             expected: expected.into(),
             found: shorten(found.as_ref()),
-        }
+        })
     }
 
     pub(crate) fn truncated(at: impl Into<String>, expected: u64, actual: u64) -> Self {
-        Self::Truncated {
-            path: PathBuf::from(NO_PATH),
+        Self::bytes(IoErrorKind::Truncated {
             at: at.into(),
             expected,
             actual,
             unit: "bytes",
-        }
+        })
     }
 
     pub(crate) fn unsupported(feature: impl Into<String>, hint: impl Into<String>) -> Self {
-        Self::Unsupported {
-            path: PathBuf::from(NO_PATH),
+        Self::bytes(IoErrorKind::Unsupported {
             feature: feature.into(),
             hint: hint.into(),
-        }
+        })
     }
 
     pub(crate) fn raster(source: TerrainError) -> Self {
-        Self::Raster {
-            path: PathBuf::from(NO_PATH),
-            source,
-        }
+        Self::bytes(IoErrorKind::Raster { source })
     }
 
     pub(crate) fn io(path: &Path, source: std::io::Error) -> Self {
-        Self::Io {
-            path: path.to_path_buf(),
-            source,
-        }
+        Self::new(path, IoErrorKind::Io { source })
     }
 
     pub(crate) fn invalid(what: impl Into<String>) -> Self {
-        Self::InvalidInput {
-            path: PathBuf::from(NO_PATH),
-            what: what.into(),
-        }
+        Self::bytes(IoErrorKind::InvalidInput { what: what.into() })
+    }
+
+    pub(crate) fn tiff(source: tiff::TiffError) -> Self {
+        Self::bytes(IoErrorKind::Tiff { source })
+    }
+
+    pub(crate) fn json(source: serde_json::Error) -> Self {
+        Self::bytes(IoErrorKind::Json { source })
+    }
+
+    pub(crate) fn png(message: impl std::fmt::Display) -> Self {
+        Self::bytes(IoErrorKind::Png {
+            message: message.to_string(),
+        })
     }
 }
 
@@ -271,11 +276,12 @@ pub(crate) fn check_cells(
     bytes_num: u64,
     bytes_den: u64,
 ) -> Result<usize, IoError> {
-    let too_large = |limit: String| IoError::TooLarge {
-        path: PathBuf::from(NO_PATH),
-        width,
-        height,
-        limit,
+    let too_large = |limit: String| {
+        IoError::bytes(IoErrorKind::TooLarge {
+            width,
+            height,
+            limit,
+        })
     };
     let cells = width
         .checked_mul(height)
@@ -287,13 +293,11 @@ pub(crate) fn check_cells(
     let have = u128::from(available) * u128::from(bytes_den.max(1));
     if needed > have {
         let min_bytes = needed / u128::from(bytes_den.max(1));
-        return Err(IoError::Truncated {
-            path: PathBuf::from(NO_PATH),
-            at: format!("the data of {width} x {height} cells"),
-            expected: u64::try_from(min_bytes).unwrap_or(u64::MAX),
-            actual: available,
-            unit: "bytes",
-        });
+        return Err(IoError::truncated(
+            format!("the data of {width} x {height} cells"),
+            u64::try_from(min_bytes).unwrap_or(u64::MAX),
+            available,
+        ));
     }
     if width == 0 || height == 0 {
         return Err(IoError::raster(TerrainError::Empty {

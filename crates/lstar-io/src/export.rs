@@ -22,7 +22,6 @@ use geojson::{Feature, FeatureCollection, Geometry, JsonObject};
 use lstar_terrain::{Crs, PathMetrics};
 use serde_json::{json, Value};
 
-use crate::error::NO_PATH;
 use crate::util::{read_file, write_file};
 use crate::wgs84::ToWgs84;
 use crate::IoError;
@@ -172,8 +171,8 @@ fn positions(metrics: &PathMetrics, convert: Option<&ToWgs84>) -> Result<Vec<Vec
 /// `cumulative_cost` (NaN written as `null`).
 ///
 /// # Errors
-/// For RFC 7946 output, [`IoError::Unsupported`] when the CRS has no EPSG code `proj4rs` knows,
-/// and [`IoError::InvalidInput`] for a point the projection cannot invert.
+/// For RFC 7946 output, [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) when the CRS has no EPSG code `proj4rs` knows,
+/// and [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for a point the projection cannot invert.
 pub fn to_geojson(
     metrics: &PathMetrics,
     crs: &Crs,
@@ -209,10 +208,7 @@ pub fn to_geojson(
             text(&collection, options.pretty)
         }
     };
-    out.map_err(|e| IoError::Json {
-        path: NO_PATH.into(),
-        source: e,
-    })
+    out.map_err(IoError::json)
 }
 
 /// Serialises straight to text, which keeps `type` first (a `serde_json::Value` would sort the
@@ -228,7 +224,7 @@ fn text<T: serde::Serialize>(value: &T, pretty: bool) -> serde_json::Result<Stri
 /// Writes [`to_geojson`] to a file, atomically.
 ///
 /// # Errors
-/// As [`to_geojson`], or [`IoError::Io`] if the file cannot be written; each naming `file`.
+/// As [`to_geojson`], or [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written; each naming `file`.
 pub fn write_geojson_path(
     file: &Path,
     metrics: &PathMetrics,
@@ -266,14 +262,11 @@ fn as_usize(v: &Value, at: &str) -> Result<usize, IoError> {
 /// steps fields are NaN.
 ///
 /// # Errors
-/// [`IoError::Json`] for invalid JSON, [`IoError::Malformed`] naming the member that is missing
+/// [`IoErrorKind::Json`](crate::IoErrorKind::Json) for invalid JSON, [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the member that is missing
 /// or of the wrong type.
 #[allow(clippy::too_many_lines)]
 pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoError> {
-    let root: Value = serde_json::from_slice(text).map_err(|e| IoError::Json {
-        path: NO_PATH.into(),
-        source: e,
-    })?;
+    let root: Value = serde_json::from_slice(text).map_err(IoError::json)?;
     let feature = match root.get("type").and_then(Value::as_str) {
         Some("Feature") => &root,
         Some("FeatureCollection") => root
@@ -401,7 +394,7 @@ pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoEr
 /// Reads a GeoJSON path file (see [`parse_geojson_path`]).
 ///
 /// # Errors
-/// [`IoError::Io`], or as [`parse_geojson_path`] naming `file`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`parse_geojson_path`] naming `file`.
 pub fn read_geojson_path(file: &Path) -> Result<(PathExport, Option<u32>), IoError> {
     let bytes = read_file(file)?;
     parse_geojson_path(&bytes).map_err(|e| e.with_path(file))
@@ -431,7 +424,7 @@ pub fn to_csv(metrics: &PathMetrics) -> String {
 /// Writes [`to_csv`] to a file, atomically.
 ///
 /// # Errors
-/// [`IoError::Io`] if the file cannot be written.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written.
 pub fn write_csv_path(file: &Path, metrics: &PathMetrics) -> Result<(), IoError> {
     write_file(file, to_csv(metrics).as_bytes())
 }
@@ -439,7 +432,7 @@ pub fn write_csv_path(file: &Path, metrics: &PathMetrics) -> Result<(), IoError>
 /// Parses CSV written by [`write_csv_path`] (header required, columns in that order; CRLF ok).
 ///
 /// # Errors
-/// [`IoError::Malformed`] naming the line and column.
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line and column.
 pub fn parse_csv_path(text: &[u8]) -> Result<Vec<StepRecord>, IoError> {
     let text = String::from_utf8_lossy(text);
     let mut lines = text.lines().enumerate();
@@ -492,7 +485,7 @@ pub fn parse_csv_path(text: &[u8]) -> Result<Vec<StepRecord>, IoError> {
 /// Reads a CSV path file (see [`parse_csv_path`]).
 ///
 /// # Errors
-/// [`IoError::Io`], or as [`parse_csv_path`] naming `file`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`parse_csv_path`] naming `file`.
 pub fn read_csv_path(file: &Path) -> Result<Vec<StepRecord>, IoError> {
     let bytes = read_file(file)?;
     parse_csv_path(&bytes).map_err(|e| e.with_path(file))

@@ -24,15 +24,12 @@ use lstar_terrain::{Crs, GeoTransform, Raster};
 use tiff::decoder::{Decoder, DecodingResult, Limits};
 use tiff::tags::Tag;
 
-use crate::error::{check_cells, NO_PATH};
+use crate::error::check_cells;
 use crate::util::{finite_or_nan, read_file_within};
 use crate::{IoError, ReadOptions};
 
 pub(crate) fn tiff_err(source: tiff::TiffError) -> IoError {
-    IoError::Tiff {
-        path: NO_PATH.into(),
-        source,
-    }
+    IoError::tiff(source)
 }
 
 /// Georeferencing read from the GeoTIFF tags.
@@ -432,11 +429,11 @@ fn read_chunks<R: std::io::Read + std::io::Seek>(
 /// Parses the bytes of a GeoTIFF (the first image).
 ///
 /// # Errors
-/// [`IoError::Tiff`] from the decoder (bad structure, unsupported compression),
-/// [`IoError::Unsupported`] for several bands or an unusual sample type,
-/// [`IoError::Malformed`] naming a GeoTIFF tag with a bad value, [`IoError::TooLarge`] if the
+/// [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) from the decoder (bad structure, unsupported compression),
+/// [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for several bands or an unusual sample type,
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming a GeoTIFF tag with a bad value, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the
 /// image is beyond the cell budget or the file size (at the compression's best ratio),
-/// [`IoError::Raster`] for a rotated or degenerate transform.
+/// [`IoErrorKind::Raster`](crate::IoErrorKind::Raster) for a rotated or degenerate transform.
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let mut limits = Limits::default();
     limits.ifd_value_size = 16 << 20;
@@ -481,7 +478,7 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
 /// Reads a GeoTIFF file.
 ///
 /// # Errors
-/// [`IoError::Io`], or as [`parse`] naming `path`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`parse`] naming `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let bytes = read_file_within(path, options.max_cells, 16, "GeoTIFF")?;
     parse(&bytes, options).map_err(|e| e.with_path(path))

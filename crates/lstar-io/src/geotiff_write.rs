@@ -136,13 +136,10 @@ impl GeoKeys {
     /// The GeoKeys of a GeoTIFF file (`None` if it has none).
     ///
     /// # Errors
-    /// [`IoError::Io`] or [`IoError::Tiff`] naming `path`.
+    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io) or [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) naming `path`.
     pub fn from_geotiff(path: &Path) -> Result<Option<Self>, IoError> {
         let file = File::open(path).map_err(|e| IoError::io(path, e))?;
-        let tiff = |source| IoError::Tiff {
-            path: path.to_path_buf(),
-            source,
-        };
+        let tiff = |source| IoError::tiff(source).with_path(path);
         let mut dec = tiff::decoder::Decoder::new(std::io::BufReader::new(file)).map_err(tiff)?;
         let Some(dir) = dec.find_tag(Tag::GeoKeyDirectoryTag).map_err(tiff)? else {
             return Ok(None);
@@ -233,8 +230,8 @@ impl GeoTiffOptions {
 /// Writes `raster` as a one-band GeoTIFF at `path`, atomically.
 ///
 /// # Errors
-/// [`IoError::InvalidInput`] for a tile size that is not a positive multiple of 16,
-/// [`IoError::Tiff`] from the encoder, [`IoError::Io`] if the file cannot be written; in every
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for a tile size that is not a positive multiple of 16,
+/// [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) from the encoder, [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written; in every
 /// case nothing is left at `path` (an existing file there is kept).
 pub fn write_geotiff<T: Sample>(
     path: &Path,
@@ -316,10 +313,7 @@ fn write_to<T: Sample>(
 }
 
 fn tiff_err(source: tiff::TiffError) -> IoError {
-    IoError::Tiff {
-        path: crate::NO_PATH.into(),
-        source,
-    }
+    IoError::tiff(source)
 }
 
 fn write_image<W: Write + Seek, T: Sample, K: TiffKind>(

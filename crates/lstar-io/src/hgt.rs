@@ -53,8 +53,8 @@ pub fn corner_from_name(name: &str) -> Option<(i32, i32)> {
 /// Parses the bytes of an `.hgt` tile whose south-west corner is `corner = (lat, lon)`.
 ///
 /// # Errors
-/// [`IoError::Malformed`] if the size is not 2·n² bytes for a square tile with n ≥ 2 (1201 and
-/// 3601 are the SRTM sizes; other squares are accepted), [`IoError::TooLarge`] beyond the budget.
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) if the size is not 2·n² bytes for a square tile with n ≥ 2 (1201 and
+/// 3601 are the SRTM sizes; other squares are accepted), [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) beyond the budget.
 pub fn parse(
     bytes: &[u8],
     corner: (i32, i32),
@@ -106,7 +106,7 @@ pub fn parse(
 /// Reads an `.hgt` tile, taking its position from the file name.
 ///
 /// # Errors
-/// [`IoError::Malformed`] if the name does not start like `N44W072`; else as [`parse`].
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) if the name does not start like `N44W072`; else as [`parse`].
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
     let corner = corner_from_name(name).ok_or_else(|| {
@@ -126,12 +126,15 @@ pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> 
             clippy::cast_precision_loss
         )]
         let side = ((meta.len() / 2) as f64).sqrt() as u64;
-        return Err(IoError::TooLarge {
-            path: path.to_path_buf(),
-            width: side,
-            height: side,
-            limit: format!("the cell budget of {} cells", options.max_cells),
-        });
+        let limit = format!("the cell budget of {} cells", options.max_cells);
+        return Err(IoError::new(
+            path,
+            crate::IoErrorKind::TooLarge {
+                width: side,
+                height: side,
+                limit,
+            },
+        ));
     }
     let bytes = read_file_within(path, options.max_cells, 2, "SRTM .hgt")?;
     parse(&bytes, corner, options).map_err(|e| e.with_path(path))

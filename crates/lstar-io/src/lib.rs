@@ -72,7 +72,7 @@ pub mod wgs84;
 
 use std::path::Path;
 
-pub use error::{IoError, NO_PATH};
+pub use error::{IoError, IoErrorKind, NO_PATH};
 pub use export::{
     read_csv_path, read_geojson_path, write_csv_path, write_geojson_path, GeoJsonCrs,
     GeoJsonOptions, PathExport, PathProperties, SearchLabel, StepRecord,
@@ -124,14 +124,12 @@ impl Default for ReadOptions {
 /// Reads a raster, choosing the reader by [`ReadOptions::format`] or else by extension.
 ///
 /// # Errors
-/// [`IoError::UnknownFormat`] if no format is given and the extension is unknown; otherwise
+/// [`IoErrorKind::UnknownFormat`](crate::IoErrorKind::UnknownFormat) if no format is given and the extension is unknown; otherwise
 /// whatever the chosen reader reports, naming `path`.
 pub fn read_raster(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let format = options
         .format
         .or_else(|| Format::from_path(path))
-        .ok_or_else(|| IoError::UnknownFormat {
-            path: path.to_path_buf(),
-        })?;
+        .ok_or_else(|| IoError::new(path, IoErrorKind::UnknownFormat))?;
     (format.info().read)(path, options)
 }

@@ -135,9 +135,9 @@ impl MovingAiMap {
     /// Parses a `.map` file's bytes with the default cell budget.
     ///
     /// # Errors
-    /// [`IoError::Malformed`] naming the line (a missing or repeated header field, a map line of
-    /// the wrong length, an unknown terrain character), [`IoError::Truncated`] if there are
-    /// fewer than `height` map lines, [`IoError::TooLarge`] for a header beyond the budget.
+    /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line (a missing or repeated header field, a map line of
+    /// the wrong length, an unknown terrain character), [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if there are
+    /// fewer than `height` map lines, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) for a header beyond the budget.
     pub fn parse(bytes: &[u8]) -> Result<Self, IoError> {
         Self::parse_with_budget(bytes, crate::ReadOptions::DEFAULT_MAX_CELLS)
     }
@@ -190,7 +190,7 @@ impl MovingAiMap {
     /// Reads a `.map` file.
     ///
     /// # Errors
-    /// [`IoError::Io`] if the file cannot be read, else as [`MovingAiMap::parse`], naming `path`.
+    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be read, else as [`MovingAiMap::parse`], naming `path`.
     pub fn read(path: &Path, max_cells: u64) -> Result<Self, IoError> {
         let bytes = read_file_within(path, max_cells, 4, "Moving AI .map")?;
         Self::parse_with_budget(&bytes, max_cells).map_err(|e| e.with_path(path))
@@ -212,7 +212,7 @@ impl MovingAiMap {
     /// 1-unit cells, origin (0, 0), row 0 at the top.
     ///
     /// # Errors
-    /// [`IoError::Raster`] if the grid is empty.
+    /// [`IoErrorKind::Raster`](crate::IoErrorKind::Raster) if the grid is empty.
     pub fn to_raster(&self) -> Result<Raster<f32>, IoError> {
         let data = self
             .passable
@@ -271,7 +271,7 @@ impl Scenario {
     /// Parses a `.scen` file's bytes.
     ///
     /// # Errors
-    /// [`IoError::Malformed`] naming the line and field that is missing or not a number.
+    /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line and field that is missing or not a number.
     #[allow(clippy::items_after_statements)]
     pub fn parse(bytes: &[u8]) -> Result<Self, IoError> {
         let mut out = Self::default();
@@ -366,7 +366,7 @@ impl Scenario {
     /// Reads a `.scen` file.
     ///
     /// # Errors
-    /// [`IoError::Io`], or as [`Scenario::parse`] naming `path`.
+    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`Scenario::parse`] naming `path`.
     pub fn read(path: &Path) -> Result<Self, IoError> {
         let bytes = read_file(path)?;
         Self::parse(&bytes).map_err(|e| e.with_path(path))
@@ -384,7 +384,7 @@ impl Scenario {
 /// scenario's folder.
 ///
 /// # Errors
-/// [`IoError::MapNotFound`] listing every path tried; [`IoError::Io`]/[`IoError::Malformed`] if
+/// [`IoErrorKind::MapNotFound`](crate::IoErrorKind::MapNotFound) listing every path tried; [`IoErrorKind::Io`](crate::IoErrorKind::Io)/[`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) if
 /// the scenario must be read to learn the map column and cannot be.
 pub fn find_scen_map(scen_path: &Path, maps_dir: Option<&Path>) -> Result<PathBuf, IoError> {
     let mut names: Vec<String> = Vec::new();
@@ -456,9 +456,11 @@ pub fn find_scen_map(scen_path: &Path, maps_dir: Option<&Path>) -> Result<PathBu
             searched.push(relative);
         }
     }
-    Err(IoError::MapNotFound {
-        scen: scen_path.to_path_buf(),
-        map_name: names.join(" or "),
-        searched,
-    })
+    Err(IoError::new(
+        scen_path,
+        crate::IoErrorKind::MapNotFound {
+            map_name: names.join(" or "),
+            searched,
+        },
+    ))
 }

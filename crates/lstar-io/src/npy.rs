@@ -53,10 +53,10 @@ fn after_key<'a>(header: &'a str, key: &str) -> Option<&'a str> {
 /// Parses the bytes of an `.npy` file.
 ///
 /// # Errors
-/// [`IoError::Malformed`] naming the header field (magic, version, `descr`, `shape`, …),
-/// [`IoError::Unsupported`] for Fortran order, a dtype outside the list above, or a shape that is
-/// not 2-D, [`IoError::Truncated`] if the data is short, [`IoError::TooLarge`] beyond the budget,
-/// [`IoError::Malformed`] for a vertical scale that is zero or not finite (it would turn every
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the header field (magic, version, `descr`, `shape`, …),
+/// [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for Fortran order, a dtype outside the list above, or a shape that is
+/// not 2-D, [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if the data is short, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) beyond the budget,
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) for a vertical scale that is zero or not finite (it would turn every
 /// cell into nodata or a flat plane).
 #[allow(clippy::too_many_lines)]
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
@@ -291,7 +291,7 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
 /// Reads an `.npy` file.
 ///
 /// # Errors
-/// [`IoError::Io`], or as [`parse`] naming `path`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`parse`] naming `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let bytes = read_file_within(path, options.max_cells, 8, ".npy")?;
     parse(&bytes, options).map_err(|e| e.with_path(path))

@@ -9,23 +9,20 @@ use std::path::Path;
 use lstar_terrain::{GeoTransform, Raster};
 use png::{BitDepth, ColorType, Transformations};
 
-use crate::error::{check_cells, NO_PATH};
+use crate::error::check_cells;
 use crate::util::{finite_or_nan, read_file_within};
 use crate::{IoError, ReadOptions};
 
 fn png_err(e: &impl std::fmt::Display) -> IoError {
-    IoError::Png {
-        path: NO_PATH.into(),
-        message: e.to_string(),
-    }
+    IoError::png(e)
 }
 
 /// Parses the bytes of a PNG heightmap.
 ///
 /// # Errors
-/// [`IoError::Png`] from the decoder, [`IoError::Unsupported`] for colour images,
-/// [`IoError::TooLarge`] if the header claims more cells than the budget or than the file can
-/// hold at deflate's best ratio, [`IoError::Malformed`] for a bad vertical scale.
+/// [`IoErrorKind::Png`](crate::IoErrorKind::Png) from the decoder, [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for colour images,
+/// [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the header claims more cells than the budget or than the file can
+/// hold at deflate's best ratio, [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) for a bad vertical scale.
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     if !options.vertical_scale.is_finite() {
         return Err(IoError::malformed(
@@ -154,7 +151,7 @@ use std::io::Cursor;
 /// Reads a PNG heightmap.
 ///
 /// # Errors
-/// [`IoError::Io`], or as [`parse`] naming `path`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`parse`] naming `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let bytes = read_file_within(path, options.max_cells, 8, "PNG")?;
     parse(&bytes, options).map_err(|e| e.with_path(path))

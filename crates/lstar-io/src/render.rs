@@ -28,7 +28,6 @@ use std::path::Path;
 
 use lstar_terrain::{GeoTransform, PathMetrics, Raster};
 
-use crate::error::NO_PATH;
 use crate::util::write_file;
 use crate::IoError;
 use annotate::{Distance, LegendItem, Swatch};
@@ -520,7 +519,7 @@ pub fn regions(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Regions,
 /// Renders the picture.
 ///
 /// # Errors
-/// [`IoError::InvalidInput`] if a mask has the wrong length or a path cell is outside the raster.
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) if a mask has the wrong length or a path cell is outside the raster.
 #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
 pub fn render_image(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Image, IoError> {
     check(input)?;
@@ -565,7 +564,7 @@ impl Canvas {
 /// Encodes an image as RGB PNG (adaptive filters).
 ///
 /// # Errors
-/// [`IoError::Png`] if encoding fails.
+/// [`IoErrorKind::Png`](crate::IoErrorKind::Png) if encoding fails.
 pub fn encode_png(image: &Image) -> Result<Vec<u8>, IoError> {
     encode(image, &image.rgb, None)
 }
@@ -574,7 +573,7 @@ pub fn encode_png(image: &Image) -> Result<Vec<u8>, IoError> {
 /// markers, ink, paper, legend swatches) kept exact, the rest chosen by `NeuQuant`.
 ///
 /// # Errors
-/// [`IoError::Png`] if encoding fails.
+/// [`IoErrorKind::Png`](crate::IoErrorKind::Png) if encoding fails.
 #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
 pub fn encode_png_palette(image: &Image) -> Result<Vec<u8>, IoError> {
     let keys: Vec<[u8; 3]> = key_colours()
@@ -620,10 +619,7 @@ fn key_colours() -> [Rgb; 11] {
 }
 
 fn encode(image: &Image, data: &[u8], palette: Option<Vec<u8>>) -> Result<Vec<u8>, IoError> {
-    let png_err = |e: png::EncodingError| IoError::Png {
-        path: NO_PATH.into(),
-        message: e.to_string(),
-    };
+    let png_err = |e: png::EncodingError| IoError::png(e);
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, image.width, image.height);
@@ -666,7 +662,7 @@ pub fn render_png(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Vec<u
 /// Renders the picture to a PNG file.
 ///
 /// # Errors
-/// As [`render_png`], and [`IoError::Io`] if the file cannot be written.
+/// As [`render_png`], and [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written.
 pub fn write_png(
     file: &Path,
     input: &RenderInput<'_>,
@@ -747,7 +743,7 @@ pub fn render_svg(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Strin
 /// Renders an SVG file.
 ///
 /// # Errors
-/// As [`render_svg`], and [`IoError::Io`] if the file cannot be written.
+/// As [`render_svg`], and [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written.
 pub fn write_svg(
     file: &Path,
     input: &RenderInput<'_>,

@@ -25,12 +25,16 @@ pub(crate) fn read_file_within(
     let limit = max_cells
         .saturating_mul(bytes_per_cell)
         .saturating_add(FILE_SLACK);
-    let too_large = |bytes: u64| IoError::FileTooLarge {
-        path: path.to_path_buf(),
-        bytes,
-        limit,
-        max_cells,
-        format,
+    let too_large = |bytes: u64| {
+        IoError::new(
+            path,
+            crate::IoErrorKind::FileTooLarge {
+                bytes,
+                limit,
+                max_cells,
+                format,
+            },
+        )
     };
     let file = std::fs::File::open(path).map_err(|e| IoError::io(path, e))?;
     let len = file.metadata().map_err(|e| IoError::io(path, e))?.len();

@@ -4,7 +4,7 @@
 use std::borrow::Cow;
 
 use lstar_io::barriers::{rasterize_barriers, read_barriers};
-use lstar_io::{GeoTransform, IoError};
+use lstar_io::{GeoTransform, IoError, IoErrorKind};
 use lstar_terrain::{
     reachable, Corners, CostModel, Neighbourhood, Raster, TerrainOptions, TerrainSpace,
 };
@@ -126,7 +126,7 @@ fn bad_files_are_refused_naming_the_file() {
         (&wrong, "GeoJSON"),
     ] {
         let e = read_barriers(file, 4, 4, gt()).unwrap_err();
-        assert!(matches!(e, IoError::Malformed { .. }), "{e}");
+        assert!(matches!(e.kind(), IoErrorKind::Malformed { .. }), "{e}");
         let text = e.to_string();
         assert!(
             text.contains(file.file_name().unwrap().to_str().unwrap()) && text.contains(needle),
@@ -136,6 +136,9 @@ fn bad_files_are_refused_naming_the_file() {
     let missing = dir.path().join("missing.geojson");
     assert!(matches!(
         read_barriers(&missing, 4, 4, gt()),
-        Err(IoError::Io { .. })
+        Err(IoError {
+            kind: IoErrorKind::Io { .. },
+            ..
+        })
     ));
 }

@@ -7,7 +7,7 @@ use lstar_io::export::{parse_csv_path, parse_geojson_path, to_csv, to_geojson};
 use lstar_io::wgs84::ToWgs84;
 use lstar_io::{
     read_csv_path, read_geojson_path, read_raster, write_csv_path, write_geojson_path, Crs,
-    GeoJsonCrs, GeoJsonOptions, IoError, ReadOptions, SearchLabel,
+    GeoJsonCrs, GeoJsonOptions, IoError, IoErrorKind, ReadOptions, SearchLabel,
 };
 use lstar_terrain::{CostModel, Neighbourhood, PathMetrics, PathStep, Raster, TerrainSpace};
 use proptest::prelude::*;
@@ -112,7 +112,7 @@ fn unknown_crs_keeps_map_coordinates_and_wkt_only_is_refused() {
         ..Crs::default()
     };
     let e = to_geojson(&m, &wkt_only, &LABEL, &GeoJsonOptions::default()).unwrap_err();
-    assert!(matches!(e, IoError::Unsupported { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::Unsupported { .. }), "{e}");
     assert!(e.to_string().contains("EPSG"), "{e}");
     // The native form needs no conversion.
     assert!(to_geojson(&m, &wkt_only, &LABEL, &NATIVE).is_ok());
@@ -147,7 +147,10 @@ fn geojson_files_round_trip() {
     assert!(e.to_string().contains("geometry.type"), "{e}");
     assert!(matches!(
         parse_geojson_path(b"{nope"),
-        Err(IoError::Json { .. })
+        Err(IoError {
+            kind: IoErrorKind::Json { .. },
+            ..
+        })
     ));
 }
 

@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use lstar_io::{
-    asc, find_scen_map, geotiff, hgt, npy, pngheight, read_raster, Format, IoError, MovingAiMap,
-    ReadOptions, Scenario,
+    asc, find_scen_map, geotiff, hgt, npy, pngheight, read_raster, Format, IoError, IoErrorKind,
+    MovingAiMap, ReadOptions, Scenario,
 };
 
 fn fixture(name: &str) -> PathBuf {
@@ -40,7 +40,10 @@ fn moving_ai_map_errors_name_the_line() {
     assert!(msg.contains("line 6, column 2"), "{msg}");
     let e = MovingAiMap::parse(b"type octile\nheight 3\nwidth 3\nmap\n...\n...\n").unwrap_err();
     assert!(
-        matches!(e, IoError::Malformed { .. } | IoError::Truncated { .. }),
+        matches!(
+            e.kind(),
+            IoErrorKind::Malformed { .. } | IoErrorKind::Truncated { .. }
+        ),
         "{e}"
     );
     let e = MovingAiMap::parse(b"type octile\nheight 2\nwidth 3\nmap\n....\n...\n").unwrap_err();
@@ -48,10 +51,10 @@ fn moving_ai_map_errors_name_the_line() {
     // A lying header must not allocate.
     let e = MovingAiMap::parse(b"type octile\nheight 1000000000\nwidth 1000000000\nmap\n..\n")
         .unwrap_err();
-    assert!(matches!(e, IoError::TooLarge { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::TooLarge { .. }), "{e}");
     let e = MovingAiMap::parse(b"type octile\nheight 99999999999999999999\nwidth 1\nmap\n")
         .unwrap_err();
-    assert!(matches!(e, IoError::Malformed { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::Malformed { .. }), "{e}");
     // CRLF and width-before-height are fine.
     let m = MovingAiMap::parse(b"type octile\r\nwidth 2\r\nheight 1\r\nmap\r\n.@\r\n").unwrap();
     assert_eq!(m.passable, vec![true, false]);
@@ -81,7 +84,7 @@ fn scenario_fixture_and_map_lookup() {
     )
     .unwrap();
     let e = find_scen_map(&lonely, None).unwrap_err();
-    assert!(matches!(e, IoError::MapNotFound { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::MapNotFound { .. }), "{e}");
 }
 
 #[test]
@@ -145,7 +148,7 @@ fn esri_ascii_errors() {
         &opts(),
     )
     .unwrap_err();
-    assert!(matches!(e, IoError::Truncated { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::Truncated { .. }), "{e}");
     let e = asc::parse(
         b"ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n3 x\n",
         None,
@@ -166,7 +169,7 @@ fn esri_ascii_errors() {
         &opts(),
     )
     .unwrap_err();
-    assert!(matches!(e, IoError::TooLarge { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::TooLarge { .. }), "{e}");
 }
 
 #[test]
@@ -268,7 +271,10 @@ fn hgt_3_arc_second_tile() {
     };
     assert!(matches!(
         hgt::parse(&bytes, (0, 0), &small),
-        Err(IoError::TooLarge { .. })
+        Err(IoError {
+            kind: IoErrorKind::TooLarge { .. },
+            ..
+        })
     ));
 }
 
@@ -340,9 +346,9 @@ fn npy_dtypes_and_orders() {
     let e = npy::parse(&npy("<f4", true, "(2, 3)", &f4), &opts()).unwrap_err();
     assert!(e.to_string().contains("Fortran"), "{e}");
     let e = npy::parse(&npy("<f4", false, "(2, 4)", &f4), &opts()).unwrap_err();
-    assert!(matches!(e, IoError::Truncated { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::Truncated { .. }), "{e}");
     let e = npy::parse(&npy("<c8", false, "(1, 1)", &f4), &opts()).unwrap_err();
-    assert!(matches!(e, IoError::Unsupported { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::Unsupported { .. }), "{e}");
     let e = npy::parse(&npy("<f4", false, "(6,)", &f4), &opts()).unwrap_err();
     assert!(e.to_string().contains("1-D"), "{e}");
     let e = npy::parse(
@@ -350,7 +356,7 @@ fn npy_dtypes_and_orders() {
         &opts(),
     )
     .unwrap_err();
-    assert!(matches!(e, IoError::TooLarge { .. }), "{e}");
+    assert!(matches!(e.kind(), IoErrorKind::TooLarge { .. }), "{e}");
     assert!(npy::parse(b"\x93NUMPY\x01\x00\xff\xff{", &opts()).is_err());
 }
 
@@ -391,7 +397,10 @@ fn png_heightmaps() {
         .unwrap();
     assert!(matches!(
         pngheight::parse(&rgb, &opts()),
-        Err(IoError::Unsupported { .. })
+        Err(IoError {
+            kind: IoErrorKind::Unsupported { .. },
+            ..
+        })
     ));
     let small = ReadOptions {
         max_cells: 2,
@@ -399,7 +408,10 @@ fn png_heightmaps() {
     };
     assert!(matches!(
         pngheight::parse(&png_gray(3, 2, png::BitDepth::Eight, &[0; 6]), &small),
-        Err(IoError::TooLarge { .. })
+        Err(IoError {
+            kind: IoErrorKind::TooLarge { .. },
+            ..
+        })
     ));
 }
 
@@ -420,7 +432,10 @@ fn format_from_path_and_override() {
     std::fs::copy(fixture("tiny.map"), &p).unwrap();
     assert!(matches!(
         read_raster(&p, &opts()),
-        Err(IoError::UnknownFormat { .. })
+        Err(IoError {
+            kind: IoErrorKind::UnknownFormat { .. },
+            ..
+        })
     ));
     let r = read_raster(
         &p,
@@ -433,7 +448,7 @@ fn format_from_path_and_override() {
     assert_eq!(r.width(), 5);
     let e = read_raster(&dir.path().join("missing.asc"), &opts()).unwrap_err();
     assert!(
-        matches!(e, IoError::Io { .. }) && e.path().ends_with("missing.asc"),
+        matches!(e.kind(), IoErrorKind::Io { .. }) && e.path().ends_with("missing.asc"),
         "{e}"
     );
 }
@@ -492,7 +507,10 @@ fn geotiff_model_transformation_pixel_is_point_and_rotation() {
     let tags = [(33550, vec![1.0, 1.0, 0.0]), (33922, vec![0.0; 12])];
     assert!(matches!(
         geotiff::parse(&tiff_with_tags(2, 2, &tags, &[]), &opts()),
-        Err(IoError::Unsupported { .. })
+        Err(IoError {
+            kind: IoErrorKind::Unsupported { .. },
+            ..
+        })
     ));
     // No georeferencing: unit cells.
     let r = geotiff::parse(&tiff_with_tags(2, 2, &[], &[]), &opts()).unwrap();
@@ -519,8 +537,8 @@ fn geotiff_lying_size_does_not_allocate() {
     let e = geotiff::parse(&bytes, &ReadOptions::default()).unwrap_err();
     assert!(
         matches!(
-            e,
-            IoError::TooLarge { .. } | IoError::Truncated { .. } | IoError::Tiff { .. }
+            e.kind(),
+            IoErrorKind::TooLarge { .. } | IoErrorKind::Truncated { .. } | IoErrorKind::Tiff { .. }
         ),
         "{e}"
     );

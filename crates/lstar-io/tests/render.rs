@@ -14,7 +14,8 @@ use lstar_io::render::{
     regions, render_image, Image, PathSummary, Regions, RenderInput, RenderOptions, Style,
 };
 use lstar_io::{
-    read_raster, render_png, render_svg, Crs, GeoTransform, IoError, Raster, ReadOptions,
+    read_raster, render_png, render_svg, Crs, GeoTransform, IoError, IoErrorKind, Raster,
+    ReadOptions,
 };
 
 /// The panel and title background.
@@ -349,7 +350,10 @@ fn large_terrain_is_averaged_down_with_every_piece() {
     };
     assert!(matches!(
         render_image(&bad, &opts),
-        Err(IoError::InvalidInput { .. })
+        Err(IoError {
+            kind: IoErrorKind::InvalidInput { .. },
+            ..
+        })
     ));
     let short = [true; 3];
     let bad = RenderInput {
@@ -358,7 +362,10 @@ fn large_terrain_is_averaged_down_with_every_piece() {
     };
     assert!(matches!(
         regions(&bad, &opts),
-        Err(IoError::InvalidInput { .. })
+        Err(IoError {
+            kind: IoErrorKind::InvalidInput { .. },
+            ..
+        })
     ));
     let _ = h;
 }

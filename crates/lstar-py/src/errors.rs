@@ -3,7 +3,7 @@
 
 use std::fmt::Display;
 
-use lstar_io::IoError;
+use lstar_io::{IoError, IoErrorKind};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::PyErr;
 
@@ -14,11 +14,11 @@ pub fn value(what: &str, error: impl Display) -> PyErr {
 
 /// A reader's error: the message names the file.
 pub fn io(error: &IoError) -> PyErr {
-    match error {
-        IoError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
+    match error.kind() {
+        IoErrorKind::Io { source } if source.kind() == std::io::ErrorKind::NotFound => {
             PyFileNotFoundError::new_err(error.to_string())
         }
-        IoError::Io { .. } => PyOSError::new_err(error.to_string()),
+        IoErrorKind::Io { .. } => PyOSError::new_err(error.to_string()),
         _ => PyValueError::new_err(error.to_string()),
     }
 }

@@ -46,7 +46,7 @@ pub use lstar_core::{
     AStar, Algorithm, BucketWidth, Dijkstra, HeapKind, LStar, Limit, Limits, NodeId, Outcome, Path,
     Scratch, SearchError, Space, Stats,
 };
-pub use lstar_io::{read_raster, Format, IoError, ReadOptions};
+pub use lstar_io::{read_raster, Format, IoError, IoErrorKind, ReadOptions};
 pub use lstar_terrain::{
     Corners, CostModel, CostUnit, Crs, DsUnits, GeoTransform, Length, MoveCost, Neighbourhood,
     PathMetrics, PathStep, Raster, Roughness, RoughnessSource, SlopeCost, SlopeLimit, TerrainError,

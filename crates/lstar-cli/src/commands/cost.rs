@@ -184,7 +184,10 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
     }
     if !args.levels.is_empty() {
         check_levels(&args.levels).map_err(|e| match e {
-            lstar_io::IoError::InvalidInput { what, .. } => anyhow::anyhow!("--levels: {what}"),
+            lstar_io::IoError {
+                kind: lstar_io::IoErrorKind::InvalidInput { what },
+                ..
+            } => anyhow::anyhow!("--levels: {what}"),
             other => other.into(),
         })?;
     }

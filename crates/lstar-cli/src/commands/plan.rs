@@ -8,7 +8,7 @@ use anyhow::{anyhow, bail, Context, Result};
 use lstar::{CellProblem, Endpoint, Error as PlanError, Planner};
 use lstar_core::{Limit, NodeId, Outcome, Scratch, Space, Stats};
 use lstar_io::{
-    GeoJsonCrs, GeoJsonOptions, IoError, PathSummary, RenderInput, RenderOptions, SearchLabel,
+    GeoJsonCrs, GeoJsonOptions, IoErrorKind, PathSummary, RenderInput, RenderOptions, SearchLabel,
 };
 use lstar_terrain::functions::{format_cost, CostVisitor};
 use lstar_terrain::{reachable, CostUnit, MoveCost, PathMetrics, Raster, TerrainSpace};
@@ -315,9 +315,9 @@ pub fn load(path: &Path, model: &ModelConfig, quiet: bool) -> Result<Raster<f32>
     let spinner = progress::spinner(&format!("loading {}", path.display()), quiet);
     let raster = lstar_io::read_raster(path, &model.read);
     spinner.finish_and_clear();
-    let raster = raster.map_err(|e| match e {
-        IoError::FileTooLarge { .. } => anyhow!("{e} (the cell budget is --max-cells)"),
-        e => e.into(),
+    let raster = raster.map_err(|e| match e.kind() {
+        IoErrorKind::FileTooLarge { .. } => anyhow!("{e} (the cell budget is --max-cells)"),
+        _ => e.into(),
     })?;
     crate::flags::check_cell_size(path, model.read.cell_size, &raster)?;
     Ok(raster)

@@ -351,7 +351,7 @@ fn draw_overlay(p: &mut Canvas, s: &Scene<'_>, l: &Layout) -> Result<(Rect, Rect
 /// Renders the picture of a cost surface.
 ///
 /// # Errors
-/// [`IoError::InvalidInput`] if the cost has the wrong length, a point is outside the raster or
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) if the cost has the wrong length, a point is outside the raster or
 /// the levels are not increasing.
 ///
 /// ```
@@ -415,7 +415,7 @@ fn check(input: &SurfaceInput<'_>) -> Result<(), IoError> {
 /// Renders the picture of a cost surface as PNG bytes.
 ///
 /// # Errors
-/// As [`render_surface`], and [`IoError::Png`] if encoding fails.
+/// As [`render_surface`], and [`IoErrorKind::Png`](crate::IoErrorKind::Png) if encoding fails.
 pub fn surface_png(input: &SurfaceInput<'_>, size: u32) -> Result<Vec<u8>, IoError> {
     super::encode_png(&render_surface(input, size)?.0)
 }
