@@ -53,8 +53,41 @@ pub fn fractal(spec: &FractalSpec) -> Result<Raster<f32>, String> {
     let side = spec.width.max(spec.height).max(2);
     let n = (side - 1).next_power_of_two();
     let stride = n + 1;
+    let z = diamond_square(n, spec.persistence, spec.seed);
+    let (w, h) = (spec.width, spec.height);
+    let mut heights = Vec::with_capacity(w * h);
+    for r in 0..h {
+        heights.extend_from_slice(&z[r * stride..r * stride + w]);
+    }
+    drop(z);
+    stretch_to_metres(&mut heights);
+    let cell = cell_size_for(
+        &heights,
+        w,
+        h,
+        spec.steep_share,
+        spec.slope_limit,
+        spec.seed,
+    );
+    let lake_level = quantile_sample(&heights, spec.lake_share, spec.seed ^ 0x5eed);
+    if spec.lake_share > 0.0 {
+        for v in &mut heights {
+            if *v <= lake_level {
+                *v = f32::NAN;
+            }
+        }
+    }
+    Raster::new(w, h, heights)
+        .and_then(|r| r.with_geotransform(GeoTransform::unit(cell)))
+        .map_err(|e| e.to_string())
+}
+
+/// The diamond-square relief on an `(n + 1) x (n + 1)` grid (`n` a power of two), row-major:
+/// the amplitude of the random offsets shrinks by `persistence` per level.
+fn diamond_square(n: usize, persistence: f64, seed: u64) -> Vec<f32> {
+    let stride = n + 1;
     let mut z = vec![0.0f32; stride * stride];
-    let mut rng = SplitMix64::new(spec.seed);
+    let mut rng = SplitMix64::new(seed);
     let mut amplitude = 1.0f64;
     #[allow(clippy::cast_possible_truncation)]
     let jitter = |rng: &mut SplitMix64, a: f64| ((rng.next_f64() * 2.0 - 1.0) * a) as f32;
@@ -79,66 +112,50 @@ pub fn fractal(spec: &FractalSpec) -> Result<Raster<f32>, String> {
         for r in (0..=n).step_by(half) {
             let start = if (r / half) % 2 == 0 { half } else { 0 };
             for c in (start..=n).step_by(step) {
-                let mut sum = 0.0f32;
-                let mut count = 0.0f32;
-                if r >= half {
-                    sum += z[(r - half) * stride + c];
-                    count += 1.0;
-                }
-                if r + half <= n {
-                    sum += z[(r + half) * stride + c];
-                    count += 1.0;
-                }
-                if c >= half {
-                    sum += z[r * stride + c - half];
-                    count += 1.0;
-                }
-                if c + half <= n {
-                    sum += z[r * stride + c + half];
-                    count += 1.0;
-                }
-                z[r * stride + c] = sum / count + jitter(&mut rng, amplitude);
+                z[r * stride + c] = edge_mean(&z, n, r, c, half) + jitter(&mut rng, amplitude);
             }
         }
-        amplitude *= spec.persistence;
+        amplitude *= persistence;
         step = half;
     }
-    let (w, h) = (spec.width, spec.height);
-    let mut heights = Vec::with_capacity(w * h);
-    for r in 0..h {
-        heights.extend_from_slice(&z[r * stride..r * stride + w]);
-    }
-    drop(z);
+    z
+}
 
-    // Metres: map the relief to 0..2000 m.
+/// The mean of the up to four grid points `half` away from `(r, c)` along the axes.
+fn edge_mean(z: &[f32], n: usize, r: usize, c: usize, half: usize) -> f32 {
+    let stride = n + 1;
+    let mut sum = 0.0f32;
+    let mut count = 0.0f32;
+    if r >= half {
+        sum += z[(r - half) * stride + c];
+        count += 1.0;
+    }
+    if r + half <= n {
+        sum += z[(r + half) * stride + c];
+        count += 1.0;
+    }
+    if c >= half {
+        sum += z[r * stride + c - half];
+        count += 1.0;
+    }
+    if c + half <= n {
+        sum += z[r * stride + c + half];
+        count += 1.0;
+    }
+    sum / count
+}
+
+/// Maps the relief linearly to 0..2000 m.
+fn stretch_to_metres(heights: &mut [f32]) {
     let (lo, hi) = heights
         .iter()
         .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
             (lo.min(v), hi.max(v))
         });
     let scale = 2000.0 / (hi - lo).max(f32::EPSILON);
-    for v in &mut heights {
+    for v in heights {
         *v = (*v - lo) * scale;
     }
-    let cell = cell_size_for(
-        &heights,
-        w,
-        h,
-        spec.steep_share,
-        spec.slope_limit,
-        spec.seed,
-    );
-    let lake_level = quantile_sample(&heights, spec.lake_share, spec.seed ^ 0x5eed);
-    if spec.lake_share > 0.0 {
-        for v in &mut heights {
-            if *v <= lake_level {
-                *v = f32::NAN;
-            }
-        }
-    }
-    Raster::new(w, h, heights)
-        .and_then(|r| r.with_geotransform(GeoTransform::unit(cell)))
-        .map_err(|e| e.to_string())
 }
 
 /// The cell size at which `share` of sampled orthogonal steps have `|dh|/cell > limit`.

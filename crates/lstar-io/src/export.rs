@@ -264,23 +264,9 @@ fn as_usize(v: &Value, at: &str) -> Result<usize, IoError> {
 /// # Errors
 /// [`IoErrorKind::Json`](crate::IoErrorKind::Json) for invalid JSON, [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the member that is missing
 /// or of the wrong type.
-#[allow(clippy::too_many_lines)]
 pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoError> {
     let root: Value = serde_json::from_slice(text).map_err(IoError::json)?;
-    let feature = match root.get("type").and_then(Value::as_str) {
-        Some("Feature") => &root,
-        Some("FeatureCollection") => root
-            .get("features")
-            .and_then(|f| f.get(0))
-            .ok_or_else(|| bad("features", "at least one feature", &root))?,
-        _ => {
-            return Err(bad(
-                "type",
-                "\"Feature\" or \"FeatureCollection\"",
-                root.get("type").unwrap_or(&Value::Null),
-            ))
-        }
-    };
+    let feature = path_feature(&root)?;
     let epsg = feature
         .get("crs")
         .or_else(|| root.get("crs"))
@@ -288,6 +274,51 @@ pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoEr
         .and_then(Value::as_str)
         .and_then(|name| name.rsplit(':').next())
         .and_then(|code| code.parse().ok());
+    let coords = line_coordinates(feature)?;
+    let props = feature
+        .get("properties")
+        .and_then(Value::as_object)
+        .cloned()
+        .unwrap_or_default();
+    let properties = path_properties(&props)?;
+    let columns = StepColumns {
+        cells: per_position(&props, "cells", coords.len())?,
+        slopes: per_position(&props, "slope", coords.len())?,
+        costs: per_position(&props, "cumulative_cost", coords.len())?,
+    };
+    let mut cells = Vec::new();
+    let mut steps = Vec::with_capacity(coords.len());
+    for (i, pos) in coords.iter().enumerate() {
+        steps.push(step(i, pos, &columns, &mut cells)?);
+    }
+    Ok((
+        PathExport {
+            cells,
+            steps,
+            properties,
+        },
+        epsg,
+    ))
+}
+
+/// The path's Feature: the root, or the first feature of a FeatureCollection.
+fn path_feature(root: &Value) -> Result<&Value, IoError> {
+    match root.get("type").and_then(Value::as_str) {
+        Some("Feature") => Ok(root),
+        Some("FeatureCollection") => root
+            .get("features")
+            .and_then(|f| f.get(0))
+            .ok_or_else(|| bad("features", "at least one feature", root)),
+        _ => Err(bad(
+            "type",
+            "\"Feature\" or \"FeatureCollection\"",
+            root.get("type").unwrap_or(&Value::Null),
+        )),
+    }
+}
+
+/// The positions of the feature's LineString geometry.
+fn line_coordinates(feature: &Value) -> Result<&Vec<Value>, IoError> {
     let geometry = feature
         .get("geometry")
         .ok_or_else(|| bad("geometry", "a LineString geometry", &Value::Null))?;
@@ -298,19 +329,18 @@ pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoEr
             geometry.get("type").unwrap_or(&Value::Null),
         ));
     }
-    let coords = geometry
+    geometry
         .get("coordinates")
         .and_then(Value::as_array)
-        .ok_or_else(|| bad("geometry.coordinates", "an array of positions", geometry))?;
-    let props = feature
-        .get("properties")
-        .and_then(Value::as_object)
-        .cloned()
-        .unwrap_or_default();
+        .ok_or_else(|| bad("geometry.coordinates", "an array of positions", geometry))
+}
+
+/// The path's summary properties (NaN, empty or 0 where a member is missing).
+fn path_properties(props: &JsonObject) -> Result<PathProperties, IoError> {
     let get_f = |key: &str| -> Result<f64, IoError> {
         props.get(key).map_or(Ok(f64::NAN), |v| as_f64(v, key))
     };
-    let properties = PathProperties {
+    Ok(PathProperties {
         cost: get_f("cost")?,
         planar_length: get_f("planar_length")?,
         surface_length: get_f("surface_length")?,
@@ -323,72 +353,80 @@ pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoEr
             .unwrap_or_default()
             .to_owned(),
         expansions: props.get("expansions").and_then(Value::as_u64).unwrap_or(0),
+    })
+}
+
+/// The property `key`, which must hold one entry per position, if present.
+fn per_position<'a>(
+    props: &'a JsonObject,
+    key: &str,
+    positions: usize,
+) -> Result<Option<&'a Vec<Value>>, IoError> {
+    let Some(v) = props.get(key) else {
+        return Ok(None);
     };
-    let array = |key: &str| -> Result<Option<&Vec<Value>>, IoError> {
-        match props.get(key) {
-            None => Ok(None),
-            Some(v) => {
-                let a = v.as_array().ok_or_else(|| bad(key, "an array", v))?;
-                if a.len() != coords.len() {
-                    return Err(IoError::malformed(
-                        format!("properties.{key}"),
-                        format!("{} entries, one per position", coords.len()),
-                        format!("{}", a.len()),
-                    ));
-                }
-                Ok(Some(a))
-            }
-        }
-    };
-    let cells_v = array("cells")?;
-    let slopes = array("slope")?;
-    let costs = array("cumulative_cost")?;
-    let mut cells = Vec::new();
-    let mut steps = Vec::with_capacity(coords.len());
-    for (i, pos) in coords.iter().enumerate() {
-        let at = format!("geometry.coordinates[{i}]");
-        let p = pos
-            .as_array()
-            .filter(|p| p.len() >= 2)
-            .ok_or_else(|| bad(&at, "a position [x, y] or [x, y, z]", pos))?;
-        let x = as_f64(&p[0], &at)?;
-        let y = as_f64(&p[1], &at)?;
-        let z = p.get(2).map_or(Ok(f64::NAN), |v| as_f64(v, &at))?;
-        let (col, row) = match cells_v {
-            Some(c) => {
-                let at = format!("properties.cells[{i}]");
-                let pair = c[i]
-                    .as_array()
-                    .filter(|p| p.len() == 2)
-                    .ok_or_else(|| bad(&at, "[col, row]", &c[i]))?;
-                let cr = (as_usize(&pair[0], &at)?, as_usize(&pair[1], &at)?);
-                cells.push(cr);
-                cr
-            }
-            None => (0, 0),
-        };
-        let slope = slopes.map_or(Ok(f64::NAN), |s| as_f64(&s[i], "properties.slope"))?;
-        let cumulative_cost = costs.map_or(Ok(f64::NAN), |s| {
-            as_f64(&s[i], "properties.cumulative_cost")
-        })?;
-        steps.push(StepRecord {
-            col,
-            row,
-            x,
-            y,
-            z,
-            slope,
-            cumulative_cost,
-        });
+    let a = v.as_array().ok_or_else(|| bad(key, "an array", v))?;
+    if a.len() != positions {
+        return Err(IoError::malformed(
+            format!("properties.{key}"),
+            format!("{positions} entries, one per position"),
+            format!("{}", a.len()),
+        ));
     }
-    Ok((
-        PathExport {
-            cells,
-            steps,
-            properties,
-        },
-        epsg,
-    ))
+    Ok(Some(a))
+}
+
+/// The per-position properties of a path (each one entry per position, or absent).
+struct StepColumns<'a> {
+    cells: Option<&'a Vec<Value>>,
+    slopes: Option<&'a Vec<Value>>,
+    costs: Option<&'a Vec<Value>>,
+}
+
+/// Step `i` from its position and the per-position properties; pushes its cell onto `cells`
+/// when the file has them.
+fn step(
+    i: usize,
+    pos: &Value,
+    columns: &StepColumns<'_>,
+    cells: &mut Vec<(usize, usize)>,
+) -> Result<StepRecord, IoError> {
+    let at = format!("geometry.coordinates[{i}]");
+    let p = pos
+        .as_array()
+        .filter(|p| p.len() >= 2)
+        .ok_or_else(|| bad(&at, "a position [x, y] or [x, y, z]", pos))?;
+    let x = as_f64(&p[0], &at)?;
+    let y = as_f64(&p[1], &at)?;
+    let z = p.get(2).map_or(Ok(f64::NAN), |v| as_f64(v, &at))?;
+    let (col, row) = match columns.cells {
+        Some(c) => {
+            let at = format!("properties.cells[{i}]");
+            let pair = c[i]
+                .as_array()
+                .filter(|p| p.len() == 2)
+                .ok_or_else(|| bad(&at, "[col, row]", &c[i]))?;
+            let cr = (as_usize(&pair[0], &at)?, as_usize(&pair[1], &at)?);
+            cells.push(cr);
+            cr
+        }
+        None => (0, 0),
+    };
+    let slope = columns
+        .slopes
+        .map_or(Ok(f64::NAN), |s| as_f64(&s[i], "properties.slope"))?;
+    let cumulative_cost = columns.costs.map_or(Ok(f64::NAN), |s| {
+        as_f64(&s[i], "properties.cumulative_cost")
+    })?;
+    Ok(StepRecord {
+        col,
+        row,
+        x,
+        y,
+        z,
+        slope,
+        cumulative_cost,
+    })
 }
 
 /// Reads a GeoJSON path file (see [`parse_geojson_path`]).

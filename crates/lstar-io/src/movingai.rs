@@ -267,12 +267,89 @@ pub struct Scenario {
     pub entries: Vec<ScenEntry>,
 }
 
+impl ScenEntry {
+    /// The problem on line `n` (its text trimmed, not empty).
+    fn parse(n: usize, trimmed: &str) -> Result<Self, IoError> {
+        const NAMES: [&str; 9] = [
+            "bucket",
+            "map",
+            "width",
+            "height",
+            "start_x",
+            "start_y",
+            "goal_x",
+            "goal_y",
+            "optimal_length",
+        ];
+        let fields: Vec<&str> = if trimmed.contains('\t') {
+            trimmed.split('\t').map(str::trim).collect()
+        } else {
+            trimmed.split_whitespace().collect()
+        };
+        if fields.len() != 9 {
+            return Err(IoError::malformed(
+                format!("line {n}"),
+                "9 fields: bucket map width height start_x start_y goal_x goal_y optimal_length",
+                format!("{} fields: {trimmed}", fields.len()),
+            ));
+        }
+        let int = |i: usize| -> Result<usize, IoError> {
+            fields[i].parse::<usize>().map_err(|_| {
+                IoError::malformed(
+                    format!("line {n}, field {}", NAMES[i]),
+                    "a non-negative integer",
+                    fields[i],
+                )
+            })
+        };
+        let bucket = u32::try_from(int(0)?).map_err(|_| {
+            IoError::malformed(
+                format!("line {n}, field bucket"),
+                "a 32-bit bucket",
+                fields[0],
+            )
+        })?;
+        let optimal_length = fields[8]
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite() && *v >= 0.0)
+            .ok_or_else(|| {
+                IoError::malformed(
+                    format!("line {n}, field optimal_length"),
+                    "a non-negative number",
+                    fields[8],
+                )
+            })?;
+        let entry = Self {
+            bucket,
+            map: fields[1].to_owned(),
+            map_width: int(2)?,
+            map_height: int(3)?,
+            start: (int(4)?, int(5)?),
+            goal: (int(6)?, int(7)?),
+            optimal_length,
+        };
+        for (what, (x, y)) in [("start", entry.start), ("goal", entry.goal)] {
+            if x >= entry.map_width || y >= entry.map_height {
+                return Err(IoError::malformed(
+                    format!("line {n}, field {what}"),
+                    format!(
+                        "a cell inside the stated {} x {} map",
+                        entry.map_width, entry.map_height
+                    ),
+                    format!("({x}, {y})"),
+                ));
+            }
+        }
+        Ok(entry)
+    }
+}
+
 impl Scenario {
     /// Parses a `.scen` file's bytes.
     ///
     /// # Errors
     /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line and field that is missing or not a number.
-    #[allow(clippy::items_after_statements)]
     pub fn parse(bytes: &[u8]) -> Result<Self, IoError> {
         let mut out = Self::default();
         for (n, line) in lines(bytes) {
@@ -287,78 +364,7 @@ impl Scenario {
                     continue;
                 }
             }
-            let fields: Vec<&str> = if trimmed.contains('\t') {
-                trimmed.split('\t').map(str::trim).collect()
-            } else {
-                trimmed.split_whitespace().collect()
-            };
-            if fields.len() != 9 {
-                return Err(IoError::malformed(
-                    format!("line {n}"),
-                    "9 fields: bucket map width height start_x start_y goal_x goal_y optimal_length",
-                    format!("{} fields: {trimmed}", fields.len()),
-                ));
-            }
-            const NAMES: [&str; 9] = [
-                "bucket",
-                "map",
-                "width",
-                "height",
-                "start_x",
-                "start_y",
-                "goal_x",
-                "goal_y",
-                "optimal_length",
-            ];
-            let int = |i: usize| -> Result<usize, IoError> {
-                fields[i].parse::<usize>().map_err(|_| {
-                    IoError::malformed(
-                        format!("line {n}, field {}", NAMES[i]),
-                        "a non-negative integer",
-                        fields[i],
-                    )
-                })
-            };
-            let bucket = u32::try_from(int(0)?).map_err(|_| {
-                IoError::malformed(
-                    format!("line {n}, field bucket"),
-                    "a 32-bit bucket",
-                    fields[0],
-                )
-            })?;
-            let optimal_length = fields[8]
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v >= 0.0)
-                .ok_or_else(|| {
-                    IoError::malformed(
-                        format!("line {n}, field optimal_length"),
-                        "a non-negative number",
-                        fields[8],
-                    )
-                })?;
-            let entry = ScenEntry {
-                bucket,
-                map: fields[1].to_owned(),
-                map_width: int(2)?,
-                map_height: int(3)?,
-                start: (int(4)?, int(5)?),
-                goal: (int(6)?, int(7)?),
-                optimal_length,
-            };
-            for (what, (x, y)) in [("start", entry.start), ("goal", entry.goal)] {
-                if x >= entry.map_width || y >= entry.map_height {
-                    return Err(IoError::malformed(
-                        format!("line {n}, field {what}"),
-                        format!(
-                            "a cell inside the stated {} x {} map",
-                            entry.map_width, entry.map_height
-                        ),
-                        format!("({x}, {y})"),
-                    ));
-                }
-            }
-            out.entries.push(entry);
+            out.entries.push(ScenEntry::parse(n, trimmed)?);
         }
         Ok(out)
     }

@@ -58,7 +58,6 @@ fn after_key<'a>(header: &'a str, key: &str) -> Option<&'a str> {
 /// not 2-D, [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if the data is short, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) beyond the budget,
 /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) for a vertical scale that is zero or not finite (it would turn every
 /// cell into nodata or a flat plane).
-#[allow(clippy::too_many_lines)]
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let scale = options.vertical_scale;
     if !(scale.is_finite() && scale != 0.0) {
@@ -68,6 +67,23 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             scale.to_string(),
         ));
     }
+    let (header, data_start) = header(bytes)?;
+    let (dtype, big_endian) = descr(&header)?;
+    check_c_order(&header)?;
+    let (rows, cols) = shape(&header)?;
+    let data = bytes.get(data_start..).unwrap_or_default();
+    let size = dtype.size() as u64;
+    let cells = check_cells(cols, rows, options.max_cells, data.len() as u64, size, 1)?;
+    let values = decode_values(data, cells, dtype, big_endian, scale);
+    let w = usize::try_from(cols).unwrap_or(usize::MAX);
+    let h = usize::try_from(rows).unwrap_or(usize::MAX);
+    Raster::new(w, h, values)
+        .and_then(|r| r.with_geotransform(GeoTransform::unit(options.cell_size_or_default())))
+        .map_err(IoError::raster)
+}
+
+/// Checks the magic and version; returns the header text and where the data starts.
+fn header(bytes: &[u8]) -> Result<(String, usize), IoError> {
     if bytes.get(..6) != Some(b"\x93NUMPY".as_slice()) {
         return Err(IoError::malformed(
             "magic (bytes 0-5)",
@@ -104,10 +120,16 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
     let header_bytes = bytes
         .get(header_start..data_start)
         .ok_or_else(|| IoError::truncated("header", data_start as u64, bytes.len() as u64))?;
-    let header = String::from_utf8_lossy(header_bytes);
-    // descr
-    let descr_text = after_key(&header, "descr")
-        .ok_or_else(|| IoError::malformed("header field descr", "a 'descr' entry", &*header))?;
+    Ok((
+        String::from_utf8_lossy(header_bytes).into_owned(),
+        data_start,
+    ))
+}
+
+/// The header's `descr`: the dtype and whether it is big-endian.
+fn descr(header: &str) -> Result<(Dtype, bool), IoError> {
+    let descr_text = after_key(header, "descr")
+        .ok_or_else(|| IoError::malformed("header field descr", "a 'descr' entry", header))?;
     let quote = descr_text
         .chars()
         .next()
@@ -127,7 +149,6 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
         Some(b'<' | b'>' | b'|' | b'=') => (descr.as_bytes()[0], &descr[1..]),
         _ => (b'=', descr),
     };
-    let big_endian = endian == b'>';
     let dtype = match code {
         "f4" => Dtype::F4,
         "f8" => Dtype::F8,
@@ -144,12 +165,16 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             ))
         }
     };
-    // fortran_order
-    let fortran = after_key(&header, "fortran_order").ok_or_else(|| {
+    Ok((dtype, endian == b'>'))
+}
+
+/// Refuses a Fortran-order array (or a header whose `fortran_order` is not a boolean).
+fn check_c_order(header: &str) -> Result<(), IoError> {
+    let fortran = after_key(header, "fortran_order").ok_or_else(|| {
         IoError::malformed(
             "header field fortran_order",
             "a 'fortran_order' entry",
-            &*header,
+            header,
         )
     })?;
     if fortran.starts_with("True") {
@@ -164,9 +189,13 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             fortran,
         ));
     }
-    // shape
-    let shape_text = after_key(&header, "shape")
-        .ok_or_else(|| IoError::malformed("header field shape", "a 'shape' entry", &*header))?;
+    Ok(())
+}
+
+/// The header's `shape`, which must be 2-D: `(rows, cols)`.
+fn shape(header: &str) -> Result<(u64, u64), IoError> {
+    let shape_text = after_key(header, "shape")
+        .ok_or_else(|| IoError::malformed("header field shape", "a 'shape' entry", header))?;
     let inner = shape_text
         .strip_prefix('(')
         .and_then(|s| s.split(')').next())
@@ -190,102 +219,65 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
             "pass a 2-D array of shape (rows, cols)",
         ));
     };
-    let data = bytes.get(data_start..).unwrap_or_default();
-    let size = dtype.size();
-    let cells = check_cells(
-        cols,
-        rows,
-        options.max_cells,
-        data.len() as u64,
-        size as u64,
-        1,
-    )?;
+    Ok((rows, cols))
+}
+
+/// The first `cells` values of `data` as heights times `scale` (non-finite ones as NaN).
+fn decode_values(
+    data: &[u8],
+    cells: usize,
+    dtype: Dtype,
+    big_endian: bool,
+    scale: f64,
+) -> Vec<f32> {
     let unscaled = scale == 1.0;
     #[allow(clippy::cast_possible_truncation)]
-    let convert = |v: f64| -> f32 {
+    let convert = move |v: f64| -> f32 {
         if unscaled {
             finite_or_nan(v as f32)
         } else {
             finite_or_nan((v * scale) as f32)
         }
     };
-    let chunks = data.chunks_exact(size).take(cells);
-    let values: Vec<f32> = match dtype {
-        Dtype::F4 => chunks
-            .map(|c| {
-                let b = [c[0], c[1], c[2], c[3]];
-                let v = if big_endian {
-                    f32::from_be_bytes(b)
+    // One monomorphic loop per dtype (the endianness test is the only branch per value).
+    macro_rules! decode {
+        ($t:ty) => {
+            decode(data, cells, convert, |b| {
+                f64::from(if big_endian {
+                    <$t>::from_be_bytes(b)
                 } else {
-                    f32::from_le_bytes(b)
-                };
-                if unscaled {
-                    finite_or_nan(v)
-                } else {
-                    convert(f64::from(v))
-                }
-            })
-            .collect(),
-        Dtype::F8 => chunks
-            .map(|c| {
-                let b = [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]];
-                convert(if big_endian {
-                    f64::from_be_bytes(b)
-                } else {
-                    f64::from_le_bytes(b)
+                    <$t>::from_le_bytes(b)
                 })
             })
-            .collect(),
-        Dtype::I1 => chunks
-            .map(|c| convert(f64::from(i8::from_ne_bytes([c[0]]))))
-            .collect(),
-        Dtype::U1 => chunks.map(|c| convert(f64::from(c[0]))).collect(),
-        Dtype::I2 => chunks
-            .map(|c| {
-                let b = [c[0], c[1]];
-                convert(f64::from(if big_endian {
-                    i16::from_be_bytes(b)
-                } else {
-                    i16::from_le_bytes(b)
-                }))
-            })
-            .collect(),
-        Dtype::U2 => chunks
-            .map(|c| {
-                let b = [c[0], c[1]];
-                convert(f64::from(if big_endian {
-                    u16::from_be_bytes(b)
-                } else {
-                    u16::from_le_bytes(b)
-                }))
-            })
-            .collect(),
-        Dtype::I4 => chunks
-            .map(|c| {
-                let b = [c[0], c[1], c[2], c[3]];
-                convert(f64::from(if big_endian {
-                    i32::from_be_bytes(b)
-                } else {
-                    i32::from_le_bytes(b)
-                }))
-            })
-            .collect(),
-        Dtype::U4 => chunks
-            .map(|c| {
-                let b = [c[0], c[1], c[2], c[3]];
-                convert(f64::from(if big_endian {
-                    u32::from_be_bytes(b)
-                } else {
-                    u32::from_le_bytes(b)
-                }))
-            })
-            .collect(),
-    };
-    let w = usize::try_from(cols).unwrap_or(usize::MAX);
-    let h = usize::try_from(rows).unwrap_or(usize::MAX);
-    Raster::new(w, h, values)
-        .and_then(|r| r.with_geotransform(GeoTransform::unit(options.cell_size_or_default())))
-        .map_err(IoError::raster)
+        };
+    }
+    match dtype {
+        Dtype::F4 => decode!(f32),
+        Dtype::F8 => decode!(f64),
+        Dtype::I1 => decode!(i8),
+        Dtype::U1 => decode!(u8),
+        Dtype::I2 => decode!(i16),
+        Dtype::U2 => decode!(u16),
+        Dtype::I4 => decode!(i32),
+        Dtype::U4 => decode!(u32),
+    }
+}
+
+/// `convert(read(chunk))` for the first `cells` chunks of `N` bytes.
+fn decode<const N: usize>(
+    data: &[u8],
+    cells: usize,
+    convert: impl Fn(f64) -> f32,
+    read: impl Fn([u8; N]) -> f64,
+) -> Vec<f32> {
+    data.chunks_exact(N)
+        .take(cells)
+        .map(|c| {
+            let mut b = [0u8; N];
+            b.copy_from_slice(c);
+            convert(read(b))
+        })
+        .collect()
 }
 
 /// Reads an `.npy` file.

@@ -433,7 +433,7 @@ fn format_from_path_and_override() {
     assert!(matches!(
         read_raster(&p, &opts()),
         Err(IoError {
-            kind: IoErrorKind::UnknownFormat { .. },
+            kind: IoErrorKind::UnknownFormat,
             ..
         })
     ));

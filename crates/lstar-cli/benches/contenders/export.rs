@@ -94,81 +94,29 @@ pub(super) fn export(opts: &Opts, dir: &Path) {
         .without_slope_limit()
         .with_up_weight(k)
         .expect("model");
-    let r = opts.repeat;
-    let dist8 = ours_on(
-        &raster,
-        Neighbourhood::Eight,
-        Corners::Ignore,
-        CostModel::distance(),
-        q,
-        r,
-    );
-    let dist8_nc = ours_on(
-        &raster,
-        Neighbourhood::Eight,
-        Corners::NoCutting,
-        CostModel::distance(),
-        q,
-        r,
-    );
-    let walk8 = ours_on(
-        &raster,
-        Neighbourhood::Eight,
-        Corners::Ignore,
-        walk.clone(),
-        q,
-        r,
-    );
-    let walk16 = ours_on(
-        &raster,
-        Neighbourhood::Sixteen,
-        Corners::Ignore,
-        walk.clone(),
-        q,
-        r,
-    );
-    let walk8_nc = ours_on(
-        &raster,
-        Neighbourhood::Eight,
-        Corners::NoCutting,
-        walk,
-        q,
-        r,
-    );
-    let slope = ours_on(
-        &raster,
-        Neighbourhood::Eight,
-        Corners::NoCutting,
-        CostModel::slope_rule(),
-        q,
-        r,
-    );
-    let entry = |(cost, steps, t, ta): (f64, usize, f64, f64)| {
-        format!(
-            "{{\"cost\": {cost:?}, \"steps\": {steps}, \"lstar_ms\": {:.3}, \"astar_ms\": {:.3}}}",
-            t * 1e3,
-            ta * 1e3
-        )
-    };
+    let configs = export_configs(walk);
+    let runs: Vec<String> = configs
+        .into_iter()
+        .map(|(key, neighbourhood, corners, model)| {
+            let (cost, steps, t, ta) = ours_on(&raster, neighbourhood, corners, model, q, opts.repeat);
+            format!(
+                "  \"{key}\": {{\"cost\": {cost:?}, \"steps\": {steps}, \"lstar_ms\": {:.3}, \"astar_ms\": {:.3}}}",
+                t * 1e3,
+                ta * 1e3
+            )
+        })
+        .collect();
     let json = format!(
         "{{\n  \"dem\": \"fractal {side}² (generated, seed {SEED:#x})\",\n  \"npy\": {:?},\n  \"asc\": {:?},\n  \
          \"width\": {side},\n  \"height\": {side},\n  \"cell_size\": {cell:?},\n  \
-         \"start\": [{}, {}],\n  \"goal\": [{}, {}],\n  \"up_weight_k\": {k:?},\n  \
-         \"distance_8_ignore_corners\": {},\n  \"distance_8_no_cutting\": {},\n  \
-         \"walk_8_ignore_corners\": {},\n  \"walk_16_ignore_corners\": {},\n  \
-         \"walk_8_no_cutting\": {},\n  \"slope_rule_8\": {}\n}}\n",
+         \"start\": [{}, {}],\n  \"goal\": [{}, {}],\n  \"up_weight_k\": {k:?},\n{}\n}}\n",
         npy.display().to_string(),
         asc.display().to_string(),
         s.0,
         s.1,
         g.0,
         g.1,
-        entry(dist8),
-        entry(dist8_nc),
-        entry(walk8),
-        entry(walk16),
-        entry(walk8_nc),
-        entry(slope),
+        runs.join(",\n"),
     );
     std::fs::write(dir.join("query.json"), &json).expect("write json");
     out(&format!(
@@ -177,4 +125,47 @@ pub(super) fn export(opts: &Opts, dir: &Path) {
         asc.display(),
         dir.join("query.json").display()
     ));
+}
+
+/// Each way of planning the exported query, under its key in query.json (`walk`: the slope
+/// rule's cost without its limit).
+fn export_configs(walk: CostModel) -> [(&'static str, Neighbourhood, Corners, CostModel); 6] {
+    [
+        (
+            "distance_8_ignore_corners",
+            Neighbourhood::Eight,
+            Corners::Ignore,
+            CostModel::distance(),
+        ),
+        (
+            "distance_8_no_cutting",
+            Neighbourhood::Eight,
+            Corners::NoCutting,
+            CostModel::distance(),
+        ),
+        (
+            "walk_8_ignore_corners",
+            Neighbourhood::Eight,
+            Corners::Ignore,
+            walk.clone(),
+        ),
+        (
+            "walk_16_ignore_corners",
+            Neighbourhood::Sixteen,
+            Corners::Ignore,
+            walk.clone(),
+        ),
+        (
+            "walk_8_no_cutting",
+            Neighbourhood::Eight,
+            Corners::NoCutting,
+            walk,
+        ),
+        (
+            "slope_rule_8",
+            Neighbourhood::Eight,
+            Corners::NoCutting,
+            CostModel::slope_rule(),
+        ),
+    ]
 }

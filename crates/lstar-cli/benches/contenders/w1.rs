@@ -106,48 +106,59 @@ pub(super) fn w1(opts: &Opts) {
                 .map(|&c| measure(c, &space, &queries, opts.repeat))
                 .collect();
             check_agreement(&format!("{} {qlabel}", map.label), &all);
+            let cells = space.len() as u64;
             for m in &all {
-                let cost = if queries.len() == 1 {
-                    m.results[0]
-                        .cost
-                        .map_or("none".into(), |c| format!("{c:.3}"))
-                } else {
-                    format!(
-                        "Σ {:.1}",
-                        m.results.iter().filter_map(|r| r.cost).sum::<f64>()
-                    )
-                };
-                let la = m.list_accesses();
-                out(&format!(
-                    "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {:.0} | {} |",
-                    map.label,
-                    fmt_int(space.len() as u64),
-                    qlabel,
-                    m.contender.name(),
-                    fmt_ms(m.median),
-                    fmt_ms(m.cpu),
-                    fmt_ms(m.cold),
-                    fmt_int(m.expansions()),
-                    m.expansions() as f64 / m.cpu / 1e6,
-                    if la == 0 { "–".into() } else { fmt_int(la) },
-                    mib(m.peak_delta),
-                    cost
-                ));
+                out(&w1_row(&map.label, cells, &qlabel, queries.len(), m));
             }
-            let _ = write!(ratios, "- {} / {qlabel}: L* is", map.label);
-            for m in &all[1..] {
-                let _ = write!(
-                    ratios,
-                    " {:.2}× ({:.2}× CPU) faster than {};",
-                    m.median / all[0].median,
-                    m.cpu / all[0].cpu,
-                    m.contender.name()
-                );
-            }
-            ratios.push('\n');
+            ratio_line(&mut ratios, &format!("{} / {qlabel}", map.label), &all);
         }
     }
     out(&format!(
         "\nRatios (median wall time, and CPU time, of the contender / L*'s):\n\n{ratios}"
     ));
+}
+
+/// One table row: a contender's times, counts and cost (the sum of costs for several queries).
+fn w1_row(map: &str, cells: u64, qlabel: &str, queries: usize, m: &Measured) -> String {
+    let cost = if queries == 1 {
+        m.results[0]
+            .cost
+            .map_or("none".into(), |c| format!("{c:.3}"))
+    } else {
+        format!(
+            "Σ {:.1}",
+            m.results.iter().filter_map(|r| r.cost).sum::<f64>()
+        )
+    };
+    let la = m.list_accesses();
+    format!(
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1} | {} | {:.0} | {} |",
+        map,
+        fmt_int(cells),
+        qlabel,
+        m.contender.name(),
+        fmt_ms(m.median),
+        fmt_ms(m.cpu),
+        fmt_ms(m.cold),
+        fmt_int(m.expansions()),
+        m.expansions() as f64 / m.cpu / 1e6,
+        if la == 0 { "–".into() } else { fmt_int(la) },
+        mib(m.peak_delta),
+        cost
+    )
+}
+
+/// How much slower than L* (the first) each other contender is, in wall and CPU time.
+fn ratio_line(ratios: &mut String, what: &str, all: &[Measured]) {
+    let _ = write!(ratios, "- {what}: L* is");
+    for m in &all[1..] {
+        let _ = write!(
+            ratios,
+            " {:.2}× ({:.2}× CPU) faster than {};",
+            m.median / all[0].median,
+            m.cpu / all[0].cpu,
+            m.contender.name()
+        );
+    }
+    ratios.push('\n');
 }

@@ -39,22 +39,8 @@ pub(super) fn w4(opts: &Opts) {
         &[Contender::lstar()]
     };
     for &c in contenders {
-        let mut scratch = Scratch::new();
-        let t = Instant::now();
-        let seq: Vec<QueryResult> = queries
-            .iter()
-            .map(|&q| run_query(c, &space, q, &mut scratch))
-            .collect();
-        let mut times = vec![t.elapsed().as_secs_f64()];
+        let (seq, t_seq) = sequential(c, &space, &queries, repeat);
         let expansions: u64 = seq.iter().map(|r| r.expansions).sum();
-        for _ in 1..repeat {
-            let t = Instant::now();
-            for (q, r) in queries.iter().zip(&seq) {
-                assert_eq!(&run_query(c, &space, *q, &mut scratch), r);
-            }
-            times.push(t.elapsed().as_secs_f64());
-        }
-        let t_seq = median(&mut times);
         out(&format!(
             "| {} | sequential | 1 | {:.3} | {:.0} | {} | – |",
             c.name(),
@@ -64,23 +50,7 @@ pub(super) fn w4(opts: &Opts) {
         ));
         let mut t1 = None;
         for threads in [1usize, 2] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .expect("pool");
-            let mut times = Vec::new();
-            for _ in 0..repeat {
-                let t = Instant::now();
-                let par: Vec<QueryResult> = pool.install(|| {
-                    queries
-                        .par_iter()
-                        .map_init(Scratch::new, |s, &q| run_query(c, &space, q, s))
-                        .collect()
-                });
-                times.push(t.elapsed().as_secs_f64());
-                assert_eq!(par, seq, "{} with {threads} threads differs", c.name());
-            }
-            let t = median(&mut times);
+            let t = parallel(c, &space, &queries, &seq, threads, repeat);
             let base = *t1.get_or_insert(t);
             out(&format!(
                 "| {} | rayon | {threads} | {:.3} | {:.0} | {} | {:.2}× |",
@@ -92,4 +62,58 @@ pub(super) fn w4(opts: &Opts) {
             ));
         }
     }
+}
+
+/// The queries one after the other with one scratch: the results of the first run, and the
+/// median seconds of `repeat` runs (each later run checked against the first).
+fn sequential(
+    c: Contender,
+    space: &TerrainSpace<'_>,
+    queries: &[(NodeId, NodeId)],
+    repeat: usize,
+) -> (Vec<QueryResult>, f64) {
+    let mut scratch = Scratch::new();
+    let t = Instant::now();
+    let seq: Vec<QueryResult> = queries
+        .iter()
+        .map(|&q| run_query(c, space, q, &mut scratch))
+        .collect();
+    let mut times = vec![t.elapsed().as_secs_f64()];
+    for _ in 1..repeat {
+        let t = Instant::now();
+        for (q, r) in queries.iter().zip(&seq) {
+            assert_eq!(&run_query(c, space, *q, &mut scratch), r);
+        }
+        times.push(t.elapsed().as_secs_f64());
+    }
+    (seq, median(&mut times))
+}
+
+/// The median seconds of `repeat` runs of the queries on a rayon pool of `threads`, each run's
+/// results checked bit-for-bit against the sequential ones.
+fn parallel(
+    c: Contender,
+    space: &TerrainSpace<'_>,
+    queries: &[(NodeId, NodeId)],
+    seq: &[QueryResult],
+    threads: usize,
+    repeat: usize,
+) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
+    let mut times = Vec::new();
+    for _ in 0..repeat {
+        let t = Instant::now();
+        let par: Vec<QueryResult> = pool.install(|| {
+            queries
+                .par_iter()
+                .map_init(Scratch::new, |s, &q| run_query(c, space, q, s))
+                .collect()
+        });
+        times.push(t.elapsed().as_secs_f64());
+        assert_eq!(par, seq, "{} with {threads} threads differs", c.name());
+    }
+    median(&mut times)
 }

@@ -244,12 +244,6 @@ pub fn to_csv(rows: &[Row]) -> String {
 
 /// A log–log line plot as SVG: one series per label, x and y taken from each row.
 pub fn plot_svg(rows: &[Row], title: &str, y_label: &str, y: impl Fn(&Row) -> f64) -> String {
-    const W: f64 = 720.0;
-    const H: f64 = 440.0;
-    const L: f64 = 80.0;
-    const R: f64 = 170.0;
-    const T: f64 = 40.0;
-    const B: f64 = 60.0;
     let points: Vec<(String, f64, f64)> = rows
         .iter()
         .filter_map(|r| {
@@ -260,80 +254,125 @@ pub fn plot_svg(rows: &[Row], title: &str, y_label: &str, y: impl Fn(&Row) -> f6
         })
         .collect();
     let mut svg = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{title}</text>\n",
-        W / 2.0
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{title}</text>\n",
+        Frame::W,
+        Frame::H,
+        Frame::W / 2.0
     );
-    if points.is_empty() {
-        svg.push_str("</svg>\n");
-        return svg;
-    }
-    let (x0, x1) = points
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
-    let (y0, y1) = points
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.2), b.max(p.2)));
-    let (x0, x1) = (x0.floor(), x1.ceil().max(x0.floor() + 1.0));
-    let (y0, y1) = (y0.floor(), y1.ceil().max(y0.floor() + 1.0));
-    let px = |x: f64| L + (x - x0) / (x1 - x0) * (W - L - R);
-    let py = |y: f64| H - B - (y - y0) / (y1 - y0) * (H - T - B);
-    let _ = writeln!(
-        svg,
-        "<rect x=\"{L}\" y=\"{T}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>",
-        W - L - R,
-        H - T - B
-    );
-    #[allow(clippy::cast_possible_truncation)]
-    for e in (x0 as i32)..=(x1 as i32) {
-        let x = px(f64::from(e));
-        let _ = writeln!(svg, "<line x1=\"{x}\" y1=\"{T}\" x2=\"{x}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">1e{e}</text>", H - B, H - B + 16.0);
-    }
-    #[allow(clippy::cast_possible_truncation)]
-    for e in (y0 as i32)..=(y1 as i32) {
-        let y = py(f64::from(e));
-        let _ = writeln!(svg, "<line x1=\"{L}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{}\" text-anchor=\"end\">1e{e}</text>", W - R, L - 6.0, y + 4.0);
-    }
-    let _ = writeln!(
-        svg,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cells (nodes)</text>",
-        (L + W - R) / 2.0,
-        H - 18.0
-    );
-    let _ = writeln!(
-        svg,
-        "<text transform=\"translate(18,{}) rotate(-90)\" text-anchor=\"middle\">{y_label}</text>",
-        (T + H - B) / 2.0
-    );
-    let colours = ["#d62728", "#1f77b4", "#ff7f0e", "#2ca02c"];
-    let mut labels: Vec<String> = points.iter().map(|p| p.0.clone()).collect();
-    labels.dedup();
-    labels.sort();
-    labels.dedup();
-    for (i, label) in labels.iter().enumerate() {
-        let colour = colours[i % colours.len()];
-        let series: Vec<String> = points
-            .iter()
-            .filter(|p| &p.0 == label)
-            .map(|p| format!("{:.1},{:.1}", px(p.1), py(p.2)))
-            .collect();
-        let _ = writeln!(
-            svg,
-            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>",
-            series.join(" ")
-        );
-        for p in &series {
-            let (cx, cy) = p.split_once(',').unwrap_or(("0", "0"));
-            let _ = writeln!(
-                svg,
-                "<circle cx=\"{cx}\" cy=\"{cy}\" r=\"3\" fill=\"{colour}\"/>"
-            );
-        }
-        #[allow(clippy::cast_precision_loss)]
-        let ly = T + 16.0 + 20.0 * i as f64;
-        let _ = writeln!(svg, "<line x1=\"{}\" y1=\"{ly}\" x2=\"{}\" y2=\"{ly}\" stroke=\"{colour}\" stroke-width=\"2\"/><text x=\"{}\" y=\"{}\">{label}</text>", W - R + 12.0, W - R + 36.0, W - R + 42.0, ly + 4.0);
+    if !points.is_empty() {
+        let frame = Frame::around(&points);
+        frame.write_axes(&mut svg, y_label);
+        frame.write_series(&mut svg, &points);
     }
     svg.push_str("</svg>\n");
     svg
+}
+
+/// The plot area of [`plot_svg`]: whole decades of log10 x and y around the points.
+struct Frame {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+}
+
+impl Frame {
+    const W: f64 = 720.0;
+    const H: f64 = 440.0;
+    const L: f64 = 80.0;
+    const R: f64 = 170.0;
+    const T: f64 = 40.0;
+    const B: f64 = 60.0;
+
+    /// The decades holding every `(label, log10 x, log10 y)` point (at least one each way).
+    fn around(points: &[(String, f64, f64)]) -> Self {
+        let (x0, x1) = points
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        let (y0, y1) = points
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.2), b.max(p.2)));
+        Self {
+            x0: x0.floor(),
+            x1: x1.ceil().max(x0.floor() + 1.0),
+            y0: y0.floor(),
+            y1: y1.ceil().max(y0.floor() + 1.0),
+        }
+    }
+
+    fn px(&self, x: f64) -> f64 {
+        Self::L + (x - self.x0) / (self.x1 - self.x0) * (Self::W - Self::L - Self::R)
+    }
+
+    fn py(&self, y: f64) -> f64 {
+        Self::H - Self::B - (y - self.y0) / (self.y1 - self.y0) * (Self::H - Self::T - Self::B)
+    }
+
+    /// The box, a grid line and label per decade, and the axis titles.
+    #[allow(clippy::many_single_char_names)] // the margins' usual names
+    fn write_axes(&self, svg: &mut String, y_label: &str) {
+        let (w, h, l, r, t, b) = (Self::W, Self::H, Self::L, Self::R, Self::T, Self::B);
+        let _ = writeln!(
+            svg,
+            "<rect x=\"{l}\" y=\"{t}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>",
+            w - l - r,
+            h - t - b
+        );
+        #[allow(clippy::cast_possible_truncation)]
+        for e in (self.x0 as i32)..=(self.x1 as i32) {
+            let x = self.px(f64::from(e));
+            let _ = writeln!(svg, "<line x1=\"{x}\" y1=\"{t}\" x2=\"{x}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">1e{e}</text>", h - b, h - b + 16.0);
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        for e in (self.y0 as i32)..=(self.y1 as i32) {
+            let y = self.py(f64::from(e));
+            let _ = writeln!(svg, "<line x1=\"{l}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{}\" text-anchor=\"end\">1e{e}</text>", w - r, l - 6.0, y + 4.0);
+        }
+        let _ = writeln!(
+            svg,
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cells (nodes)</text>",
+            (l + w - r) / 2.0,
+            h - 18.0
+        );
+        let _ = writeln!(
+            svg,
+            "<text transform=\"translate(18,{}) rotate(-90)\" text-anchor=\"middle\">{y_label}</text>",
+            (t + h - b) / 2.0
+        );
+    }
+
+    /// One coloured polyline with dots per label, and its legend entry.
+    fn write_series(&self, svg: &mut String, points: &[(String, f64, f64)]) {
+        let colours = ["#d62728", "#1f77b4", "#ff7f0e", "#2ca02c"];
+        let mut labels: Vec<String> = points.iter().map(|p| p.0.clone()).collect();
+        labels.dedup();
+        labels.sort();
+        labels.dedup();
+        for (i, label) in labels.iter().enumerate() {
+            let colour = colours[i % colours.len()];
+            let series: Vec<String> = points
+                .iter()
+                .filter(|p| &p.0 == label)
+                .map(|p| format!("{:.1},{:.1}", self.px(p.1), self.py(p.2)))
+                .collect();
+            let _ = writeln!(
+                svg,
+                "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>",
+                series.join(" ")
+            );
+            for p in &series {
+                let (cx, cy) = p.split_once(',').unwrap_or(("0", "0"));
+                let _ = writeln!(
+                    svg,
+                    "<circle cx=\"{cx}\" cy=\"{cy}\" r=\"3\" fill=\"{colour}\"/>"
+                );
+            }
+            #[allow(clippy::cast_precision_loss)]
+            let ly = Self::T + 16.0 + 20.0 * i as f64;
+            let x = Self::W - Self::R;
+            let _ = writeln!(svg, "<line x1=\"{}\" y1=\"{ly}\" x2=\"{}\" y2=\"{ly}\" stroke=\"{colour}\" stroke-width=\"2\"/><text x=\"{}\" y=\"{}\">{label}</text>", x + 12.0, x + 36.0, x + 42.0, ly + 4.0);
+        }
+    }
 }
 
 fn print_table(rows: &[Row]) {
@@ -373,67 +412,13 @@ fn print_table(rows: &[Row]) {
 /// An output directory that cannot be written, or A\* and L\* disagreeing.
 pub fn run(args: &BenchArgs, cli: &Cli) -> Result<Exit> {
     interrupt::flag();
-    let max_side = args.max_side.unwrap_or(if args.quick { 256 } else { 8192 });
-    let paper_sides: Vec<usize> = (1..=10).map(|i| 5 * i).collect();
-    let mut scale_sides = Vec::new();
-    let mut side = 64;
-    while side <= max_side {
-        scale_sides.push(side);
-        side *= 2;
-    }
     let repeat = if args.quick { 1 } else { args.repeat.max(1) };
-    let bar = progress::bar(
-        (paper_sides.len() + scale_sides.len()) as u64,
-        "bench",
-        cli.quiet,
-    );
-    let mut rows = Vec::new();
-    for &side in &paper_sides {
-        let raster = paper_raster(side, args.seed)?;
-        run_grid("paper", &raster, true, repeat.max(5), &mut rows)?;
-        bar.inc(1);
-    }
-    for &side in &scale_sides {
-        if u64::try_from(side * side).unwrap_or(u64::MAX) > cli.max_cells {
-            bail!("a {side}² grid exceeds --max-cells {}", cli.max_cells);
-        }
-        let raster = fractal(&FractalSpec::square(side, args.seed)).map_err(anyhow::Error::msg)?;
-        run_grid("scale", &raster, false, repeat, &mut rows)?;
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
+    let rows = all_rows(args, cli, repeat)?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let out: &Path = &args.out;
     write_atomic(&out.join("bench.csv"), to_csv(&rows).as_bytes())?;
-    let paper_rows: Vec<Row> = rows.iter().filter(|r| r.part == "paper").cloned().collect();
-    #[allow(clippy::cast_precision_loss)]
-    let accesses = plot_svg(
-        &paper_rows,
-        "List accesses, founding paper's grids (generated terrain)",
-        "list accesses",
-        |r| r.stats.list_accesses() as f64,
-    );
-    write_atomic(&out.join("bench-accesses.svg"), accesses.as_bytes())?;
-    #[allow(clippy::cast_precision_loss)]
-    let all_accesses = plot_svg(
-        &rows,
-        "List accesses per cell (generated terrain)",
-        "list accesses / cell",
-        |r| r.stats.list_accesses() as f64 / r.cells as f64,
-    );
-    write_atomic(
-        &out.join("bench-accesses-per-cell.svg"),
-        all_accesses.as_bytes(),
-    )?;
-    let scale_rows: Vec<Row> = rows.iter().filter(|r| r.part == "scale").cloned().collect();
-    let time = plot_svg(
-        &scale_rows,
-        "Time per expansion (generated terrain)",
-        "ns per expansion",
-        Row::ns_per_expansion,
-    );
-    write_atomic(&out.join("bench-time.svg"), time.as_bytes())?;
+    write_plots(out, &rows)?;
     if args.json {
         let items: Vec<_> = rows
             .iter()
@@ -454,4 +439,70 @@ pub fn run(args: &BenchArgs, cli: &Cli) -> Result<Exit> {
         );
     }
     Ok(Exit::Ok)
+}
+
+/// The rows of both parts: the founding paper's small grids, then doubling fractal grids.
+fn all_rows(args: &BenchArgs, cli: &Cli, repeat: usize) -> Result<Vec<Row>> {
+    let max_side = args.max_side.unwrap_or(if args.quick { 256 } else { 8192 });
+    let paper_sides: Vec<usize> = (1..=10).map(|i| 5 * i).collect();
+    let mut scale_sides = Vec::new();
+    let mut side = 64;
+    while side <= max_side {
+        scale_sides.push(side);
+        side *= 2;
+    }
+    let bar = progress::bar(
+        (paper_sides.len() + scale_sides.len()) as u64,
+        "bench",
+        cli.quiet,
+    );
+    let mut rows = Vec::new();
+    for &side in &paper_sides {
+        let raster = paper_raster(side, args.seed)?;
+        run_grid("paper", &raster, true, repeat.max(5), &mut rows)?;
+        bar.inc(1);
+    }
+    for &side in &scale_sides {
+        if u64::try_from(side * side).unwrap_or(u64::MAX) > cli.max_cells {
+            bail!("a {side}² grid exceeds --max-cells {}", cli.max_cells);
+        }
+        let raster = fractal(&FractalSpec::square(side, args.seed)).map_err(anyhow::Error::msg)?;
+        run_grid("scale", &raster, false, repeat, &mut rows)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(rows)
+}
+
+/// The three SVG plots into `out`.
+fn write_plots(out: &Path, rows: &[Row]) -> Result<()> {
+    let paper_rows: Vec<Row> = rows.iter().filter(|r| r.part == "paper").cloned().collect();
+    #[allow(clippy::cast_precision_loss)]
+    let accesses = plot_svg(
+        &paper_rows,
+        "List accesses, founding paper's grids (generated terrain)",
+        "list accesses",
+        |r| r.stats.list_accesses() as f64,
+    );
+    write_atomic(&out.join("bench-accesses.svg"), accesses.as_bytes())?;
+    #[allow(clippy::cast_precision_loss)]
+    let all_accesses = plot_svg(
+        rows,
+        "List accesses per cell (generated terrain)",
+        "list accesses / cell",
+        |r| r.stats.list_accesses() as f64 / r.cells as f64,
+    );
+    write_atomic(
+        &out.join("bench-accesses-per-cell.svg"),
+        all_accesses.as_bytes(),
+    )?;
+    let scale_rows: Vec<Row> = rows.iter().filter(|r| r.part == "scale").cloned().collect();
+    let time = plot_svg(
+        &scale_rows,
+        "Time per expansion (generated terrain)",
+        "ns per expansion",
+        Row::ns_per_expansion,
+    );
+    write_atomic(&out.join("bench-time.svg"), time.as_bytes())?;
+    Ok(())
 }

@@ -108,56 +108,60 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit> {
     if args.json {
         crate::output::outln!("{value}");
     } else {
-        let v = &value;
-        crate::output::outln!("{}", args.map.display());
-        crate::output::outln!(
-            "  size        {} x {} cells ({} cells)",
-            v["width"],
-            v["height"],
-            v["cells"]
-        );
-        crate::output::outln!(
-            "  cell size   {} x {} ({})",
-            v["cell_size"][0],
-            v["cell_size"][1],
-            if raster.crs.geographic {
-                "degrees"
-            } else {
-                "map units"
-            }
-        );
-        crate::output::outln!("  crs         {}", raster.crs.label());
-        crate::output::outln!("  elevation   {} .. {}", v["min"], v["max"]);
-        crate::output::outln!("  nodata      {} cells", v["nodata_cells"]);
-        if args.barriers.any() {
-            crate::output::outln!(
-                "  barriers    {} cells blocked, {} moves removed",
-                v["barrier_cells"],
-                v["barrier_moves_removed"]
-            );
-        }
-        if friction.is_some() {
-            crate::output::outln!(
-                "  friction    {} cells, {} .. {}",
-                v["friction_cells"],
-                v["friction_min"],
-                v["friction_max"]
-            );
-        }
-        crate::output::outln!(
-            "  cost        {} ({})",
-            v["cost_function"].as_str().unwrap_or(""),
-            v["cost_unit"].as_str().unwrap_or("")
-        );
-        crate::output::outln!(
-            "  slope rule  forbids {:.2} % of {} candidate moves; {:.2} % of cells are obstacles, {:.2} % are stranded (no allowed move out)",
-            100.0 * info_f(v, "forbidden_move_share"),
-            v["candidate_moves"],
-            100.0 * info_f(v, "obstacle_share"),
-            100.0 * info_f(v, "stranded_cell_share"),
-        );
+        print_text(args, &raster, &value, friction.is_some());
     }
     Ok(Exit::Ok)
+}
+
+/// The text report: one line per property of `v` (the JSON report).
+fn print_text(args: &InfoArgs, raster: &Raster<f32>, v: &Value, friction: bool) {
+    crate::output::outln!("{}", args.map.display());
+    crate::output::outln!(
+        "  size        {} x {} cells ({} cells)",
+        v["width"],
+        v["height"],
+        v["cells"]
+    );
+    crate::output::outln!(
+        "  cell size   {} x {} ({})",
+        v["cell_size"][0],
+        v["cell_size"][1],
+        if raster.crs.geographic {
+            "degrees"
+        } else {
+            "map units"
+        }
+    );
+    crate::output::outln!("  crs         {}", raster.crs.label());
+    crate::output::outln!("  elevation   {} .. {}", v["min"], v["max"]);
+    crate::output::outln!("  nodata      {} cells", v["nodata_cells"]);
+    if args.barriers.any() {
+        crate::output::outln!(
+            "  barriers    {} cells blocked, {} moves removed",
+            v["barrier_cells"],
+            v["barrier_moves_removed"]
+        );
+    }
+    if friction {
+        crate::output::outln!(
+            "  friction    {} cells, {} .. {}",
+            v["friction_cells"],
+            v["friction_min"],
+            v["friction_max"]
+        );
+    }
+    crate::output::outln!(
+        "  cost        {} ({})",
+        v["cost_function"].as_str().unwrap_or(""),
+        v["cost_unit"].as_str().unwrap_or("")
+    );
+    crate::output::outln!(
+        "  slope rule  forbids {:.2} % of {} candidate moves; {:.2} % of cells are obstacles, {:.2} % are stranded (no allowed move out)",
+        100.0 * info_f(v, "forbidden_move_share"),
+        v["candidate_moves"],
+        100.0 * info_f(v, "obstacle_share"),
+        100.0 * info_f(v, "stranded_cell_share"),
+    );
 }
 
 fn info_f(v: &Value, key: &str) -> f64 {

@@ -219,39 +219,16 @@ pub fn plan<C: MoveCost>(
 
 /// Renders every requested output in memory, then writes them only if Ctrl-C has not been
 /// pressed meanwhile. Returns whether they were written.
-fn write_outputs<C: MoveCost>(
+fn write_outputs<'o, C: MoveCost>(
     space: &TerrainSpace<'_, C>,
     report: &PlanReport,
     expanded: Option<&[bool]>,
-    outputs: &Outputs,
+    outputs: &'o Outputs,
     start: NodeId,
 ) -> Result<bool> {
-    let raster = space.raster();
-    let mut pending: Vec<(&Path, Vec<u8>)> = Vec::new();
+    let mut pending: Vec<(&'o Path, Vec<u8>)> = Vec::new();
     match &report.metrics {
-        Some(metrics) => {
-            if let Some(file) = &outputs.geojson {
-                let label = SearchLabel {
-                    algorithm: report.algorithm,
-                    expansions: report.stats.expansions,
-                };
-                let options = GeoJsonOptions {
-                    crs: if outputs.geojson_native {
-                        GeoJsonCrs::Native
-                    } else {
-                        GeoJsonCrs::Wgs84
-                    },
-                    cost_unit: Some(report.unit.symbol()),
-                    ..GeoJsonOptions::default()
-                };
-                let text = lstar_io::export::to_geojson(metrics, &raster.crs, &label, &options)
-                    .map_err(|e| e.with_path(file))?;
-                pending.push((file, text.into_bytes()));
-            }
-            if let Some(file) = &outputs.csv {
-                pending.push((file, lstar_io::export::to_csv(metrics).into_bytes()));
-            }
-        }
+        Some(metrics) => path_files(&space.raster().crs, report, metrics, outputs, &mut pending)?,
         None => {
             for file in outputs.geojson.iter().chain(&outputs.csv) {
                 eprintln!("lstar: no path, so {} was not written", file.display());
@@ -259,44 +236,7 @@ fn write_outputs<C: MoveCost>(
         }
     }
     if outputs.wants_render() && !interrupt::interrupted() {
-        let reach = reachable(space, start);
-        let unreachable: Vec<bool> = (0..space.len())
-            .map(|i| {
-                let (c, r) = space.cell(u32::try_from(i).unwrap_or(u32::MAX));
-                space.is_free(c, r) && !reach[i]
-            })
-            .collect();
-        let cells: Vec<(usize, usize)> = report
-            .metrics
-            .iter()
-            .flat_map(|m| m.steps.iter().map(|s| (s.col, s.row)))
-            .collect();
-        let summary = report.metrics.as_ref().map(|m| {
-            PathSummary::of(
-                m,
-                lstar_terrain::MoveCost::unit(space.cost_function()).symbol(),
-                report.algorithm,
-            )
-        });
-        let input = RenderInput {
-            path: &cells,
-            expanded,
-            unreachable: Some(&unreachable),
-            summary,
-            title: outputs.title.as_deref(),
-            ..RenderInput::new(raster)
-        };
-        let options = RenderOptions {
-            size: outputs.png_size.unwrap_or(lstar_io::render::DEFAULT_SIZE),
-            palette: outputs.png_palette,
-            ..RenderOptions::default()
-        };
-        if let Some(file) = &outputs.png {
-            pending.push((file, lstar_io::render_png(&input, &options)?));
-        }
-        if let Some(file) = &outputs.svg {
-            pending.push((file, lstar_io::render_svg(&input, &options)?.into_bytes()));
-        }
+        render_files(space, report, expanded, outputs, start, &mut pending)?;
     }
     if interrupt::interrupted() {
         return Ok(false);
@@ -305,6 +245,89 @@ fn write_outputs<C: MoveCost>(
         write_atomic(file, &bytes)?;
     }
     Ok(true)
+}
+
+/// The path's GeoJSON and CSV, as requested.
+fn path_files<'o>(
+    crs: &lstar_terrain::Crs,
+    report: &PlanReport,
+    metrics: &lstar_terrain::PathMetrics,
+    outputs: &'o Outputs,
+    pending: &mut Vec<(&'o Path, Vec<u8>)>,
+) -> Result<()> {
+    if let Some(file) = &outputs.geojson {
+        let label = SearchLabel {
+            algorithm: report.algorithm,
+            expansions: report.stats.expansions,
+        };
+        let options = GeoJsonOptions {
+            crs: if outputs.geojson_native {
+                GeoJsonCrs::Native
+            } else {
+                GeoJsonCrs::Wgs84
+            },
+            cost_unit: Some(report.unit.symbol()),
+            ..GeoJsonOptions::default()
+        };
+        let text = lstar_io::export::to_geojson(metrics, crs, &label, &options)
+            .map_err(|e| e.with_path(file))?;
+        pending.push((file, text.into_bytes()));
+    }
+    if let Some(file) = &outputs.csv {
+        pending.push((file, lstar_io::export::to_csv(metrics).into_bytes()));
+    }
+    Ok(())
+}
+
+/// The PNG and SVG maps, as requested: the path, the expanded cells and the free cells the start
+/// cannot reach.
+fn render_files<'o, C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
+    report: &PlanReport,
+    expanded: Option<&[bool]>,
+    outputs: &'o Outputs,
+    start: NodeId,
+    pending: &mut Vec<(&'o Path, Vec<u8>)>,
+) -> Result<()> {
+    let reach = reachable(space, start);
+    let unreachable: Vec<bool> = (0..space.len())
+        .map(|i| {
+            let (c, r) = space.cell(u32::try_from(i).unwrap_or(u32::MAX));
+            space.is_free(c, r) && !reach[i]
+        })
+        .collect();
+    let cells: Vec<(usize, usize)> = report
+        .metrics
+        .iter()
+        .flat_map(|m| m.steps.iter().map(|s| (s.col, s.row)))
+        .collect();
+    let summary = report.metrics.as_ref().map(|m| {
+        PathSummary::of(
+            m,
+            lstar_terrain::MoveCost::unit(space.cost_function()).symbol(),
+            report.algorithm,
+        )
+    });
+    let input = RenderInput {
+        path: &cells,
+        expanded,
+        unreachable: Some(&unreachable),
+        summary,
+        title: outputs.title.as_deref(),
+        ..RenderInput::new(space.raster())
+    };
+    let options = RenderOptions {
+        size: outputs.png_size.unwrap_or(lstar_io::render::DEFAULT_SIZE),
+        palette: outputs.png_palette,
+        ..RenderOptions::default()
+    };
+    if let Some(file) = &outputs.png {
+        pending.push((file, lstar_io::render_png(&input, &options)?));
+    }
+    if let Some(file) = &outputs.svg {
+        pending.push((file, lstar_io::render_svg(&input, &options)?.into_bytes()));
+    }
+    Ok(())
 }
 
 /// Reads a raster with a spinner.

@@ -48,6 +48,24 @@ pub struct MapResult {
     pub first_mismatch: Option<String>,
 }
 
+impl MapResult {
+    /// No problem run yet.
+    fn empty(scen: &Path, map: &Path, scenario: &Scenario) -> Self {
+        Self {
+            scen: scen.to_path_buf(),
+            map: map.to_path_buf(),
+            queries: 0,
+            mismatches: 0,
+            invalid: 0,
+            max_abs_error: 0.0,
+            old_version: scenario.version.as_deref() == Some("1.0"),
+            times_us: Vec::with_capacity(scenario.entries.len()),
+            expansions: 0,
+            first_mismatch: None,
+        }
+    }
+}
+
 /// Half a unit of the last decimal `x` is printed with (its shortest round-trip form).
 pub fn printed_precision(x: f64) -> f64 {
     let text = format!("{x}");
@@ -81,18 +99,7 @@ pub fn run_file(
         .metrics(false)
         .build(map.to_raster()?)?;
     let mut scratch = Scratch::new();
-    let mut result = MapResult {
-        scen: scen.to_path_buf(),
-        map: map_path.clone(),
-        queries: 0,
-        mismatches: 0,
-        invalid: 0,
-        max_abs_error: 0.0,
-        old_version: scenario.version.as_deref() == Some("1.0"),
-        times_us: Vec::with_capacity(scenario.entries.len()),
-        expansions: 0,
-        first_mismatch: None,
-    };
+    let mut result = MapResult::empty(scen, &map_path, &scenario);
     for (i, entry) in scenario.entries.iter().enumerate() {
         if interrupt::interrupted() {
             break;
@@ -298,28 +305,10 @@ pub fn collect_scen_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
 ///
 /// # Errors
 /// Bad inputs, missing maps.
-#[allow(clippy::too_many_lines)] // flag checks, the parallel run, then the report
 pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
     let files = collect_scen_files(&args.inputs)?;
-    let algorithms: Vec<Algorithm> = if args.all_algorithms {
-        Algorithm::all().to_vec()
-    } else {
-        vec![algorithm(args.algorithm, None, None)?]
-    };
-    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
-        bail!(
-            "--tolerance {}: expected a finite number >= 0",
-            args.tolerance
-        );
-    }
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(jobs) = args.jobs {
-        if jobs == 0 {
-            bail!("--jobs 0: expected at least 1");
-        }
-        builder = builder.num_threads(jobs);
-    }
-    let pool = builder.build().context("cannot start worker threads")?;
+    let algorithms = checked_algorithms(args)?;
+    let pool = thread_pool(args.jobs)?;
     interrupt::flag();
     let mut by_algorithm = Vec::new();
     for algo in &algorithms {
@@ -355,43 +344,9 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
         let total = summarize(results);
         any_mismatch |= total.mismatches > 0;
         if !args.json {
-            crate::output::outln!(
-                "{} ({} maps; match when {tolerance_note})",
-                algo.name(),
-                results.len()
-            );
-            for r in results {
-                let s = summarize([r]);
-                let name = r
-                    .scen
-                    .file_name()
-                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-                crate::output::outln!(
-                    "  {name:<32} {:>6} queries {:>4} mismatches {:>4} invalid  max err {:.2e}  mean {:>9.1} µs  median {:>9.1} µs  {:>7.1} M exp/s",
-                    s.queries, s.mismatches, s.invalid, s.max_abs_error, s.mean_us, s.median_us, s.expansions_per_s / 1e6
-                );
-                if let Some(m) = &r.first_mismatch {
-                    crate::output::outln!("    first mismatch: {m}");
-                }
-            }
-            crate::output::outln!(
-                "  total: {} queries, {} mismatches, {} invalid, max abs error {:.2e}, mean {:.1} µs, median {:.1} µs, {:.1} M expansions/s",
-                total.queries, total.mismatches, total.invalid, total.max_abs_error, total.mean_us, total.median_us, total.expansions_per_s / 1e6
-            );
+            print_text(algo, results, &total, &tolerance_note);
         }
-        let per_map: Vec<Value> = results
-            .iter()
-            .map(|r| {
-                let mut v = summary_json(&summarize([r]));
-                v["scen"] = json!(r.scen.display().to_string());
-                v["map"] = json!(r.map.display().to_string());
-                v
-            })
-            .collect();
-        let mut v = summary_json(&total);
-        v["algorithm"] = json!(algo.name());
-        v["per_map"] = json!(per_map);
-        json_rows.push(v);
+        json_rows.push(algorithm_json(algo, results, &total));
     }
     if args.json {
         let mut top = json_rows[0].clone();
@@ -406,6 +361,78 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
     } else {
         Exit::Ok
     })
+}
+
+/// The algorithms to run, after checking `--tolerance`.
+fn checked_algorithms(args: &ScenArgs) -> Result<Vec<Algorithm>> {
+    let algorithms = if args.all_algorithms {
+        Algorithm::all().to_vec()
+    } else {
+        vec![algorithm(args.algorithm, None, None)?]
+    };
+    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        bail!(
+            "--tolerance {}: expected a finite number >= 0",
+            args.tolerance
+        );
+    }
+    Ok(algorithms)
+}
+
+/// The worker threads: `--jobs` of them, or one per core.
+fn thread_pool(jobs: Option<usize>) -> Result<rayon::ThreadPool> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(jobs) = jobs {
+        if jobs == 0 {
+            bail!("--jobs 0: expected at least 1");
+        }
+        builder = builder.num_threads(jobs);
+    }
+    builder.build().context("cannot start worker threads")
+}
+
+/// The text report of one algorithm: a line per map, then the total.
+fn print_text(algo: &Algorithm, results: &[MapResult], total: &Summary, tolerance_note: &str) {
+    crate::output::outln!(
+        "{} ({} maps; match when {tolerance_note})",
+        algo.name(),
+        results.len()
+    );
+    for r in results {
+        let s = summarize([r]);
+        let name = r
+            .scen
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        crate::output::outln!(
+            "  {name:<32} {:>6} queries {:>4} mismatches {:>4} invalid  max err {:.2e}  mean {:>9.1} µs  median {:>9.1} µs  {:>7.1} M exp/s",
+            s.queries, s.mismatches, s.invalid, s.max_abs_error, s.mean_us, s.median_us, s.expansions_per_s / 1e6
+        );
+        if let Some(m) = &r.first_mismatch {
+            crate::output::outln!("    first mismatch: {m}");
+        }
+    }
+    crate::output::outln!(
+        "  total: {} queries, {} mismatches, {} invalid, max abs error {:.2e}, mean {:.1} µs, median {:.1} µs, {:.1} M expansions/s",
+        total.queries, total.mismatches, total.invalid, total.max_abs_error, total.mean_us, total.median_us, total.expansions_per_s / 1e6
+    );
+}
+
+/// The JSON report of one algorithm: its totals and one row per map.
+fn algorithm_json(algo: &Algorithm, results: &[MapResult], total: &Summary) -> Value {
+    let per_map: Vec<Value> = results
+        .iter()
+        .map(|r| {
+            let mut v = summary_json(&summarize([r]));
+            v["scen"] = json!(r.scen.display().to_string());
+            v["map"] = json!(r.map.display().to_string());
+            v
+        })
+        .collect();
+    let mut v = summary_json(total);
+    v["algorithm"] = json!(algo.name());
+    v["per_map"] = json!(per_map);
+    v
 }
 
 #[cfg(test)]
