@@ -7,7 +7,8 @@
 
 mod common;
 
-use common::{check_result, random_grid, reference_cost, Conn, Grid, Rng};
+use common::dijkstra::dijkstra_cost;
+use common::{check_result, random_grid, Conn, Grid, Rng};
 use lstar_core::{
     AStar, BucketWidth, CsrGraph, Dijkstra, HeapKind, LStar, Limits, NodeId, Outcome, Scratch,
     SearchResult, Space,
@@ -22,7 +23,7 @@ fn check_all<S: Space>(
     ws: &[f64],
     scratch: &mut Scratch,
 ) -> Result<(), String> {
-    let reference = reference_cost(space, start, goal);
+    let reference = dijkstra_cost(space, start, goal);
     let limits = Limits::default();
     let mut results: Vec<(String, SearchResult)> = Vec::new();
     for &w in ws {
@@ -258,7 +259,7 @@ proptest! {
         let lstar = LStar::new(w).unwrap().with_bucket_width(BucketWidth::Approximate(df)).unwrap();
         prop_assert_eq!(lstar.resolve_df(&grid).unwrap(), (df, false));
         let r = lstar.search(&grid, start, goal).unwrap();
-        let reference = reference_cost(&grid, start, goal);
+        let reference = dijkstra_cost(&grid, start, goal);
         let edges = reference.map_or(1.0, |c| (c / dg_min).floor().max(1.0));
         let slack = df + (edges - 1.0) * (df - (1.0 - w) * dg_min) + 1e-9 * df;
         check_result(&grid, start, goal, reference, &r, slack, "approximate L*")

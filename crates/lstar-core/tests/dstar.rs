@@ -2,10 +2,12 @@
 //! and freed cells and start moves along the current path; every replan is compared with a
 //! textbook Dijkstra and with a fresh L* search on the changed grid.
 
+#[path = "../../../testing/dijkstra.rs"]
+mod dijkstra;
+
+use dijkstra::dijkstra_cost;
 use lstar_core::{DStarError, DStarLite, LStar, NodeId, ReverseSpace, Space};
 use proptest::prelude::*;
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 const TOL: f64 = 1e-9;
 const DIRS: [(i64, i64, f64); 8] = [
@@ -104,42 +106,6 @@ impl ReverseSpace for Grid {
     }
 }
 
-/// Textbook Dijkstra, written here so the reference shares no code with the crate.
-fn dijkstra(space: &Grid, start: NodeId, goal: NodeId) -> Option<f64> {
-    #[derive(PartialEq)]
-    struct Item(f64, NodeId);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-            Some(self.cmp(other))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, other: &Self) -> Ordering {
-            other.0.total_cmp(&self.0)
-        }
-    }
-    let mut dist = vec![f64::INFINITY; space.len()];
-    let mut heap = BinaryHeap::new();
-    dist[start as usize] = 0.0;
-    heap.push(Item(0.0, start));
-    while let Some(Item(d, u)) = heap.pop() {
-        if u == goal {
-            return Some(d);
-        }
-        if d > dist[u as usize] {
-            continue;
-        }
-        space.for_each_successor(u, |v, c| {
-            if d + c < dist[v as usize] {
-                dist[v as usize] = d + c;
-                heap.push(Item(d + c, v));
-            }
-        });
-    }
-    None
-}
-
 #[derive(Clone, Debug)]
 enum Op {
     /// Set cell `i % len`'s cost (`None`: block it).
@@ -159,7 +125,7 @@ fn op() -> impl Strategy<Value = Op> {
 fn check(grid: &Grid, planner: &mut DStarLite) -> Result<(), TestCaseError> {
     let (start, goal) = (planner.start(), planner.goal());
     let got = planner.replan(grid).unwrap().cost;
-    let want = dijkstra(grid, start, goal);
+    let want = dijkstra_cost(grid, start, goal);
     let lstar = LStar::default().search(grid, start, goal).unwrap().cost();
     match (got, want, lstar) {
         (None, None, None) => {}

@@ -4,49 +4,15 @@
 
 mod common;
 
+use common::dijkstra::dijkstra_all;
 use common::{random_grid, rel_diff, Conn, Rng};
 use lstar_core::{
     CostField, CsrGraph, Field, FieldError, FieldOutcome, FieldQueue, NodeId, ReverseSpace,
     Reversed, Space, NO_PARENT, NO_SOURCE,
 };
 use proptest::prelude::*;
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 const TOL: f64 = 1e-9;
-
-/// Textbook Dijkstra from one source to every node.
-fn dijkstra_all<S: Space>(space: &S, start: NodeId) -> Vec<f64> {
-    #[derive(PartialEq)]
-    struct Item(f64, NodeId);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-            Some(self.cmp(other))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, other: &Self) -> Ordering {
-            other.0.total_cmp(&self.0)
-        }
-    }
-    let mut dist = vec![f64::INFINITY; space.len()];
-    let mut heap = BinaryHeap::new();
-    dist[start as usize] = 0.0;
-    heap.push(Item(0.0, start));
-    while let Some(Item(d, node)) = heap.pop() {
-        if d > dist[node as usize] {
-            continue;
-        }
-        space.for_each_successor(node, |to, c| {
-            if d + c < dist[to as usize] {
-                dist[to as usize] = d + c;
-                heap.push(Item(d + c, to));
-            }
-        });
-    }
-    dist
-}
 
 /// Bellman–Ford from several sources at once: no queue at all.
 fn bellman_ford<S: Space>(space: &S, sources: &[NodeId]) -> Vec<f64> {

@@ -10,17 +10,16 @@
 //! cell is settled, over the successors and costs of a `TerrainSpace<Rwalk>` (no slope limit:
 //! r.walk has none; no corner rule matters, as this DEM has no nodata cell).
 
+#[path = "../../../testing/dijkstra.rs"]
+mod dijkstra;
 #[path = "../../../testing/external.rs"]
 mod external;
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use std::borrow::Cow;
-
-use lstar_core::{NodeId, Space};
+use dijkstra::dijkstra_all;
 use lstar_terrain::functions::Rwalk;
 use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainOptions, TerrainSpace};
 
@@ -162,29 +161,6 @@ fn raster(g: &Grid) -> Raster<f32> {
         .unwrap()
 }
 
-/// Accumulated cost from `start` to every node of `space`: Dijkstra until the queue is empty.
-fn accumulate(space: &impl Space, start: NodeId) -> Vec<f64> {
-    let mut g = vec![f64::INFINITY; space.len()];
-    let mut heap = BinaryHeap::new();
-    g[start as usize] = 0.0;
-    heap.push(Reverse((0f64.to_bits(), start)));
-    while let Some(Reverse((bits, u))) = heap.pop() {
-        let gu = f64::from_bits(bits);
-        if gu > g[u as usize] {
-            continue;
-        }
-        space.for_each_successor(u, |v, c| {
-            // Costs are positive, so the bit patterns order like the values.
-            let gv = gu + c;
-            if gv < g[v as usize] {
-                g[v as usize] = gv;
-                heap.push(Reverse((gv.to_bits(), v)));
-            }
-        });
-    }
-    g
-}
-
 fn rwalk_space(dem: &Raster<f32>, n: Neighbourhood, f: Rwalk) -> TerrainSpace<'_, Rwalk> {
     let model = CostModel::slope_rule().without_slope_limit();
     TerrainSpace::with_cost(Cow::Borrowed(dem), n, model, f, &TerrainOptions::default()).unwrap()
@@ -235,7 +211,7 @@ fn rwalk_matches_grass_r_walk() {
         (Neighbourhood::Sixteen, &walk16),
     ] {
         let space = rwalk_space(&dem, n, f);
-        let ours = accumulate(&space, space.node(col, row).unwrap());
+        let ours = dijkstra_all(&space, space.node(col, row).unwrap());
         let diff = max_rel_diff(&ours, &theirs.v);
         let peak = ours
             .iter()
@@ -250,7 +226,10 @@ fn rwalk_matches_grass_r_walk() {
     }
     // The comparison can tell functions apart: r.walk with another climb coefficient differs.
     let space = rwalk_space(&dem, Neighbourhood::Eight, Rwalk { b: 6.5, ..f });
-    let diff = max_rel_diff(&accumulate(&space, space.node(col, row).unwrap()), &walk8.v);
+    let diff = max_rel_diff(
+        &dijkstra_all(&space, space.node(col, row).unwrap()),
+        &walk8.v,
+    );
     assert!(
         diff > 1e-3,
         "b = 6.5 should not match r.walk's b = 6: {diff:e}"

@@ -5,9 +5,10 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+#[path = "../../../testing/dijkstra.rs"]
+mod dijkstra;
 
+use dijkstra::dijkstra_all;
 use lstar_core::{CostField, LStar, NodeId, Space};
 use lstar_terrain::{
     walk_backlinks, Corridor, CostModel, CostSurface, Neighbourhood, Raster, SurfaceError,
@@ -63,38 +64,6 @@ fn model() -> CostModel {
         .unwrap()
         .with_down_weight(0.5)
         .unwrap()
-}
-
-fn dijkstra_all<S: Space>(space: &S, start: NodeId) -> Vec<f64> {
-    #[derive(PartialEq)]
-    struct Item(f64, NodeId);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-            Some(self.cmp(other))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, other: &Self) -> Ordering {
-            other.0.total_cmp(&self.0)
-        }
-    }
-    let mut dist = vec![f64::INFINITY; space.len()];
-    let mut heap = BinaryHeap::new();
-    dist[start as usize] = 0.0;
-    heap.push(Item(0.0, start));
-    while let Some(Item(d, node)) = heap.pop() {
-        if d > dist[node as usize] {
-            continue;
-        }
-        space.for_each_successor(node, |to, c| {
-            if d + c < dist[to as usize] {
-                dist[to as usize] = d + c;
-                heap.push(Item(d + c, to));
-            }
-        });
-    }
-    dist
 }
 
 fn free_cells(space: &TerrainSpace<'_>, rng: &mut Rng, k: usize) -> Vec<(i64, i64)> {

@@ -1,12 +1,13 @@
-//! Test-only spaces, an independent reference Dijkstra and path checks, shared by the test files.
+//! Test-only spaces, the independent reference Dijkstra (`testing/dijkstra.rs`) and path checks,
+//! shared by the test files.
 #![allow(dead_code, clippy::cast_possible_truncation, clippy::cast_sign_loss)]
 #![allow(clippy::cast_precision_loss, clippy::cast_possible_wrap)]
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use lstar_core::rng::SplitMix64;
 use lstar_core::{NodeId, Path, SearchResult, Space};
+
+#[path = "../../../../testing/dijkstra.rs"]
+pub mod dijkstra;
 
 /// A grid neighbourhood.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -216,44 +217,6 @@ pub fn random_grid(
         })
         .collect();
     Grid::new(width, height, conn, weight)
-}
-
-/// Independent reference: textbook Dijkstra on `std::collections::BinaryHeap` with lazy deletion.
-/// Returns the cost of the cheapest path, or `None`.
-pub fn reference_cost<S: Space>(space: &S, start: NodeId, goal: NodeId) -> Option<f64> {
-    #[derive(PartialEq)]
-    struct Item(f64, NodeId);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-            Some(self.cmp(other))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, other: &Self) -> Ordering {
-            other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-        }
-    }
-    let mut dist = vec![f64::INFINITY; space.len()];
-    let mut heap = BinaryHeap::new();
-    dist[start as usize] = 0.0;
-    heap.push(Item(0.0, start));
-    while let Some(Item(d, node)) = heap.pop() {
-        if d > dist[node as usize] {
-            continue;
-        }
-        if node == goal {
-            return Some(d);
-        }
-        space.for_each_successor(node, |to, c| {
-            let nd = d + c;
-            if nd < dist[to as usize] {
-                dist[to as usize] = nd;
-                heap.push(Item(nd, to));
-            }
-        });
-    }
-    None
 }
 
 /// Relative difference, with an absolute floor for costs near zero.
