@@ -328,6 +328,21 @@ pub enum QueueArg {
     Heap,
 }
 
+/// The flags every cost-surface command (`cost`, `path`, `corridor`) shares: the terrain and
+/// cost model, the cost function, and `--json`.
+#[derive(Debug, Args)]
+pub struct SurfaceModelArgs {
+    /// The terrain and cost model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The cost function.
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
 /// `lstar cost`.
 #[derive(Debug, Args)]
 pub struct SurfaceArgs {
@@ -384,15 +399,9 @@ pub struct SurfaceArgs {
     /// Refuse rasters whose run would need more memory than this, in GiB.
     #[arg(long, default_value_t = 24.0, value_name = "GIB")]
     pub max_memory: f64,
-    /// The terrain and cost model.
+    /// The terrain, the cost model and function, and `--json`.
     #[command(flatten)]
-    pub model: ModelArgs,
-    /// The cost function.
-    #[command(flatten)]
-    pub cost: crate::cost_args::CostArgs,
-    /// Print one JSON object on stdout.
-    #[arg(long)]
-    pub json: bool,
+    pub common: SurfaceModelArgs,
 }
 
 /// `lstar path`.
@@ -417,15 +426,9 @@ pub struct PathArgs {
     /// Write the path as a GeoJSON Feature (the properties `plan` writes).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
-    /// The cost model the backlinks were computed with.
+    /// The cost model the backlinks were computed with, and `--json`.
     #[command(flatten)]
-    pub model: ModelArgs,
-    /// The cost function.
-    #[command(flatten)]
-    pub cost: crate::cost_args::CostArgs,
-    /// Print one JSON object on stdout.
-    #[arg(long)]
-    pub json: bool,
+    pub common: SurfaceModelArgs,
 }
 
 /// `lstar corridor`.
@@ -473,15 +476,9 @@ pub struct CorridorArgs {
     /// Refuse rasters whose run would need more memory than this, in GiB.
     #[arg(long, default_value_t = 24.0, value_name = "GIB")]
     pub max_memory: f64,
-    /// The terrain and cost model.
+    /// The terrain, the cost model and function, and `--json`.
     #[command(flatten)]
-    pub model: ModelArgs,
-    /// The cost function.
-    #[command(flatten)]
-    pub cost: crate::cost_args::CostArgs,
-    /// Print one JSON object on stdout.
-    #[arg(long)]
-    pub json: bool,
+    pub common: SurfaceModelArgs,
 }
 
 fn parse_connectivity(text: &str) -> Result<u8, String> {

@@ -110,14 +110,14 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
             bail!("--within {p}: expected a percentage > 0");
         }
     }
-    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let dem = load(&args.dem, &model, cli.quiet)?;
     check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
     let a = end(&dem, "--from", args.from.as_ref(), args.from_xy.as_ref())?;
     let b = end(&dem, "--to", args.to.as_ref(), args.to_xy.as_ref())?;
     let ends = [a, b];
-    let resolved = args.cost.resolve(&model.model)?;
+    let resolved = args.common.cost.resolve(&model.model)?;
     let unit = resolved.unit().symbol().to_owned();
     let (corridor, search_ms) = resolved.with_cost(Between {
         dem: &dem,
@@ -167,7 +167,7 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
         eprintln!("lstar: interrupted; nothing written");
         return Ok(Exit::Interrupted);
     }
-    if args.json {
+    if args.common.json {
         crate::output::outln!(
             "{}",
             json!({"optimum": corridor.optimum, "within": args.within, "cells_within": mask.is_some().then_some(inside), "search_ms": search_ms})

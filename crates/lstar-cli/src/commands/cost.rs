@@ -396,13 +396,13 @@ fn summary<C: MoveCost>(
 /// Bad flags or sources, unreadable input, unwritable outputs.
 pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     check_flags(args)?;
-    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let raster = load(&args.dem, &model, cli.quiet)?;
     let allocation = args.allocation.is_some();
-    check_memory(raster.len(), allocation || args.json, args.max_memory)
+    check_memory(raster.len(), allocation || args.common.json, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
-    let cost = args.cost.resolve(&model.model)?;
+    let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
         args,
         cli,
@@ -446,7 +446,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             targets.push(target_node(&space, &origin, cell)?);
         }
         let mut search = CostField::new()
-            .with_sources(allocation || args.json)
+            .with_sources(allocation || args.common.json)
             .with_targets(&targets)
             .with_queue(match args.queue {
                 QueueArg::Buckets => FieldQueue::Buckets,
@@ -477,7 +477,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
         }
-        if args.json {
+        if args.common.json {
             crate::output::outln!("{report}");
         } else {
             crate::output::outln!(

@@ -73,7 +73,7 @@ pub fn backlink_codes(links: &Raster<f32>, dem: &Raster<f32>, name: &str) -> Res
 /// # Errors
 /// Bad flags, unreadable or mismatched rasters, a cell not reached.
 pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
-    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let dem = load(&args.dem, &model, cli.quiet)?;
     let read = ReadOptions {
         max_cells: cli.max_cells,
@@ -104,6 +104,7 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
         bail!("{name}: cell ({c}, {r}) was not reached");
     }
     let metrics = args
+        .common
         .cost
         .resolve(&model.model)?
         .with_cost(Measure {
@@ -127,7 +128,7 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
         write_atomic(file, text.as_bytes())?;
     }
     let source = cells[0];
-    if args.json {
+    if args.common.json {
         crate::output::outln!(
             "{}",
             json!({
