@@ -515,6 +515,16 @@ fn corridor_equals_two_single_pair_plans() {
     assert_eq!(*mask.get(1, 1).unwrap(), 1.0);
 }
 
+/// [`refused`] for each `(command and flags, needle)`: the words of the first, split at spaces,
+/// with the DEM `dem` after the command.
+fn refused_each(dir: &Path, dem: &str, cases: &[(&str, &str)]) {
+    for (words, needle) in cases {
+        let mut args: Vec<&str> = words.split(' ').collect();
+        args.insert(1, dem);
+        refused(dir, &args, needle);
+    }
+}
+
 /// Runs a command that must fail with exit 2, a message containing `needle`, and no output.
 fn refused(dir: &Path, args: &[&str], needle: &str) {
     let out_file = dir.join("out.tif");
@@ -551,81 +561,69 @@ fn bad_input_exits_2_and_writes_nothing() {
     std::fs::write(&far_csv, "4,4\n99,2\n").unwrap();
     let b = bad_csv.to_str().unwrap();
     let f = far_csv.to_str().unwrap();
-    let cases: Vec<(Vec<&str>, &str)> = vec![
-        (vec!["cost", d], "no source given"),
-        (
-            vec!["cost", d, "--from", "40,0"],
-            "--from 40,0: source 1 (40, 0) is outside the 40 x 30 raster",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--from", "3,3"],
-            "--from 3,3: source 2 (3, 3) is an obstacle",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--from", "2,2", "--from", "1,1"],
-            "sources 1 and 3 are the same cell (1, 1)",
-        ),
-        (
-            vec!["cost", d, "--sources", b],
-            "bad.csv line 3: expected two comma-separated values",
-        ),
-        (
-            vec!["cost", d, "--sources", f],
-            "far.csv line 2: source 2 (99, 2) is outside",
-        ),
-        (
-            vec!["cost", d, "--from-xy", "0,0"],
-            "--from-xy 0,0: the point (0, 0) is outside the raster",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--max-cost", "0"],
-            "--max-cost 0: expected a finite cost > 0",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--max-cost", "NaN"],
-            "--max-cost NaN",
-        ),
-        (
-            vec![
-                "cost",
-                d,
-                "--from",
-                "1,1",
-                "--isochrones",
-                "i.geojson",
-                "--levels",
-                "5,5",
-            ],
-            "--levels: isochrone levels must increase",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--isochrones", "i.geojson"],
-            "--isochrones needs --levels",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--to", "3,3"],
-            "--to 3,3: target cell (3, 3) is an obstacle",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--max-memory", "0.00001"],
-            "fits about",
-        ),
-        (
-            vec![
-                "corridor", d, "--from", "1,1", "--to", "2,2", "--within", "0",
-            ],
-            "--within 0: expected a percentage > 0",
-        ),
-        (
-            vec!["corridor", d, "--from", "1,1", "--to", "3,3"],
-            "--to 3,3: source 1 (3, 3) is an obstacle",
-        ),
+    refused_each(
+        dir.path(),
+        d,
+        &[
+            ("cost", "no source given"),
+            (
+                "cost --from 40,0",
+                "--from 40,0: source 1 (40, 0) is outside the 40 x 30 raster",
+            ),
+            (
+                "cost --from 1,1 --from 3,3",
+                "--from 3,3: source 2 (3, 3) is an obstacle",
+            ),
+            (
+                "cost --from 1,1 --from 2,2 --from 1,1",
+                "sources 1 and 3 are the same cell (1, 1)",
+            ),
+            (
+                "cost --from-xy 0,0",
+                "--from-xy 0,0: the point (0, 0) is outside the raster",
+            ),
+            (
+                "cost --from 1,1 --max-cost 0",
+                "--max-cost 0: expected a finite cost > 0",
+            ),
+            ("cost --from 1,1 --max-cost NaN", "--max-cost NaN"),
+            (
+                "cost --from 1,1 --isochrones i.geojson --levels 5,5",
+                "--levels: isochrone levels must increase",
+            ),
+            (
+                "cost --from 1,1 --isochrones i.geojson",
+                "--isochrones needs --levels",
+            ),
+            (
+                "cost --from 1,1 --to 3,3",
+                "--to 3,3: target cell (3, 3) is an obstacle",
+            ),
+            ("cost --from 1,1 --max-memory 0.00001", "fits about"),
+            (
+                "corridor --from 1,1 --to 2,2 --within 0",
+                "--within 0: expected a percentage > 0",
+            ),
+            (
+                "corridor --from 1,1 --to 3,3",
+                "--to 3,3: source 1 (3, 3) is an obstacle",
+            ),
+        ],
+    );
+    let sources = [
+        (b, "bad.csv line 3: expected two comma-separated values"),
+        (f, "far.csv line 2: source 2 (99, 2) is outside"),
     ];
-    for (args, needle) in cases {
-        refused(dir.path(), &args, needle);
+    for (file, needle) in sources {
+        refused(dir.path(), &["cost", d, "--sources", file], needle);
     }
-    // A backlink raster that is not one of ours, or not of this DEM.
-    let other = dir.path().join("other.asc");
+    refused_backlinks(dir.path(), d);
+}
+
+/// `lstar path` on a backlink raster that is not one of ours, or not of the DEM `dem`: exit 2,
+/// no GeoJSON.
+fn refused_backlinks(dir: &Path, d: &str) {
+    let other = dir.join("other.asc");
     std::fs::write(
         &other,
         "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 1\n1 1\n",
@@ -640,7 +638,7 @@ fn bad_input_exits_2_and_writes_nothing() {
     ] {
         let out = lstar()
             .args(["path", links, "--dem", d, "--from", "1,1", "--geojson"])
-            .arg(dir.path().join("p.geojson"))
+            .arg(dir.join("p.geojson"))
             .output()
             .unwrap();
         assert_eq!(out.status.code(), Some(2));
@@ -649,7 +647,7 @@ fn bad_input_exits_2_and_writes_nothing() {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        assert!(!dir.path().join("p.geojson").exists());
+        assert!(!dir.join("p.geojson").exists());
     }
 }
 
