@@ -1,7 +1,10 @@
-"""Type stubs of the public API of ``lstar`` (every keyword spelled out for editors)."""
+"""Type stubs of the public API of ``lstar``: the keywords of the cost model and search are
+``PlanOptions``, written once in ``_lstar.pyi``, so editors complete them everywhere."""
 
 from os import PathLike
 from typing import Any, Iterable, Optional, Sequence, Tuple, Union
+
+from typing_extensions import Unpack
 
 import numpy as np
 import numpy.typing as npt
@@ -49,6 +52,7 @@ class Route:
     def __geo_interface__(self) -> dict[str, Any]: ...
     def to_geojson(self) -> str: ...
 
+from ._lstar import PlanOptions
 from ._lstar import Surface as Surface
 
 class Terrain:
@@ -60,22 +64,7 @@ class Terrain:
         transform: Optional[Transform] = None,
         cell_size: Optional[CellSize] = None,
         geographic: Optional[bool] = None,
-        connectivity: int = 8,
-        max_slope: Optional[float] = 0.85,
-        max_downhill: Optional[float] = None,
-        uphill_weight: Optional[float] = None,
-        downhill_weight: Optional[float] = None,
-        surface: bool = False,
-        roughness: Optional[float] = None,
-        vertical_scale: float = 1.0,
-        units: str = "metric",
-        corner_cutting: bool = False,
-        cost: str = "slope",
-        algorithm: str = "lstar",
-        w: Optional[float] = None,
-        df: Optional[float] = None,
-        approximate: bool = False,
-        max_expansions: Optional[int] = None,
+        **options: Unpack[PlanOptions],
     ) -> None: ...
     def plan(self, start: Cell, goal: Cell) -> Route: ...
     def cost_surface(
@@ -105,22 +94,7 @@ def plan(
     transform: Optional[Transform] = None,
     cell_size: Optional[CellSize] = None,
     geographic: Optional[bool] = None,
-    connectivity: int = 8,
-    max_slope: Optional[float] = 0.85,
-    max_downhill: Optional[float] = None,
-    uphill_weight: Optional[float] = None,
-    downhill_weight: Optional[float] = None,
-    surface: bool = False,
-    roughness: Optional[float] = None,
-    vertical_scale: float = 1.0,
-    units: str = "metric",
-    corner_cutting: bool = False,
-    cost: str = "slope",
-    algorithm: str = "lstar",
-    w: Optional[float] = None,
-    df: Optional[float] = None,
-    approximate: bool = False,
-    max_expansions: Optional[int] = None,
+    **options: Unpack[PlanOptions],
 ) -> Route: ...
 def plan_many(
     dem: Dem,
@@ -130,22 +104,7 @@ def plan_many(
     transform: Optional[Transform] = None,
     cell_size: Optional[CellSize] = None,
     geographic: Optional[bool] = None,
-    connectivity: int = 8,
-    max_slope: Optional[float] = 0.85,
-    max_downhill: Optional[float] = None,
-    uphill_weight: Optional[float] = None,
-    downhill_weight: Optional[float] = None,
-    surface: bool = False,
-    roughness: Optional[float] = None,
-    vertical_scale: float = 1.0,
-    units: str = "metric",
-    corner_cutting: bool = False,
-    cost: str = "slope",
-    algorithm: str = "lstar",
-    w: Optional[float] = None,
-    df: Optional[float] = None,
-    approximate: bool = False,
-    max_expansions: Optional[int] = None,
+    **options: Unpack[PlanOptions],
 ) -> list[Route]: ...
 def cost_surface(
     dem: Dem,
@@ -156,22 +115,7 @@ def cost_surface(
     transform: Optional[Transform] = None,
     cell_size: Optional[CellSize] = None,
     geographic: Optional[bool] = None,
-    connectivity: int = 8,
-    max_slope: Optional[float] = 0.85,
-    max_downhill: Optional[float] = None,
-    uphill_weight: Optional[float] = None,
-    downhill_weight: Optional[float] = None,
-    surface: bool = False,
-    roughness: Optional[float] = None,
-    vertical_scale: float = 1.0,
-    units: str = "metric",
-    corner_cutting: bool = False,
-    cost: str = "slope",
-    algorithm: str = "lstar",
-    w: Optional[float] = None,
-    df: Optional[float] = None,
-    approximate: bool = False,
-    max_expansions: Optional[int] = None,
+    **options: Unpack[PlanOptions],
 ) -> Surface: ...
 def as_raster(
     dem: Dem,

@@ -1,12 +1,36 @@
 """Type stubs of the Rust extension module ``lstar._lstar``."""
 
 from os import PathLike
-from typing import Optional, Tuple, Union
+from typing import Optional, Tuple, TypedDict, Union
+
+from typing_extensions import Unpack
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+
+class PlanOptions(TypedDict, total=False):
+    """The cost model and search keywords of ``lstar plan``, every one optional; their meaning
+    and defaults are in ``lstar.OPTIONS_DOC`` (and in ``help(lstar.plan)``). Only for type
+    checkers: the module has no such class at run time."""
+
+    connectivity: int  # 4, 8 (default) or 16
+    max_slope: Optional[float]  # default 0.85; None for no limit
+    max_downhill: Optional[float]  # default: max_slope
+    uphill_weight: Optional[float]  # default 1
+    downhill_weight: Optional[float]  # default 0
+    surface: bool  # default False
+    roughness: Optional[float]
+    vertical_scale: float  # default 1.0
+    units: str  # "metric" (default) or "paper"
+    corner_cutting: bool  # default False
+    cost: str  # default "slope"
+    algorithm: str  # "lstar" (default), "astar" or "dijkstra"
+    w: Optional[float]
+    df: Optional[float]
+    approximate: bool  # default False
+    max_expansions: Optional[int]
 
 RawRoute = Tuple[str, Optional[float], npt.NDArray[np.int64], npt.NDArray[np.float64], dict, dict]
 
@@ -42,23 +66,7 @@ class Terrain:
         transform: Tuple[float, float, float, float, float, float],
         geographic: bool = False,
         epsg: Optional[int] = None,
-        *,
-        connectivity: int = 8,
-        max_slope: Optional[float] = 0.85,
-        max_downhill: Optional[float] = None,
-        uphill_weight: Optional[float] = None,
-        downhill_weight: Optional[float] = None,
-        surface: bool = False,
-        roughness: Optional[float] = None,
-        vertical_scale: float = 1.0,
-        units: str = "metric",
-        corner_cutting: bool = False,
-        cost: str = "slope",
-        algorithm: str = "lstar",
-        w: Optional[float] = None,
-        df: Optional[float] = None,
-        approximate: bool = False,
-        max_expansions: Optional[int] = None,
+        **options: Unpack[PlanOptions],
     ) -> "Terrain": ...
     @property
     def cost_unit(self) -> str: ...
