@@ -399,8 +399,12 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let raster = load(&args.dem, &model, cli.quiet)?;
     let allocation = args.allocation.is_some();
-    check_memory(raster.len(), allocation || args.common.json, args.max_memory)
-        .with_context(|| args.dem.display().to_string())?;
+    check_memory(
+        raster.len(),
+        allocation || args.common.json,
+        args.max_memory,
+    )
+    .with_context(|| args.dem.display().to_string())?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
     let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
