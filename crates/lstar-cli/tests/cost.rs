@@ -336,6 +336,7 @@ fn path_from_backlinks_costs_the_surface_value() {
             assert!(!feature["properties"][key].is_null(), "property {key}");
         }
         assert!(rel(feature["properties"]["cost"].as_f64().unwrap(), walked) < 1e-12);
+        assert_eq!(feature["properties"]["cost_unit"], "cost");
         // And `plan` between the same cells finds the same cost.
         let plan = lstar()
             .arg("plan")

@@ -45,6 +45,10 @@ fn step_costs(stdout: &[u8]) -> Vec<Option<f64>> {
 }
 
 fn plan_cost(map: &Path, from: &str, to: &str) -> f64 {
+    plan_cost_with(map, from, to, &[])
+}
+
+fn plan_cost_with(map: &Path, from: &str, to: &str, flags: &[&str]) -> f64 {
     let out = lstar()
         .args([
             "plan",
@@ -55,6 +59,7 @@ fn plan_cost(map: &Path, from: &str, to: &str) -> f64 {
             to,
             "--json",
         ])
+        .args(flags)
         .output()
         .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -113,6 +118,54 @@ fn every_step_costs_what_plan_gives_on_the_changed_map() {
     let features = v["features"].as_array().unwrap();
     assert_eq!(features.len(), 3);
     assert_eq!(features[2]["properties"]["step"], 2);
+    assert_eq!(features[2]["properties"]["cost_unit"], "cost");
+}
+
+#[test]
+fn a_named_cost_function_replans_in_its_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_asc(dir.path(), "open.asc", &OPEN);
+    let walled = write_asc(dir.path(), "walled.asc", &WALLED);
+    let changes = dir.path().join("changes.csv");
+    let wall: String = (1..5).map(|r| format!("1,3,{r},obstacle\n")).collect();
+    fs::write(&changes, wall).unwrap();
+    let geojson = dir.path().join("paths.geojson");
+    let out = lstar()
+        .args([
+            "replan",
+            map.to_str().unwrap(),
+            "--from",
+            "0,3",
+            "--to",
+            "7,3",
+        ])
+        .args(["--changes", changes.to_str().unwrap(), "--advance", "0"])
+        .args(["--cost", "tobler", "--geojson", geojson.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let costs = step_costs(&out.stdout);
+    let tobler = ["--cost", "tobler"];
+    let want = [
+        plan_cost_with(&map, "0,3", "7,3", &tobler),
+        plan_cost_with(&walled, "0,3", "7,3", &tobler),
+    ];
+    assert_eq!(costs.len(), 2, "{}", String::from_utf8_lossy(&out.stdout));
+    for (got, want) in costs.iter().zip(want) {
+        let got = got.expect("a path");
+        assert!((got - want).abs() <= 1e-3, "{got} vs {want}");
+    }
+    // Seconds, not metres: 7 m on the flat at Tobler's 5.04 km/h.
+    assert!((want[0] - 7.0 / (6.0 * (-3.5f64 * 0.05).exp() / 3.6)).abs() < 1e-9);
+    let v: serde_json::Value = serde_json::from_slice(&fs::read(&geojson).unwrap()).unwrap();
+    for feature in v["features"].as_array().unwrap() {
+        assert_eq!(feature["properties"]["cost_unit"], "s");
+    }
 }
 
 #[test]

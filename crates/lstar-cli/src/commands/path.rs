@@ -103,9 +103,9 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     if cells.len() == 1 && codes[r * dem.width() + c] != 0 {
         bail!("{name}: cell ({c}, {r}) was not reached");
     }
-    let metrics = args
-        .cost
-        .resolve(&model.model)?
+    let function = args.cost.resolve(&model.model)?;
+    let unit = function.unit().symbol();
+    let metrics = function
         .with_cost(Measure {
             dem: &dem,
             model: &model,
@@ -122,8 +122,12 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
             algorithm: "backlinks",
             expansions: 0,
         };
-        let text = to_geojson(&metrics, &dem.crs, &label, &GeoJsonOptions::default())
-            .map_err(|e| e.with_path(file))?;
+        let options = GeoJsonOptions {
+            cost_unit: Some(unit),
+            ..GeoJsonOptions::default()
+        };
+        let text =
+            to_geojson(&metrics, &dem.crs, &label, &options).map_err(|e| e.with_path(file))?;
         write_atomic(file, text.as_bytes())?;
     }
     let source = cells[0];

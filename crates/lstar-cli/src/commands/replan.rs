@@ -20,7 +20,10 @@ use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use lstar_core::rng::SplitMix64;
 use lstar_io::export::{to_geojson, GeoJsonOptions, SearchLabel};
-use lstar_terrain::{CellChange, Change, PathMetrics, Raster, ReplanStep, Replanner, TerrainSpace};
+use lstar_terrain::functions::CostVisitor;
+use lstar_terrain::{
+    CellChange, Change, MoveCost, PathMetrics, Raster, ReplanStep, Replanner, TerrainSpace,
+};
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, ModelArgs};
@@ -82,6 +85,9 @@ pub struct ReplanArgs {
     /// The terrain and cost model.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The move cost function.
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
     /// Write every step's path as a GeoJSON FeatureCollection (one Feature per step).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
@@ -244,7 +250,11 @@ struct StepRecord {
     feature: Option<Value>,
 }
 
-fn feature_of(space: &TerrainSpace<'_>, step: usize, result: &ReplanStep) -> Result<Option<Value>> {
+fn feature_of<C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
+    step: usize,
+    result: &ReplanStep,
+) -> Result<Option<Value>> {
     let Some(path) = &result.path else {
         return Ok(None);
     };
@@ -257,7 +267,10 @@ fn feature_of(space: &TerrainSpace<'_>, step: usize, result: &ReplanStep) -> Res
         &metrics,
         &space.raster().crs,
         &label,
-        &GeoJsonOptions::default(),
+        &GeoJsonOptions {
+            cost_unit: Some(space.cost_function().unit().symbol()),
+            ..GeoJsonOptions::default()
+        },
     )?;
     let mut value: Value = serde_json::from_str(&text)?;
     if let Some(props) = value.get_mut("properties").and_then(Value::as_object_mut) {
@@ -327,7 +340,7 @@ pub fn run(args: &ReplanArgs, cli: &Cli) -> Result<Exit> {
     };
     let from = cell("--from", &args.from, (8, 8))?;
     let to = cell("--to", &args.to, (w.saturating_sub(9), h.saturating_sub(9)))?;
-    let mut source = if let Some(file) = &args.changes {
+    let source = if let Some(file) = &args.changes {
         let text = std::fs::read_to_string(file)
             .with_context(|| format!("cannot read {}", file.display()))?;
         Source::File(parse_changes(&text, file, (w, h))?.into_iter().peekable())
@@ -340,20 +353,52 @@ pub fn run(args: &ReplanArgs, cli: &Cli) -> Result<Exit> {
     } else {
         bail!("give --changes FILE, --rover or --demo");
     };
-    let space = super::plan::space_of(&raster, &model)?;
-    let mut planner = Replanner::new(space, from, to).context("replan")?;
-    drive(args, &mut planner, &mut source, from)
+    args.cost.resolve(&model.model)?.with_cost(Drive {
+        args,
+        raster: &raster,
+        model: &model,
+        source,
+        ends: (from, to),
+    })
 }
 
-fn drive(
+/// The drive, for the chosen cost function.
+struct Drive<'a> {
+    args: &'a ReplanArgs,
+    raster: &'a Raster<f32>,
+    model: &'a ModelConfig,
+    source: Source,
+    ends: ((usize, usize), (usize, usize)),
+}
+
+impl CostVisitor<Result<Exit>> for Drive<'_> {
+    fn visit<C: MoveCost + 'static>(mut self, cost: C) -> Result<Exit> {
+        let space = super::cost::space_with(self.raster, self.model, cost)?;
+        let (from, to) = self.ends;
+        let mut planner = Replanner::new(space, from, to).context("replan")?;
+        drive(self.args, &mut planner, &mut self.source, from)
+    }
+}
+
+/// The changes file line of `c` at `step`.
+fn change_line(step: usize, c: &CellChange) -> String {
+    let kind = match c.change {
+        Change::Obstacle(true) => "obstacle".to_owned(),
+        Change::Obstacle(false) => "free".to_owned(),
+        Change::Height(z) => format!("height,{z}"),
+    };
+    format!("{step},{},{},{kind}", c.col, c.row)
+}
+
+fn drive<C: MoveCost>(
     args: &ReplanArgs,
-    planner: &mut Replanner<'_>,
+    planner: &mut Replanner<'_, C>,
     source: &mut Source,
     from: (usize, usize),
 ) -> Result<Exit> {
     let mut records = vec![timed(planner, 0, from, 0)?];
     print_step(&records[0]);
-    let mut log = String::from("step,col,row,kind\n");
+    let mut log = String::from("step,col,row,kind,value\n");
     while records
         .last()
         .is_some_and(|r| r.result.cost.is_some() || args.changes.is_some())
@@ -375,7 +420,7 @@ fn drive(
             .update_cells(&next.changes)
             .with_context(|| format!("step {}", next.step))?;
         for c in &next.changes {
-            let _ = writeln!(log, "{},{},{},obstacle", next.step, c.col, c.row);
+            let _ = writeln!(log, "{}", change_line(next.step, c));
         }
         let mut record = timed(planner, next.step, start, changed)?;
         record.changed = changed;
@@ -395,8 +440,8 @@ fn drive(
     })
 }
 
-fn timed(
-    planner: &mut Replanner<'_>,
+fn timed<C: MoveCost>(
+    planner: &mut Replanner<'_, C>,
     step: usize,
     start: (usize, usize),
     changed: usize,
