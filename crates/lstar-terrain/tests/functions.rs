@@ -785,17 +785,15 @@ fn table_interpolates_and_cuts() {
     assert!(t.allows(10.0, 10.0 * 30f64.to_radians().tan() * 0.999));
     assert!(!t.allows(10.0, 10.0 * 31f64.to_radians().tan()));
     assert!(!t.allows(10.0, -10.0 * 31f64.to_radians().tan()));
-    // The least multiplier over ±10° is 1 (the 0° row), over [5°, 10°] the value at 5°.
-    assert!(close(
-        t.min_cost_per_metre(SlopeLimit::symmetric(10f64.to_radians().tan())),
-        1.0,
-        1e-15
-    ));
+    // The least multiplier over ±10° is 1 (the 0° row), less a few ulps for the rounding of
+    // the interpolation.
+    let least = t.min_cost_per_metre(SlopeLimit::symmetric(10f64.to_radians().tan()));
+    assert!(least <= 1.0 && close(least, 1.0, 1e-14), "{least}");
     let up_only = SlopeLimit {
         max_up: 10f64.to_radians().tan(),
         max_down: 0.0,
     };
-    assert!(close(t.min_cost_per_metre(up_only), 1.0, 1e-15));
+    assert!(close(t.min_cost_per_metre(up_only), 1.0, 1e-14));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

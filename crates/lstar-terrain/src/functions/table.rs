@@ -8,6 +8,21 @@ use crate::functions::bounds::{max_of, move_range, slope_range};
 use crate::functions::error::CostFnError;
 use crate::move_cost::{CostUnit, MoveCost};
 
+/// A bound of the relative rounding of one interpolated value: three operations on the row
+/// values, and a division for a speed, each within one ulp.
+const ROUNDING: f64 = 8.0 * f64::EPSILON;
+
+/// The piece of a table from one row to the next: `value(x) = v + (x - x)·rate`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Segment {
+    /// The first row's slope (the unit of [`Table::column`]).
+    x: f64,
+    /// The first row's value.
+    v: f64,
+    /// `(v_next - v) / (x_next - x)`.
+    rate: f64,
+}
+
 /// How the first column measures the slope.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SlopeColumn {
@@ -60,8 +75,12 @@ pub enum ValueColumn {
 pub struct Table {
     slope: SlopeColumn,
     value: ValueColumn,
+    /// The rows' slopes in the unit [`Table::column`] computes: as written, but radians for a
+    /// degree table (so that a move pays an `atan` and no conversion).
     xs: Arc<[f64]>,
     vs: Arc<[f64]>,
+    /// The segments between rows, with their rates, so that a move pays no division.
+    segments: Arc<[Segment]>,
     source: PathBuf,
 }
 
@@ -171,11 +190,22 @@ impl Table {
                 format!("a table needs at least two rows, found {}", xs.len()),
             ));
         }
+        if slope == SlopeColumn::Degrees {
+            xs.iter_mut().for_each(|x| *x = x.to_radians());
+        }
+        let segments: Vec<Segment> = (1..xs.len())
+            .map(|i| Segment {
+                x: xs[i - 1],
+                v: vs[i - 1],
+                rate: (vs[i] - vs[i - 1]) / (xs[i] - xs[i - 1]),
+            })
+            .collect();
         Ok(Self {
             slope,
             value,
             xs: xs.into(),
             vs: vs.into(),
+            segments: segments.into(),
             source,
         })
     }
@@ -186,28 +216,29 @@ impl Table {
         &self.source
     }
 
-    /// The slope `s = dh/ds` in the table's first-column unit.
+    /// The slope `s = dh/ds` in the unit of `xs` (the first column's, radians for degrees).
     #[inline]
     fn column(&self, s: f64) -> f64 {
         match self.slope {
             SlopeColumn::Gradient => s,
             SlopeColumn::Percent => 100.0 * s,
-            SlopeColumn::Degrees => s.atan().to_degrees(),
+            SlopeColumn::Degrees => s.atan(),
         }
     }
 
     /// The interpolated value at `x` (table unit), `x` within the rows.
     #[inline]
     fn value_at(&self, x: f64) -> f64 {
-        let (xs, vs) = (&*self.xs, &*self.vs);
         // A linear scan: tables are short, and it beats a binary search on a handful of rows.
-        let last = xs.len() - 1;
-        let mut i = 1;
-        while i < last && xs[i] <= x {
-            i += 1;
+        let (first, rest) = self.segments.split_first().expect("two rows or more");
+        let mut at = first;
+        for segment in rest {
+            if segment.x > x {
+                break;
+            }
+            at = segment;
         }
-        let t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
-        vs[i - 1] + t * (vs[i] - vs[i - 1])
+        at.v + (x - at.x) * at.rate
     }
 
     /// Cost per planar metre from a table value.
@@ -268,15 +299,17 @@ impl MoveCost for Table {
         }
     }
 
+    /// The least value at a row or an end of the range, less the rounding of the interpolation
+    /// (a few ulps of the largest value), so that it bounds every move's cost to the last bit.
     fn min_cost_per_metre(&self, limit: SlopeLimit) -> f64 {
         let (lo, hi) = slope_range(limit);
-        self.candidates(lo, hi)
-            .into_iter()
-            .fold(f64::INFINITY, f64::min)
+        let candidates = self.candidates(lo, hi);
+        let least = candidates.iter().copied().fold(f64::INFINITY, f64::min);
+        least - ROUNDING * max_of(&candidates)
     }
 
     fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
         let (lo, hi) = move_range(ds, climb, descent);
-        ds * max_of(&self.candidates(lo, hi))
+        ds * max_of(&self.candidates(lo, hi)) * (1.0 + ROUNDING)
     }
 }
