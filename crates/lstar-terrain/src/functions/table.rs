@@ -191,7 +191,9 @@ impl Table {
             ));
         }
         if slope == SlopeColumn::Degrees {
-            xs.iter_mut().for_each(|x| *x = x.to_radians());
+            for x in &mut xs {
+                *x = x.to_radians();
+            }
         }
         let segments: Vec<Segment> = (1..xs.len())
             .map(|i| Segment {
