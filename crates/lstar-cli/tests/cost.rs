@@ -421,6 +421,9 @@ fn isochrones_and_sources_file() {
     let features = lines["features"].as_array().unwrap();
     assert_eq!(features.len(), 3);
     assert_eq!(features[1]["properties"]["level"], 600.0);
+    assert!(features
+        .iter()
+        .all(|f| f["properties"]["cost_unit"] == "cost"));
     // Vertices lie inside the raster's extent.
     for f in features {
         for line in f["geometry"]["coordinates"].as_array().unwrap() {
@@ -700,7 +703,7 @@ fn cost_function_flag_gives_times_in_seconds() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    assert_eq!(json(&out.stdout)["unit"], "s");
+    assert_eq!(json(&out.stdout)["cost_unit"], "s");
     let raster = read(&dem);
     let space = TerrainSpace::with_cost(
         std::borrow::Cow::Borrowed(&raster),

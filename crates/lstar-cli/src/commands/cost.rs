@@ -377,7 +377,7 @@ fn summary<C: MoveCost>(
             FieldOutcome::Cancelled => "cancelled",
         },
         "reachable_cells": field.settled,
-        "unit": space.cost_function().unit().symbol(),
+        "cost_unit": space.cost_function().unit().symbol(),
         "max_cost": max_cost,
         "per_source": surface.per_source(),
         "targets": targets,
@@ -458,7 +458,8 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             return Ok(Exit::Interrupted);
         }
         let report = summary(&surface, search_ms, &targets, &space);
-        let mut pending = outputs(args, raster, &mut surface)?;
+        let unit = space.cost_function().unit().symbol();
+        let mut pending = outputs(args, raster, &mut surface, unit)?;
         if let Some(file) = &args.png {
             let bytes = picture(
                 args,
@@ -498,7 +499,7 @@ fn picture(
     report: &Value,
     points: &[SurfacePoint],
 ) -> Result<Vec<u8>> {
-    let unit = report["unit"].as_str().unwrap_or("cost");
+    let unit = report["cost_unit"].as_str().unwrap_or("cost");
     let lines = picture_lines(report, unit, points.len());
     let cost = pending_cost(pending);
     let input = SurfaceInput {
@@ -569,12 +570,25 @@ pub fn space_with<'r, C: MoveCost>(
     )?)
 }
 
+/// Writes `cost_unit` into the properties of every feature of an isochrone collection.
+fn label_unit(collection: &mut Value, unit: &str) {
+    let features = collection
+        .get_mut("features")
+        .and_then(Value::as_array_mut)
+        .into_iter()
+        .flatten();
+    for properties in features.filter_map(|f| f.get_mut("properties")?.as_object_mut()) {
+        properties.insert("cost_unit".into(), Value::from(unit));
+    }
+}
+
 /// Prepares every requested output in memory, giving up the search's parents once the
 /// backlinks are made.
 fn outputs(
     args: &SurfaceArgs,
     dem: &Raster<f32>,
     surface: &mut CostSurface,
+    unit: &str,
 ) -> Result<Vec<Pending>> {
     let mut pending = Vec::new();
     if let Some(file) = &args.backlinks {
@@ -595,8 +609,9 @@ fn outputs(
         } else {
             Isochrones::Lines
         };
-        let value = isochrones(dem, surface.cost(), &args.levels, kind)
+        let mut value = isochrones(dem, surface.cost(), &args.levels, kind)
             .with_context(|| file.display().to_string())?;
+        label_unit(&mut value, unit);
         let mut text = serde_json::to_string(&value)?;
         text.push('\n');
         pending.push(Pending::Bytes(file.clone(), text.into_bytes()));
