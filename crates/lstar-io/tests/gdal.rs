@@ -238,33 +238,9 @@ fn geotiff_variants_match_gdal() {
     }
     let scratch = tempfile::tempdir().unwrap();
     let tmp = scratch.path();
-    // Sources: the shipped DEMs if present (small crops), else the committed fixture.
-    let mut sources: Vec<(PathBuf, Vec<&str>)> = Vec::new();
-    if let Some(data) = data_dir() {
-        for (name, win) in [
-            ("aletsch_200m.tif", ["-srcwin", "100", "80", "70", "45"]),
-            (
-                "topotoolbox_bigtujunga_30m.tif",
-                ["-srcwin", "0", "0", "150", "70"],
-            ),
-            ("lidar_dem_1m.tif", ["-srcwin", "120", "100", "40", "140"]),
-        ] {
-            let p = data.join("dem").join(name);
-            if p.exists() {
-                sources.push((p, win.to_vec()));
-            }
-        }
-    } else {
-        println!("LSTAR_DATA not set: variants of the committed fixture only");
-    }
-    sources.push((
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/tiny.asc"),
-        Vec::new(),
-    ));
     let mut n = 0;
-    for (si, (src, win)) in sources.iter().enumerate() {
+    for (si, (src, win)) in variant_sources().iter().enumerate() {
         for ty in ["Int16", "UInt16", "Int32", "Float32", "Float64"] {
-            let float = ty.starts_with("Float");
             // The full matrix on the first source; one combination per type on the others.
             let comps: &[&str] = if si == 0 {
                 &["NONE", "LZW", "DEFLATE", "PACKBITS"]
@@ -274,37 +250,8 @@ fn geotiff_variants_match_gdal() {
             let tilings: &[bool] = if si == 0 { &[false, true] } else { &[true] };
             for &comp in comps {
                 for &tiled in tilings {
-                    let predictor = match (comp, float, tiled) {
-                        ("LZW" | "DEFLATE", true, true) => Some("3"),
-                        ("LZW" | "DEFLATE", _, _) => Some("2"),
-                        _ => None,
-                    };
                     let dst = tmp.join(format!("v{si}_{ty}_{comp}_{tiled}.tif"));
-                    let mut args: Vec<String> = win.iter().map(|s| (*s).to_owned()).collect();
-                    args.extend([
-                        "-ot".into(),
-                        ty.into(),
-                        "-co".into(),
-                        format!("COMPRESS={comp}"),
-                    ]);
-                    if let Some(p) = predictor {
-                        args.extend(["-co".into(), format!("PREDICTOR={p}")]);
-                    }
-                    if tiled {
-                        args.extend(
-                            [
-                                "-co",
-                                "TILED=YES",
-                                "-co",
-                                "BLOCKXSIZE=32",
-                                "-co",
-                                "BLOCKYSIZE=16",
-                            ]
-                            .map(String::from),
-                        );
-                    } else {
-                        args.extend(["-co", "TILED=NO", "-co", "BLOCKYSIZE=7"].map(String::from));
-                    }
+                    let args = variant_options(win, ty, comp, tiled);
                     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
                     translate(src, &dst, &refs);
                     compare(&dst, tmp, true);
@@ -312,62 +259,95 @@ fn geotiff_variants_match_gdal() {
                 }
             }
         }
-        // Byte order, BigTIFF, PixelIsPoint, and CRSs.
-        let extra: [(&str, Vec<&str>); 5] = [
-            (
-                "bigendian",
-                vec![
-                    "-co",
-                    "ENDIANNESS=BIG",
-                    "-co",
-                    "COMPRESS=LZW",
-                    "-co",
-                    "PREDICTOR=2",
-                ],
-            ),
-            (
-                "bigtiff",
-                vec![
-                    "-co",
-                    "BIGTIFF=YES",
-                    "-co",
-                    "TILED=YES",
-                    "-co",
-                    "COMPRESS=DEFLATE",
-                ],
-            ),
-            ("point", vec!["-mo", "AREA_OR_POINT=Point"]),
-            (
-                "geographic",
-                vec![
-                    "-a_srs",
-                    "EPSG:4326",
-                    "-a_ullr",
-                    "7.5",
-                    "46.7",
-                    "8.2",
-                    "46.3",
-                ],
-            ),
-            ("projected", vec!["-a_srs", "EPSG:32632", "-a_nodata", "-5"]),
-        ];
-        for (tag, args) in extra {
-            let dst = tmp.join(format!("v{si}_{tag}.tif"));
-            let mut all: Vec<&str> = win.clone();
-            all.extend(args);
-            translate(src, &dst, &all);
-            compare(&dst, tmp, true);
-            let r = read_raster(&dst, &ReadOptions::default()).unwrap();
-            match tag {
-                "geographic" => assert_eq!((r.crs.epsg, r.crs.geographic), (Some(4326), true)),
-                "projected" => {
-                    assert_eq!((r.crs.epsg, r.crs.geographic), (Some(32632), false));
-                    assert_eq!(r.nodata, Some(-5.0));
-                }
-                _ => {}
-            }
-            n += 1;
-        }
+        n += check_extra_variants(&format!("v{si}"), src, win, tmp);
     }
     println!("{n} GeoTIFF variants match GDAL");
+}
+
+/// The sources of the variants with their `-srcwin` crops: the shipped DEMs if present, then
+/// the committed fixture.
+fn variant_sources() -> Vec<(PathBuf, Vec<&'static str>)> {
+    let mut sources = Vec::new();
+    if let Some(data) = data_dir() {
+        for (name, win) in [
+            ("aletsch_200m.tif", "-srcwin 100 80 70 45"),
+            ("topotoolbox_bigtujunga_30m.tif", "-srcwin 0 0 150 70"),
+            ("lidar_dem_1m.tif", "-srcwin 120 100 40 140"),
+        ] {
+            let p = data.join("dem").join(name);
+            if p.exists() {
+                sources.push((p, win.split(' ').collect()));
+            }
+        }
+    } else {
+        println!("LSTAR_DATA not set: variants of the committed fixture only");
+    }
+    sources.push((
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/tiny.asc"),
+        Vec::new(),
+    ));
+    sources
+}
+
+/// The `gdal_translate` options of one variant: sample type, compression (with the predictor
+/// GDAL would pick: 3 for tiled floats, else 2, for LZW and DEFLATE), and strips or tiles.
+fn variant_options(win: &[&str], ty: &str, comp: &str, tiled: bool) -> Vec<String> {
+    let float = ty.starts_with("Float");
+    let predictor = match (comp, float, tiled) {
+        ("LZW" | "DEFLATE", true, true) => Some("3"),
+        ("LZW" | "DEFLATE", _, _) => Some("2"),
+        _ => None,
+    };
+    let mut args: Vec<String> = win.iter().map(|s| (*s).to_owned()).collect();
+    args.extend([
+        "-ot".into(),
+        ty.into(),
+        "-co".into(),
+        format!("COMPRESS={comp}"),
+    ]);
+    if let Some(p) = predictor {
+        args.extend(["-co".into(), format!("PREDICTOR={p}")]);
+    }
+    let layout = if tiled {
+        "-co TILED=YES -co BLOCKXSIZE=32 -co BLOCKYSIZE=16"
+    } else {
+        "-co TILED=NO -co BLOCKYSIZE=7"
+    };
+    args.extend(layout.split(' ').map(String::from));
+    args
+}
+
+/// Byte order, BigTIFF, PixelIsPoint, and CRSs, each from `src`: checked against GDAL, and the
+/// CRS and nodata read back. Returns how many variants were checked.
+fn check_extra_variants(prefix: &str, src: &Path, win: &[&str], tmp: &Path) -> usize {
+    let extra = [
+        (
+            "bigendian",
+            "-co ENDIANNESS=BIG -co COMPRESS=LZW -co PREDICTOR=2",
+        ),
+        (
+            "bigtiff",
+            "-co BIGTIFF=YES -co TILED=YES -co COMPRESS=DEFLATE",
+        ),
+        ("point", "-mo AREA_OR_POINT=Point"),
+        ("geographic", "-a_srs EPSG:4326 -a_ullr 7.5 46.7 8.2 46.3"),
+        ("projected", "-a_srs EPSG:32632 -a_nodata -5"),
+    ];
+    for (tag, args) in extra {
+        let dst = tmp.join(format!("{prefix}_{tag}.tif"));
+        let mut all: Vec<&str> = win.to_vec();
+        all.extend(args.split(' '));
+        translate(src, &dst, &all);
+        compare(&dst, tmp, true);
+        let r = read_raster(&dst, &ReadOptions::default()).unwrap();
+        match tag {
+            "geographic" => assert_eq!((r.crs.epsg, r.crs.geographic), (Some(4326), true)),
+            "projected" => {
+                assert_eq!((r.crs.epsg, r.crs.geographic), (Some(32632), false));
+                assert_eq!(r.nodata, Some(-5.0));
+            }
+            _ => {}
+        }
+    }
+    extra.len()
 }
