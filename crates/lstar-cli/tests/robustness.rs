@@ -635,28 +635,26 @@ fn parameters_out_of_range() {
     for (flags, fragments) in cases {
         let mut args = vec!["plan", f.to_str().unwrap(), "--from", "0,0", "--to", "1,1"];
         args.extend_from_slice(flags);
-        let r = run(&args);
-        assert_eq!(r.code, 2, "{flags:?}: {}", r.stderr);
+        let r = refused_naming(&args, fragments);
         assert!(
             r.stderr.starts_with("lstar: error: "),
             "{flags:?}: {}",
             r.stderr
         );
-        for frag in fragments {
-            assert!(
-                r.stderr.contains(frag),
-                "{flags:?}: lacks {frag:?}: {}",
-                r.stderr
-            );
-        }
         assert!(
             !r.stderr.contains("0000000000"),
             "{flags:?}: a number printed in full: {}",
             r.stderr
         );
     }
-    // --roughness, flags clap rejects (usage errors) and scen parameters: exit 2, and every
-    // fragment in the message.
+}
+
+/// --roughness, flags clap rejects (usage errors) and scen parameters: exit 2, and every
+/// fragment in the message.
+#[test]
+fn usage_and_scen_parameters_out_of_range() {
+    let dir = tempdir();
+    let f = wall_map(dir.path());
     let (scen, maps) = (fixtures().join("tiny.map.scen"), fixtures());
     let (f, scen, maps) = (
         f.to_str().unwrap(),
@@ -696,16 +694,22 @@ fn parameters_out_of_range() {
         ),
     ];
     for (args, fragments) in more {
-        let r = run(&args);
-        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
-        for frag in fragments {
-            assert!(
-                r.stderr.contains(frag),
-                "{args:?}: lacks {frag:?}: {}",
-                r.stderr
-            );
-        }
+        refused_naming(&args, fragments);
     }
+}
+
+/// Runs `args`, which must exit 2 with every fragment in the message; returns the run.
+fn refused_naming(args: &[&str], fragments: &[&str]) -> robust_support::Run {
+    let r = run(args);
+    assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+    for frag in fragments {
+        assert!(
+            r.stderr.contains(frag),
+            "{args:?}: lacks {frag:?}: {}",
+            r.stderr
+        );
+    }
+    r
 }
 
 // ---------------------------------------------------------------------------------------------
