@@ -63,6 +63,39 @@ pub fn decode(data: &[u8]) -> Option<Problem> {
         2 => Neighbourhood::Sixteen,
         _ => Neighbourhood::Eight,
     };
+    let model = decode_model(data)?;
+    let cells = width * height;
+    let idx = |lo: u8, hi: u8| usize::from(u16::from_le_bytes([lo, hi])) % cells;
+    let (s, g) = (idx(data[8], data[9]), idx(data[10], data[11]));
+    let w = f64::from(data[12] % 100) / 100.0;
+    let (raster, blocked) = decode_raster(data, width, height)?;
+    let options = TerrainOptions {
+        corners: if flags & 4 != 0 {
+            Corners::AllowCutting
+        } else {
+            Corners::default()
+        },
+        obstacles: if flags & 0x40 != 0 {
+            Some(Raster::new(width, height, blocked).ok()?)
+        } else {
+            None
+        },
+        friction: None,
+    };
+    Some(Problem {
+        raster,
+        neighbourhood,
+        model,
+        options,
+        start: (s % width, s / width),
+        goal: (g % width, g / width),
+        w,
+    })
+}
+
+/// The cost model of bytes 2-7, 12 and 13 (see the table above).
+fn decode_model(data: &[u8]) -> Option<CostModel> {
+    let flags = data[2];
     let slope = |b: u8| {
         if b == 255 {
             f64::INFINITY
@@ -102,10 +135,13 @@ pub fn decode(data: &[u8]) -> Option<Problem> {
     if whole {
         model = model.with_vertical_scale(wide(data[13])).ok()?;
     }
+    Some(model)
+}
+
+/// The georeferenced heights of bytes 13, 14 and 15.. (see the table above), and the cells whose
+/// byte has its top bit set (the obstacle mask when bit 6 of byte 2 asks for one).
+fn decode_raster(data: &[u8], width: usize, height: usize) -> Option<(Raster<f32>, Vec<bool>)> {
     let cells = width * height;
-    let idx = |lo: u8, hi: u8| usize::from(u16::from_le_bytes([lo, hi])) % cells;
-    let (s, g) = (idx(data[8], data[9]), idx(data[10], data[11]));
-    let w = f64::from(data[12] % 100) / 100.0;
     let scale = f32::from(1 + data[13] % 64) / 8.0;
     let cell_size = 0.25 * f64::from(1 + data[14] % 16);
     let body = &data[15..];
@@ -126,8 +162,8 @@ pub fn decode(data: &[u8]) -> Option<Problem> {
         });
         blocked.push(b & 0x80 != 0);
     }
-    let mut raster = Raster::new(width, height, z).ok()?;
-    raster = if flags & 0x80 != 0 {
+    let raster = Raster::new(width, height, z).ok()?;
+    let raster = if data[2] & 0x80 != 0 {
         raster
             .with_geotransform(GeoTransform {
                 origin_x: 10.0,
@@ -142,28 +178,7 @@ pub fn decode(data: &[u8]) -> Option<Problem> {
             .with_geotransform(GeoTransform::unit(cell_size))
             .ok()?
     };
-    let options = TerrainOptions {
-        corners: if flags & 4 != 0 {
-            Corners::AllowCutting
-        } else {
-            Corners::default()
-        },
-        obstacles: if flags & 0x40 != 0 {
-            Some(Raster::new(width, height, blocked).ok()?)
-        } else {
-            None
-        },
-        friction: None,
-    };
-    Some(Problem {
-        raster,
-        neighbourhood,
-        model,
-        options,
-        start: (s % width, s / width),
-        goal: (g % width, g / width),
-        w,
-    })
+    Some((raster, blocked))
 }
 
 /// A parameter from the whole range: zero, subnormal, tiny, ordinary and huge magnitudes, up to
