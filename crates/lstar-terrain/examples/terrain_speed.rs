@@ -40,25 +40,7 @@ fn main() {
         .next()
         .unwrap_or_else(|| "scan,lstar,astar,dijkstra".into());
     let repeats: usize = args.next().map_or(3, |s| s.parse().expect("repeats"));
-    let mut z = Vec::with_capacity(n * n);
-    // The heights are the caller's memory: ask for huge pages before filling them, as the
-    // search state does (LSTAR_SMALL_PAGES=1 to compare without).
-    if std::env::var_os("LSTAR_SMALL_PAGES").is_none() {
-        lstar_core::mem::advise_huge_pages(&z);
-    }
-    for r in 0..n {
-        for c in 0..n {
-            let (x, y) = (c as f64 * 10.0, r as f64 * 10.0);
-            let v = 40.0 * (x / 900.0).sin() * (y / 1300.0).cos()
-                + 15.0 * (x / 230.0 + y / 310.0).sin()
-                + 4.0 * (x / 47.0).cos() * (y / 61.0).sin();
-            z.push(v as f32);
-        }
-    }
-    let dem = Raster::new(n, n, z)
-        .unwrap()
-        .with_geotransform(GeoTransform::unit(10.0))
-        .unwrap();
+    let dem = sines_dem(n);
     let t = Instant::now();
     let space = TerrainSpace::new(&dem, nb, model).unwrap();
     println!(
@@ -66,34 +48,7 @@ fn main() {
         t.elapsed().as_secs_f64()
     );
     if which.split(',').any(|w| w == "scan") {
-        // The space alone: every successor of every node, with its heuristic.
-        let t = Instant::now();
-        let mut sum = 0.0;
-        let mut edges = 0u64;
-        let goal_probe = space.node(n - 1, n - 1).unwrap();
-        let h = space.heuristic_to(goal_probe);
-        for node in 0..space.len() as u32 {
-            space.for_each_successor(node, |next, cost| {
-                sum += cost + h(next);
-                edges += 1;
-            });
-        }
-        let secs = t.elapsed().as_secs_f64();
-        println!(
-            "   space: {} nodes, {edges} edges in {secs:.2} s = {:.1} M nodes/s (checksum {sum:.3e})",
-            space.len(),
-            space.len() as f64 / secs / 1e6
-        );
-        let t = Instant::now();
-        let mut sum = 0.0;
-        for node in 0..space.len() as u32 {
-            space.for_each_successor(node, |_, cost| sum += cost);
-        }
-        let secs = t.elapsed().as_secs_f64();
-        println!(
-            "   successors only: {:.1} M nodes/s (checksum {sum:.3e})",
-            space.len() as f64 / secs / 1e6
-        );
+        scan(&space, n);
     }
     let (start, goal) = (space.node(0, 0).unwrap(), space.node(n - 1, n - 1).unwrap());
     let lstar = std::env::var("LSTAR_W").map_or(LStar::default(), |w| {
@@ -118,21 +73,81 @@ fn main() {
             times.push(t.elapsed().as_secs_f64());
             last = Some(result);
         }
-        let result = last.expect("one search");
-        let cold = times[0];
-        let mut warm = times[1.min(times.len() - 1)..].to_vec();
-        warm.sort_by(f64::total_cmp);
-        let median = warm[warm.len() / 2];
-        let e = result.stats.expansions as f64;
-        println!(
-            "{name:>8}: cost {:?}, {} expansions, first {cold:.3} s, median of the rest {median:.3} s \
-             = {:.1} M/s ({} reexpansions, {} list accesses, peak open {})",
-            result.cost(),
-            result.stats.expansions,
-            e / median / 1e6,
-            result.stats.reexpansions,
-            result.stats.list_accesses(),
-            result.stats.peak_open,
-        );
+        report(name, &last.expect("one search"), &times);
     }
+}
+
+/// The generated `n x n` DEM: a sum of sines on 10 m cells, on huge pages unless
+/// `LSTAR_SMALL_PAGES` is set.
+fn sines_dem(n: usize) -> Raster<f32> {
+    let mut z = Vec::with_capacity(n * n);
+    // The heights are the caller's memory: ask for huge pages before filling them, as the
+    // search state does (LSTAR_SMALL_PAGES=1 to compare without).
+    if std::env::var_os("LSTAR_SMALL_PAGES").is_none() {
+        lstar_core::mem::advise_huge_pages(&z);
+    }
+    for r in 0..n {
+        for c in 0..n {
+            let (x, y) = (c as f64 * 10.0, r as f64 * 10.0);
+            let v = 40.0 * (x / 900.0).sin() * (y / 1300.0).cos()
+                + 15.0 * (x / 230.0 + y / 310.0).sin()
+                + 4.0 * (x / 47.0).cos() * (y / 61.0).sin();
+            z.push(v as f32);
+        }
+    }
+    Raster::new(n, n, z)
+        .unwrap()
+        .with_geotransform(GeoTransform::unit(10.0))
+        .unwrap()
+}
+
+/// The space alone: every successor of every node, with its heuristic, then without.
+fn scan(space: &TerrainSpace<'_>, n: usize) {
+    let t = Instant::now();
+    let mut sum = 0.0;
+    let mut edges = 0u64;
+    let goal_probe = space.node(n - 1, n - 1).unwrap();
+    let h = space.heuristic_to(goal_probe);
+    for node in 0..space.len() as u32 {
+        space.for_each_successor(node, |next, cost| {
+            sum += cost + h(next);
+            edges += 1;
+        });
+    }
+    let secs = t.elapsed().as_secs_f64();
+    println!(
+        "   space: {} nodes, {edges} edges in {secs:.2} s = {:.1} M nodes/s (checksum {sum:.3e})",
+        space.len(),
+        space.len() as f64 / secs / 1e6
+    );
+    let t = Instant::now();
+    let mut sum = 0.0;
+    for node in 0..space.len() as u32 {
+        space.for_each_successor(node, |_, cost| sum += cost);
+    }
+    let secs = t.elapsed().as_secs_f64();
+    println!(
+        "   successors only: {:.1} M nodes/s (checksum {sum:.3e})",
+        space.len() as f64 / secs / 1e6
+    );
+}
+
+/// One algorithm's line: the last search's result, the first (cold) time and the median of the
+/// later (warm) ones.
+fn report(name: &str, result: &SearchResult, times: &[f64]) {
+    let cold = times[0];
+    let mut warm = times[1.min(times.len() - 1)..].to_vec();
+    warm.sort_by(f64::total_cmp);
+    let median = warm[warm.len() / 2];
+    let e = result.stats.expansions as f64;
+    println!(
+        "{name:>8}: cost {:?}, {} expansions, first {cold:.3} s, median of the rest {median:.3} s \
+         = {:.1} M/s ({} reexpansions, {} list accesses, peak open {})",
+        result.cost(),
+        result.stats.expansions,
+        e / median / 1e6,
+        result.stats.reexpansions,
+        result.stats.list_accesses(),
+        result.stats.peak_open,
+    );
 }
