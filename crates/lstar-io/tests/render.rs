@@ -279,7 +279,6 @@ fn ridge() -> Raster<f32> {
 #[test]
 fn large_terrain_is_averaged_down_with_every_piece() {
     let raster = ridge();
-    let (w, h) = (raster.width(), raster.height());
     let path: Vec<(usize, usize)> = (0..2900)
         .step_by(10)
         .map(|x| (x + 50, 500 + (x / 10) % 200))
@@ -343,9 +342,15 @@ fn large_terrain_is_averaged_down_with_every_piece() {
         !texts.iter().any(|t| t.starts_with("expanded")),
         "no legend entry for an unused colour"
     );
-    // A bad input is refused, not drawn.
+}
+
+/// A bad input is refused, not drawn: a path cell outside the raster, a mask of the wrong length.
+#[test]
+fn bad_render_input_is_refused() {
+    let raster = ridge();
+    let opts = RenderOptions::default();
     let bad = RenderInput {
-        path: &[(w, 0)],
+        path: &[(raster.width(), 0)],
         ..RenderInput::new(&raster)
     };
     assert!(matches!(
@@ -367,7 +372,6 @@ fn large_terrain_is_averaged_down_with_every_piece() {
             ..
         })
     ));
-    let _ = h;
 }
 
 /// A 300 × 200 geographic raster of 3″ cells whose top edge is at `lat`.
