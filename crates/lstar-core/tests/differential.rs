@@ -110,32 +110,16 @@ fn config(cases: u32) -> ProptestConfig {
 }
 
 proptest! {
-    #![proptest_config(config(300))]
+    // 300 cases per neighbourhood.
+    #![proptest_config(config(900))]
 
     #[test]
-    fn grids_4_connected(
+    fn grids_4_8_and_16_connected(
+        conn in prop::sample::select(vec![Conn::Four, Conn::Eight, Conn::Sixteen]),
         width in 1u32..=64, height in 1u32..=64, blocked in 0.0f64..0.45,
         lo in 0.05f64..10.0, ratio in 1.0f64..50.0, seed: u64, w in 0.0f64..0.99,
     ) {
-        grid_case(Conn::Four, width, height, blocked, lo, ratio, seed, w)
-            .map_err(TestCaseError::fail)?;
-    }
-
-    #[test]
-    fn grids_8_connected(
-        width in 1u32..=64, height in 1u32..=64, blocked in 0.0f64..0.45,
-        lo in 0.05f64..10.0, ratio in 1.0f64..50.0, seed: u64, w in 0.0f64..0.99,
-    ) {
-        grid_case(Conn::Eight, width, height, blocked, lo, ratio, seed, w)
-            .map_err(TestCaseError::fail)?;
-    }
-
-    #[test]
-    fn grids_16_connected(
-        width in 1u32..=64, height in 1u32..=64, blocked in 0.0f64..0.45,
-        lo in 0.05f64..10.0, ratio in 1.0f64..50.0, seed: u64, w in 0.0f64..0.99,
-    ) {
-        grid_case(Conn::Sixteen, width, height, blocked, lo, ratio, seed, w)
+        grid_case(conn, width, height, blocked, lo, ratio, seed, w)
             .map_err(TestCaseError::fail)?;
     }
 }

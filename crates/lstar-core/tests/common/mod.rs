@@ -19,17 +19,7 @@ pub enum Conn {
 
 impl Conn {
     pub fn moves(self) -> &'static [(i32, i32)] {
-        const M4: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
-        const M8: [(i32, i32); 8] = [
-            (1, 0),
-            (-1, 0),
-            (0, 1),
-            (0, -1),
-            (1, 1),
-            (1, -1),
-            (-1, 1),
-            (-1, -1),
-        ];
+        // The first 4 moves are the orthogonal ones, the first 8 the king moves.
         const M16: [(i32, i32); 16] = [
             (1, 0),
             (-1, 0),
@@ -49,8 +39,8 @@ impl Conn {
             (-1, -2),
         ];
         match self {
-            Self::Four => &M4,
-            Self::Eight => &M8,
+            Self::Four => &M16[..4],
+            Self::Eight => &M16[..8],
             Self::Sixteen => &M16,
         }
     }
