@@ -68,6 +68,17 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1.0)
 }
 
+/// `gdalinfo -json` of `file`, with `extra` options.
+fn gdalinfo(file: &Path, extra: &[&str]) -> Value {
+    let out = Process::new("gdalinfo")
+        .arg("-json")
+        .args(extra)
+        .arg(file)
+        .output()
+        .unwrap();
+    json(&out.stdout)
+}
+
 fn gdal_or_skip() -> bool {
     let ok = |tool: &str| {
         Process::new(tool)
@@ -211,14 +222,7 @@ fn gdal_reads_the_same_values_and_georeferencing() {
     let dir = tempfile::tempdir().unwrap();
     run_cost(dir.path(), &[]);
     let cost_tif = dir.path().join("cost.tif");
-    let info: Value = json(
-        &Process::new("gdalinfo")
-            .args(["-json", "-stats"])
-            .arg(&cost_tif)
-            .output()
-            .unwrap()
-            .stdout,
-    );
+    let info: Value = gdalinfo(&cost_tif, &["-stats"]);
     assert_eq!(info["size"], serde_json::json!([W, H]));
     assert_eq!(
         info["geoTransform"],
@@ -260,23 +264,9 @@ fn gdal_reads_the_same_values_and_georeferencing() {
         "GDAL's maximum {stat_max}, ours {max}"
     );
     // Backlinks: u8 with 0 at the sources; allocation: u32.
-    let links = json(
-        &Process::new("gdalinfo")
-            .arg("-json")
-            .arg(dir.path().join("back.tif"))
-            .output()
-            .unwrap()
-            .stdout,
-    );
+    let links = gdalinfo(&dir.path().join("back.tif"), &[]);
     assert_eq!(links["bands"][0]["type"], "Byte");
-    let alloc = json(
-        &Process::new("gdalinfo")
-            .arg("-json")
-            .arg(dir.path().join("alloc.tif"))
-            .output()
-            .unwrap()
-            .stdout,
-    );
+    let alloc = gdalinfo(&dir.path().join("alloc.tif"), &[]);
     assert_eq!(alloc["bands"][0]["type"], "UInt32");
     assert_eq!(alloc["bands"][0]["noDataValue"], 0.0);
 }
