@@ -24,9 +24,10 @@ use crate::{IoError, ReadOptions};
 /// Parses the bytes of an `.asc` file; `prj` is the text of the `.prj` beside it, if any.
 ///
 /// # Errors
-/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the header field or the line of a bad value,
-/// [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if fewer values than `nrows × ncols` follow,
-/// [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the header claims more cells than the budget or the file can hold,
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the header field or the line of
+/// a bad value, [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if fewer values than
+/// `nrows × ncols` follow, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the header
+/// claims more cells than the budget or the file can hold,
 /// [`IoErrorKind::Raster`](crate::IoErrorKind::Raster) for a zero or non-finite cell size.
 pub fn parse(
     bytes: &[u8],
@@ -300,7 +301,8 @@ fn read_values(
 /// Reads an `.asc` file and the `.prj` beside it (same stem), if any.
 ///
 /// # Errors
-/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if a file cannot be read; else as [`parse`], naming `path`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if a file cannot be read; else as [`parse`], naming
+/// `path`.
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let bytes = read_file_within(path, options.max_cells, 64, "ESRI ASCII")?;
     let prj_path = ["prj", "PRJ"]

@@ -28,8 +28,10 @@ struct Shapes {
 /// polygons and lines onto a `width` × `height` grid placed by `gt`.
 ///
 /// # Errors
-/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) for an unreadable file, [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) when it is not GeoJSON or
-/// holds no polygon or line, [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) when rasterising fails.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) for an unreadable file,
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) when it is not GeoJSON or holds no
+/// polygon or line, [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) when
+/// rasterising fails.
 pub fn read_barriers(
     path: &Path,
     width: usize,

@@ -17,7 +17,10 @@ pub const NO_PATH: &str = "<bytes>";
 ///
 /// let err = read_raster("no/such/dem.asc".as_ref(), &ReadOptions::default()).unwrap_err();
 /// assert!(err.path().ends_with("dem.asc"));
-/// assert!(matches!(err.kind(), IoErrorKind::Io { source } if source.kind() == std::io::ErrorKind::NotFound));
+/// assert!(matches!(
+///     err.kind(),
+///     IoErrorKind::Io { source } if source.kind() == std::io::ErrorKind::NotFound
+/// ));
 /// assert!(err.to_string().starts_with("no/such/dem.asc: "));
 /// ```
 #[derive(Debug)]

@@ -171,8 +171,10 @@ fn positions(metrics: &PathMetrics, convert: Option<&ToWgs84>) -> Result<Vec<Vec
 /// `cumulative_cost` (NaN written as `null`).
 ///
 /// # Errors
-/// For RFC 7946 output, [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) when the CRS has no EPSG code `proj4rs` knows,
-/// and [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for a point the projection cannot invert.
+/// For RFC 7946 output, [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) when the CRS
+/// has no EPSG code `proj4rs` knows, and
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for a point the projection
+/// cannot invert.
 pub fn to_geojson(
     metrics: &PathMetrics,
     crs: &Crs,
@@ -224,7 +226,8 @@ fn text<T: serde::Serialize>(value: &T, pretty: bool) -> serde_json::Result<Stri
 /// Writes [`to_geojson`] to a file, atomically.
 ///
 /// # Errors
-/// As [`to_geojson`], or [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written; each naming `file`.
+/// As [`to_geojson`], or [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written;
+/// each naming `file`.
 pub fn write_geojson_path(
     file: &Path,
     metrics: &PathMetrics,
@@ -262,8 +265,9 @@ fn as_usize(v: &Value, at: &str) -> Result<usize, IoError> {
 /// steps fields are NaN.
 ///
 /// # Errors
-/// [`IoErrorKind::Json`](crate::IoErrorKind::Json) for invalid JSON, [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the member that is missing
-/// or of the wrong type.
+/// [`IoErrorKind::Json`](crate::IoErrorKind::Json) for invalid JSON,
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the member that is missing or
+/// of the wrong type.
 pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoError> {
     let root: Value = serde_json::from_slice(text).map_err(IoError::json)?;
     let feature = path_feature(&root)?;

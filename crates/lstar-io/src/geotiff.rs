@@ -429,9 +429,10 @@ fn read_chunks<R: std::io::Read + std::io::Seek>(
 /// Parses the bytes of a GeoTIFF (the first image).
 ///
 /// # Errors
-/// [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) from the decoder (bad structure, unsupported compression),
-/// [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for several bands or an unusual sample type,
-/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming a GeoTIFF tag with a bad value, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the
+/// [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) from the decoder (bad structure, unsupported
+/// compression), [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for several bands or
+/// an unusual sample type, [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming a
+/// GeoTIFF tag with a bad value, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the
 /// image is beyond the cell budget or the file size (at the compression's best ratio),
 /// [`IoErrorKind::Raster`](crate::IoErrorKind::Raster) for a rotated or degenerate transform.
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {

@@ -136,7 +136,8 @@ impl GeoKeys {
     /// The GeoKeys of a GeoTIFF file (`None` if it has none).
     ///
     /// # Errors
-    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io) or [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) naming `path`.
+    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io) or
+    /// [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) naming `path`.
     pub fn from_geotiff(path: &Path) -> Result<Option<Self>, IoError> {
         let file = File::open(path).map_err(|e| IoError::io(path, e))?;
         let tiff = |source| IoError::tiff(source).with_path(path);
@@ -230,9 +231,10 @@ impl GeoTiffOptions {
 /// Writes `raster` as a one-band GeoTIFF at `path`, atomically.
 ///
 /// # Errors
-/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for a tile size that is not a positive multiple of 16,
-/// [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) from the encoder, [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written; in every
-/// case nothing is left at `path` (an existing file there is kept).
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for a tile size that is not a
+/// positive multiple of 16, [`IoErrorKind::Tiff`](crate::IoErrorKind::Tiff) from the encoder,
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written; in every case nothing
+/// is left at `path` (an existing file there is kept).
 pub fn write_geotiff<T: Sample>(
     path: &Path,
     raster: &Raster<T>,

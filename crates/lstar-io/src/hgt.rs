@@ -53,8 +53,9 @@ pub fn corner_from_name(name: &str) -> Option<(i32, i32)> {
 /// Parses the bytes of an `.hgt` tile whose south-west corner is `corner = (lat, lon)`.
 ///
 /// # Errors
-/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) if the size is not 2·n² bytes for a square tile with n ≥ 2 (1201 and
-/// 3601 are the SRTM sizes; other squares are accepted), [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) beyond the budget.
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) if the size is not 2·n² bytes for a
+/// square tile with n ≥ 2 (1201 and 3601 are the SRTM sizes; other squares are accepted),
+/// [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) beyond the budget.
 pub fn parse(
     bytes: &[u8],
     corner: (i32, i32),
@@ -106,7 +107,8 @@ pub fn parse(
 /// Reads an `.hgt` tile, taking its position from the file name.
 ///
 /// # Errors
-/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) if the name does not start like `N44W072`; else as [`parse`].
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) if the name does not start like
+/// `N44W072`; else as [`parse`].
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
     let corner = corner_from_name(name).ok_or_else(|| {

@@ -36,7 +36,8 @@ pub enum Isochrones {
 /// Checks that levels are finite, `> 0` and strictly increasing; names the offending one.
 ///
 /// # Errors
-/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) naming the level by its 1-based position.
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) naming the level by its 1-based
+/// position.
 pub fn check_levels(levels: &[f64]) -> Result<(), IoError> {
     if levels.is_empty() {
         return Err(IoError::invalid("no isochrone level given"));
@@ -64,7 +65,8 @@ pub fn check_levels(levels: &[f64]) -> Result<(), IoError> {
 /// known. Each feature has the property `level` (lines), or `min` and `max` (bands).
 ///
 /// # Errors
-/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for bad levels or a cost raster of the wrong size.
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for bad levels or a cost raster
+/// of the wrong size.
 pub fn isochrones(
     raster: &Raster<f32>,
     cost: &[f64],

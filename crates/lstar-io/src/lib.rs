@@ -124,7 +124,7 @@ impl Default for ReadOptions {
 /// Reads a raster, choosing the reader by [`ReadOptions::format`] or else by extension.
 ///
 /// # Errors
-/// [`IoErrorKind::UnknownFormat`](crate::IoErrorKind::UnknownFormat) if no format is given and the extension is unknown; otherwise
+/// [`IoErrorKind::UnknownFormat`] if no format is given and the extension is unknown; otherwise
 /// whatever the chosen reader reports, naming `path`.
 pub fn read_raster(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let format = options

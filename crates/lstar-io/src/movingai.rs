@@ -135,9 +135,11 @@ impl MovingAiMap {
     /// Parses a `.map` file's bytes with the default cell budget.
     ///
     /// # Errors
-    /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line (a missing or repeated header field, a map line of
-    /// the wrong length, an unknown terrain character), [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if there are
-    /// fewer than `height` map lines, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) for a header beyond the budget.
+    /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line (a missing or
+    /// repeated header field, a map line of the wrong length, an unknown terrain character),
+    /// [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if there are fewer than `height`
+    /// map lines, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) for a header beyond the
+    /// budget.
     pub fn parse(bytes: &[u8]) -> Result<Self, IoError> {
         Self::parse_with_budget(bytes, crate::ReadOptions::DEFAULT_MAX_CELLS)
     }
@@ -190,7 +192,8 @@ impl MovingAiMap {
     /// Reads a `.map` file.
     ///
     /// # Errors
-    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be read, else as [`MovingAiMap::parse`], naming `path`.
+    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be read, else as
+    /// [`MovingAiMap::parse`], naming `path`.
     pub fn read(path: &Path, max_cells: u64) -> Result<Self, IoError> {
         let bytes = read_file_within(path, max_cells, 4, "Moving AI .map")?;
         Self::parse_with_budget(&bytes, max_cells).map_err(|e| e.with_path(path))
@@ -349,7 +352,8 @@ impl Scenario {
     /// Parses a `.scen` file's bytes.
     ///
     /// # Errors
-    /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line and field that is missing or not a number.
+    /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line and field that is
+    /// missing or not a number.
     pub fn parse(bytes: &[u8]) -> Result<Self, IoError> {
         let mut out = Self::default();
         for (n, line) in lines(bytes) {
@@ -390,8 +394,9 @@ impl Scenario {
 /// scenario's folder.
 ///
 /// # Errors
-/// [`IoErrorKind::MapNotFound`](crate::IoErrorKind::MapNotFound) listing every path tried; [`IoErrorKind::Io`](crate::IoErrorKind::Io)/[`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) if
-/// the scenario must be read to learn the map column and cannot be.
+/// [`IoErrorKind::MapNotFound`](crate::IoErrorKind::MapNotFound) listing every path tried;
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io)/[`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed)
+/// if the scenario must be read to learn the map column and cannot be.
 pub fn find_scen_map(scen_path: &Path, maps_dir: Option<&Path>) -> Result<PathBuf, IoError> {
     let mut names: Vec<String> = Vec::new();
     if let Some(name) = scen_path.file_name().and_then(|n| n.to_str()) {

@@ -53,11 +53,13 @@ fn after_key<'a>(header: &'a str, key: &str) -> Option<&'a str> {
 /// Parses the bytes of an `.npy` file.
 ///
 /// # Errors
-/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the header field (magic, version, `descr`, `shape`, …),
-/// [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for Fortran order, a dtype outside the list above, or a shape that is
-/// not 2-D, [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if the data is short, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) beyond the budget,
-/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) for a vertical scale that is zero or not finite (it would turn every
-/// cell into nodata or a flat plane).
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the header field (magic,
+/// version, `descr`, `shape`, …), [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for
+/// Fortran order, a dtype outside the list above, or a shape that is not 2-D,
+/// [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if the data is short,
+/// [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) beyond the budget,
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) for a vertical scale that is zero or
+/// not finite (it would turn every cell into nodata or a flat plane).
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let scale = options.vertical_scale;
     if !(scale.is_finite() && scale != 0.0) {

@@ -20,9 +20,11 @@ fn png_err(e: &impl std::fmt::Display) -> IoError {
 /// Parses the bytes of a PNG heightmap.
 ///
 /// # Errors
-/// [`IoErrorKind::Png`](crate::IoErrorKind::Png) from the decoder, [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for colour images,
-/// [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the header claims more cells than the budget or than the file can
-/// hold at deflate's best ratio, [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) for a bad vertical scale.
+/// [`IoErrorKind::Png`](crate::IoErrorKind::Png) from the decoder,
+/// [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) for colour images,
+/// [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) if the header claims more cells than the
+/// budget or than the file can hold at deflate's best ratio,
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) for a bad vertical scale.
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     if !options.vertical_scale.is_finite() {
         return Err(IoError::malformed(

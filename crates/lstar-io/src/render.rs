@@ -519,7 +519,8 @@ pub fn regions(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Regions,
 /// Renders the picture.
 ///
 /// # Errors
-/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) if a mask has the wrong length or a path cell is outside the raster.
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) if a mask has the wrong length
+/// or a path cell is outside the raster.
 #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
 pub fn render_image(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Image, IoError> {
     check(input)?;
@@ -662,7 +663,8 @@ pub fn render_png(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Vec<u
 /// Renders the picture to a PNG file.
 ///
 /// # Errors
-/// As [`render_png`], and [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written.
+/// As [`render_png`], and [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be
+/// written.
 pub fn write_png(
     file: &Path,
     input: &RenderInput<'_>,
@@ -743,7 +745,8 @@ pub fn render_svg(input: &RenderInput<'_>, opts: &RenderOptions) -> Result<Strin
 /// Renders an SVG file.
 ///
 /// # Errors
-/// As [`render_svg`], and [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written.
+/// As [`render_svg`], and [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be
+/// written.
 pub fn write_svg(
     file: &Path,
     input: &RenderInput<'_>,

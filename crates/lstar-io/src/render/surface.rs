@@ -351,8 +351,8 @@ fn draw_overlay(p: &mut Canvas, s: &Scene<'_>, l: &Layout) -> Result<(Rect, Rect
 /// Renders the picture of a cost surface.
 ///
 /// # Errors
-/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) if the cost has the wrong length, a point is outside the raster or
-/// the levels are not increasing.
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) if the cost has the wrong
+/// length, a point is outside the raster or the levels are not increasing.
 ///
 /// ```
 /// use lstar_io::render::surface::{render_surface, SurfaceInput};
