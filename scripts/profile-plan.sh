@@ -1,17 +1,18 @@
 #!/bin/sh
 # Instructions of one terrain plan, split into preparation (per cell) and search (per expansion):
 # the plan_profile example under callgrind. Arguments as the example's: [SIDE] [COST] [ALGORITHM].
-# Needs valgrind. Prints the two inclusive counts and the ratios.
+# Needs valgrind. Prints the two inclusive counts and the ratios; CG_OUT=FILE keeps the profile
+# for callgrind_annotate.
 set -eu
 cd "$(dirname "$0")/.."
 cargo build -q --release -p lstar-cli --example plan_profile
 bin=${CARGO_TARGET_DIR:-target}/release/examples/plan_profile
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bin" "$@" >"$out/stdout" 2>"$out/stderr" \
+valgrind --tool=callgrind --callgrind-out-file="${CG_OUT:-$out/cg}" "$bin" "$@" >"$out/stdout" 2>"$out/stderr" \
     || { cat "$out/stderr"; exit 1; }
 cat "$out/stdout"
-callgrind_annotate --inclusive=yes "$out/cg" >"$out/annotated"
+callgrind_annotate --inclusive=yes "${CG_OUT:-$out/cg}" >"$out/annotated"
 ir() { grep -E "plan_profile::$1[^:]*( |$)" "$out/annotated" | grep -v ' \* ' | head -1 | awk '{gsub(",", "", $1); print $1}'; }
 prep=$(ir profile_prepare)
 search=$(ir profile_search)

@@ -183,7 +183,6 @@ pub struct TerrainSpace<'a, C: MoveCost = SlopeCost> {
     k: f64,
     dg_min: f64,
     dg_max: Option<f64>,
-    counts: MoveCounts,
 }
 
 /// The planar length of each direction from a row: 16 per table row.
@@ -301,7 +300,6 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
     ///   value;
     /// - [`TerrainError::Misaligned`] if the obstacle mask or the roughness raster is not the
     ///   size of the elevation raster.
-    #[allow(clippy::too_many_lines)] // one linear recipe: validate, tabulate, decide moves
     pub fn with_cost(
         raster: Cow<'a, Raster<f32>>,
         neighbourhood: Neighbourhood,
@@ -311,169 +309,60 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
     ) -> Result<Self, TerrainError> {
         model.validate()?;
         let (width, height) = (raster.width(), raster.height());
-        let cells = raster.len();
-        let aligned = |what: &'static str, w: usize, h: usize| {
-            if (w, h) == (width, height) {
-                Ok(())
-            } else {
-                Err(TerrainError::Misaligned {
-                    what,
-                    got_w: w,
-                    got_h: h,
-                    want_w: width,
-                    want_h: height,
-                })
-            }
-        };
         if let Some(mask) = &options.obstacles {
-            aligned("obstacle mask", mask.width(), mask.height())?;
+            aligned("obstacle mask", (mask.width(), mask.height()), &raster)?;
         }
         let fric = match &options.friction {
             Some(f) => {
-                aligned("friction raster", f.raster().width(), f.raster().height())?;
+                aligned(
+                    "friction raster",
+                    (f.raster().width(), f.raster().height()),
+                    &raster,
+                )?;
                 f.term()
             }
             None => crate::friction::FrictionTerm::default(),
         };
         let (ds, uniform) = ds_table(&raster, model.ds)?;
-        let z = raster.data();
-        let vs = model.vertical_scale;
-
-        // Roughness per cell.
-        let rough: Vec<f32> = match model.roughness.as_ref().map(|r| &r.source) {
-            None => Vec::new(),
-            Some(RoughnessSource::Raster(r)) => {
-                aligned("roughness raster", r.width(), r.height())?;
-                if let Some(&bad) = r.data().iter().find(|v| **v < 0.0) {
-                    return Err(TerrainError::InvalidParameter {
-                        field: "roughness raster",
-                        value: f64::from(bad),
-                        expected: "values >= 0 (NaN marks an obstacle)",
-                    });
-                }
-                r.data().to_vec()
-            }
-            Some(RoughnessSource::Relief) => relief(z, width, height, vs),
-        };
-        let rough_limit = model.roughness.as_ref().and_then(|r| r.limit);
-
-        // Free cells.
-        let mut free = vec![0u64; cells.div_ceil(64)];
-        let mut counts = MoveCounts::default();
-        let (mut zmin, mut zmax) = (f64::INFINITY, f64::NEG_INFINITY);
-        let mut m_min = f64::INFINITY;
-        let mut m_max: f64 = 1.0;
-        let k = model.roughness.as_ref().map_or(0.0, |r| r.k);
-        for (i, &h) in z.iter().enumerate() {
-            let mut ok = h.is_finite()
-                && !options.obstacles.as_ref().is_some_and(|m| m.data()[i])
-                && fric.free(i);
-            if ok && !rough.is_empty() {
-                let r = f64::from(rough[i]);
-                ok = r.is_finite() && rough_limit.is_none_or(|l| r <= l);
-                if ok {
-                    let m = 1.0 + k * r;
-                    m_min = m_min.min(m);
-                    m_max = m_max.max(m);
-                }
-            }
-            if ok {
-                free[i >> 6] |= 1 << (i & 63);
-                zmin = zmin.min(f64::from(h));
-                zmax = zmax.max(f64::from(h));
-            } else {
-                counts.obstacles += 1;
-            }
-        }
-        if !m_min.is_finite() {
-            m_min = 1.0;
-        }
-
-        // Accepted moves.
-        let mut offsets = [0isize; 16];
-        for (o, &(dc, dr)) in offsets.iter_mut().zip(OFFSETS.iter()) {
-            #[allow(clippy::cast_possible_wrap)]
-            let w = width as isize;
-            *o = dc as isize + dr as isize * w;
-        }
+        let rough = roughness(&model, &raster)?;
+        let free = FreeCells::of(&raster, options, &fric, &rough, &model);
         let grid = Grid {
             width,
             height,
-            z,
-            free: &free,
+            z: raster.data(),
+            free: &free.bytes,
             ds: &ds,
             uniform,
-            offsets,
+            offsets: offsets(width),
         };
-        let moves = grid.moves(neighbourhood, options.corners, &model, &cost, &mut counts);
-
-        // Bounds and heuristic.
-        let limit = model.limit();
-        let per_metre = cost.min_cost_per_metre(limit);
-        let climb_in_heuristic = cost.lower_bound_uses_dz();
-        let (heuristic, shortest) = grid.heuristic(neighbourhood);
-        let fric_min = fric.min_factor(|i| bit(&free, i));
-        let heuristic = if climb_in_heuristic {
-            heuristic
-        } else {
-            heuristic.scaled(per_metre * fric_min)
-        };
-        let dg_min = if shortest.is_finite() {
-            shortest * per_metre * m_min * fric_min
-        } else {
-            1.0
-        };
-        let relief = if zmax >= zmin {
-            vs * (zmax - zmin)
-        } else {
-            0.0
-        };
-        crate::overflow::check(
-            &model,
-            zmax - zmin,
-            &rough,
-            grid.max_move_cost(neighbourhood, &cost, limit, relief),
-            cells,
-        )?;
-        let longest = ds
-            .iter()
-            .copied()
-            .filter(|v| v.is_finite())
-            .fold(0.0, f64::max);
-        let max_move = m_max * grid.max_move_cost(neighbourhood, &cost, limit, relief);
-        let dg_max = Some(fric.max_cost(max_move, longest)).filter(|v| v.is_finite() && *v > 0.0);
-
+        let moves = grid.moves(neighbourhood, options.corners, &model, &cost);
+        let bounds = grid.bounds(neighbourhood, &model, &cost, &free, &fric, &rough)?;
         Ok(Self {
-            vs,
-            k,
-            climb_in_heuristic,
-            flat_scale: if climb_in_heuristic {
-                per_metre * fric_min
-            } else {
-                1.0
-            },
+            vs: model.vertical_scale,
+            k: model.roughness.as_ref().map_or(0.0, |r| r.k),
+            climb_in_heuristic: bounds.climb_in_heuristic,
+            flat_scale: bounds.flat_scale,
+            limit: model.limit(),
             cost,
-            limit,
             #[allow(clippy::cast_possible_truncation)]
             div: FastDiv::new(width as u32),
+            offsets: grid.offsets,
             raster,
             model,
             neighbourhood,
             corners: options.corners,
             width,
             height,
-            offsets,
             moves,
-            free,
+            free: free.bits,
             rough,
             fric,
-            fric_min,
+            fric_min: bounds.fric_min,
             ds,
             uniform,
-            heuristic,
-            dg_min,
-            dg_max,
-            counts,
+            heuristic: bounds.heuristic,
+            dg_min: bounds.dg_min,
+            dg_max: bounds.dg_max,
         })
     }
 
@@ -656,8 +545,20 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             })
     }
 
+    /// The move counts, decided again cell by cell (O(cells × neighbours)): only `lstar info`
+    /// asks, so building the space does not pay for them.
     pub(crate) fn counts(&self) -> MoveCounts {
-        self.counts
+        let mut counts = MoveCounts::default();
+        for i in 0..self.moves.len() {
+            if bit(&self.free, i) {
+                let (_, candidates, forbidden) = self.decide(i);
+                counts.candidates += candidates;
+                counts.forbidden += forbidden;
+            } else {
+                counts.obstacles += 1;
+            }
+        }
+        counts
     }
 
     /// The planar part of the heuristic between `node` and cell (`c2`, `r2`).
@@ -771,87 +672,344 @@ impl TerrainSpace<'static> {
     }
 }
 
+/// `Err(Misaligned)` unless a raster of `got` (width, height) matches the elevation raster.
+fn aligned(
+    what: &'static str,
+    got: (usize, usize),
+    raster: &Raster<f32>,
+) -> Result<(), TerrainError> {
+    let want = (raster.width(), raster.height());
+    if got == want {
+        Ok(())
+    } else {
+        Err(TerrainError::Misaligned {
+            what,
+            got_w: got.0,
+            got_h: got.1,
+            want_w: want.0,
+            want_h: want.1,
+        })
+    }
+}
+
+/// Roughness per cell when the model has a roughness term, else empty.
+fn roughness(model: &CostModel, raster: &Raster<f32>) -> Result<Vec<f32>, TerrainError> {
+    Ok(match model.roughness.as_ref().map(|r| &r.source) {
+        None => Vec::new(),
+        Some(RoughnessSource::Raster(r)) => {
+            aligned("roughness raster", (r.width(), r.height()), raster)?;
+            if let Some(&bad) = r.data().iter().find(|v| **v < 0.0) {
+                return Err(TerrainError::InvalidParameter {
+                    field: "roughness raster",
+                    value: f64::from(bad),
+                    expected: "values >= 0 (NaN marks an obstacle)",
+                });
+            }
+            r.data().to_vec()
+        }
+        Some(RoughnessSource::Relief) => relief(
+            raster.data(),
+            raster.width(),
+            raster.height(),
+            model.vertical_scale,
+        ),
+    })
+}
+
+/// The address offset of each direction on a raster `width` cells wide.
+fn offsets(width: usize) -> [isize; 16] {
+    #[allow(clippy::cast_possible_wrap)]
+    let w = width as isize;
+    OFFSETS.map(|(dc, dr)| dc as isize + dr as isize * w)
+}
+
+/// The free cells and what the bounds need from them.
+struct FreeCells {
+    /// One bit per cell, kept by the space.
+    bits: Vec<u64>,
+    /// One byte per cell (0 or 1), for the vectorised move decisions.
+    bytes: Vec<u8>,
+    /// The lowest and highest free height (`+∞`, `−∞` without a free cell).
+    zmin: f64,
+    zmax: f64,
+    /// The least and largest roughness multiplier over the free cells (1 without roughness).
+    m_min: f64,
+    m_max: f64,
+}
+
+impl FreeCells {
+    /// A cell is free when its height is finite, no obstacle mark or NaN friction blocks it and
+    /// its roughness is finite and within the model's limit. Each rule is one pass over a byte
+    /// per cell, so the common case (heights only) is one vectorised loop.
+    fn of(
+        raster: &Raster<f32>,
+        options: &TerrainOptions,
+        fric: &crate::friction::FrictionTerm,
+        rough: &[f32],
+        model: &CostModel,
+    ) -> Self {
+        let z = raster.data();
+        let mut bytes: Vec<u8> = z.iter().map(|h| u8::from(h.is_finite())).collect();
+        if let Some(mask) = &options.obstacles {
+            for (b, &blocked) in bytes.iter_mut().zip(mask.data()) {
+                *b &= u8::from(!blocked);
+            }
+        }
+        if fric.is_on() {
+            for (i, b) in bytes.iter_mut().enumerate() {
+                *b &= u8::from(fric.free(i));
+            }
+        }
+        let (mut m_min, mut m_max) = (f64::INFINITY, 1.0f64);
+        if let Some(roughness) = &model.roughness {
+            for (b, &r) in bytes.iter_mut().zip(rough) {
+                let r = f64::from(r);
+                if *b == 0 {
+                    continue;
+                }
+                if r.is_finite() && roughness.limit.is_none_or(|l| r <= l) {
+                    let m = 1.0 + roughness.k * r;
+                    m_min = m_min.min(m);
+                    m_max = m_max.max(m);
+                } else {
+                    *b = 0;
+                }
+            }
+        }
+        if !m_min.is_finite() {
+            m_min = 1.0;
+        }
+        // In f32 (then widened, exactly): the free heights are finite, so min and max are
+        // plain comparisons.
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for (&b, &h) in bytes.iter().zip(z) {
+            if b != 0 {
+                lo = if h < lo { h } else { lo };
+                hi = if h > hi { h } else { hi };
+            }
+        }
+        let bits = bytes
+            .chunks(64)
+            .map(|chunk| {
+                chunk
+                    .iter()
+                    .enumerate()
+                    .fold(0u64, |word, (k, &b)| word | u64::from(b) << k)
+            })
+            .collect();
+        Self {
+            bits,
+            bytes,
+            zmin: f64::from(lo),
+            zmax: f64::from(hi),
+            m_min,
+            m_max,
+        }
+    }
+}
+
+/// What the searches need besides the moves: the heuristic and the edge-cost bounds.
+struct Bounds {
+    heuristic: Heuristic,
+    climb_in_heuristic: bool,
+    flat_scale: f64,
+    fric_min: f64,
+    dg_min: f64,
+    dg_max: Option<f64>,
+}
+
 /// What deciding the moves needs.
 struct Grid<'g> {
     width: usize,
     height: usize,
     z: &'g [f32],
-    free: &'g [u64],
+    /// 1 for a free cell, 0 for an obstacle.
+    free: &'g [u8],
     ds: &'g [f64],
     uniform: bool,
     offsets: [isize; 16],
 }
 
+/// How a diagonal or knight move looks at its side cells, as a constant of [`Stripe::mark`].
+const SIDES_IGNORED: u8 = 0;
+const SIDES_BOTH: u8 = 1;
+const SIDES_EITHER: u8 = 2;
+
+/// One direction over the cells of one row that have a neighbour in that direction: equal-length
+/// slices of the sources, the targets and the side cells.
+struct Stripe<'s> {
+    src_z: &'s [f32],
+    dst_z: &'s [f32],
+    src_free: &'s [u8],
+    dst_free: &'s [u8],
+    side_a: &'s [u8],
+    side_b: &'s [u8],
+    d: usize,
+    ds: f64,
+    /// `max_up·ds` and `max_down·ds`, the slope rule's bounds on `dh` (`+∞` without a rule).
+    up: f64,
+    down: f64,
+    vs: f64,
+}
+
+impl Stripe<'_> {
+    /// Sets bit `d` of `masks[c]` where the move is a candidate that the slope rule and `cost`
+    /// accept. No branch but the function's own test (none for the default), so the loop is
+    /// vectorised.
+    #[inline(always)]
+    #[allow(clippy::inline_always)] // one copy per side rule, each a vectorised loop
+    fn mark<C: MoveCost, const SIDES: u8>(&self, masks: &mut [u16], model: &CostModel, cost: &C) {
+        let n = masks.len();
+        let (src_z, dst_z) = (&self.src_z[..n], &self.dst_z[..n]);
+        let (src_free, dst_free) = (&self.src_free[..n], &self.dst_free[..n]);
+        let (side_a, side_b) = (&self.side_a[..n], &self.side_b[..n]);
+        for c in 0..n {
+            let dh = self.vs * (f64::from(dst_z[c]) - f64::from(src_z[c]));
+            let side = match SIDES {
+                SIDES_BOTH => side_a[c] & side_b[c],
+                SIDES_EITHER => side_a[c] | side_b[c],
+                _ => 1,
+            };
+            // `model.accepts(ds, dh)` with the bounds hoisted: the same comparisons.
+            let accept = u8::from(dh <= self.up) & u8::from(-dh <= self.down);
+            debug_assert_eq!(accept == 1, model.accepts(self.ds, dh));
+            let mut ok = src_free[c] & dst_free[c] & side & accept;
+            if ok != 0 && !cost.allows(self.ds, dh) {
+                ok = 0;
+            }
+            masks[c] |= u16::from(ok) << self.d;
+        }
+    }
+}
+
 impl Grid<'_> {
-    /// The accepted-move mask of every cell, counting candidates and forbidden moves.
+    /// The accepted-move mask of every cell, decided direction by direction over whole rows: the
+    /// border is the range of each row a direction covers, not a test per cell.
     fn moves<C: MoveCost>(
         &self,
         neighbourhood: Neighbourhood,
         corners: Corners,
         model: &CostModel,
         cost: &C,
-        counts: &mut MoveCounts,
     ) -> Vec<u16> {
-        let (width, height, free, z) = (self.width, self.height, self.free, self.z);
-        let vs = model.vertical_scale;
-        let sides: Vec<Option<[isize; 2]>> = (0..16)
-            .map(|d| {
-                side_cells(d).map(|cells| {
-                    #[allow(clippy::cast_possible_wrap)]
-                    cells.map(|(sc, sr)| sc as isize + sr as isize * width as isize)
-                })
-            })
-            .collect();
-        let dirs = &OFFSETS[..neighbourhood.len()];
-        let mut moves = Vec::with_capacity(z.len());
+        let mut moves = Vec::with_capacity(self.z.len());
         lstar_core::mem::advise_huge_pages(&moves);
-        moves.resize(z.len(), 0u16);
-        #[allow(clippy::cast_possible_wrap)]
-        let (wi, hi) = (width as i64, height as i64);
-        for r in 0..height {
-            let row_ds = &self.ds[if self.uniform { 0 } else { r * 16 }..][..16];
-            for c in 0..width {
-                let i = r * width + c;
-                if !bit(free, i) {
-                    continue;
-                }
-                let z0 = f64::from(z[i]);
-                let mut bits = 0u16;
-                #[allow(clippy::cast_possible_wrap)]
-                let (ci, ri) = (c as i64, r as i64);
-                for (d, &(dc, dr)) in dirs.iter().enumerate() {
-                    let (tc, tr) = (ci + i64::from(dc), ri + i64::from(dr));
-                    if tc < 0 || tr < 0 || tc >= wi || tr >= hi {
-                        continue;
-                    }
-                    let j = i.wrapping_add_signed(self.offsets[d]);
-                    if !bit(free, j) {
-                        continue;
-                    }
-                    if let Some(side) = sides[d] {
-                        let a = bit(free, i.wrapping_add_signed(side[0]));
-                        let b = bit(free, i.wrapping_add_signed(side[1]));
-                        let pass = match corners {
-                            Corners::NoCutting => a && b,
-                            Corners::AllowCutting => a || b,
-                            Corners::Ignore => true,
-                        };
-                        if !pass {
-                            continue;
-                        }
-                    }
-                    counts.candidates += 1;
-                    let dh = vs * (f64::from(z[j]) - z0);
-                    if model.accepts(row_ds[d], dh) && cost.allows(row_ds[d], dh) {
-                        bits |= 1 << d;
-                    } else {
-                        counts.forbidden += 1;
-                    }
-                }
-                moves[i] = bits;
+        moves.resize(self.z.len(), 0u16);
+        for r in 0..self.height {
+            for d in 0..neighbourhood.len() {
+                self.mark_row(&mut moves, r, d, corners, model, cost);
             }
         }
         moves
+    }
+
+    /// Bit `d` of the masks of row `r`.
+    #[allow(clippy::cast_possible_wrap, clippy::cast_sign_loss)] // indices inside the raster
+    fn mark_row<C: MoveCost>(
+        &self,
+        moves: &mut [u16],
+        r: usize,
+        d: usize,
+        corners: Corners,
+        model: &CostModel,
+        cost: &C,
+    ) {
+        let (w, (dc, dr)) = (self.width as isize, OFFSETS[d]);
+        let (dc, dr) = (dc as isize, dr as isize);
+        let tr = r as isize + dr;
+        if tr < 0 || tr >= self.height as isize || dc.abs() >= w {
+            return;
+        }
+        // Columns `lo..lo + n` have their target `(c + dc, tr)` inside the raster.
+        let lo = (-dc).max(0);
+        let n = (w - dc.abs()) as usize;
+        let at = |row: isize, col: isize| (row * w + col) as usize;
+        let (src, dst) = (at(r as isize, lo), at(tr, lo + dc));
+        let ds = self.ds[if self.uniform { 0 } else { r * 16 } + d];
+        let limit = model.limit();
+        let stripe = |a: usize, b: usize| Stripe {
+            src_z: &self.z[src..src + n],
+            dst_z: &self.z[dst..dst + n],
+            src_free: &self.free[src..src + n],
+            dst_free: &self.free[dst..dst + n],
+            side_a: &self.free[a..a + n],
+            side_b: &self.free[b..b + n],
+            d,
+            ds,
+            up: limit.max_up * ds,
+            down: limit.max_down * ds,
+            vs: model.vertical_scale,
+        };
+        let masks = &mut moves[src..src + n];
+        // Side cells lie between the source and the target, so inside the raster too.
+        let sides =
+            side_cells(d).map(|s| s.map(|(sc, sr)| at(r as isize + sr as isize, lo + sc as isize)));
+        match (sides, corners) {
+            (None, _) | (Some(_), Corners::Ignore) => {
+                stripe(dst, dst).mark::<C, SIDES_IGNORED>(masks, model, cost);
+            }
+            (Some([a, b]), Corners::NoCutting) => {
+                stripe(a, b).mark::<C, SIDES_BOTH>(masks, model, cost);
+            }
+            (Some([a, b]), Corners::AllowCutting) => {
+                stripe(a, b).mark::<C, SIDES_EITHER>(masks, model, cost);
+            }
+        }
+    }
+
+    /// Bounds and heuristic of the space, and the overflow check of its magnitudes.
+    fn bounds<C: MoveCost>(
+        &self,
+        neighbourhood: Neighbourhood,
+        model: &CostModel,
+        cost: &C,
+        free: &FreeCells,
+        fric: &crate::friction::FrictionTerm,
+        rough: &[f32],
+    ) -> Result<Bounds, TerrainError> {
+        let limit = model.limit();
+        let per_metre = cost.min_cost_per_metre(limit);
+        let climb_in_heuristic = cost.lower_bound_uses_dz();
+        let (heuristic, shortest) = self.heuristic(neighbourhood);
+        let fric_min = fric.min_factor(|i| self.free[i] != 0);
+        let heuristic = if climb_in_heuristic {
+            heuristic
+        } else {
+            heuristic.scaled(per_metre * fric_min)
+        };
+        let dg_min = if shortest.is_finite() {
+            shortest * per_metre * free.m_min * fric_min
+        } else {
+            1.0
+        };
+        let (zmin, zmax) = (free.zmin, free.zmax);
+        let relief = if zmax >= zmin {
+            model.vertical_scale * (zmax - zmin)
+        } else {
+            0.0
+        };
+        let costliest = self.max_move_cost(neighbourhood, cost, limit, relief);
+        crate::overflow::check(model, zmax - zmin, rough, costliest, self.z.len())?;
+        let longest = self
+            .ds
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        let max_move = free.m_max * costliest;
+        let dg_max = Some(fric.max_cost(max_move, longest)).filter(|v| v.is_finite() && *v > 0.0);
+        Ok(Bounds {
+            heuristic,
+            climb_in_heuristic,
+            flat_scale: if climb_in_heuristic {
+                per_metre * fric_min
+            } else {
+                1.0
+            },
+            fric_min,
+            dg_min,
+            dg_max,
+        })
     }
 
     /// The largest cost of any move of the neighbourhood before the roughness multiplier, when
@@ -1026,6 +1184,79 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A seeded splitmix64 stream in `[0, 1)`.
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut x = *state;
+        x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        #[allow(clippy::cast_precision_loss)]
+        let u = (x ^ (x >> 31)) as f64 / 18_446_744_073_709_551_616.0;
+        u
+    }
+
+    /// The row-wise mask builder against the per-cell rules `update_cells` uses (an
+    /// independent formulation of the same decisions), on small random rasters with nodata,
+    /// obstacle marks, every neighbourhood, corner rule and border shape, metric and geographic.
+    #[test]
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // small random sizes
+    fn row_wise_masks_match_the_per_cell_rules() {
+        use crate::raster::{Crs, GeoTransform};
+        let mut state = 7u64;
+        for case in 0..400 {
+            let w = 1 + (uniform(&mut state) * 7.0) as usize;
+            let h = 1 + (uniform(&mut state) * 7.0) as usize;
+            let z: Vec<f32> = (0..w * h)
+                .map(|_| {
+                    let u = uniform(&mut state);
+                    if u < 0.1 {
+                        f32::NAN
+                    } else {
+                        (uniform(&mut state) * 3.0) as f32
+                    }
+                })
+                .collect();
+            let mut dem = Raster::new(w, h, z).unwrap();
+            if case % 3 == 0 {
+                let step = 1.0 / 1200.0;
+                let gt = GeoTransform {
+                    origin_x: 10.0,
+                    origin_y: 60.0,
+                    pixel_x: step,
+                    pixel_y: -step,
+                };
+                dem = dem.with_geotransform(gt).unwrap().with_crs(Crs::wgs84());
+            }
+            let marks: Vec<bool> = (0..w * h).map(|_| uniform(&mut state) < 0.1).collect();
+            let neighbourhood = [
+                Neighbourhood::Four,
+                Neighbourhood::Eight,
+                Neighbourhood::Sixteen,
+            ][case % 3];
+            let corners =
+                [Corners::NoCutting, Corners::AllowCutting, Corners::Ignore][case / 3 % 3];
+            let options = TerrainOptions {
+                corners,
+                obstacles: Some(Raster::new(w, h, marks).unwrap()),
+                friction: None,
+            };
+            let limit = 0.2 + uniform(&mut state);
+            let model = if case % 7 == 0 {
+                CostModel::slope_rule().without_slope_limit()
+            } else {
+                CostModel::slope_rule()
+                    .with_slope_limit(limit, limit * 1.5)
+                    .unwrap()
+            };
+            let space =
+                TerrainSpace::with_options(Cow::Borrowed(&dem), neighbourhood, model, &options)
+                    .unwrap();
+            for i in 0..w * h {
+                assert_eq!(space.moves[i], space.decide(i).0, "case {case}, cell {i}");
+            }
+        }
+    }
 
     #[test]
     fn fast_div_matches_division() {

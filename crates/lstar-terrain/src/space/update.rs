@@ -111,11 +111,7 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             });
         }
         let region = self.region(changes);
-        let before = self.count_moves(&region);
         let raised = self.apply(changes);
-        let after = self.count_moves(&region);
-        self.counts.candidates = self.counts.candidates + after.0 - before.0;
-        self.counts.forbidden = self.counts.forbidden + after.1 - before.1;
 
         let mut edited = Vec::new();
         let mut top = self.dg_max.unwrap_or(0.0);
@@ -182,26 +178,13 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             } else {
                 self.free[i >> 6] &= !(1 << (i & 63));
             }
-            match (was_free, free) {
-                (true, false) => self.counts.obstacles += 1,
-                (false, true) => self.counts.obstacles -= 1,
-                _ => {}
-            }
         }
         raised
     }
 
-    /// Candidate and forbidden moves of `cells`, as [`Grid::moves`](super::Grid) counts them.
-    fn count_moves(&self, cells: &[usize]) -> (u64, u64) {
-        cells.iter().fold((0, 0), |(c, f), &i| {
-            let (_, cand, forb) = self.decide(i);
-            (c + cand, f + forb)
-        })
-    }
-
     /// The accepted-move mask of cell `i` with its candidate and forbidden counts: the rules of
     /// the space's construction, for one cell.
-    fn decide(&self, i: usize) -> (u16, u64, u64) {
+    pub(super) fn decide(&self, i: usize) -> (u16, u64, u64) {
         if !bit(&self.free, i) {
             return (0, 0, 0);
         }
