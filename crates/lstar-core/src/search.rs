@@ -398,7 +398,6 @@ fn check_nodes<S: Space>(space: &S, start: NodeId, goal: NodeId) -> Result<(), S
 /// The successor loop is the hot path of every search (BENCHMARKS.md, "Search core"): it reads
 /// one 16-byte slot, tests its stamp and `g` against register-held values, and counts edges in a
 /// local; the open list and the heuristic are touched only for improved successors.
-#[allow(clippy::too_many_lines)]
 fn run<S: Space, Q: OpenList, const REOPEN: bool>(
     space: &S,
     start: NodeId,
@@ -424,11 +423,7 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
     };
     open.push(start, f0, 0.0, &mut stats);
     let mut peak = 1usize;
-    let max_expansions = limits.max_expansions.unwrap_or(u64::MAX);
-    let cancel = limits.cancel.as_deref();
-    // The limits are looked at only when `expansions` reaches this value: the next multiple of
-    // the cancel poll, or the expansion limit if lower (same semantics as testing both each time).
-    let mut checkpoint = 0u64;
+    let mut gate = Checkpoint::new(limits);
     let mut generated = 0u64;
 
     let outcome = loop {
@@ -459,22 +454,10 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
                 cost: g_node,
             });
         }
-        if stats.expansions == checkpoint {
-            if open.overflowed() {
-                // The result is void; the caller reports the overflow.
-                break Outcome::Unreachable;
+        if stats.expansions == gate.at {
+            if let Some(stop) = gate.check(stats.expansions, open.overflowed()) {
+                break stop;
             }
-            if stats.expansions >= max_expansions {
-                break Outcome::LimitReached(Limit::Expansions);
-            }
-            if stats.expansions % CANCEL_POLL == 0
-                && cancel.is_some_and(|c| c.load(Ordering::Relaxed))
-            {
-                break Outcome::LimitReached(Limit::Cancelled);
-            }
-            checkpoint = (stats.expansions / CANCEL_POLL + 1)
-                .saturating_mul(CANCEL_POLL)
-                .min(max_expansions);
         }
         stats.expansions += 1;
         if popped_state == REOPENED {
@@ -483,32 +466,15 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
         space.for_each_successor(node, |next, cost| {
             generated += 1;
             debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
-            let g_next = g_node + cost;
             // Bounds-checked: the one guard against a space that breaks its id contract.
-            let slot = &mut slots[next as usize];
-            let seen = slot.stamp & !STATE_MASK == live;
-            if seen && g_next >= slot.g {
-                return;
-            }
-            let old_state = slot.stamp & STATE_MASK;
-            if !REOPEN && seen && old_state == CLOSED {
-                return;
-            }
-            let (new_state, in_open) = match (seen, old_state) {
-                (false, _) => (OPEN, false),
-                (true, CLOSED) => (REOPENED, false),
-                (true, s) => (s, true),
-            };
-            *slot = Slot {
-                g: g_next,
-                parent: node,
-                stamp: live | new_state,
-            };
-            let f_next = g_next + w * heuristic(next);
-            if in_open {
-                open.decrease(next, f_next, g_next, &mut stats);
-            } else {
-                open.push(next, f_next, g_next, &mut stats);
+            let g_next = g_node + cost;
+            if let Some(in_open) = relax::<REOPEN>(&mut slots[next as usize], node, g_next, live) {
+                let f_next = g_next + w * heuristic(next);
+                if in_open {
+                    open.decrease(next, f_next, g_next, &mut stats);
+                } else {
+                    open.push(next, f_next, g_next, &mut stats);
+                }
             }
         });
         peak = peak.max(open.len());
@@ -516,6 +482,71 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
     stats.generated = generated;
     stats.peak_open = peak as u64;
     SearchResult { outcome, stats }
+}
+
+/// Gives `slot` the path through `parent` at cost `g` if that improves it (and, without
+/// `REOPEN`, if the node is not closed). Returns whether the node was in the open list before,
+/// or `None` if nothing changed.
+#[allow(clippy::inline_always)] // the successor test of every search
+#[inline(always)]
+fn relax<const REOPEN: bool>(slot: &mut Slot, parent: NodeId, g: f64, live: u32) -> Option<bool> {
+    let seen = slot.stamp & !STATE_MASK == live;
+    if seen && g >= slot.g {
+        return None;
+    }
+    let old_state = slot.stamp & STATE_MASK;
+    if !REOPEN && seen && old_state == CLOSED {
+        return None;
+    }
+    let (new_state, in_open) = match (seen, old_state) {
+        (false, _) => (OPEN, false),
+        (true, CLOSED) => (REOPENED, false),
+        (true, s) => (s, true),
+    };
+    *slot = Slot {
+        g,
+        parent,
+        stamp: live | new_state,
+    };
+    Some(in_open)
+}
+
+/// When the engine looks at its limits: only when the expansion count reaches `at`, the next
+/// multiple of the cancel poll or the expansion limit if lower (the same semantics as testing
+/// both at every expansion).
+struct Checkpoint<'l> {
+    at: u64,
+    max_expansions: u64,
+    cancel: Option<&'l AtomicBool>,
+}
+
+impl<'l> Checkpoint<'l> {
+    fn new(limits: &'l Limits) -> Self {
+        Self {
+            at: 0,
+            max_expansions: limits.max_expansions.unwrap_or(u64::MAX),
+            cancel: limits.cancel.as_deref(),
+        }
+    }
+
+    /// The outcome that stops the search after `expansions` expansions, if any; else moves the
+    /// checkpoint on.
+    fn check(&mut self, expansions: u64, overflowed: bool) -> Option<Outcome> {
+        if overflowed {
+            // The result is void; the caller reports the overflow.
+            return Some(Outcome::Unreachable);
+        }
+        if expansions >= self.max_expansions {
+            return Some(Outcome::LimitReached(Limit::Expansions));
+        }
+        if expansions % CANCEL_POLL == 0 && self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Some(Outcome::LimitReached(Limit::Cancelled));
+        }
+        self.at = (expansions / CANCEL_POLL + 1)
+            .saturating_mul(CANCEL_POLL)
+            .min(self.max_expansions);
+        None
+    }
 }
 
 /// The engine without reopening, kept out of line so that the exact engine is compiled as it is

@@ -781,13 +781,7 @@ impl FreeCells {
         }
         // In f32 (then widened, exactly): the free heights are finite, so min and max are
         // plain comparisons.
-        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-        for (&b, &h) in bytes.iter().zip(z) {
-            if b != 0 {
-                lo = if h < lo { h } else { lo };
-                hi = if h > hi { h } else { hi };
-            }
-        }
+        let (lo, hi) = free_range(&bytes, z);
         let bits = bytes
             .chunks(64)
             .map(|chunk| {
@@ -806,6 +800,36 @@ impl FreeCells {
             m_max,
         }
     }
+}
+
+/// The lowest and highest height of the free cells (`+∞`, `−∞` without one), in eight lanes so
+/// that the loop is vectorised. Free heights are finite, so min and max are plain comparisons
+/// and their order does not matter.
+fn free_range(free: &[u8], z: &[f32]) -> (f32, f32) {
+    const LANES: usize = 8;
+    let (mut lo, mut hi) = ([f32::INFINITY; LANES], [f32::NEG_INFINITY; LANES]);
+    let mut add = |k: usize, b: u8, h: f32| {
+        let (l, u) = if b != 0 {
+            (h, h)
+        } else {
+            (f32::INFINITY, f32::NEG_INFINITY)
+        };
+        lo[k] = if l < lo[k] { l } else { lo[k] };
+        hi[k] = if u > hi[k] { u } else { hi[k] };
+    };
+    let (bytes, heights) = (free.chunks_exact(LANES), z.chunks_exact(LANES));
+    let tail = bytes.remainder().iter().zip(heights.remainder());
+    for (b, h) in bytes.zip(heights) {
+        for k in 0..LANES {
+            add(k, b[k], h[k]);
+        }
+    }
+    for (&b, &h) in tail {
+        add(0, b, h);
+    }
+    let lo = lo.iter().copied().fold(f32::INFINITY, f32::min);
+    let hi = hi.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    (lo, hi)
 }
 
 /// What the searches need besides the moves: the heuristic and the edge-cost bounds.
@@ -835,8 +859,31 @@ const SIDES_IGNORED: u8 = 0;
 const SIDES_BOTH: u8 = 1;
 const SIDES_EITHER: u8 = 2;
 
-/// One direction over the cells of one row that have a neighbour in that direction: equal-length
-/// slices of the sources, the targets and the side cells.
+/// The direction of the move back, for the directions that go east or south (`dr > 0`, or
+/// `dr = 0` and `dc > 0`): each such direction and its reverse are decided in one pass.
+const FORWARD: [(usize, usize); 8] = [
+    (0, 2),
+    (1, 3),
+    (4, 6),
+    (5, 7),
+    (8, 12),
+    (9, 13),
+    (10, 14),
+    (11, 15),
+];
+
+/// A direction's planar length and the slope rule's bounds on `dh` for it: `max_up·ds` and
+/// `max_down·ds` (`+∞` without a rule).
+#[derive(Clone, Copy)]
+struct Bound {
+    d: usize,
+    ds: f64,
+    up: f64,
+    down: f64,
+}
+
+/// One direction and its reverse over the cells of one row that have a neighbour in that
+/// direction: equal-length slices of the sources, the targets and the side cells.
 struct Stripe<'s> {
     src_z: &'s [f32],
     dst_z: &'s [f32],
@@ -844,25 +891,32 @@ struct Stripe<'s> {
     dst_free: &'s [u8],
     side_a: &'s [u8],
     side_b: &'s [u8],
-    d: usize,
-    ds: f64,
-    /// `max_up·ds` and `max_down·ds`, the slope rule's bounds on `dh` (`+∞` without a rule).
-    up: f64,
-    down: f64,
+    forward: Bound,
+    back: Bound,
     vs: f64,
 }
 
 impl Stripe<'_> {
-    /// Sets bit `d` of `masks[c]` where the move is a candidate that the slope rule and `cost`
-    /// accept. No branch but the function's own test (none for the default), so the loop is
-    /// vectorised.
+    /// Sets the forward bit of `masks[c]` (the sources) and the reverse bit of `back[c]` (for
+    /// the targets) where the move is a candidate that the slope rule and `cost` accept. A move
+    /// and its reverse share their candidacy (the same two cells and side cells) and, negated,
+    /// their `dh`: `vs·(a − b) = −(vs·(b − a))` exactly in floating point. No branch but the
+    /// function's own test (none for the default), so the loop is vectorised.
     #[inline(always)]
     #[allow(clippy::inline_always)] // one copy per side rule, each a vectorised loop
-    fn mark<C: MoveCost, const SIDES: u8>(&self, masks: &mut [u16], model: &CostModel, cost: &C) {
+    fn mark<C: MoveCost, const SIDES: u8>(
+        &self,
+        masks: &mut [u16],
+        back: &mut [u16],
+        model: &CostModel,
+        cost: &C,
+    ) {
         let n = masks.len();
+        let back = &mut back[..n];
         let (src_z, dst_z) = (&self.src_z[..n], &self.dst_z[..n]);
         let (src_free, dst_free) = (&self.src_free[..n], &self.dst_free[..n]);
         let (side_a, side_b) = (&self.side_a[..n], &self.side_b[..n]);
+        let (f, b) = (self.forward, self.back);
         for c in 0..n {
             let dh = self.vs * (f64::from(dst_z[c]) - f64::from(src_z[c]));
             let side = match SIDES {
@@ -870,21 +924,34 @@ impl Stripe<'_> {
                 SIDES_EITHER => side_a[c] | side_b[c],
                 _ => 1,
             };
+            let candidate = src_free[c] & dst_free[c] & side;
             // `model.accepts(ds, dh)` with the bounds hoisted: the same comparisons.
-            let accept = u8::from(dh <= self.up) & u8::from(-dh <= self.down);
-            debug_assert_eq!(accept == 1, model.accepts(self.ds, dh));
-            let mut ok = src_free[c] & dst_free[c] & side & accept;
-            if ok != 0 && !cost.allows(self.ds, dh) {
+            let mut ok = candidate & u8::from(dh <= f.up) & u8::from(-dh <= f.down);
+            let mut ok_back = candidate & u8::from(-dh <= b.up) & u8::from(dh <= b.down);
+            debug_assert_eq!(ok == 1, candidate == 1 && model.accepts(f.ds, dh));
+            debug_assert_eq!(
+                ok_back == 1,
+                candidate == 1
+                    && model.accepts(b.ds, self.vs * (f64::from(src_z[c]) - f64::from(dst_z[c])))
+            );
+            if ok != 0 && !cost.allows(f.ds, dh) {
                 ok = 0;
             }
-            masks[c] |= u16::from(ok) << self.d;
+            if ok_back != 0
+                && !cost.allows(b.ds, self.vs * (f64::from(src_z[c]) - f64::from(dst_z[c])))
+            {
+                ok_back = 0;
+            }
+            masks[c] |= u16::from(ok) << f.d;
+            back[c] = u16::from(ok_back) << b.d;
         }
     }
 }
 
 impl Grid<'_> {
-    /// The accepted-move mask of every cell, decided direction by direction over whole rows: the
-    /// border is the range of each row a direction covers, not a test per cell.
+    /// The accepted-move mask of every cell, decided for one direction and its reverse at a
+    /// time over whole rows: the border is the range of each row a direction covers, not a test
+    /// per cell.
     fn moves<C: MoveCost>(
         &self,
         neighbourhood: Neighbourhood,
@@ -895,21 +962,24 @@ impl Grid<'_> {
         let mut moves = Vec::with_capacity(self.z.len());
         lstar_core::mem::advise_huge_pages(&moves);
         moves.resize(self.z.len(), 0u16);
+        let mut back = vec![0u16; self.width];
         for r in 0..self.height {
-            for d in 0..neighbourhood.len() {
-                self.mark_row(&mut moves, r, d, corners, model, cost);
+            for &(d, d_back) in &FORWARD[..neighbourhood.len() / 2] {
+                self.mark_row(&mut moves, &mut back, r, (d, d_back), corners, model, cost);
             }
         }
         moves
     }
 
-    /// Bit `d` of the masks of row `r`.
+    /// The bits of direction `d` in row `r` and of its reverse `d_back` in the row it leads to.
     #[allow(clippy::cast_possible_wrap, clippy::cast_sign_loss)] // indices inside the raster
+    #[allow(clippy::too_many_arguments)]
     fn mark_row<C: MoveCost>(
         &self,
         moves: &mut [u16],
+        back: &mut [u16],
         r: usize,
-        d: usize,
+        (d, d_back): (usize, usize),
         corners: Corners,
         model: &CostModel,
         cost: &C,
@@ -917,7 +987,7 @@ impl Grid<'_> {
         let (w, (dc, dr)) = (self.width as isize, OFFSETS[d]);
         let (dc, dr) = (dc as isize, dr as isize);
         let tr = r as isize + dr;
-        if tr < 0 || tr >= self.height as isize || dc.abs() >= w {
+        if tr >= self.height as isize || dc.abs() >= w {
             return;
         }
         // Columns `lo..lo + n` have their target `(c + dc, tr)` inside the raster.
@@ -925,8 +995,16 @@ impl Grid<'_> {
         let n = (w - dc.abs()) as usize;
         let at = |row: isize, col: isize| (row * w + col) as usize;
         let (src, dst) = (at(r as isize, lo), at(tr, lo + dc));
-        let ds = self.ds[if self.uniform { 0 } else { r * 16 } + d];
         let limit = model.limit();
+        let bound = |row: usize, d: usize| {
+            let ds = self.ds[if self.uniform { 0 } else { row * 16 } + d];
+            Bound {
+                d,
+                ds,
+                up: limit.max_up * ds,
+                down: limit.max_down * ds,
+            }
+        };
         let stripe = |a: usize, b: usize| Stripe {
             src_z: &self.z[src..src + n],
             dst_z: &self.z[dst..dst + n],
@@ -934,10 +1012,8 @@ impl Grid<'_> {
             dst_free: &self.free[dst..dst + n],
             side_a: &self.free[a..a + n],
             side_b: &self.free[b..b + n],
-            d,
-            ds,
-            up: limit.max_up * ds,
-            down: limit.max_down * ds,
+            forward: bound(r, d),
+            back: bound(tr as usize, d_back),
             vs: model.vertical_scale,
         };
         let masks = &mut moves[src..src + n];
@@ -946,14 +1022,17 @@ impl Grid<'_> {
             side_cells(d).map(|s| s.map(|(sc, sr)| at(r as isize + sr as isize, lo + sc as isize)));
         match (sides, corners) {
             (None, _) | (Some(_), Corners::Ignore) => {
-                stripe(dst, dst).mark::<C, SIDES_IGNORED>(masks, model, cost);
+                stripe(dst, dst).mark::<C, SIDES_IGNORED>(masks, back, model, cost);
             }
             (Some([a, b]), Corners::NoCutting) => {
-                stripe(a, b).mark::<C, SIDES_BOTH>(masks, model, cost);
+                stripe(a, b).mark::<C, SIDES_BOTH>(masks, back, model, cost);
             }
             (Some([a, b]), Corners::AllowCutting) => {
-                stripe(a, b).mark::<C, SIDES_EITHER>(masks, model, cost);
+                stripe(a, b).mark::<C, SIDES_EITHER>(masks, back, model, cost);
             }
+        }
+        for (m, &bits) in moves[dst..dst + n].iter_mut().zip(&back[..n]) {
+            *m |= bits;
         }
     }
 
