@@ -6,8 +6,12 @@
 //!   CRS, `PixelIsPoint` kept as read), else made from the raster's EPSG code.
 //! - `GDAL_NODATA` (tag 42113) from [`GeoTiffOptions::nodata`]; NaN cells of a float raster are
 //!   written as that value.
-//! - DEFLATE (Adobe code 8, as GDAL writes it) per chunk; strips for small rasters, 256 × 256
-//!   tiles from [`TILED_FROM_CELLS`] cells on; BigTIFF when the data may pass 4 GiB.
+//! - DEFLATE (Adobe code 8, as GDAL writes it) per chunk, after the floating-point predictor
+//!   (TIFF tag 317 = 3) for float samples, at zlib level [`DEFAULT_LEVEL`] ([`Predictor`] and
+//!   [`GeoTiffOptions::level`] choose others); chunks compressed in parallel on the rayon pool,
+//!   written in order.
+//!   Strips for small rasters, 256 × 256 tiles from [`TILED_FROM_CELLS`] cells on; BigTIFF
+//!   when the data may pass 4 GiB.
 //! - Written to a temporary file beside the target, then renamed over it: a reader never sees a
 //!   half-written file, and a failed write leaves nothing behind.
 //!
@@ -43,6 +47,7 @@ use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
 use lstar_terrain::{Crs, GeoTransform, Raster};
+use rayon::prelude::*;
 use tiff::encoder::{DirectoryEncoder, TiffEncoder, TiffKind, TiffKindBig, TiffKindStandard};
 use tiff::tags::Tag;
 
@@ -55,8 +60,16 @@ pub const TILED_FROM_CELLS: usize = 1 << 20;
 /// The tile edge of tiled output, in cells.
 pub const TILE: usize = 256;
 
+/// The zlib level of [`GeoTiffOptions::default`]: after the floating-point predictor, level 1
+/// makes cost surfaces about a quarter larger than level 6 does, in a third of the time
+/// (BENCHMARKS.md, "Cost surfaces: writing the GeoTIFF").
+pub const DEFAULT_LEVEL: u32 = 1;
+
+/// Chunks compressed at once (in parallel), then written in order: bounds the memory held.
+const BATCH: usize = 64;
+
 /// A sample type the writer stores.
-pub trait Sample: Copy {
+pub trait Sample: Copy + Sync {
     /// Bits per sample.
     const BITS: u16;
     /// TIFF SampleFormat: 1 unsigned integer, 3 IEEE float.
@@ -187,6 +200,42 @@ pub enum Chunking {
     Tiles(u32),
 }
 
+/// What each row of a chunk goes through before DEFLATE (TIFF `Predictor`, tag 317): smooth
+/// rows become runs of small bytes, which compress far better and faster.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Predictor {
+    /// [`Predictor::FloatingPoint`] for float samples, none for integers (backlink codes and
+    /// source numbers compress better as they are).
+    #[default]
+    Auto,
+    /// The samples as they are (1).
+    None,
+    /// Each integer sample minus the one before it in the row (2).
+    Horizontal,
+    /// Floating point (3, TIFF Technical Note 3): the bytes of a row regrouped by significance,
+    /// then each byte minus the one before it. Float samples only.
+    FloatingPoint,
+}
+
+impl Predictor {
+    /// The tag value for samples of type `T`.
+    fn code<T: Sample>(self) -> Result<u16, IoError> {
+        let float = T::FORMAT == 3;
+        match (self, float) {
+            (Self::None, _) | (Self::Auto, false) => Ok(1),
+            (Self::Horizontal, false) => Ok(2),
+            (Self::FloatingPoint | Self::Auto, true) => Ok(3),
+            (Self::Horizontal, true) => Err(IoError::invalid(
+                "the horizontal predictor is for integer samples; floats take FloatingPoint",
+            )),
+            (Self::FloatingPoint, false) => Err(IoError::invalid(
+                "the floating-point predictor is for float samples; integers take Horizontal",
+            )),
+        }
+    }
+}
+
 /// How to write a GeoTIFF.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GeoTiffOptions {
@@ -197,6 +246,10 @@ pub struct GeoTiffOptions {
     pub geokeys: Option<GeoKeys>,
     /// DEFLATE (the default) or no compression.
     pub deflate: bool,
+    /// The zlib level, 1 (fastest) to 9 (smallest); [`DEFAULT_LEVEL`] by default.
+    pub level: u32,
+    /// The predictor applied before DEFLATE (none without DEFLATE).
+    pub predictor: Predictor,
     /// Strips or tiles.
     pub chunking: Chunking,
 }
@@ -207,6 +260,8 @@ impl Default for GeoTiffOptions {
             nodata: None,
             geokeys: None,
             deflate: true,
+            level: DEFAULT_LEVEL,
+            predictor: Predictor::Auto,
             chunking: Chunking::Auto,
         }
     }
@@ -233,15 +288,16 @@ impl GeoTiffOptions {
 /// Writes `raster` as a one-band GeoTIFF at `path`, atomically.
 ///
 /// # Errors
-/// [`IoError::InvalidInput`] for a tile size that is not a positive multiple of 16,
-/// [`IoError::Tiff`] from the encoder, [`IoError::Io`] if the file cannot be written; in every
-/// case nothing is left at `path` (an existing file there is kept).
+/// [`IoError::InvalidInput`] for a tile size that is not a positive multiple of 16, a zlib level
+/// above 9 or a predictor that does not suit the sample type, [`IoError::Tiff`] from the
+/// encoder, [`IoError::Io`] if the file cannot be written; in every case nothing is left at
+/// `path` (an existing file there is kept).
 pub fn write_geotiff<T: Sample>(
     path: &Path,
     raster: &Raster<T>,
     options: &GeoTiffOptions,
 ) -> Result<(), IoError> {
-    let layout = ChunkLayout::of(raster, options.chunking).map_err(|e| e.with_path(path))?;
+    let layout = ChunkLayout::of(raster, options).map_err(|e| e.with_path(path))?;
     let tmp = temp_path(path);
     let result = write_to(&tmp, raster, options, &layout)
         .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| IoError::io(path, e)));
@@ -251,41 +307,46 @@ pub fn write_geotiff<T: Sample>(
     result.map_err(|e| e.with_path(path))
 }
 
-/// Chunk geometry: `cw × ch` cells per chunk.
+/// Chunk geometry (`cw × ch` cells per chunk) and encoding.
 struct ChunkLayout {
     tiled: bool,
     cw: usize,
     ch: usize,
+    /// The TIFF predictor code: 1 none, 2 horizontal, 3 floating point.
+    predictor: u16,
+    /// The zlib level; `None`: uncompressed.
+    level: Option<u32>,
 }
 
 impl ChunkLayout {
-    fn of<T: Sample>(raster: &Raster<T>, chunking: Chunking) -> Result<Self, IoError> {
+    fn of<T: Sample>(raster: &Raster<T>, options: &GeoTiffOptions) -> Result<Self, IoError> {
         let (w, h) = (raster.width(), raster.height());
-        let strips = || {
-            let row_bytes = (w * usize::from(T::BITS) / 8).max(1);
-            Self {
-                tiled: false,
-                cw: w,
-                ch: (65_536 / row_bytes).clamp(1, h),
+        let (tiled, cw, ch) = match options.chunking {
+            Chunking::Auto if raster.len() >= TILED_FROM_CELLS => (true, TILE, TILE),
+            Chunking::Auto | Chunking::Strips => {
+                let row_bytes = (w * usize::from(T::BITS) / 8).max(1);
+                (false, w, (65_536 / row_bytes).clamp(1, h))
             }
-        };
-        Ok(match chunking {
-            Chunking::Auto if raster.len() >= TILED_FROM_CELLS => Self {
-                tiled: true,
-                cw: TILE,
-                ch: TILE,
-            },
-            Chunking::Auto | Chunking::Strips => strips(),
-            Chunking::Tiles(t) if t > 0 && t % 16 == 0 => Self {
-                tiled: true,
-                cw: t as usize,
-                ch: t as usize,
-            },
+            Chunking::Tiles(t) if t > 0 && t % 16 == 0 => (true, t as usize, t as usize),
             Chunking::Tiles(t) => {
                 return Err(IoError::invalid(format!(
                     "tile size {t}: TIFF tiles are a positive multiple of 16"
                 )))
             }
+        };
+        if options.level > 9 {
+            return Err(IoError::invalid(format!(
+                "zlib level {}: expected 0 to 9",
+                options.level
+            )));
+        }
+        let predictor = options.predictor.code::<T>()?;
+        Ok(Self {
+            tiled,
+            cw,
+            ch,
+            predictor: if options.deflate { predictor } else { 1 },
+            level: options.deflate.then_some(options.level),
         })
     }
 
@@ -330,7 +391,7 @@ fn write_image<W: Write + Seek, T: Sample, K: TiffKind>(
 ) -> Result<(), IoError> {
     let nodata = options.nodata.or(raster.nodata);
     let mut dir = enc.image_directory().map_err(tiff_err)?;
-    let (offsets, counts) = write_chunks(&mut dir, raster, nodata, options.deflate, layout)?;
+    let (offsets, counts) = write_chunks(&mut dir, raster, nodata, layout)?;
     let e = tiff_err;
     let to_u32 = |n: usize| u32::try_from(n).map_err(|_| IoError::invalid("raster too large"));
     dir.write_tag(Tag::ImageWidth, to_u32(raster.width())?)
@@ -338,12 +399,15 @@ fn write_image<W: Write + Seek, T: Sample, K: TiffKind>(
     dir.write_tag(Tag::ImageLength, to_u32(raster.height())?)
         .map_err(e)?;
     dir.write_tag(Tag::BitsPerSample, T::BITS).map_err(e)?;
-    dir.write_tag(Tag::Compression, if options.deflate { 8u16 } else { 1 })
-        .map_err(e)?;
+    let compression = if layout.level.is_some() { 8u16 } else { 1 };
+    dir.write_tag(Tag::Compression, compression).map_err(e)?;
     dir.write_tag(Tag::PhotometricInterpretation, 1u16)
         .map_err(e)?;
     dir.write_tag(Tag::SamplesPerPixel, 1u16).map_err(e)?;
     dir.write_tag(Tag::PlanarConfiguration, 1u16).map_err(e)?;
+    if layout.predictor != 1 {
+        dir.write_tag(Tag::Predictor, layout.predictor).map_err(e)?;
+    }
     dir.write_tag(Tag::SampleFormat, T::FORMAT).map_err(e)?;
     let offsets: Vec<K::OffsetType> = offsets
         .into_iter()
@@ -387,28 +451,58 @@ fn nodata_text(v: f64) -> String {
     }
 }
 
-/// Writes every chunk (compressed) and returns their offsets and byte counts.
+/// Writes every chunk and returns their offsets and byte counts. Chunks are encoded
+/// [`BATCH`] at a time in parallel and written in order.
 fn write_chunks<W: Write + Seek, T: Sample, K: TiffKind>(
     dir: &mut DirectoryEncoder<'_, W, K>,
     raster: &Raster<T>,
     nodata: Option<f64>,
-    deflate: bool,
     layout: &ChunkLayout,
 ) -> Result<(Vec<u64>, Vec<u64>), IoError> {
-    let (w, h) = (raster.width(), raster.height());
-    let across = layout.across(w);
-    let down = h.div_ceil(layout.ch);
-    let (mut offsets, mut counts) = (Vec::new(), Vec::new());
-    let mut raw = Vec::new();
-    for i in 0..across * down {
-        let (x0, y0) = ((i % across) * layout.cw, (i / across) * layout.ch);
-        raw.clear();
-        chunk_bytes(raster, (x0, y0), layout, nodata, &mut raw);
-        let bytes = if deflate { zlib(&raw)? } else { raw.clone() };
-        offsets.push(dir.write_data(bytes.as_slice()).map_err(tiff_err)?);
-        counts.push(bytes.len() as u64);
+    let chunks = layout.across(raster.width()) * raster.height().div_ceil(layout.ch);
+    let (mut offsets, mut counts) = (Vec::with_capacity(chunks), Vec::with_capacity(chunks));
+    for start in (0..chunks).step_by(BATCH) {
+        let encoded: Vec<Vec<u8>> = (start..chunks.min(start + BATCH))
+            .into_par_iter()
+            .map(|i| encode_chunk(raster, i, layout, nodata))
+            .collect::<Result<_, _>>()?;
+        for bytes in encoded {
+            offsets.push(dir.write_data(bytes.as_slice()).map_err(tiff_err)?);
+            counts.push(bytes.len() as u64);
+        }
     }
     Ok((offsets, counts))
+}
+
+/// Chunk `i` (row-major over the chunk grid) as stored: samples, predictor, DEFLATE.
+fn encode_chunk<T: Sample>(
+    raster: &Raster<T>,
+    i: usize,
+    layout: &ChunkLayout,
+    nodata: Option<f64>,
+) -> Result<Vec<u8>, IoError> {
+    let across = layout.across(raster.width());
+    let (x0, y0) = ((i % across) * layout.cw, (i / across) * layout.ch);
+    let bps = usize::from(T::BITS / 8);
+    let mut raw = Vec::with_capacity(layout.cw * layout.ch * bps);
+    chunk_bytes(raster, (x0, y0), layout, nodata, &mut raw);
+    let row = layout.cw * bps;
+    match layout.predictor {
+        2 => raw
+            .chunks_exact_mut(row)
+            .for_each(|r| horizontal_difference(r, bps)),
+        3 => {
+            let mut planes = vec![0u8; row];
+            for r in raw.chunks_exact_mut(row) {
+                floating_point_difference(r, bps, &mut planes);
+            }
+        }
+        _ => {}
+    }
+    match layout.level {
+        Some(level) => zlib(&raw, level),
+        None => Ok(raw),
+    }
 }
 
 /// The samples of the chunk at (`x0`, `y0`). Tiles are padded to full size (with the nodata
@@ -443,10 +537,58 @@ fn chunk_bytes<T: Sample>(
     }
 }
 
-fn zlib(raw: &[u8]) -> Result<Vec<u8>, IoError> {
+/// TIFF predictor 2 over one row of `bps`-byte unsigned samples in the machine's byte order:
+/// each sample becomes itself minus the one before it (wrapping).
+fn horizontal_difference(row: &mut [u8], bps: usize) {
+    let load = |s: &[u8]| {
+        let mut word = [0u8; 8];
+        if cfg!(target_endian = "little") {
+            word[..bps].copy_from_slice(s);
+            u64::from_le_bytes(word)
+        } else {
+            word[8 - bps..].copy_from_slice(s);
+            u64::from_be_bytes(word)
+        }
+    };
+    let mut prev = 0u64;
+    for sample in row.chunks_exact_mut(bps) {
+        let value = load(sample);
+        let delta = value.wrapping_sub(prev);
+        prev = value;
+        if cfg!(target_endian = "little") {
+            sample.copy_from_slice(&delta.to_le_bytes()[..bps]);
+        } else {
+            sample.copy_from_slice(&delta.to_be_bytes()[8 - bps..]);
+        }
+    }
+}
+
+/// TIFF predictor 3 over one row of `bps`-byte floats in the machine's byte order: byte `b`
+/// (0 the most significant) of sample `k` goes to `b × n + k`, then each byte becomes itself
+/// minus the one before it. `planes` is scratch space of the row's length.
+fn floating_point_difference(row: &mut [u8], bps: usize, planes: &mut [u8]) {
+    let n = row.len() / bps;
+    for (k, sample) in row.chunks_exact(bps).enumerate() {
+        for (b, &byte) in sample.iter().enumerate() {
+            let significance = if cfg!(target_endian = "little") {
+                bps - 1 - b
+            } else {
+                b
+            };
+            planes[significance * n + k] = byte;
+        }
+    }
+    let mut prev = 0u8;
+    for (out, &byte) in row.iter_mut().zip(planes.iter()) {
+        *out = byte.wrapping_sub(prev);
+        prev = byte;
+    }
+}
+
+fn zlib(raw: &[u8], level: u32) -> Result<Vec<u8>, IoError> {
     let mut z = flate2::write::ZlibEncoder::new(
         Vec::with_capacity(raw.len() / 2),
-        flate2::Compression::new(6),
+        flate2::Compression::new(level),
     );
     z.write_all(raw)
         .and_then(|()| z.finish())

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use gdal_support::{band_f64, gdal_or_skip, gdalinfo, raster_epsg, run};
-use lstar_io::geotiff_write::{write_geotiff, Chunking, GeoTiffOptions, Sample, TILE};
+use lstar_io::geotiff_write::{write_geotiff, Chunking, GeoTiffOptions, Predictor, Sample, TILE};
 use lstar_io::{read_raster, Raster, ReadOptions};
 use serde_json::Value;
 
@@ -326,5 +326,157 @@ fn round_trip_through_our_reader() {
             .zip(src.data())
             .all(|(a, b)| a == b || (a.is_nan() && b.is_nan()));
         assert!(same, "deflate {deflate}");
+    }
+}
+
+/// A raster of `T` over the large test grid (1030 × 1100: tiled, partial tiles on both edges).
+fn large<T: Copy>(f: impl Fn(usize) -> T) -> Raster<T> {
+    let src = read_raster(&fixture("tiny_f32_deflate.tif"), &ReadOptions::default()).unwrap();
+    let (w, h) = (1030, 1100);
+    Raster::new(w, h, (0..w * h).map(f).collect())
+        .unwrap()
+        .with_geotransform(src.geotransform)
+        .unwrap()
+        .with_crs(src.crs.clone())
+}
+
+/// What `gdalinfo` reports as the file's predictor (absent for none).
+fn gdal_predictor(file: &Path) -> Option<String> {
+    gdalinfo(file, false)
+        .pointer("/metadata/IMAGE_STRUCTURE/PREDICTOR")
+        .and_then(Value::as_str)
+        .map(str::to_owned)
+}
+
+#[test]
+#[allow(clippy::cast_precision_loss, clippy::cast_possible_truncation)]
+fn every_predictor_and_level_reads_back_in_gdal() {
+    if !gdal_or_skip() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let like = GeoTiffOptions::like(&fixture("tiny_f32_deflate.tif")).unwrap();
+    // A smooth surface (what the predictor is for), with nodata holes.
+    let value = |i: usize| {
+        let (c, r) = ((i % 1030) as f64, (i / 1030) as f64);
+        ((c * 0.37).hypot(r * 0.21) * 3.1 + (c / 40.0).sin() * 7.0) * 1.000_000_1
+    };
+    let cost = large(|i| if i % 97 == 0 { f64::NAN } else { value(i) });
+    let heights = large(|i| value(i) as f32);
+    let codes = large(|i| ((i / 7) % 17) as u8);
+    let numbers = large(|i| (i / 5000) as u32 + 1);
+    for (predictor, tag) in [
+        (Predictor::None, None),
+        (Predictor::FloatingPoint, Some("3")),
+        (Predictor::Horizontal, Some("2")),
+        (Predictor::Auto, Some("3")),
+    ] {
+        for level in [0, 1, 9] {
+            let options = GeoTiffOptions {
+                nodata: Some(-1.0),
+                predictor,
+                level,
+                ..like.clone()
+            };
+            let label = format!("{predictor:?} level {level}");
+            // A file per case: gdalinfo -stats caches statistics beside each file.
+            let file = |ty: &str| dir.path().join(format!("{predictor:?}_{level}_{ty}.tif"));
+            if predictor != Predictor::Horizontal {
+                write_geotiff(&file("f64"), &cost, &options).unwrap();
+                assert_eq!(gdal_predictor(&file("f64")).as_deref(), tag, "{label}");
+                check(
+                    &file("f64"),
+                    &cost,
+                    cost.data(),
+                    -1.0,
+                    Some(32611),
+                    dir.path(),
+                );
+                write_geotiff(&file("f32"), &heights, &options).unwrap();
+                let want: Vec<f64> = heights.data().iter().map(|&z| f64::from(z)).collect();
+                check(&file("f32"), &heights, &want, -1.0, Some(32611), dir.path());
+            }
+            if predictor != Predictor::FloatingPoint {
+                write_geotiff(&file("u8"), &codes, &options).unwrap();
+                let want = if predictor == Predictor::Auto {
+                    None
+                } else {
+                    tag
+                };
+                assert_eq!(gdal_predictor(&file("u8")).as_deref(), want, "{label}");
+                let want: Vec<f64> = codes.data().iter().map(|&v| f64::from(v)).collect();
+                check(&file("u8"), &codes, &want, -1.0, Some(32611), dir.path());
+                write_geotiff(&file("u32"), &numbers, &options).unwrap();
+                let want: Vec<f64> = numbers.data().iter().map(|&v| f64::from(v)).collect();
+                check(&file("u32"), &numbers, &want, -1.0, Some(32611), dir.path());
+            }
+            println!("{label}: GDAL reads every sample type");
+        }
+    }
+}
+
+#[test]
+fn refused_encodings_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.tif");
+    let floats = Raster::new(2, 2, vec![1.0f64, 2.0, 3.0, 4.0]).unwrap();
+    let bytes = Raster::new(2, 2, vec![1u8, 2, 3, 4]).unwrap();
+    let with = |predictor, level| GeoTiffOptions {
+        predictor,
+        level,
+        ..GeoTiffOptions::default()
+    };
+    let errors = [
+        write_geotiff(&file, &floats, &with(Predictor::Horizontal, 1)).unwrap_err(),
+        write_geotiff(&file, &bytes, &with(Predictor::FloatingPoint, 1)).unwrap_err(),
+        write_geotiff(&file, &floats, &with(Predictor::Auto, 10)).unwrap_err(),
+    ];
+    for (err, needle) in errors
+        .iter()
+        .zip(["horizontal", "floating-point", "level 10"])
+    {
+        let text = err.to_string();
+        assert!(text.contains("bad.tif") && text.contains(needle), "{text}");
+    }
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+    /// Any finite f32 values, any size, any tiling: the predictors are undone exactly.
+    #[test]
+    fn predictors_round_trip_through_our_reader(
+        w in 1usize..70,
+        h in 1usize..70,
+        seed in proptest::prelude::any::<u64>(),
+        tiles in proptest::bool::ANY,
+        level in 0u32..10,
+    ) {
+        let mut state = seed | 1;
+        let data: Vec<f32> = (0..w * h)
+            .map(|_| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                #[allow(clippy::cast_possible_truncation)]
+                let v = f32::from_bits((state >> 32) as u32);
+                if v.is_finite() { v } else { 0.5 }
+            })
+            .collect();
+        let raster = Raster::new(w, h, data).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("r.tif");
+        for predictor in [Predictor::None, Predictor::FloatingPoint] {
+            let options = GeoTiffOptions {
+                predictor,
+                level,
+                chunking: if tiles { Chunking::Tiles(16) } else { Chunking::Strips },
+                ..GeoTiffOptions::default()
+            };
+            write_geotiff(&file, &raster, &options).unwrap();
+            let back = read_raster(&file, &ReadOptions::default()).unwrap();
+            proptest::prop_assert_eq!(back.data(), raster.data());
+        }
     }
 }
