@@ -199,7 +199,9 @@ fn surface_and_allocation_equal_single_pair_searches() {
         .map(|v| v.as_u64().unwrap())
         .sum();
     assert_eq!(per_source, reached);
-    assert!(report["search_ms"].as_f64().unwrap() >= 0.0);
+    for phase in ["read_ms", "terrain_ms", "search_ms", "write_ms"] {
+        assert!(report[phase].as_f64().unwrap() >= 0.0, "{phase}: {report}");
+    }
     assert_eq!(report["outcome"], "exhausted");
 }
 
@@ -866,4 +868,126 @@ fn gdal_opens_the_path_geojson() {
     let first = &line[line.find('(').unwrap() + 1..];
     let lon: f64 = first.split_whitespace().next().unwrap().parse().unwrap();
     assert!((-120.0..-114.0).contains(&lon), "{line}");
+}
+
+/// A 5000 × 5000 DEM (a gentle slope, 10 m cells) as GeoTIFF: large enough that `lstar cost`
+/// runs for seconds.
+fn big_dem(dir: &Path) -> PathBuf {
+    let side = 5000;
+    #[allow(clippy::cast_precision_loss)]
+    let z: Vec<f32> = (0..side * side)
+        .map(|i| ((i % side) as f32 * 0.3).sin() * 2.0 + (i / side) as f32 * 0.05)
+        .collect();
+    let gt =
+        lstar_io::GeoTransform::from_gdal([500_000.0, 10.0, 0.0, 4_100_000.0, 0.0, -10.0]).unwrap();
+    let raster = Raster::new(side, side, z)
+        .unwrap()
+        .with_geotransform(gt)
+        .unwrap();
+    let path = dir.join("big.tif");
+    lstar_io::geotiff_write::write_geotiff(&path, &raster, &Default::default()).unwrap();
+    path
+}
+
+#[test]
+fn sigint_during_cost_exits_130_and_leaves_no_output() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let dem = big_dem(dir.path());
+    let mut child = Process::new(env!("CARGO_BIN_EXE_lstar"))
+        .arg("cost")
+        .arg(&dem)
+        .args([
+            "--from",
+            "10,10",
+            "--from",
+            "4000,3000",
+            "--quiet",
+            "--json",
+        ])
+        .arg("--out")
+        .arg(dir.path().join("cost.tif"))
+        .arg("--backlinks")
+        .arg(dir.path().join("back.tif"))
+        .arg("--allocation")
+        .arg(dir.path().join("alloc.tif"))
+        .arg("--isochrones")
+        .arg(dir.path().join("iso.geojson"))
+        .args(["--levels", "1000,2000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(800));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "lstar cost finished before the interrupt; use a bigger DEM"
+    );
+    let pid = libc::pid_t::try_from(child.id()).unwrap();
+    // SAFETY: sending a signal to our own child.
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
+    let sent = Instant::now();
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("lstar: interrupted"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(out.stdout.is_empty(), "no report after an interrupt");
+    // Reading the DEM and building the terrain are not interruptible; the search polls the
+    // flag every 4,096 settlements and the writer between files.
+    assert!(
+        sent.elapsed() < Duration::from_secs(30),
+        "{:?}",
+        sent.elapsed()
+    );
+    let left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "big.tif")
+        .collect();
+    assert_eq!(left, Vec::<String>::new(), "partial outputs left");
+}
+
+/// One source without `--backlinks`: the search keeps neither parents nor sources, and the
+/// cost, allocation and counts are those of the run that keeps everything.
+#[test]
+fn one_source_without_backlinks_gives_the_same_products() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let run = |name: &str, extra: &[&str]| {
+        let out = lstar()
+            .arg("cost")
+            .arg(&dem)
+            .args(["--from", "20,27", "--json"])
+            .args(MODEL)
+            .arg("--out")
+            .arg(dir.path().join(format!("{name}.tif")))
+            .arg("--allocation")
+            .arg(dir.path().join(format!("{name}_alloc.tif")))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0));
+        json(&out.stdout)
+    };
+    let back = dir.path().join("back.tif");
+    let full = run("full", &["--backlinks", back.to_str().unwrap()]);
+    let lean = run("lean", &[]);
+    for key in ["reachable_cells", "max_cost", "per_source", "generated"] {
+        assert_eq!(full[key], lean[key], "{key}");
+    }
+    assert_eq!(lean["per_source"][0], lean["reachable_cells"]);
+    for (a, b) in [("full", "lean"), ("full_alloc", "lean_alloc")] {
+        let (x, y) = (
+            read(&dir.path().join(format!("{a}.tif"))),
+            read(&dir.path().join(format!("{b}.tif"))),
+        );
+        let same = x
+            .data()
+            .iter()
+            .zip(y.data())
+            .all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
+        assert!(same, "{a} and {b} differ");
+    }
 }

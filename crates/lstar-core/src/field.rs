@@ -1,9 +1,11 @@
 //! Many-source searches that settle a whole cost field: per node its least cost from the nearest
 //! source, its parent on a least-cost path and that source.
 //!
-//! The field keeps 12 bytes per node (`g` and the parent; 16 with the sources) plus one bit for
-//! "settled", against 24 for the single-pair engine's slots and bucket links: a cost surface of a
-//! large raster is the product itself, so the state is the output and nothing is copied. The
+//! The field keeps 8 bytes per node (`g`; 12 with the parents, 16 with the sources too),
+//! against 24 for the single-pair engine's slots and bucket links: a cost surface of a large
+//! raster is the product itself, so the state is the output and nothing is copied. A settled
+//! node is marked by the sign of its `g` (costs are never negative), which also makes the
+//! successor test a single comparison; the signs are cleared when the search ends. The
 //! open list holds bare node ids (4 bytes per entry) and discards stale entries when popped.
 //!
 //! The default queue is Dial's bucket queue over `g` with buckets `dg_min` wide: every successor
@@ -134,6 +136,7 @@ pub struct CostField {
     max_cost: Option<f64>,
     targets: Vec<NodeId>,
     track_sources: bool,
+    track_parents: bool,
     cancel: Option<Arc<AtomicBool>>,
     progress: Option<Arc<AtomicU64>>,
 }
@@ -144,6 +147,7 @@ pub struct Field {
     /// Least cost from the nearest source; `+∞` where not settled.
     pub g: Vec<f64>,
     /// The previous node on a least-cost path; [`NO_PARENT`] for sources and unsettled nodes.
+    /// Empty if not asked for (see [`CostField::with_parents`]).
     pub parent: Vec<u32>,
     /// The 0-based number of the source each node was reached from ([`NO_SOURCE`] if not
     /// settled); empty unless asked for with [`CostField::with_sources`].
@@ -157,11 +161,12 @@ pub struct Field {
 }
 
 impl Field {
-    /// The nodes from the source to `node`, both included; empty if `node` was not settled.
+    /// The nodes from the source to `node`, both included; empty if `node` was not settled or
+    /// the parents were not kept.
     #[must_use]
     pub fn path_to(&self, node: NodeId) -> Vec<NodeId> {
         let mut nodes = Vec::new();
-        if !self.g.get(node as usize).is_some_and(|g| g.is_finite()) {
+        if self.parent.is_empty() || !self.g.get(node as usize).is_some_and(|g| g.is_finite()) {
             return nodes;
         }
         let mut at = node;
@@ -173,9 +178,13 @@ impl Field {
         nodes
     }
 
-    /// Nodes settled from each source, in source order (needs [`CostField::with_sources`]).
+    /// Nodes settled from each source, in source order (needs [`CostField::with_sources`] for
+    /// more than one source).
     #[must_use]
     pub fn per_source(&self, sources: usize) -> Vec<u64> {
+        if sources == 1 && self.source.is_empty() {
+            return vec![self.settled];
+        }
         let mut counts = vec![0u64; sources];
         for &s in &self.source {
             if let Some(c) = counts.get_mut(s as usize) {
@@ -201,6 +210,7 @@ impl CostField {
             max_cost: None,
             targets: Vec::new(),
             track_sources: true,
+            track_parents: true,
             cancel: None,
             progress: None,
         }
@@ -217,6 +227,29 @@ impl CostField {
     pub fn with_sources(self, track_sources: bool) -> Self {
         Self {
             track_sources,
+            ..self
+        }
+    }
+
+    /// Whether to keep the parent of each node (4 bytes per node), for paths and backlinks; on
+    /// by default.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{CostField, CsrGraph};
+    ///
+    /// let graph = CsrGraph::from_edges(3, &[(0, 1, 1.0), (1, 2, 1.0)]).unwrap();
+    /// let lean = CostField::new().with_parents(false).with_sources(false);
+    /// let field = lean.run(&graph, &[0]).unwrap();
+    /// assert_eq!(field.g, vec![0.0, 1.0, 2.0]);
+    /// assert!(field.parent.is_empty() && field.path_to(2).is_empty());
+    /// assert_eq!(field.per_source(1), vec![3]); // one source: every settled node is its own
+    /// assert_eq!(lean.bytes_per_node(), 8.0);
+    /// ```
+    #[must_use]
+    pub fn with_parents(self, track_parents: bool) -> Self {
+        Self {
+            track_parents,
             ..self
         }
     }
@@ -265,12 +298,12 @@ impl CostField {
         }
     }
 
-    /// Bytes per node this search keeps for the whole space: `g` (8), the parent (4), the
-    /// source when kept (4) and a settled bit; the open list comes on top and scales with the
-    /// frontier.
+    /// Bytes per node this search keeps for the whole space: `g` (8), the parent and the source
+    /// when kept (4 each); the open list comes on top and scales with the frontier.
     #[must_use]
     pub fn bytes_per_node(&self) -> f64 {
-        12.0 + if self.track_sources { 4.0 } else { 0.0 } + 0.125
+        let kept = |on: bool| if on { 4.0 } else { 0.0 };
+        8.0 + kept(self.track_parents) + kept(self.track_sources)
     }
 
     /// Settles the field of `sources` (source `i` gets number `i`) over `space`.
@@ -324,93 +357,159 @@ impl CostField {
         Ok(())
     }
 
-    /// The one loop: pop, skip stale entries, settle, relax the successors.
+    /// Seeds the sources, runs the loop, and keeps only what was settled.
     fn settle<S: Space, Q: Frontier>(&self, space: &S, sources: &[NodeId], open: &mut Q) -> Field {
-        let n = space.len();
-        let mut g = alloc_filled(n, f64::INFINITY);
-        let mut parent = alloc_filled(n, NO_PARENT);
-        let mut source = if self.track_sources {
-            alloc_filled(n, NO_SOURCE)
-        } else {
-            Vec::new()
-        };
-        let mut done = vec![0u64; n.div_ceil(64)];
+        let mut state = State::new(space.len(), self.track_sources, self.track_parents);
         for (i, &s) in sources.iter().enumerate() {
-            g[s as usize] = 0.0;
-            if self.track_sources {
-                #[allow(clippy::cast_possible_truncation)] // checked: fewer than u32::MAX nodes
-                {
-                    source[s as usize] = i as u32;
-                }
+            state.g[s as usize] = 0.0;
+            if let Some(slot) = state.source.get_mut(s as usize) {
+                *slot = u32::try_from(i).unwrap_or(NO_SOURCE); // fewer than u32::MAX nodes
             }
             open.push(s, 0.0);
         }
+        let mut counts = Counts::default();
+        let (s, p) = (&mut state, &mut counts);
+        let outcome = match (self.track_sources, self.track_parents) {
+            (true, true) => self.drain::<S, Q, true, true>(space, open, s, p),
+            (true, false) => self.drain::<S, Q, true, false>(space, open, s, p),
+            (false, true) => self.drain::<S, Q, false, true>(space, open, s, p),
+            (false, false) => self.drain::<S, Q, false, false>(space, open, s, p),
+        };
+        if let Some(p) = &self.progress {
+            p.store(counts.settled, Ordering::Relaxed);
+        }
+        state.into_field(counts, outcome)
+    }
+
+    /// The one loop: pop, skip stale entries, settle, relax the successors. `SOURCES` and
+    /// `PARENTS`: whether the source and the parent of each node are kept (constants, so the
+    /// loop has no test for them).
+    fn drain<S: Space, Q: Frontier, const SOURCES: bool, const PARENTS: bool>(
+        &self,
+        space: &S,
+        open: &mut Q,
+        state: &mut State,
+        counts: &mut Counts,
+    ) -> FieldOutcome {
         let limit = self.max_cost.unwrap_or(f64::INFINITY);
         let mut remaining = self.targets.len();
-        let (mut settled, mut generated) = (0u64, 0u64);
-        let outcome = loop {
-            let Some(node) = open.pop(&g) else {
-                break FieldOutcome::Exhausted;
+        let State { g, parent, source } = state;
+        loop {
+            let Some(node) = open.pop() else {
+                return FieldOutcome::Exhausted;
             };
             let i = node as usize;
-            if done[i >> 6] >> (i & 63) & 1 == 1 {
-                continue;
+            let g_node = g[i];
+            if g_node.is_sign_negative() {
+                continue; // settled: a stale entry
             }
-            done[i >> 6] |= 1 << (i & 63);
-            settled += 1;
+            // Fetch what the next settlement reads while this one runs: the frontier of a large
+            // raster is far larger than the caches.
+            if let Some(ahead) = open.peek() {
+                crate::mem::prefetch(g, ahead as usize);
+                space.prefetch_successors(ahead, |id| crate::mem::prefetch(g, id as usize));
+            }
+            g[i] = -g_node;
+            counts.settled += 1;
             if remaining > 0 && self.targets.binary_search(&node).is_ok() {
                 remaining -= 1;
                 if remaining == 0 {
-                    break FieldOutcome::TargetsSettled;
+                    return FieldOutcome::TargetsSettled;
                 }
             }
-            if settled % POLL == 0 {
-                if let Some(p) = &self.progress {
-                    p.store(settled, Ordering::Relaxed);
-                }
-                if self
-                    .cancel
-                    .as_ref()
-                    .is_some_and(|c| c.load(Ordering::Relaxed))
-                {
-                    break FieldOutcome::Cancelled;
-                }
+            if counts.settled % POLL == 0 && self.poll(counts.settled) {
+                return FieldOutcome::Cancelled;
             }
-            let g_node = g[i];
-            let src = source.get(i).copied();
+            let src = if SOURCES { source[i] } else { NO_SOURCE };
             space.for_each_successor(node, |next, cost| {
-                generated += 1;
+                counts.generated += 1;
                 let g_next = g_node + cost;
                 let j = next as usize;
-                if g_next < g[j] && g_next <= limit && done[j >> 6] >> (j & 63) & 1 == 0 {
+                // Settled nodes hold `-g ≤ 0` here and fail the first test.
+                if g_next < g[j] && g_next <= limit {
                     g[j] = g_next;
-                    parent[j] = node;
-                    if let Some(s) = src {
-                        source[j] = s;
+                    if PARENTS {
+                        parent[j] = node;
+                    }
+                    if SOURCES {
+                        source[j] = src;
                     }
                     open.push(next, g_next);
                 }
             });
-        };
+        }
+    }
+
+    /// Publishes progress; whether the search is to stop.
+    fn poll(&self, settled: u64) -> bool {
         if let Some(p) = &self.progress {
             p.store(settled, Ordering::Relaxed);
         }
-        // Tentative costs of nodes left open are not results.
-        for i in 0..n {
-            if done[i >> 6] >> (i & 63) & 1 == 0 && g[i].is_finite() {
-                g[i] = f64::INFINITY;
-                parent[i] = NO_PARENT;
-                if let Some(s) = source.get_mut(i) {
-                    *s = NO_SOURCE;
+        self.cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+    }
+}
+
+/// What a search counts.
+#[derive(Clone, Copy, Default)]
+struct Counts {
+    settled: u64,
+    generated: u64,
+}
+
+/// The per-node arrays of a search: they become the [`Field`].
+struct State {
+    g: Vec<f64>,
+    /// Empty unless parents are kept.
+    parent: Vec<u32>,
+    /// Empty unless sources are kept.
+    source: Vec<u32>,
+}
+
+impl State {
+    fn new(n: usize, track_sources: bool, track_parents: bool) -> Self {
+        let kept = |on: bool, value: u32| {
+            if on {
+                alloc_filled(n, value)
+            } else {
+                Vec::new()
+            }
+        };
+        Self {
+            g: alloc_filled(n, f64::INFINITY),
+            parent: kept(track_parents, NO_PARENT),
+            source: kept(track_sources, NO_SOURCE),
+        }
+    }
+
+    /// The field: settled costs made positive again, and the tentative costs of nodes left
+    /// open cleared, as they are not results. After exhaustion there are none (every node
+    /// given a cost was queued, so settled).
+    fn into_field(mut self, counts: Counts, outcome: FieldOutcome) -> Field {
+        if outcome == FieldOutcome::Exhausted {
+            self.g.iter_mut().for_each(|g| *g = g.abs());
+        } else {
+            for (i, g) in self.g.iter_mut().enumerate() {
+                if g.is_sign_negative() {
+                    *g = -*g;
+                } else if g.is_finite() {
+                    *g = f64::INFINITY;
+                    if let Some(p) = self.parent.get_mut(i) {
+                        *p = NO_PARENT;
+                    }
+                    if let Some(s) = self.source.get_mut(i) {
+                        *s = NO_SOURCE;
+                    }
                 }
             }
         }
         Field {
-            g,
-            parent,
-            source,
-            settled,
-            generated,
+            g: self.g,
+            parent: self.parent,
+            source: self.source,
+            settled: counts.settled,
+            generated: counts.generated,
             outcome,
         }
     }
@@ -428,12 +527,16 @@ fn alloc_filled<T: Copy>(n: usize, value: T) -> Vec<T> {
 trait Frontier {
     fn push(&mut self, node: NodeId, g: f64);
     /// The next node to settle (possibly a stale entry of a settled node).
-    fn pop(&mut self, g: &[f64]) -> Option<NodeId>;
+    fn pop(&mut self) -> Option<NodeId>;
+    /// The entry [`Frontier::pop`] would return next, if it is known cheaply (a hint).
+    fn peek(&self) -> Option<NodeId>;
 }
 
 /// Dial's queue: a ring of unsorted buckets of width `df` over `g`.
 struct Buckets {
-    df: f64,
+    /// `1 / df`: bucket numbers by a multiplication (monotone in `g`, like the division).
+    per_df: f64,
+    /// A power of two of buckets, so that slots are found with a mask.
     ring: Vec<Vec<NodeId>>,
     /// Absolute index of the bucket being emptied.
     base: u64,
@@ -444,18 +547,25 @@ impl Buckets {
     fn new(df: f64, span: f64) -> Self {
         // Keys of open nodes lie within `dg_max` of the current bucket's start.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let size = ((span / df).ceil() as usize).clamp(1, 1 << 24) + 2;
+        let size = (((span / df).ceil() as usize).clamp(1, 1 << 24) + 2).next_power_of_two();
         Self {
-            df,
+            per_df: 1.0 / df,
             ring: (0..size).map(|_| Vec::new()).collect(),
             base: 0,
             len: 0,
         }
     }
 
+    #[inline]
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     fn bucket(&self, g: f64) -> u64 {
-        (g / self.df) as u64
+        (g * self.per_df) as u64
+    }
+
+    #[inline]
+    #[allow(clippy::cast_possible_truncation)]
+    fn slot(&self, bucket: u64) -> usize {
+        (bucket & (self.ring.len() as u64 - 1)) as usize
     }
 }
 
@@ -464,32 +574,33 @@ impl Frontier for Buckets {
     fn push(&mut self, node: NodeId, g: f64) {
         // A rounding step can land a successor in the current bucket, never before it.
         let b = self.bucket(g).max(self.base);
-        let size = self.ring.len() as u64;
-        if b - self.base >= size {
+        if b - self.base >= self.ring.len() as u64 {
             self.grow_for(node, b);
             return;
         }
-        #[allow(clippy::cast_possible_truncation)]
-        self.ring[(b % size) as usize].push(node);
+        let slot = self.slot(b);
+        self.ring[slot].push(node);
         self.len += 1;
     }
 
     #[inline]
-    fn pop(&mut self, g: &[f64]) -> Option<NodeId> {
-        let _ = g;
+    fn pop(&mut self) -> Option<NodeId> {
         if self.len == 0 {
             return None;
         }
-        let size = self.ring.len() as u64;
         loop {
-            #[allow(clippy::cast_possible_truncation)]
-            let slot = (self.base % size) as usize;
+            let slot = self.slot(self.base);
             if let Some(node) = self.ring[slot].pop() {
                 self.len -= 1;
                 return Some(node);
             }
             self.base += 1;
         }
+    }
+
+    #[inline]
+    fn peek(&self) -> Option<NodeId> {
+        self.ring[self.slot(self.base)].last().copied()
     }
 }
 
@@ -509,11 +620,11 @@ impl Buckets {
             let slot = slot as u64;
             let offset = (slot + size - self.base % size) % size;
             let abs = self.base + offset;
-            #[allow(clippy::cast_possible_truncation)]
-            self.ring[(abs % new_size) as usize].extend(entries);
+            let to = self.slot(abs);
+            self.ring[to].extend(entries);
         }
-        #[allow(clippy::cast_possible_truncation)]
-        self.ring[(b % new_size) as usize].push(node);
+        let to = self.slot(b);
+        self.ring[to].push(node);
         self.len += 1;
     }
 }
@@ -536,7 +647,7 @@ impl Ord for Entry {
     }
 }
 
-/// The binary heap with lazy deletion.
+/// The binary heap with lazy deletion: superseded entries are popped, then skipped as settled.
 #[derive(Default)]
 struct Heap(BinaryHeap<Entry>);
 
@@ -545,13 +656,11 @@ impl Frontier for Heap {
         self.0.push(Entry(g, node));
     }
 
-    fn pop(&mut self, g: &[f64]) -> Option<NodeId> {
-        // Entries whose key is above the node's cost are superseded; skip them here.
-        while let Some(Entry(key, node)) = self.0.pop() {
-            if key <= g[node as usize] {
-                return Some(node);
-            }
-        }
-        None
+    fn pop(&mut self) -> Option<NodeId> {
+        self.0.pop().map(|Entry(_, node)| node)
+    }
+
+    fn peek(&self) -> Option<NodeId> {
+        self.0.peek().map(|&Entry(_, node)| node)
     }
 }

@@ -182,6 +182,23 @@ proptest! {
             prop_assert_eq!(field.outcome, FieldOutcome::Exhausted);
             check_field(&grid, &field, &sources, &reference, Some(&per))
                 .map_err(|e| TestCaseError::fail(format!("{queue:?}: {e}")))?;
+            // Keeping fewer arrays changes no cost (the same pops in the same order).
+            for (sources_kept, parents_kept) in [(false, false), (true, false), (false, true)] {
+                let lean = CostField::new().with_queue(queue).with_sources(sources_kept)
+                    .with_parents(parents_kept).run(&grid, &sources).unwrap();
+                prop_assert_eq!(&lean.g, &field.g);
+                prop_assert_eq!((lean.settled, lean.generated), (field.settled, field.generated));
+                prop_assert_eq!(lean.parent.is_empty(), !parents_kept);
+                prop_assert_eq!(lean.source.is_empty(), !sources_kept);
+                if parents_kept {
+                    prop_assert_eq!(&lean.parent, &field.parent);
+                }
+                if sources_kept {
+                    prop_assert_eq!(&lean.source, &field.source);
+                } else if sources.len() == 1 {
+                    prop_assert_eq!(lean.per_source(1), field.per_source(1));
+                }
+            }
         }
     }
 
@@ -213,6 +230,9 @@ proptest! {
         for queue in [FieldQueue::Buckets, FieldQueue::Heap] {
             let field = CostField::new().with_queue(queue).with_max_cost(limit).unwrap()
                 .run(&grid, &sources).unwrap();
+            let lean = CostField::new().with_queue(queue).with_max_cost(limit).unwrap()
+                .with_sources(false).with_parents(false).run(&grid, &sources).unwrap();
+            prop_assert_eq!(&lean.g, &field.g);
             for (v, (&g, &d)) in field.g.iter().zip(&full).enumerate() {
                 if d <= limit * (1.0 - TOL) {
                     prop_assert!(rel_diff(g, d) <= TOL, "{:?} node {} within the limit: {} vs {}", queue, v, g, d);
@@ -233,6 +253,10 @@ proptest! {
         let targets = distinct_sources(&mut rng, w * h, t);
         let full = bellman_ford(&grid, &sources);
         let field = CostField::new().with_targets(&targets).run(&grid, &sources).unwrap();
+        let lean = CostField::new().with_targets(&targets).with_parents(false).with_sources(false)
+            .run(&grid, &sources).unwrap();
+        prop_assert_eq!(&lean.g, &field.g);
+        prop_assert_eq!(lean.outcome, field.outcome);
         let all_reachable = targets.iter().all(|&t| full[t as usize].is_finite());
         let expected = if all_reachable { FieldOutcome::TargetsSettled } else { FieldOutcome::Exhausted };
         prop_assert_eq!(field.outcome, expected);

@@ -230,7 +230,8 @@ impl CostSurface {
     /// Backlink codes (see the module docs) from the parents.
     ///
     /// # Panics
-    /// If the parents were taken with [`CostSurface::take_parents`].
+    /// If the parents were not kept ([`CostField::with_parents`]) or were taken with
+    /// [`CostSurface::take_parents`].
     pub fn backlinks(&self) -> Vec<u8> {
         assert_eq!(self.field.parent.len(), self.field.g.len(), "parents taken");
         let w = self.width;
@@ -252,7 +253,20 @@ impl CostSurface {
     }
 
     /// The 1-based number of the source each cell was reached from, 0 where not reached.
+    ///
+    /// # Panics
+    /// For more than one source, if the search did not keep them
+    /// ([`CostField::with_sources`]); one source needs none.
     pub fn allocation(&self) -> Vec<u32> {
+        if self.field.source.is_empty() {
+            assert_eq!(self.sources.len(), 1, "sources not kept");
+            return self
+                .field
+                .g
+                .iter()
+                .map(|g| u32::from(g.is_finite()))
+                .collect();
+        }
         self.field
             .source
             .iter()
@@ -381,7 +395,7 @@ impl Corridor {
         b: (i64, i64),
         search: &CostField,
     ) -> Result<Self, SurfaceError> {
-        let search = search.clone().with_sources(false);
+        let search = search.clone().with_sources(false).with_parents(false);
         let from_a = CostSurface::compute(space, &[a], &search)?;
         let to_b = CostSurface::compute_to(space, b, &search)?;
         let b_node = to_b.sources[0] as usize;
@@ -411,9 +425,9 @@ impl Corridor {
     }
 }
 
-/// Bytes per cell `lstar cost` holds at its peak: the heights (4), the move masks (2) and
-/// obstacle bits of the terrain, the field (cost 8, parent 4, source 4 with allocation, a
-/// settled bit) and the backlinks (1) made from the parents.
+/// Bytes per cell `lstar cost` holds at its peak, at most: the heights (4), the move masks (2)
+/// and obstacle bits of the terrain, the field (cost 8, parent 4, source 4 with allocation) and
+/// the backlinks (1) made from the parents.
 pub fn bytes_per_cell(allocation: bool) -> f64 {
-    4.0 + 2.0 + 0.125 + 12.125 + 1.0 + if allocation { 4.0 } else { 0.0 }
+    4.0 + 2.0 + 0.125 + 12.0 + 1.0 + if allocation { 4.0 } else { 0.0 }
 }

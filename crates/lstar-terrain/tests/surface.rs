@@ -171,6 +171,15 @@ proptest! {
         }
         let per_source: u64 = surface.per_source().iter().sum();
         prop_assert_eq!(per_source, surface.field().settled);
+        // What `lstar cost` keeps for one source without backlinks: the cost alone, and the
+        // allocation and counts still right.
+        let lean = CostField::new().with_sources(false).with_parents(false);
+        let one = CostSurface::compute(&space, &sources[..1], &lean).unwrap();
+        let full = CostSurface::compute(&space, &sources[..1], &CostField::new()).unwrap();
+        prop_assert!(one.field().parent.is_empty() && one.field().source.is_empty());
+        prop_assert_eq!(one.cost(), full.cost());
+        prop_assert_eq!(one.allocation(), full.allocation());
+        prop_assert_eq!(one.per_source(), full.per_source());
     }
 
     #[test]

@@ -392,9 +392,13 @@ fn summary<C: MoveCost>(
 /// # Errors
 /// Bad flags or sources, unreadable input, unwritable outputs.
 pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
+    // From here on Ctrl-C sets the flag (and exits 130) rather than killing the process.
+    interrupt::flag();
     check_flags(args)?;
     let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let t = Instant::now();
     let raster = load(&args.dem, &model, cli.quiet)?;
+    let read_ms = t.elapsed().as_secs_f64() * 1e3;
     let allocation = args.allocation.is_some();
     check_memory(raster.len(), allocation || args.json, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
@@ -406,6 +410,7 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
         raster: &raster,
         model: &model,
         sources: &sources,
+        read_ms,
     })
 }
 
@@ -416,6 +421,8 @@ struct Run<'a> {
     raster: &'a Raster<f32>,
     model: &'a ModelConfig,
     sources: &'a [Source],
+    /// Time to read the DEM, for `--json`.
+    read_ms: f64,
 }
 
 impl CostVisitor<Result<Exit>> for Run<'_> {
@@ -426,24 +433,19 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             raster,
             model,
             sources,
+            read_ms,
         } = self;
+        let t = Instant::now();
         let space = space_with(raster, model, cost)?;
+        let terrain_ms = t.elapsed().as_secs_f64() * 1e3;
         let allocation = args.allocation.is_some();
         let nodes = source_nodes(&space, sources)?;
-        let mut targets = Vec::new();
-        for text in &args.to {
-            let cell = parse_pair("--to", text)?;
-            targets.push(target_node(&space, &format!("--to {text}"), cell)?);
-        }
-        for text in &args.to_xy {
-            let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
-            let origin = format!("--to-xy {text}");
-            let (c, r) = cell_of_point(raster, &origin, x, y)?;
-            let cell = (usize::try_from(c)?, usize::try_from(r)?);
-            targets.push(target_node(&space, &origin, cell)?);
-        }
+        let targets = target_nodes(args, raster, &space)?;
+        // Only what an output needs is kept: with one source every reached cell is its own, and
+        // the parents only make the backlinks.
         let mut search = CostField::new()
-            .with_sources(allocation || args.json)
+            .with_sources((allocation || args.json) && nodes.len() > 1)
+            .with_parents(args.backlinks.is_some())
             .with_targets(&targets)
             .with_queue(match args.queue {
                 QueueArg::Buckets => FieldQueue::Buckets,
@@ -457,7 +459,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
         }
-        let report = summary(&surface, search_ms, &targets, &space);
+        let mut report = summary(&surface, search_ms, &targets, &space);
         let mut pending = outputs(args, raster, &mut surface)?;
         if let Some(file) = &args.png {
             let bytes = picture(
@@ -470,10 +472,14 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             .with_context(|| file.display().to_string())?;
             pending.push(Pending::Bytes(file.clone(), bytes));
         }
+        let t = Instant::now();
         if !write_all(&pending, &args.dem)? {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
         }
+        report["read_ms"] = json!(read_ms);
+        report["terrain_ms"] = json!(terrain_ms);
+        report["write_ms"] = json!(t.elapsed().as_secs_f64() * 1e3);
         if args.json {
             crate::output::outln!("{report}");
         } else {
@@ -488,6 +494,27 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         }
         Ok(Exit::Ok)
     }
+}
+
+/// The checked cells of `--to` and `--to-xy`.
+fn target_nodes<C: MoveCost>(
+    args: &SurfaceArgs,
+    raster: &Raster<f32>,
+    space: &TerrainSpace<'_, C>,
+) -> Result<Vec<NodeId>> {
+    let mut targets = Vec::new();
+    for text in &args.to {
+        let cell = parse_pair("--to", text)?;
+        targets.push(target_node(space, &format!("--to {text}"), cell)?);
+    }
+    for text in &args.to_xy {
+        let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
+        let origin = format!("--to-xy {text}");
+        let (c, r) = cell_of_point(raster, &origin, x, y)?;
+        let cell = (usize::try_from(c)?, usize::try_from(r)?);
+        targets.push(target_node(space, &origin, cell)?);
+    }
+    Ok(targets)
 }
 
 /// The PNG of the surface (the cost raster, last of `pending`) with the sources marked.

@@ -1,0 +1,81 @@
+//! One whole-raster cost field (`lstar_core::CostField`), for settled cells per second and
+//! instruction counts per settled cell.
+//!
+//! `cargo run --release -p lstar-terrain --example field_speed -- [size] [terrain] [queue]`
+//!
+//! - `size`: side of the square DEM (default 2048);
+//! - `terrain`: `flat` (every move costs its length: the isotropic workload of
+//!   `scripts/bench-cost-surface.sh`) or `hills` (a sum of sines on 10 m cells, default slope
+//!   rule); default `flat`;
+//! - `queue`: `buckets` (default) or `heap`;
+//! - `keep`: `all` (parents and sources, the default) or `cost` (neither: what `lstar cost`
+//!   keeps for one source without `--backlinks`).
+//!
+//! One source at (size/3, size/2), to exhaustion. Under callgrind, collect
+//! `*CostField*run*` to count the search alone.
+
+use std::time::Instant;
+
+use lstar_core::{CostField, FieldQueue};
+use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainSpace};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let n: usize = args.first().map_or(2048, |s| s.parse().expect("size"));
+    let terrain = args.get(1).map_or("flat", String::as_str);
+    let queue = match args.get(2).map_or("buckets", String::as_str) {
+        "heap" => FieldQueue::Heap,
+        _ => FieldQueue::Buckets,
+    };
+    #[allow(clippy::cast_precision_loss)]
+    let z: Vec<f32> = (0..n * n)
+        .map(|i| match terrain {
+            "flat" => 100.0,
+            _ => {
+                let (x, y) = ((i % n) as f32, (i / n) as f32);
+                60.0 * (x / 37.0).sin() * (y / 53.0).cos() + 25.0 * ((x + y) / 23.0).sin()
+            }
+        })
+        .collect();
+    let cell = if terrain == "flat" { 1.0 } else { 10.0 };
+    let gt = GeoTransform::from_gdal([0.0, cell, 0.0, 0.0, 0.0, -cell]).expect("transform");
+    let dem = Raster::new(n, n, z)
+        .expect("raster")
+        .with_geotransform(gt)
+        .expect("transform");
+    let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule())
+        .expect("terrain space");
+    let source = u32::try_from((n / 2) * n + n / 3).expect("node id");
+    let (t, cpu) = (Instant::now(), cpu_seconds());
+    let all = args.get(3).is_none_or(|k| k != "cost");
+    let field = CostField::new()
+        .with_queue(queue)
+        .with_sources(all)
+        .with_parents(all)
+        .run(&space, &[source])
+        .expect("field");
+    let s = t.elapsed().as_secs_f64();
+    let on_cpu = cpu_seconds().zip(cpu).map(|(b, a)| b - a);
+    #[allow(clippy::cast_precision_loss)]
+    let rate = |s: f64| field.settled as f64 / s / 1e6;
+    println!(
+        "{n}x{n} {terrain} {queue:?} {}: {} settled, {} edges, {s:.3} s wall, {:.1} M cells/s; \
+         on the CPU {}",
+        if all { "all" } else { "cost only" },
+        field.settled,
+        field.generated,
+        rate(s),
+        on_cpu.map_or("unknown".into(), |c| format!(
+            "{c:.3} s, {:.1} M cells/s",
+            rate(c)
+        ))
+    );
+}
+
+/// Seconds this thread spent on a CPU (Linux: `/proc/thread-self/schedstat`), so that figures
+/// on a shared machine do not count the time other processes ran.
+fn cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns / 1e9)
+}
