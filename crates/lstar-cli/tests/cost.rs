@@ -338,6 +338,7 @@ fn path_from_backlinks_costs_the_surface_value() {
             assert!(!feature["properties"][key].is_null(), "property {key}");
         }
         assert!(rel(feature["properties"]["cost"].as_f64().unwrap(), walked) < 1e-12);
+        assert_eq!(feature["properties"]["cost_unit"], "cost");
         // And `plan` between the same cells finds the same cost.
         let plan = lstar()
             .arg("plan")
@@ -422,6 +423,9 @@ fn isochrones_and_sources_file() {
     let features = lines["features"].as_array().unwrap();
     assert_eq!(features.len(), 3);
     assert_eq!(features[1]["properties"]["level"], 600.0);
+    assert!(features
+        .iter()
+        .all(|f| f["properties"]["cost_unit"] == "cost"));
     // Vertices lie inside the raster's extent.
     for f in features {
         for line in f["geometry"]["coordinates"].as_array().unwrap() {
@@ -701,7 +705,7 @@ fn cost_function_flag_gives_times_in_seconds() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    assert_eq!(json(&out.stdout)["unit"], "s");
+    assert_eq!(json(&out.stdout)["cost_unit"], "s");
     let raster = read(&dem);
     let space = TerrainSpace::with_cost(
         std::borrow::Cow::Borrowed(&raster),
