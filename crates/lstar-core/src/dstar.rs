@@ -17,9 +17,23 @@
 //! keys queued earlier stay in the queue and must stay lower bounds, so a heuristic that reads
 //! what an update changes (a climb term reading heights) can end a replan above the optimum.
 //!
+//! # Searches from scratch
+//! D\* Lite's own loop is a binary heap with re-keying that evaluates the heuristic for every
+//! key: as a search from scratch it is many times slower than L\*. So by default
+//! ([`FreshSearch`]) the first plan, and every one after [`reset`](DStarLite::reset), settles
+//! the costs to goal with the L\* bucket queue over the reversed edges instead, then derives
+//! `rhs` and the queue from them: the state D\* Lite's invariants ask for, from which its loop
+//! has (almost) nothing left to do.
+//!
 //! # Memory
 //! 20 bytes per node (`g`, `rhs` as `f64`, a heap position as `u32`), plus 24 bytes per node in
-//! the priority queue (its key and id). Nothing else grows with the number of replans.
+//! the priority queue (its key and id). Nothing else grows with the number of replans. A search
+//! from scratch with the bucket queue holds, while it runs, 8 more bytes per node (its bucket
+//! links), a bit per node (settled), 4 bytes per node it reaches and its bucket ring.
+
+mod seed;
+
+pub use seed::FreshSearch;
 
 use alloc::vec;
 use alloc::vec::Vec;
@@ -220,13 +234,16 @@ pub struct Replan {
 /// D\* Lite: the least cost from a moving start to a fixed goal, kept up to date as edges
 /// change.
 ///
-/// Use: build it with [`new`](DStarLite::new), call [`replan`](DStarLite::replan); after
+/// Use: build it with [`new`](DStarLite::new) (or [`with_fresh_search`] to choose how searches
+/// from scratch are done), call [`replan`](DStarLite::replan); after
 /// changing the space, pass the nodes whose *outgoing* edges changed (added, removed or re-priced)
 /// to [`notify`](DStarLite::notify); as the robot advances call
 /// [`move_start`](DStarLite::move_start); replan again. Always pass the same (changed) space.
 ///
 /// Exact: each replan gives the cost a fresh search on the current space gives, to rounding.
 /// Memory: 20 bytes per node (`g`, `rhs`, heap position) and 24 per queued node.
+///
+/// [`with_fresh_search`]: DStarLite::with_fresh_search
 ///
 /// # Example
 /// ```
@@ -284,10 +301,15 @@ pub struct DStarLite {
     stats: Stats,
     /// Reused list of nodes to update after an expansion.
     buf: Vec<NodeId>,
+    /// How searches from scratch are done.
+    fresh: FreshSearch,
+    /// A search from scratch by a cost field is due at the next replan (nothing is known).
+    seed_due: bool,
 }
 
 impl DStarLite {
-    /// A planner from `start` to `goal` on `space`, with no search done yet.
+    /// A planner from `start` to `goal` on `space`, with no search done yet; searches from
+    /// scratch use the default [`FreshSearch`].
     ///
     /// # Errors
     /// [`DStarError::NodeOutOfRange`] if `start` or `goal` is not a node of `space`.
@@ -311,15 +333,38 @@ impl DStarLite {
             km: 0.0,
             stats: Stats::default(),
             buf: Vec::new(),
+            fresh: FreshSearch::default(),
+            seed_due: false,
         };
-        planner.seed(space);
+        planner.start_over(space);
         Ok(planner)
     }
 
-    fn seed<S: ReverseSpace>(&mut self, space: &S) {
-        self.rhs[self.goal as usize] = 0.0;
-        let key = self.key(space, self.goal);
-        self.heap.set(self.goal, key, &mut self.stats);
+    /// The same planner with searches from scratch (the first one included) done by `how`.
+    #[must_use]
+    pub fn with_fresh_search<S: ReverseSpace>(mut self, space: &S, how: FreshSearch) -> Self {
+        self.fresh = how;
+        self.stats = Stats::default();
+        self.reset(space);
+        self
+    }
+
+    /// How searches from scratch are done.
+    pub fn fresh_search(&self) -> FreshSearch {
+        self.fresh
+    }
+
+    /// Queues the goal (D\* Lite's own start), or marks a cost-field search due.
+    fn start_over<S: ReverseSpace>(&mut self, space: &S) {
+        self.km = 0.0;
+        if self.fresh == FreshSearch::Keyed {
+            self.seed_due = false;
+            self.rhs[self.goal as usize] = 0.0;
+            let key = self.key(space, self.goal);
+            self.heap.set(self.goal, key, &mut self.stats);
+        } else {
+            self.seed_due = true;
+        }
     }
 
     /// Forgets everything but the start and the goal, as if built anew: the next replan is a
@@ -328,8 +373,7 @@ impl DStarLite {
         self.g.fill(f64::INFINITY);
         self.rhs.fill(f64::INFINITY);
         self.heap.clear();
-        self.km = 0.0;
-        self.seed(space);
+        self.start_over(space);
     }
 
     /// The current start.
@@ -382,7 +426,9 @@ impl DStarLite {
     ) -> Result<(), DStarError> {
         self.check(space, Some(node))?;
         // Keys queued so far stay lower bounds: h(old, v) ≤ h(old, new) + h(new, v).
-        self.km += space.heuristic(self.start, node);
+        if !self.seed_due {
+            self.km += space.heuristic(self.start, node);
+        }
         self.start = node;
         Ok(())
     }
@@ -404,6 +450,10 @@ impl DStarLite {
                 len: self.g.len(),
             });
         }
+        if self.seed_due {
+            // The coming search from scratch reads the changed space.
+            return Ok(());
+        }
         let mut stats = Stats::default();
         for &u in nodes {
             if u != self.goal {
@@ -422,6 +472,9 @@ impl DStarLite {
     pub fn replan<S: ReverseSpace>(&mut self, space: &S) -> Result<Replan, DStarError> {
         self.check(space, None)?;
         let mut stats = core::mem::take(&mut self.stats);
+        if self.seed_due {
+            self.seed(space, &mut stats);
+        }
         self.compute(space, &mut stats);
         // The loop may stop with the start overconsistent: its rhs is the answer.
         let g = self.rhs[self.start as usize];

@@ -50,7 +50,7 @@ mod search;
 mod space;
 mod stats;
 
-pub use dstar::{DStarError, DStarLite, Replan};
+pub use dstar::{DStarError, DStarLite, FreshSearch, Replan};
 pub use field::{CostField, Field, FieldError, FieldOutcome, FieldQueue, NO_PARENT, NO_SOURCE};
 pub use graph::{CsrGraph, FnSpace, GraphError, Heuristic, ZeroHeuristic};
 pub use readable::Readable;

@@ -1,8 +1,9 @@
 //! D* Lite against fresh searches: random grids with random sequences of cost changes, blocked
-//! and freed cells and start moves along the current path; every replan is compared with a
-//! textbook Dijkstra and with a fresh L* search on the changed grid.
+//! and freed cells, start moves along the current path and restarts from scratch; every replan
+//! is compared with a textbook Dijkstra, with a fresh L* search on the changed grid and with a
+//! D* Lite that searches from scratch with its own loop, for every way of searching from scratch.
 
-use lstar_core::{DStarError, DStarLite, LStar, NodeId, ReverseSpace, Space};
+use lstar_core::{DStarError, DStarLite, FreshSearch, LStar, NodeId, ReverseSpace, Space};
 use proptest::prelude::*;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -146,29 +147,55 @@ enum Op {
     Set(usize, Option<f64>),
     /// Advance the start `k` nodes along the current path.
     Advance(usize),
+    /// Block the `k`-th node after the start on the current path (detours, often through
+    /// nodes farther from the goal than the start).
+    BlockOnPath(usize),
+    /// Move the start to node `i % len`, anywhere (back along the path, off it).
+    Jump(usize),
+    /// Forget everything: the next replan searches from scratch.
+    Reset,
 }
 
 fn op() -> impl Strategy<Value = Op> {
     prop_oneof![
-        (any::<usize>(), prop::option::weighted(0.7, 1.0f64..10.0))
+        8 => (any::<usize>(), prop::option::weighted(0.7, 1.0f64..10.0))
             .prop_map(|(i, c)| Op::Set(i, c)),
-        (1usize..4).prop_map(Op::Advance),
+        4 => (1usize..4).prop_map(Op::Advance),
+        4 => (1usize..4).prop_map(Op::BlockOnPath),
+        1 => any::<usize>().prop_map(Op::Jump),
+        1 => Just(Op::Reset),
     ]
 }
 
-fn check(grid: &Grid, planner: &mut DStarLite) -> Result<(), TestCaseError> {
+fn fresh_search() -> impl Strategy<Value = FreshSearch> {
+    prop_oneof![
+        Just(FreshSearch::Keyed),
+        Just(FreshSearch::ToStart),
+        Just(FreshSearch::Exhaustive),
+    ]
+}
+
+/// Replans `planner` and the plain-built `plain` (same start) and checks both against the
+/// references.
+fn check(grid: &Grid, planner: &mut DStarLite, plain: &mut DStarLite) -> Result<(), TestCaseError> {
     let (start, goal) = (planner.start(), planner.goal());
+    prop_assert_eq!(plain.start(), start);
     let got = planner.replan(grid).unwrap().cost;
+    let twin = plain.replan(grid).unwrap().cost;
     let want = dijkstra(grid, start, goal);
     let lstar = LStar::default().search(grid, start, goal).unwrap().cost();
-    match (got, want, lstar) {
-        (None, None, None) => {}
-        (Some(a), Some(b), Some(c)) => {
+    match (got, want, lstar, twin) {
+        (None, None, None, None) => {}
+        (Some(a), Some(b), Some(c), Some(d)) => {
             prop_assert!(
                 (a - b).abs() <= TOL * b.max(1.0),
                 "D* Lite {a} vs Dijkstra {b}"
             );
             prop_assert!((c - b).abs() <= TOL * b.max(1.0), "L* {c} vs Dijkstra {b}");
+            prop_assert!(
+                (a - d).abs() <= TOL * b.max(1.0),
+                "D* Lite {a} vs D* Lite built the plain way {d}"
+            );
             let path = planner.path(grid).expect("a path when a cost is known");
             prop_assert_eq!(path[0], start);
             prop_assert_eq!(*path.last().unwrap(), goal);
@@ -192,28 +219,62 @@ fn check(grid: &Grid, planner: &mut DStarLite) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-fn run(mut grid: Grid, start: usize, goal: usize, ops: Vec<Op>) -> Result<(), TestCaseError> {
+/// Sets cell `i`'s cost and tells the planners.
+fn set(grid: &mut Grid, planners: &mut [&mut DStarLite], i: usize, cost: Option<f64>) {
+    grid.cost[i] = cost;
+    let changed = grid.neighbours(i as NodeId);
+    for planner in planners {
+        planner.notify(grid, &changed).unwrap();
+    }
+}
+
+fn run(
+    mut grid: Grid,
+    start: usize,
+    goal: usize,
+    ops: Vec<Op>,
+    how: FreshSearch,
+) -> Result<(), TestCaseError> {
     let len = grid.len();
     let (start, goal) = ((start % len) as NodeId, (goal % len) as NodeId);
-    let mut planner = DStarLite::new(&grid, start, goal).unwrap();
-    check(&grid, &mut planner)?;
+    let mut planner = DStarLite::new(&grid, start, goal)
+        .unwrap()
+        .with_fresh_search(&grid, how);
+    prop_assert_eq!(planner.fresh_search(), how);
+    let mut plain = DStarLite::new(&grid, start, goal)
+        .unwrap()
+        .with_fresh_search(&grid, FreshSearch::Keyed);
+    check(&grid, &mut planner, &mut plain)?;
     for op in ops {
         match op {
-            Op::Set(i, c) => {
-                let i = i % len;
-                grid.cost[i] = c;
-                planner
-                    .notify(&grid, &grid.neighbours(i as NodeId))
-                    .unwrap();
+            Op::Set(i, c) => set(&mut grid, &mut [&mut planner, &mut plain], i % len, c),
+            Op::BlockOnPath(k) => {
+                if let Some(path) = planner.path(&grid) {
+                    if k + 1 < path.len() {
+                        set(
+                            &mut grid,
+                            &mut [&mut planner, &mut plain],
+                            path[k] as usize,
+                            None,
+                        );
+                    }
+                }
             }
             Op::Advance(k) => {
                 if let Some(path) = planner.path(&grid) {
                     let next = path[k.min(path.len() - 1)];
                     planner.move_start(&grid, next).unwrap();
+                    plain.move_start(&grid, next).unwrap();
                 }
             }
+            Op::Jump(i) => {
+                let node = (i % len) as NodeId;
+                planner.move_start(&grid, node).unwrap();
+                plain.move_start(&grid, node).unwrap();
+            }
+            Op::Reset => planner.reset(&grid),
         }
-        check(&grid, &mut planner)?;
+        check(&grid, &mut planner, &mut plain)?;
     }
     Ok(())
 }
@@ -233,7 +294,7 @@ fn grid() -> impl Strategy<Value = Grid> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(ProptestConfig::with_cases(1000))]
 
     #[test]
     fn replans_equal_fresh_searches(
@@ -241,9 +302,71 @@ proptest! {
         start in any::<usize>(),
         goal in any::<usize>(),
         ops in prop::collection::vec(op(), 0..25),
+        how in fresh_search(),
     ) {
-        run(grid, start, goal, ops)?;
+        run(grid, start, goal, ops, how)?;
     }
+}
+
+#[test]
+fn a_field_search_from_scratch_leaves_little_to_do() {
+    let grid = Grid {
+        w: 30,
+        h: 20,
+        cost: (0..600).map(|i| Some(1.0 + f64::from(i % 7))).collect(),
+        min_cost: 1.0,
+        heuristic: true,
+    };
+    let (start, goal) = (0, 599);
+    let want = dijkstra(&grid, start, goal).unwrap();
+    for how in [FreshSearch::ToStart, FreshSearch::Exhaustive] {
+        let mut planner = DStarLite::new(&grid, start, goal)
+            .unwrap()
+            .with_fresh_search(&grid, how);
+        let first = planner.replan(&grid).unwrap();
+        assert!((first.cost.unwrap() - want).abs() <= TOL * want, "{how:?}");
+        // The field settled nodes; D* Lite's loop had only the frontier left.
+        assert!(first.stats.expansions > 0);
+        assert!(
+            planner.queued() < 600,
+            "{how:?}: {} queued",
+            planner.queued()
+        );
+        if how == FreshSearch::Exhaustive {
+            // Every node reaches the goal, so every node was settled: nothing is inconsistent.
+            assert_eq!(planner.queued(), 0);
+            assert_eq!(first.stats.expansions, 600);
+        }
+        let path = planner.path(&grid).unwrap();
+        for node in 0..600 {
+            let exact = dijkstra(&grid, node, goal).unwrap();
+            let known = planner.cost_to_goal(node);
+            // Never below the least cost; exact on the path, and everywhere after a search to
+            // exhaustion.
+            assert!(
+                known >= exact * (1.0 - TOL),
+                "node {node}: {known} < {exact}"
+            );
+            if how == FreshSearch::Exhaustive || path.contains(&node) {
+                assert!((known - exact).abs() <= TOL * exact.max(1.0), "node {node}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_space_without_a_usable_dg_min_searches_from_scratch_with_d_star_lites_loop() {
+    let grid = Grid {
+        w: 5,
+        h: 5,
+        cost: vec![Some(1.0); 25],
+        min_cost: 0.0,
+        heuristic: false,
+    };
+    let mut planner = DStarLite::new(&grid, 0, 24).unwrap();
+    assert_eq!(planner.fresh_search(), FreshSearch::ToStart);
+    let cost = planner.replan(&grid).unwrap().cost.unwrap();
+    assert!((cost - 4.0 * std::f64::consts::SQRT_2).abs() < 1e-12);
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! [`Replanner`]: a terrain, a goal and a moving start, replanned as cells change.
 
-use lstar_core::{DStarLite, NodeId, Stats};
+use lstar_core::{DStarLite, FreshSearch, NodeId, Stats};
 
 mod height_free;
 use height_free::HeightFree;
@@ -137,6 +137,16 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     #[must_use]
     pub fn with_restart_share(mut self, share: f64) -> Self {
         self.restart_share = share;
+        self
+    }
+
+    /// Sets how the searches from scratch (the first replan and each fallback) are done; the
+    /// default, [`FreshSearch::ToStart`], is an L\* search from the goal stopped at the start.
+    #[must_use]
+    pub fn with_fresh_search(mut self, how: FreshSearch) -> Self {
+        self.dstar = self.dstar.with_fresh_search(&HeightFree(&self.space), how);
+        self.full_work = 0;
+        self.pending = 0;
         self
     }
 

@@ -611,18 +611,28 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         if self.moves[from as usize] >> d & 1 == 0 {
             return None;
         }
-        let (ds, dh) = self.move_geometry(from, to)?;
+        Some(self.cost_of(from as usize, d, to as usize))
+    }
+
+    /// The cost of move `d` from cell `from` to cell `to` (both inside the raster): the same
+    /// operations as the hot loop, so the same bits.
+    #[inline]
+    pub(crate) fn cost_of(&self, from: usize, d: usize, to: usize) -> f64 {
+        let z = self.raster.data();
+        let dh = self.vs * (f64::from(z[to]) - f64::from(z[from]));
+        // from < len() < u32::MAX.
+        #[allow(clippy::cast_possible_truncation)]
+        let ds = self.ds_of(from as NodeId, d);
         let cost = self.cost.cost(ds, dh);
-        // The same operations as the hot loop, so the same bits.
-        let cost = match self.roughness(to) {
-            Some(r) => cost * (1.0 + self.k * r),
+        let cost = match self.rough.get(to) {
+            Some(&r) => cost * (1.0 + self.k * f64::from(r)),
             None => cost,
         };
-        Some(if self.fric.is_on() {
-            self.fric.apply(cost, ds, from as usize, to as usize)
+        if self.fric.is_on() {
+            self.fric.apply(cost, ds, from, to)
         } else {
             cost
-        })
+        }
     }
 
     /// The accepted moves of a node as a bit mask over [`Neighbourhood::offsets`].

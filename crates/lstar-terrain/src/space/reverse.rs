@@ -8,7 +8,8 @@ use crate::move_cost::MoveCost;
 
 impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     /// Every accepted move `u → node`, with the cost [`TerrainSpace::move_cost`] gives it (the
-    /// same bits as the forward expansion of `u`).
+    /// same bits as the forward expansion of `u`; the direction is known, so it is not searched
+    /// for).
     ///
     /// # Example
     /// ```
@@ -42,9 +43,7 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
             #[allow(clippy::cast_possible_truncation)]
             let u = u as NodeId;
             if self.move_mask(u) >> d & 1 == 1 {
-                if let Some(cost) = self.move_cost(u, node) {
-                    visit(u, cost);
-                }
+                visit(u, self.cost_of(u as usize, d, v));
             }
         }
     }
