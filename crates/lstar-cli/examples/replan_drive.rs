@@ -229,17 +229,18 @@ fn main() {
     );
     let goal = space.node(to.0, to.1).unwrap();
     let mut hidden = Hidden::generate(&dem, 4.0, 11, to);
+    // The first plan includes allocating the planner's state, as the first L* below does.
+    let t = Clock::start();
     let mut planner = Replanner::new(space, from, to)
         .unwrap()
         .with_fresh_search(how);
-    let t = Clock::start();
     let first = planner.replan();
     let (wall, cpu) = t.ms();
     println!(
         "{side}² DEM, start {from:?}, goal {to:?}, searches from scratch {how:?}: first plan {wall:.1} ms wall, {cpu:.1} ms CPU, {} nodes touched",
         first.stats.expansions
     );
-    // Twice: the first search also pays for allocating its scratch.
+    // Twice: the first search also pays for allocating its scratch, the second does not.
     let mut scratch = Scratch::new();
     for run in ["first", "again"] {
         let (_, (wall, cpu)) = fresh(&LStar::default(), &planner, goal, &mut scratch);

@@ -616,7 +616,8 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
 
     /// The cost of move `d` from cell `from` to cell `to` (both inside the raster): the same
     /// operations as the hot loop, so the same bits.
-    #[inline]
+    #[allow(clippy::inline_always)] // the reversed searches' hot loop
+    #[inline(always)]
     pub(crate) fn cost_of(&self, from: usize, d: usize, to: usize) -> f64 {
         let z = self.raster.data();
         let dh = self.vs * (f64::from(z[to]) - f64::from(z[from]));

@@ -6,7 +6,7 @@
 
 use std::borrow::Cow;
 
-use lstar_core::{Dijkstra, LStar, NodeId, Space};
+use lstar_core::{Dijkstra, FreshSearch, LStar, NodeId, Space};
 use lstar_terrain::{
     CellChange, Change, Corners, CostModel, Neighbourhood, Raster, ReplanError, Replanner,
     TerrainOptions, TerrainSpace, UpdateError,
@@ -192,6 +192,11 @@ proptest! {
         ends in (any::<usize>(), any::<usize>()),
         ops in prop::collection::vec(op(), 1..20),
         share in prop_oneof![Just(0.25), Just(f64::INFINITY), Just(0.0)],
+        how in prop_oneof![
+            Just(FreshSearch::ToStart),
+            Just(FreshSearch::Exhaustive),
+            Just(FreshSearch::Keyed)
+        ],
     ) {
         let len = setup.w * setup.h;
         let (s, g) = (ends.0 % len, ends.1 % len);
@@ -200,7 +205,10 @@ proptest! {
         }
         let space = setup.space();
         let cell = |i: usize| (i % setup.w, i / setup.w);
-        let mut planner = Replanner::new(space, cell(s), cell(g)).unwrap().with_restart_share(share);
+        let mut planner = Replanner::new(space, cell(s), cell(g))
+            .unwrap()
+            .with_restart_share(share)
+            .with_fresh_search(how);
         check(&setup, &mut planner)?;
         for op in ops {
             let path = planner.replan().path;

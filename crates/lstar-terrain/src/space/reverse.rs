@@ -1,7 +1,7 @@
 //! The edges entering a cell, for searches over reversed moves ("the cost to reach B from every
 //! cell" under direction-dependent costs such as climbing against descending).
 
-use lstar_core::{NodeId, ReverseSpace, Space};
+use lstar_core::{NodeId, ReverseSpace};
 
 use super::TerrainSpace;
 use crate::move_cost::MoveCost;
@@ -26,24 +26,18 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     /// assert_eq!(to_top.g[0], up.cost().unwrap()); // 2 + 2·1
     /// assert_eq!(to_top.g[0], 4.0);
     /// ```
+    #[inline]
     fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
         let v = node as usize;
-        let len = self.len();
-        #[allow(clippy::cast_possible_wrap)]
-        let width = self.width() as isize;
-        for (d, &(dc, dr)) in self.neighbourhood().offsets().iter().enumerate() {
-            let offset = dc as isize + dr as isize * width;
-            let u = v.wrapping_add_signed(-offset);
+        let len = self.moves.len();
+        for d in 0..self.neighbourhood.len() {
+            let u = v.wrapping_add_signed(-self.offsets[d]);
             // Bit `d` of `u` set means the move `d` from `u` stays inside the raster and lands
             // on `u + offset`, which is `node`; a wrapped `u` beyond the raster fails `u < len`.
-            if u >= len {
-                continue;
-            }
-            // u < len() < u32::MAX.
-            #[allow(clippy::cast_possible_truncation)]
-            let u = u as NodeId;
-            if self.move_mask(u) >> d & 1 == 1 {
-                visit(u, self.cost_of(u as usize, d, v));
+            if u < len && self.moves[u] >> d & 1 == 1 {
+                // u < len() < u32::MAX.
+                #[allow(clippy::cast_possible_truncation)]
+                visit(u as NodeId, self.cost_of(u, d, v));
             }
         }
     }
