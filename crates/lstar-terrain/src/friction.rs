@@ -135,6 +135,22 @@ impl FrictionTerm {
         !self.values.is_empty()
     }
 
+    /// Whether friction multiplies the cost (and so scales the lower bounds).
+    pub(crate) fn multiplies(&self) -> bool {
+        self.multiply && self.is_on()
+    }
+
+    /// Whether `v` may be a cell's friction (NaN: an obstacle); what is expected if not. The
+    /// rule of [`Friction::new`].
+    pub(crate) fn check(&self, v: f32) -> Result<(), &'static str> {
+        let ok = v.is_nan() || (v.is_finite() && if self.multiply { v > 0.0 } else { v >= 0.0 });
+        match (ok, self.multiply) {
+            (true, _) => Ok(()),
+            (false, true) => Err("a finite value > 0 (NaN marks an obstacle)"),
+            (false, false) => Err("a finite value >= 0 (NaN marks an obstacle)"),
+        }
+    }
+
     /// Whether cell `i` is not an obstacle by friction.
     pub(crate) fn free(&self, i: usize) -> bool {
         self.values.get(i).is_none_or(|v| !v.is_nan())

@@ -11,7 +11,7 @@ use crate::space::update::{CellChange, UpdateError};
 use crate::space::TerrainSpace;
 
 /// Why a [`Replanner`] call was refused. The replanner is unchanged and usable after one.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ReplanError {
     /// A cell change was refused.
@@ -60,12 +60,16 @@ pub struct ReplanStep {
 /// A terrain, a goal and a moving start: after cells change ([`update_cells`]) and the robot
 /// advances ([`move_start`]), [`replan`] gives the new least-cost path, exact, repairing the
 /// previous search with D\* Lite ([`DStarLite`]) instead of searching again. Any cost function,
-/// slope limit, neighbourhood and corner rule of [`TerrainSpace`] (no roughness term).
+/// slope limit, neighbourhood, corner rule and friction raster of [`TerrainSpace`] (no
+/// roughness term).
 ///
 /// **Fallback**: when the cells changed since the last replan have more nodes with changed
 /// moves than `restart_share` (default 0.25) times the nodes the last full search touched, the
 /// replan starts from scratch: such a change near the goal invalidates most of what is known,
-/// and a repair then visits nodes twice.
+/// and a repair then visits nodes twice. It also starts from scratch when a friction change
+/// lowered the space's lower bounds ([`TerrainSpace::lower_bound_factor`]): the keys D\* Lite
+/// queued were computed with a heuristic that is no longer a lower bound. Searches from
+/// scratch run L\* over the reversed moves ([`FreshSearch`]), not D\* Lite's own loop.
 ///
 /// **Memory**: the space (2 bytes per cell plus heights), plus 20 bytes per cell for D\* Lite
 /// and 24 per queued cell.
@@ -101,6 +105,8 @@ pub struct Replanner<'a, C: MoveCost = SlopeCost> {
     full_work: u64,
     /// Nodes notified since the last replan.
     pending: usize,
+    /// The lower bounds changed since the last replan: start from scratch.
+    bounds_changed: bool,
     restart_share: f64,
 }
 
@@ -128,6 +134,7 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
             dstar,
             full_work: 0,
             pending: 0,
+            bounds_changed: false,
             restart_share: 0.25,
         })
     }
@@ -174,7 +181,13 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     /// # Panics
     /// Never: the planner's nodes and space are its own and keep their size.
     pub fn update_cells(&mut self, changes: &[CellChange]) -> Result<usize, ReplanError> {
+        let factor = self.space.lower_bound_factor();
         let edited = self.space.update_cells(changes)?;
+        // Exact: the factor is only ever replaced by a smaller value.
+        #[allow(clippy::float_cmp)]
+        if self.space.lower_bound_factor() != factor {
+            self.bounds_changed = true;
+        }
         self.pending += edited.len();
         if !self.restarts() {
             // D* Lite counts this work into the next replan's stats.
@@ -189,7 +202,7 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
     fn restarts(&self) -> bool {
         #[allow(clippy::cast_precision_loss)]
         let (pending, full) = (self.pending as f64, self.full_work as f64);
-        self.full_work == 0 || pending > self.restart_share * full
+        self.full_work == 0 || self.bounds_changed || pending > self.restart_share * full
     }
 
     /// Moves the start to cell (`col`, `row`) as the robot advances.
@@ -225,6 +238,7 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
             self.full_work = done.stats.expansions.max(1);
         }
         self.pending = 0;
+        self.bounds_changed = false;
         ReplanStep {
             path: done
                 .cost

@@ -167,6 +167,8 @@ pub struct TerrainSpace<'a, C: MoveCost = SlopeCost> {
     fric: crate::friction::FrictionTerm,
     /// The least friction factor on lower bounds (1 without a multiplying friction).
     fric_min: f64,
+    /// Obstacle-mask bits, with a friction raster only (see `update::marks_of`).
+    marks: Vec<u64>,
     /// Planar lengths: 16 per row (geographic) or 16 in all (`uniform`); `∞` where the move
     /// would leave the raster.
     ds: Vec<f64>,
@@ -466,6 +468,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             moves,
             free,
             rough,
+            marks: update::marks_of(options.obstacles.as_ref(), fric.is_on(), cells),
             fric,
             fric_min,
             ds,

@@ -1,15 +1,17 @@
 //! Replanning against fresh searches: random DEMs, neighbourhoods, corner rules and slope
-//! models; random sequences of raised and lowered cells, new and removed obstacles, nodata, and
-//! start moves along the current path. After every step the updated space must equal a space
-//! built anew on the changed raster and mask (every move mask), and the replan's cost must equal
-//! a fresh L* search and Dijkstra on it.
+//! models, with or without a friction raster (multiplying or r.walk's additive term); random
+//! sequences of raised and lowered cells, new and removed obstacles, nodata, new friction values
+//! (NaN included) and start moves along the current path. After every step the updated space
+//! must equal a space built anew on the changed raster, mask and friction (every move mask, and
+//! its bounds must hold for every move), and the replan's cost must equal a fresh L* search and
+//! Dijkstra on it.
 
 use std::borrow::Cow;
 
 use lstar_core::{Dijkstra, FreshSearch, LStar, NodeId, Space};
 use lstar_terrain::{
-    CellChange, Change, Corners, CostModel, Neighbourhood, Raster, ReplanError, Replanner,
-    TerrainOptions, TerrainSpace, UpdateError,
+    CellChange, Change, Corners, CostModel, Friction, FrictionMode, Neighbourhood, Raster,
+    ReplanError, Replanner, TerrainOptions, TerrainSpace, UpdateError,
 };
 use proptest::prelude::*;
 
@@ -24,15 +26,20 @@ struct Setup {
     neighbourhood: Neighbourhood,
     corners: Corners,
     model: CostModel,
+    /// Friction values and mode, if the space has a friction raster.
+    friction: Option<(Vec<f32>, FrictionMode)>,
 }
 
 impl Setup {
     fn space(&self) -> TerrainSpace<'static> {
         let dem = Raster::new(self.w, self.h, self.z.clone()).unwrap();
+        let friction = self.friction.as_ref().map(|(values, mode)| {
+            Friction::new(Raster::new(self.w, self.h, values.clone()).unwrap(), *mode).unwrap()
+        });
         let options = TerrainOptions {
             corners: self.corners,
             obstacles: Some(Raster::new(self.w, self.h, self.mask.clone()).unwrap()),
-            friction: None,
+            friction,
         };
         TerrainSpace::with_options(
             Cow::Owned(dem),
@@ -52,6 +59,8 @@ enum Op {
     Advance(usize),
     /// Several cells at once.
     Patch(usize, Vec<f32>),
+    /// A friction value (`None`: NaN); refused without a friction raster.
+    Friction(usize, Option<f32>),
 }
 
 fn op() -> impl Strategy<Value = Op> {
@@ -61,7 +70,21 @@ fn op() -> impl Strategy<Value = Op> {
         3 => (any::<usize>(), prop::bool::weighted(0.6)).prop_map(|(i, b)| Op::Obstacle(i, b)),
         3 => (1usize..4).prop_map(Op::Advance),
         1 => (any::<usize>(), prop::collection::vec(-2.0f32..4.0, 1..6)).prop_map(|(i, z)| Op::Patch(i, z)),
+        3 => (any::<usize>(), prop::option::weighted(0.85, 0.1f32..4.0)).prop_map(|(i, f)| Op::Friction(i, f)),
     ]
+}
+
+/// No friction, or friction values in 0.5–3 (some NaN) that multiply or add.
+fn friction(cells: usize) -> impl Strategy<Value = Option<(Vec<f32>, FrictionMode)>> {
+    let mode = prop_oneof![
+        Just(FrictionMode::Multiply),
+        (0.0f64..2.0).prop_map(|lambda| FrictionMode::Rwalk { lambda }),
+    ];
+    let values = prop::collection::vec(
+        prop::option::weighted(0.9, 0.5f32..3.0).prop_map(|v| v.unwrap_or(f32::NAN)),
+        cells,
+    );
+    prop::option::weighted(0.5, (values, mode))
 }
 
 fn setup() -> impl Strategy<Value = Setup> {
@@ -88,8 +111,9 @@ fn setup() -> impl Strategy<Value = Setup> {
         (
             prop::collection::vec(-1.0f32..3.0, w * h),
             prop::collection::vec(prop::bool::weighted(0.15), w * h),
+            friction(w * h),
         )
-            .prop_map(move |(z, mask)| Setup {
+            .prop_map(move |(z, mask, friction)| Setup {
                 w,
                 h,
                 z,
@@ -97,6 +121,7 @@ fn setup() -> impl Strategy<Value = Setup> {
                 neighbourhood: n,
                 corners: c,
                 model: model.clone(),
+                friction,
             })
     })
 }
@@ -105,9 +130,22 @@ fn setup() -> impl Strategy<Value = Setup> {
 fn check(setup: &Setup, planner: &mut Replanner<'static>) -> Result<(), TestCaseError> {
     let fresh = setup.space();
     let space = planner.space();
+    let (dg_min, dg_max) = (space.dg_min(), space.dg_max().unwrap_or(f64::INFINITY));
     for n in 0..fresh.len() as NodeId {
         prop_assert_eq!(space.move_mask(n), fresh.move_mask(n), "mask of node {}", n);
+        let mut bounds = Ok(());
+        space.for_each_successor(n, |v, c| {
+            let want = fresh.move_cost(n, v).unwrap();
+            if c.to_bits() != want.to_bits() || c < dg_min * (1.0 - TOL) || c > dg_max * (1.0 + TOL)
+            {
+                bounds = Err(format!(
+                    "move {n} -> {v}: {c} (anew {want}), bounds {dg_min}..{dg_max}"
+                ));
+            }
+        });
+        prop_assert!(bounds.is_ok(), "{}", bounds.unwrap_err());
     }
+    prop_assert!(space.lower_bound_factor() <= fresh.lower_bound_factor());
     let (start, goal) = (planner.start(), planner.goal());
     let step = planner.replan();
     let dijkstra = Dijkstra.search(&fresh, start, goal).unwrap().cost();
@@ -150,6 +188,7 @@ fn apply(setup: &mut Setup, planner: &mut Replanner<'static>, op: Op, path: Opti
                 changes.push(((i + k) % len, Change::Height(z)));
             }
         }
+        Op::Friction(i, f) => changes.push((i % len, Change::Friction(f.unwrap_or(f32::NAN)))),
         Op::Advance(k) => {
             if let Some(path) = path {
                 let next = path[k.min(path.len() - 1)] as usize;
@@ -178,6 +217,17 @@ fn apply(setup: &mut Setup, planner: &mut Replanner<'static>, op: Op, path: Opti
                 }
             }
             Change::Obstacle(b) => setup.mask[i] = b,
+            Change::Friction(f) => match &mut setup.friction {
+                Some((values, _)) => values[i] = f,
+                None => {
+                    let refused = planner.update_cells(&list).unwrap_err();
+                    assert!(matches!(
+                        refused,
+                        ReplanError::Update(UpdateError::NoFriction { index: 0 })
+                    ));
+                    return;
+                }
+            },
         }
     }
     planner.update_cells(&list).unwrap();
@@ -202,6 +252,9 @@ proptest! {
         let (s, g) = (ends.0 % len, ends.1 % len);
         for i in [s, g] {
             setup.mask[i] = false;
+            if let Some((values, _)) = &mut setup.friction {
+                values[i] = 1.0;
+            }
         }
         let space = setup.space();
         let cell = |i: usize| (i % setup.w, i / setup.w);
@@ -324,33 +377,110 @@ fn roughness_models_are_refused() {
     assert_eq!(space.z(4), 0.0);
 }
 
-#[test]
-fn friction_rasters_are_refused() {
-    let dem = Raster::new(3, 3, vec![0.0f32; 9]).unwrap();
-    let friction = lstar_terrain::Friction::new(
-        Raster::new(3, 3, vec![2.0f32; 9]).unwrap(),
-        lstar_terrain::FrictionMode::Multiply,
-    )
-    .unwrap();
-    let options = lstar_terrain::TerrainOptions {
-        friction: Some(friction),
-        ..lstar_terrain::TerrainOptions::default()
+fn friction_space(dem: &Raster<f32>, values: Vec<f32>, mode: FrictionMode) -> TerrainSpace<'_> {
+    let (w, h) = (dem.width(), dem.height());
+    let options = TerrainOptions {
+        friction: Some(Friction::new(Raster::new(w, h, values).unwrap(), mode).unwrap()),
+        ..TerrainOptions::default()
     };
-    let mut space = TerrainSpace::with_options(
-        std::borrow::Cow::Borrowed(&dem),
+    TerrainSpace::with_options(
+        Cow::Borrowed(dem),
         Neighbourhood::Eight,
         CostModel::slope_rule(),
         &options,
     )
-    .unwrap();
-    let change = CellChange {
+    .unwrap()
+}
+
+#[test]
+fn bad_friction_changes_are_refused_with_their_index() {
+    let dem = Raster::new(3, 3, vec![0.0f32; 9]).unwrap();
+    let at = |change| CellChange {
         col: 1,
         row: 1,
-        change: Change::Obstacle(true),
+        change,
     };
+    let mut space = friction_space(&dem, vec![2.0; 9], FrictionMode::Multiply);
+    for bad in [0.0, -1.0, f32::INFINITY] {
+        let changes = [at(Change::Friction(1.0)), at(Change::Friction(bad))];
+        let err = space.update_cells(&changes).unwrap_err();
+        assert_eq!(
+            err,
+            UpdateError::BadFriction {
+                index: 1,
+                col: 1,
+                row: 1,
+                value: bad,
+                expected: "a finite value > 0 (NaN marks an obstacle)"
+            }
+        );
+        assert!(err.to_string().starts_with("change 1: friction"), "{err}");
+    }
+    // Nothing was applied: the first change of each refused list neither.
+    assert_eq!(space.move_cost(3, 4), Some(2.0));
+    let mut additive = friction_space(&dem, vec![2.0; 9], FrictionMode::Rwalk { lambda: 1.0 });
+    assert!(additive.update_cells(&[at(Change::Friction(0.0))]).is_ok());
+    assert!(matches!(
+        additive.update_cells(&[at(Change::Friction(-0.5))]),
+        Err(UpdateError::BadFriction { index: 0, .. })
+    ));
+    let mut plain = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
     assert_eq!(
-        space.update_cells(&[change]).unwrap_err(),
-        UpdateError::Friction
+        plain
+            .update_cells(&[at(Change::Obstacle(true)), at(Change::Friction(1.0))])
+            .unwrap_err(),
+        UpdateError::NoFriction { index: 1 }
     );
-    assert!(space.has_moves_in(4));
+    assert!(plain.is_free(1, 1));
+}
+
+#[test]
+fn a_lower_friction_restarts_the_replanner_and_its_cost_stays_exact() {
+    let dem = Raster::new(8, 5, vec![0.0f32; 40]).unwrap();
+    let space = friction_space(&dem, vec![2.0; 40], FrictionMode::Multiply);
+    assert_eq!(space.lower_bound_factor(), 2.0);
+    let mut planner = Replanner::new(space, (0, 2), (7, 2))
+        .unwrap()
+        .with_restart_share(f64::INFINITY);
+    assert_eq!(planner.replan().cost, Some(14.0));
+    // A cheap row 0, and a costlier middle row: the path moves up.
+    let mut changes: Vec<CellChange> = (0..8)
+        .map(|col| CellChange {
+            col,
+            row: 0,
+            change: Change::Friction(0.5),
+        })
+        .collect();
+    changes.extend((1..7).map(|col| CellChange {
+        col,
+        row: 2,
+        change: Change::Friction(3.0),
+    }));
+    planner.update_cells(&changes).unwrap();
+    assert_eq!(planner.space().lower_bound_factor(), 0.5);
+    let step = planner.replan();
+    assert!(step.fresh, "a lower bound fell: the replan starts over");
+    let fresh = LStar::default()
+        .search(planner.space(), 16, 23)
+        .unwrap()
+        .cost()
+        .unwrap();
+    assert!((step.cost.unwrap() - fresh).abs() <= TOL * fresh);
+    assert!(step.cost.unwrap() < 14.0);
+    // A friction that rises does not lower the bounds: a repair, not a restart.
+    planner
+        .update_cells(&[CellChange {
+            col: 3,
+            row: 0,
+            change: Change::Friction(f32::NAN),
+        }])
+        .unwrap();
+    let step = planner.replan();
+    assert!(!step.fresh);
+    let fresh = LStar::default()
+        .search(planner.space(), 16, 23)
+        .unwrap()
+        .cost()
+        .unwrap();
+    assert!((step.cost.unwrap() - fresh).abs() <= TOL * fresh);
 }

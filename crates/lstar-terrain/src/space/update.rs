@@ -1,11 +1,11 @@
-//! Changing cells of a [`TerrainSpace`] in place: new heights, new or removed obstacles. Only
-//! the move masks around the changed cells are decided again.
+//! Changing cells of a [`TerrainSpace`] in place: new heights, new or removed obstacles, new
+//! friction values. Only the move masks around the changed cells are decided again.
 
 use std::collections::HashSet;
 
 use lstar_core::NodeId;
 
-use super::{bit, TerrainSpace};
+use super::{bit, Grid, TerrainSpace};
 use crate::move_cost::MoveCost;
 use crate::neighbourhood::{side_cells, Corners, Neighbourhood, OFFSETS};
 
@@ -15,8 +15,21 @@ pub enum Change {
     /// A new height, in the raster's units. NaN makes the cell nodata (an obstacle); a finite
     /// height on a nodata cell frees it. A cell blocked by an obstacle mark stays blocked.
     Height(f32),
-    /// `true` blocks the cell; `false` frees it unless its height is nodata.
+    /// `true` blocks the cell; `false` frees it unless its height (or friction) is nodata.
     Obstacle(bool),
+    /// A new friction value (a space built with a friction raster only), applied as at build:
+    /// a move uses the mean of its two cells. NaN makes the cell an obstacle; a value on a NaN
+    /// cell frees it unless its height is nodata or it carries an obstacle mark. To multiply,
+    /// the value must be `> 0`; r.walk's additive term takes `≥ 0`.
+    Friction(f32),
+}
+
+fn set_bit(bits: &mut [u64], i: usize, on: bool) {
+    if on {
+        bits[i >> 6] |= 1 << (i & 63);
+    } else {
+        bits[i >> 6] &= !(1 << (i & 63));
+    }
 }
 
 /// A change at cell (`col`, `row`).
@@ -31,7 +44,7 @@ pub struct CellChange {
 }
 
 /// Why [`TerrainSpace::update_cells`] refused a set of changes. Nothing was changed then.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum UpdateError {
     /// A change names a cell outside the raster.
@@ -51,10 +64,46 @@ pub enum UpdateError {
     /// The cost model has a roughness term, which cell updates do not recompute.
     #[error("cell updates do not support a cost model with a roughness term")]
     Roughness,
-    /// The space has a friction raster, which cell updates do not recompute (its bounds and its
-    /// obstacle cells are decided when the space is built).
-    #[error("cell updates do not support a space with a friction raster")]
-    Friction,
+    /// A friction change on a space built without a friction raster.
+    #[error("change {index}: a friction change needs a space built with a friction raster")]
+    NoFriction {
+        /// The change's position in the list (from 0).
+        index: usize,
+    },
+    /// A friction value the space's friction mode does not take.
+    #[error("change {index}: friction {value} at cell ({col}, {row}) is not {expected}")]
+    BadFriction {
+        /// The change's position in the list (from 0).
+        index: usize,
+        /// Its column.
+        col: usize,
+        /// Its row.
+        row: usize,
+        /// The value.
+        value: f32,
+        /// What the mode takes.
+        expected: &'static str,
+    },
+}
+
+/// The obstacle mask as bits, kept for a space with a friction raster only: there a blocked
+/// cell of finite height may be blocked by its friction, by its mark or by both, and a friction
+/// change must know which. Without friction a blocked cell of finite height has a mark.
+pub(super) fn marks_of(
+    mask: Option<&crate::raster::Raster<bool>>,
+    friction: bool,
+    cells: usize,
+) -> Vec<u64> {
+    if !friction {
+        return Vec::new();
+    }
+    let mut marks = vec![0u64; cells.div_ceil(64)];
+    if let Some(mask) = mask {
+        for (i, _) in mask.data().iter().enumerate().filter(|(_, &m)| m) {
+            marks[i >> 6] |= 1 << (i & 63);
+        }
+    }
+    marks
 }
 
 impl<C: MoveCost> TerrainSpace<'_, C> {
@@ -67,12 +116,17 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
     /// height change. Costs O(changes × neighbourhood²).
     ///
     /// `dg_max` only grows (to the largest cost of a move decided again), so it stays an
-    /// upper bound; `dg_min` and the heuristic do not depend on heights.
+    /// upper bound; `dg_min` and the heuristic do not depend on heights. With a friction raster
+    /// that multiplies, they depend on the least friction of a free cell: when a change brings
+    /// a free cell below the least one they assumed, they are computed again for it (see
+    /// [`TerrainSpace::lower_bound_factor`]); they are not raised when friction rises, so they
+    /// stay bounds but may be weaker than a space built anew would have.
     ///
     /// # Errors
     /// [`UpdateError::OutsideRaster`] for a change outside the raster,
-    /// [`UpdateError::Roughness`] with a roughness term and [`UpdateError::Friction`] with a
-    /// friction raster; the space is unchanged then.
+    /// [`UpdateError::Roughness`] with a roughness term, [`UpdateError::NoFriction`] and
+    /// [`UpdateError::BadFriction`] for a friction change the space cannot take; the space is
+    /// unchanged then.
     ///
     /// # Example
     /// ```
@@ -93,26 +147,10 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
         if !self.rough.is_empty() {
             return Err(UpdateError::Roughness);
         }
-        if self.fric.is_on() {
-            return Err(UpdateError::Friction);
-        }
-        let (width, height) = (self.width, self.height);
-        if let Some((index, c)) = changes
-            .iter()
-            .enumerate()
-            .find(|(_, c)| c.col >= width || c.row >= height)
-        {
-            return Err(UpdateError::OutsideRaster {
-                index,
-                col: c.col,
-                row: c.row,
-                width,
-                height,
-            });
-        }
+        self.validate(changes)?;
         let region = self.region(changes);
         let before = self.count_moves(&region);
-        let raised = self.apply(changes);
+        let repriced = self.apply(changes);
         let after = self.count_moves(&region);
         self.counts.candidates = self.counts.candidates + after.0 - before.0;
         self.counts.forbidden = self.counts.forbidden + after.1 - before.1;
@@ -123,20 +161,111 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             let (mask, _, _) = self.decide(i);
             let old = std::mem::replace(&mut self.moves[i], mask);
             let reprices = mask != 0
-                && (raised.contains(&i) || self.targets(i, mask).any(|(_, j)| raised.contains(&j)));
+                && (repriced.contains(&i)
+                    || self.targets(i, mask).any(|(_, j)| repriced.contains(&j)));
             if old != mask || reprices {
                 // Cells are < len() < u32::MAX.
                 #[allow(clippy::cast_possible_truncation)]
                 edited.push(i as NodeId);
             }
-            for (d, _) in self.targets(i, mask) {
-                top = top.max(self.cost.cost(self.ds_row(i)[d], self.dh(i, d)));
+            for (d, j) in self.targets(i, mask) {
+                top = top.max(self.cost_of(i, d, j));
             }
         }
         if self.dg_max.is_some() {
             self.dg_max = Some(top);
         }
+        self.lower_bounds_for(changes);
         Ok(edited)
+    }
+
+    /// The factor on the lower bounds (heuristic, `dg_min`) for friction: the least friction of
+    /// a free cell they assume, with a friction raster that multiplies; 1 otherwise. A change
+    /// that lowers it changes the heuristic, which an incremental search must start over for.
+    #[must_use]
+    pub fn lower_bound_factor(&self) -> f64 {
+        self.fric_min
+    }
+
+    /// Refuses changes outside the raster and friction changes the space cannot take.
+    fn validate(&self, changes: &[CellChange]) -> Result<(), UpdateError> {
+        let (width, height) = (self.width, self.height);
+        for (index, c) in changes.iter().enumerate() {
+            let (col, row) = (c.col, c.row);
+            if col >= width || row >= height {
+                return Err(UpdateError::OutsideRaster {
+                    index,
+                    col,
+                    row,
+                    width,
+                    height,
+                });
+            }
+            if let Change::Friction(value) = c.change {
+                if !self.fric.is_on() {
+                    return Err(UpdateError::NoFriction { index });
+                }
+                if let Err(expected) = self.fric.check(value) {
+                    return Err(UpdateError::BadFriction {
+                        index,
+                        col,
+                        row,
+                        value,
+                        expected,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Lowers the bounds when a changed cell is now free with less friction than they assume.
+    fn lower_bounds_for(&mut self, changes: &[CellChange]) {
+        if !self.fric.multiplies() {
+            return;
+        }
+        let least = changes
+            .iter()
+            .map(|c| c.row * self.width + c.col)
+            .filter(|&i| bit(&self.free, i))
+            .map(|i| f64::from(self.fric.values[i]))
+            .fold(self.fric_min, f64::min);
+        if least < self.fric_min {
+            self.set_fric_min(least);
+        }
+    }
+
+    /// The heuristic, `dg_min` and the height-free scale for the least friction `m`, by the
+    /// formulas of the constructor (no roughness term here), so that the bits are those of a
+    /// space built anew with that least friction.
+    fn set_fric_min(&mut self, m: f64) {
+        let grid = Grid {
+            width: self.width,
+            height: self.height,
+            z: self.raster.data(),
+            free: &self.free,
+            ds: &self.ds,
+            uniform: self.uniform,
+            offsets: self.offsets,
+        };
+        let (heuristic, shortest) = grid.heuristic(self.neighbourhood);
+        let per_metre = self.cost.min_cost_per_metre(self.limit);
+        self.heuristic = if self.climb_in_heuristic {
+            heuristic
+        } else {
+            heuristic.scaled(per_metre * m)
+        };
+        self.dg_min = if shortest.is_finite() {
+            shortest * per_metre * m
+        } else {
+            1.0
+        };
+        self.flat_scale = if self.climb_in_heuristic {
+            per_metre * m
+        } else {
+            1.0
+        };
+        self.fric_min = m;
     }
 
     /// The cells whose moves may change: within the neighbourhood's reach of a changed cell.
@@ -159,36 +288,49 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
         cells
     }
 
-    /// Writes the changes; returns the cells whose height changed.
+    /// Writes the changes; returns the cells whose height or friction changed (whose moves are
+    /// re-priced).
     fn apply(&mut self, changes: &[CellChange]) -> HashSet<usize> {
-        let mut raised = HashSet::new();
+        let mut repriced = HashSet::new();
         for c in changes {
             let i = c.row * self.width + c.col;
             let was_free = bit(&self.free, i);
-            let free = match c.change {
-                Change::Height(h) => {
-                    let z = &mut self.raster.to_mut().data_mut()[i];
-                    let blocked_by_mark = !was_free && z.is_finite();
-                    if z.to_bits() != h.to_bits() {
-                        *z = h;
-                        raised.insert(i);
-                    }
-                    h.is_finite() && !blocked_by_mark
-                }
-                Change::Obstacle(block) => !block && self.raster.data()[i].is_finite(),
-            };
-            if free {
-                self.free[i >> 6] |= 1 << (i & 63);
+            let z_old = self.raster.data()[i];
+            // Without friction, a blocked cell of finite height is blocked by a mark.
+            let mut marked = if self.marks.is_empty() {
+                !was_free && z_old.is_finite()
             } else {
-                self.free[i >> 6] &= !(1 << (i & 63));
+                bit(&self.marks, i)
+            };
+            match c.change {
+                Change::Height(h) => {
+                    if z_old.to_bits() != h.to_bits() {
+                        self.raster.to_mut().data_mut()[i] = h;
+                        repriced.insert(i);
+                    }
+                    // A nodata cell given a height loses its mark.
+                    marked &= z_old.is_finite();
+                }
+                Change::Obstacle(block) => marked = block,
+                Change::Friction(f) => {
+                    if self.fric.values[i].to_bits() != f.to_bits() {
+                        self.fric.values[i] = f;
+                        repriced.insert(i);
+                    }
+                }
             }
+            if !self.marks.is_empty() {
+                set_bit(&mut self.marks, i, marked);
+            }
+            let free = self.raster.data()[i].is_finite() && !marked && self.fric.free(i);
+            set_bit(&mut self.free, i, free);
             match (was_free, free) {
                 (true, false) => self.counts.obstacles += 1,
                 (false, true) => self.counts.obstacles -= 1,
                 _ => {}
             }
         }
-        raised
+        repriced
     }
 
     /// Candidate and forbidden moves of `cells`, as [`Grid::moves`](super::Grid) counts them.
@@ -257,12 +399,6 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             (i / self.width) * 16
         };
         &self.ds[base..base + 16]
-    }
-
-    fn dh(&self, i: usize, d: usize) -> f64 {
-        let z = self.raster.data();
-        let j = i.wrapping_add_signed(self.offsets[d]);
-        self.vs * (f64::from(z[j]) - f64::from(z[i]))
     }
 
     /// The (direction, cell) of each move in `mask` from cell `i`.
