@@ -1,5 +1,6 @@
-//! `lstar replan`: per-step costs against `lstar plan` on the changed map, the GeoJSON of every
-//! step, replaying a rover's discoveries, and bad input (exit 2 naming the line), an
+//! `lstar replan`: per-step costs against `lstar plan` on the changed map (obstacles, and
+//! friction changes against `lstar plan --friction` on the changed friction raster), the GeoJSON
+//! of every step, replaying a rover's discoveries, and bad input (exit 2 naming the line), an
 //! unreachable goal (exit 1).
 
 use std::fs;
@@ -137,6 +138,162 @@ fn a_goal_walled_in_is_an_answer_exit_1() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(step_costs(&out.stdout).last(), Some(&None));
     assert!(String::from_utf8_lossy(&out.stdout).contains("no path"));
+}
+
+/// An ESRI ASCII grid of the given values, rows from the north; NaN is written as nodata.
+fn write_values(dir: &Path, name: &str, rows: &[Vec<f32>]) -> PathBuf {
+    let mut text = format!(
+        "ncols {}\nnrows {}\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n",
+        rows[0].len(),
+        rows.len()
+    );
+    for row in rows {
+        let cells: Vec<String> = row
+            .iter()
+            .map(|v| {
+                if v.is_nan() {
+                    "-9999".into()
+                } else {
+                    v.to_string()
+                }
+            })
+            .collect();
+        text.push_str(&cells.join(" "));
+        text.push('\n');
+    }
+    let file = dir.join(name);
+    fs::write(&file, text).unwrap();
+    file
+}
+
+#[test]
+fn friction_changes_cost_what_plan_gives_on_the_changed_friction() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_asc(dir.path(), "open.asc", &OPEN);
+    let before = vec![vec![2.0f32; 8]; 5];
+    // Step 1: row 2 becomes cheap, (4, 3) impassable, row 3 dearer.
+    let mut after = before.clone();
+    after[2] = vec![0.5; 8];
+    after[3] = vec![3.0; 8];
+    after[3][4] = f32::NAN;
+    let friction = write_values(dir.path(), "friction.asc", &before);
+    let changed = write_values(dir.path(), "changed.asc", &after);
+    let mut lines = String::from("step,col,row,kind,value\n1,0,3,start\n");
+    for (r, row) in after.iter().enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            if v.to_bits() != before[r][c].to_bits() {
+                let value = if v.is_nan() {
+                    "nan".into()
+                } else {
+                    v.to_string()
+                };
+                lines.push_str(&format!("1,{c},{r},friction,{value}\n"));
+            }
+        }
+    }
+    let changes = dir.path().join("changes.csv");
+    fs::write(&changes, lines).unwrap();
+    let out = lstar()
+        .args([
+            "replan",
+            map.to_str().unwrap(),
+            "--from",
+            "0,3",
+            "--to",
+            "7,3",
+        ])
+        .args(["--changes", changes.to_str().unwrap()])
+        .args(["--friction", friction.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let costs = step_costs(&out.stdout);
+    assert_eq!(costs.len(), 2, "{}", String::from_utf8_lossy(&out.stdout));
+    let plan = |friction: &Path| -> f64 {
+        let out = lstar()
+            .args([
+                "plan",
+                map.to_str().unwrap(),
+                "--from",
+                "0,3",
+                "--to",
+                "7,3",
+                "--json",
+            ])
+            .args(["--friction", friction.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["cost"].as_f64().unwrap()
+    };
+    let want = [plan(&friction), plan(&changed)];
+    for (got, want) in costs.iter().zip(want) {
+        let got = got.expect("a path");
+        assert!((got - want).abs() <= 1e-3 * want, "{got} vs {want}");
+    }
+    assert!(want[1] < want[0], "the cheap row is used: {want:?}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("(fresh search)"));
+}
+
+#[test]
+fn bad_friction_changes_are_exit_2_naming_the_step_and_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_asc(dir.path(), "open.asc", &OPEN);
+    let friction = write_values(dir.path(), "friction.asc", &vec![vec![1.0f32; 8]; 5]);
+    let cases: [(&str, bool, &[&str]); 4] = [
+        (
+            "1,2,2,friction,0.5\n",
+            false,
+            &[
+                "step 1",
+                "change 0",
+                "needs a space built with a friction raster",
+            ],
+        ),
+        (
+            "1,2,2,obstacle\n1,2,3,friction,0\n",
+            true,
+            &["step 1", "change 1", "friction 0 at cell (2, 3)", "> 0"],
+        ),
+        (
+            "1,2,2,friction\n",
+            true,
+            &["line 1", "a friction change needs a value"],
+        ),
+        (
+            "1,2,2,friction,soft\n",
+            true,
+            &["line 1", "friction \"soft\" is not a number"],
+        ),
+    ];
+    for (text, with_friction, needles) in cases {
+        let changes = dir.path().join("changes.csv");
+        fs::write(&changes, text).unwrap();
+        let mut cmd = lstar();
+        cmd.args([
+            "replan",
+            map.to_str().unwrap(),
+            "--from",
+            "0,3",
+            "--to",
+            "7,3",
+        ])
+        .args(["--changes", changes.to_str().unwrap()]);
+        if with_friction {
+            cmd.args(["--friction", friction.to_str().unwrap()]);
+        }
+        let out = cmd.output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{text:?}: {stderr}");
+        for needle in needles {
+            assert!(
+                stderr.contains(needle),
+                "{text:?}: {stderr} lacks {needle:?}"
+            );
+        }
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
 }
 
 fn run_bad(changes_text: &str, from: &str) -> (Option<i32>, String) {

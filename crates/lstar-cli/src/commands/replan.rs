@@ -7,6 +7,8 @@
 //! - `obstacle`: the cell becomes an obstacle;
 //! - `free`: the cell is no longer an obstacle (unless its height is nodata);
 //! - `height`: the cell's height becomes `value` (raster units; `nan` for nodata);
+//! - `friction`: the cell's friction becomes `value` (`nan` for an obstacle; needs
+//!   `--friction`, and a value the friction mode takes: `> 0` to multiply, `≥ 0` for r.walk);
 //! - `start`: the robot is at this cell at this step (instead of advancing along its path).
 //!
 //! Before each step the robot advances `--advance` cells along its current path unless the step
@@ -32,8 +34,10 @@ use crate::output::write_atomic;
 /// The `--help` epilogue: the changes format and the exit codes.
 pub const HELP: &str = "\
 Changes file (--changes): CSV, one change per line, step,col,row,kind[,value]
-  kind: obstacle | free | height (value: the new height, nan for nodata) | start
-  (the robot is at col,row at this step). Steps start at 1 and must not decrease;
+  kind: obstacle | free | height (value: the new height, nan for nodata) |
+  friction (value: the new friction, nan for an obstacle; needs --friction, > 0
+  with --friction-mode multiply, >= 0 with rwalk) | start (the robot is at
+  col,row at this step). Steps start at 1 and must not decrease;
   '#' comments, blank lines and a 'step,...' header are skipped. Without a start
   line the robot advances --advance cells along its path before each step.
 
@@ -82,6 +86,9 @@ pub struct ReplanArgs {
     /// The terrain and cost model.
     #[command(flatten)]
     pub model: ModelArgs,
+    /// Friction (its cells may change: `friction` lines of --changes).
+    #[command(flatten)]
+    pub friction: crate::friction_args::FrictionArgs,
     /// Write every step's path as a GeoJSON FeatureCollection (one Feature per step).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
@@ -169,9 +176,17 @@ fn parse_line(line: &str, (width, height): (usize, usize)) -> Result<Line> {
             v.parse()
                 .map_err(|_| anyhow!("height {v:?} is not a number"))?,
         ),
-        ("height", None) => bail!("a height change needs a value (step,col,row,height,VALUE)"),
+        ("friction", Some(v)) => Change::Friction(
+            v.parse()
+                .map_err(|_| anyhow!("friction {v:?} is not a number"))?,
+        ),
+        (kind @ ("height" | "friction"), None) => {
+            bail!("a {kind} change needs a value (step,col,row,{kind},VALUE)")
+        }
         (kind @ ("start" | "obstacle" | "free"), Some(_)) => bail!("{kind} takes no value"),
-        (kind, _) => bail!("unknown kind {kind:?}: expected obstacle, free, height or start"),
+        (kind, _) => {
+            bail!("unknown kind {kind:?}: expected obstacle, free, height, friction or start")
+        }
     };
     Ok((step, None, Some(CellChange { col, row, change })))
 }
@@ -340,6 +355,9 @@ pub fn run(args: &ReplanArgs, cli: &Cli) -> Result<Exit> {
     } else {
         bail!("give --changes FILE, --rover or --demo");
     };
+    let mut model = model;
+    args.friction
+        .apply(&raster, &model.read, cli.quiet, &mut model.options)?;
     let space = super::plan::space_of(&raster, &model)?;
     let mut planner = Replanner::new(space, from, to).context("replan")?;
     drive(args, &mut planner, &mut source, from)
@@ -375,7 +393,14 @@ fn drive(
             .update_cells(&next.changes)
             .with_context(|| format!("step {}", next.step))?;
         for c in &next.changes {
-            let _ = writeln!(log, "{},{},{},obstacle", next.step, c.col, c.row);
+            let _ = writeln!(
+                log,
+                "{},{},{},{}",
+                next.step,
+                c.col,
+                c.row,
+                kind_of(c.change)
+            );
         }
         let mut record = timed(planner, next.step, start, changed)?;
         record.changed = changed;
@@ -393,6 +418,16 @@ fn drive(
     } else {
         Exit::NoPath
     })
+}
+
+/// The `kind[,value]` of a change, as the changes file writes it.
+fn kind_of(change: Change) -> String {
+    match change {
+        Change::Obstacle(true) => "obstacle".into(),
+        Change::Obstacle(false) => "free".into(),
+        Change::Height(z) => format!("height,{z}"),
+        Change::Friction(f) => format!("friction,{f}"),
+    }
 }
 
 fn timed(
