@@ -71,8 +71,9 @@ pub struct ReplanStep {
 /// queued were computed with a heuristic that is no longer a lower bound. Searches from
 /// scratch run L\* over the reversed moves ([`FreshSearch`]), not D\* Lite's own loop.
 ///
-/// **Memory**: the space (2 bytes per cell plus heights), plus 20 bytes per cell for D\* Lite
-/// and 24 per queued cell.
+/// **Memory**: the space (2 bytes per cell plus heights, and a bit per cell for the obstacle
+/// marks with a friction raster), plus 20 bytes per cell for D\* Lite and 24 per queued cell;
+/// a search from scratch holds 8 more bytes per cell while it runs (see [`DStarLite`]).
 ///
 /// [`update_cells`]: Replanner::update_cells
 /// [`move_start`]: Replanner::move_start

@@ -150,7 +150,7 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
         self.validate(changes)?;
         let region = self.region(changes);
         let before = self.count_moves(&region);
-        let repriced = self.apply(changes);
+        let new_costs = self.apply(changes);
         let after = self.count_moves(&region);
         self.counts.candidates = self.counts.candidates + after.0 - before.0;
         self.counts.forbidden = self.counts.forbidden + after.1 - before.1;
@@ -161,8 +161,8 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             let (mask, _, _) = self.decide(i);
             let old = std::mem::replace(&mut self.moves[i], mask);
             let reprices = mask != 0
-                && (repriced.contains(&i)
-                    || self.targets(i, mask).any(|(_, j)| repriced.contains(&j)));
+                && (new_costs.contains(&i)
+                    || self.targets(i, mask).any(|(_, j)| new_costs.contains(&j)));
             if old != mask || reprices {
                 // Cells are < len() < u32::MAX.
                 #[allow(clippy::cast_possible_truncation)]
