@@ -61,7 +61,16 @@ pub enum CellProblem {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A raster could not be read.
+    /// A raster could not be read: [`IoError::path`] is the file, [`IoError::kind`] what went
+    /// wrong.
+    ///
+    /// ```
+    /// use lstar::{Error, IoErrorKind, Planner};
+    ///
+    /// let Err(Error::Io(e)) = Planner::from_file("no/such/dem.tif") else { panic!() };
+    /// assert!(e.path().ends_with("dem.tif"));
+    /// assert!(matches!(e.kind(), IoErrorKind::Io { .. }));
+    /// ```
     #[error(transparent)]
     Io(#[from] IoError),
     /// A raster, cost model or terrain could not be built.
