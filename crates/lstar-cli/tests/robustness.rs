@@ -1336,36 +1336,30 @@ fn plan_corner_to_corner(file: &std::path::Path, flags: &[&str]) -> robust_suppo
 fn extreme_parameters_give_an_answer_or_name_the_flag() {
     let dir = tempdir();
     let (asc, npy) = ramp(dir.path());
-    // (file, flags, exit code, fragments of stdout + stderr)
-    let cases: [(&std::path::Path, &[&str], i32, &[&str]); 13] = [
+    // (file, flags split at spaces, exit code, fragments of stdout + stderr)
+    let cases: [(&std::path::Path, &str, i32, &[&str]); 13] = [
         (
             &asc,
-            &["--roughness", "1e308"],
+            "--roughness 1e308",
             2,
             &["roughness k", "(set by --roughness)", "use roughness k <="],
         ),
         (
             &asc,
-            &[
-                "--surface",
-                "--roughness",
-                "1e200",
-                "--uphill-weight",
-                "1e200",
-            ],
+            "--surface --roughness 1e200 --uphill-weight 1e200",
             2,
             &["roughness k = 1e200", "(set by --roughness)"],
         ),
         (
             &asc,
-            &["--roughness", "1e300", "--algorithm", "astar"],
+            "--roughness 1e300 --algorithm astar",
             0,
             &["  cost ", "e30"],
         ),
-        (&asc, &["--roughness", "1e300"], 0, &["  cost ", "e30"]),
+        (&asc, "--roughness 1e300", 0, &["  cost ", "e30"]),
         (
             &asc,
-            &["--vertical-scale", "1e308"],
+            "--vertical-scale 1e308",
             2,
             &[
                 "vertical_scale = 1e308",
@@ -1375,7 +1369,7 @@ fn extreme_parameters_give_an_answer_or_name_the_flag() {
         ),
         (
             &asc,
-            &["--uphill-weight", "1e308"],
+            "--uphill-weight 1e308",
             2,
             &[
                 "up_weight = 1e308",
@@ -1385,19 +1379,19 @@ fn extreme_parameters_give_an_answer_or_name_the_flag() {
         ),
         (
             &asc,
-            &["--downhill-weight", "1e308"],
+            "--downhill-weight 1e308",
             2,
             &["down_weight = 1e308", "(set by --downhill-weight)"],
         ),
         (
             &asc,
-            &["--uphill-weight", "1e308", "--algorithm", "astar"],
+            "--uphill-weight 1e308 --algorithm astar",
             2,
             &["up_weight"],
         ),
         (
             &asc,
-            &["--cell-size", "2"],
+            "--cell-size 2",
             2,
             &[
                 "--cell-size 2",
@@ -1405,18 +1399,19 @@ fn extreme_parameters_give_an_answer_or_name_the_flag() {
                 "carries its own georeferencing",
             ],
         ),
-        (&asc, &["--cell-size", "1"], 0, &["  cost "]),
-        (&npy, &["--cell-size", "2"], 0, &["length 17"]),
+        (&asc, "--cell-size 1", 0, &["  cost "]),
+        (&npy, "--cell-size 2", 0, &["length 17"]),
         (
             &asc,
-            &["--approximate", "--df", "100"],
+            "--approximate --df 100",
             2,
             &["unexpected argument '--approximate'"],
         ),
-        (&asc, &["--vertical-scale", "5e-324"], 0, &["ascent 0.0 m"]),
+        (&asc, "--vertical-scale 5e-324", 0, &["ascent 0.0 m"]),
     ];
     for (file, flags, code, fragments) in cases {
-        let r = plan_corner_to_corner(file, flags);
+        let flags: Vec<&str> = flags.split(' ').collect();
+        let r = plan_corner_to_corner(file, &flags);
         let text = format!("{}{}", r.stdout, r.stderr);
         assert_eq!(r.code, code, "{flags:?}: {text}");
         for frag in fragments {
