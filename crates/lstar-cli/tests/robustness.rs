@@ -376,43 +376,49 @@ fn scen_naming_a_missing_map() {
 #[test]
 fn scen_points_outside_the_map() {
     let dir = tempdir();
-    // Outside the size the line itself states: a parse error naming line and field.
     write(dir.path(), "m.map", map(&["....", "....", "....", "...."]));
-    let scen = write(
-        dir.path(),
-        "m.map.scen",
-        "version 1\n0\tm.map\t4\t4\t0\t0\t4\t3\t4.2\n",
-    );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &[
-            "line 2, field goal",
-            "a cell inside the stated 4 x 4 map",
-            "(4, 3)",
-        ],
-    );
-    // Inside the stated size but outside the real map.
-    let scen = write(
-        dir.path(),
-        "m.map.scen",
-        "version 1\n0\tm.map\t9\t9\t0\t0\t8\t8\t11.3\n",
-    );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &["line 2", "goal (8, 8) is outside the 4 x 4 map", "m.map"],
-    );
-    // On a blocked cell.
     write(dir.path(), "b.map", map(&["..@.", "....", "....", "...."]));
+    // (scenario file, its text, fragments of the error)
+    let cases: [(&str, &str, &[&str]); 4] = [
+        // Outside the size the line itself states: a parse error naming line and field.
+        (
+            "m.map.scen",
+            "version 1\n0\tm.map\t4\t4\t0\t0\t4\t3\t4.2\n",
+            &[
+                "line 2, field goal",
+                "a cell inside the stated 4 x 4 map",
+                "(4, 3)",
+            ],
+        ),
+        // Inside the stated size but outside the real map.
+        (
+            "m.map.scen",
+            "version 1\n0\tm.map\t9\t9\t0\t0\t8\t8\t11.3\n",
+            &["line 2", "goal (8, 8) is outside the 4 x 4 map", "m.map"],
+        ),
+        // A field that is not a number.
+        (
+            "b.map.scen",
+            "version 1\n0\tb.map\t4\t4\tx\t0\t3\t3\t4.2\n",
+            &["line 2, field start_x", "a non-negative integer", "\"x\""],
+        ),
+        (
+            "b.map.scen",
+            "version 1\n0\tb.map\t4\t4\t0\t0\t3\t3\tNaN\n",
+            &["line 2, field optimal_length", "a non-negative number"],
+        ),
+    ];
+    for (name, text, fragments) in cases {
+        let scen = write(dir.path(), name, text);
+        let r = run(["scen", scen.to_str().unwrap()]);
+        assert_error(&r, &scen, fragments);
+    }
+    // A problem on a blocked cell is reported and counted invalid, not fatal (tests/scen.rs).
     let scen = write(
         dir.path(),
         "b.map.scen",
         "version 1\n0\tb.map\t4\t4\t2\t0\t3\t3\t4.2\n",
     );
-    // A problem on a blocked cell is reported and counted invalid, not fatal (tests/scen.rs).
     let r = run(["scen", scen.to_str().unwrap()]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     for fragment in [
@@ -423,29 +429,6 @@ fn scen_points_outside_the_map() {
     ] {
         assert!(r.stderr.contains(fragment), "{fragment}: {}", r.stderr);
     }
-    // A field that is not a number.
-    let scen = write(
-        dir.path(),
-        "b.map.scen",
-        "version 1\n0\tb.map\t4\t4\tx\t0\t3\t3\t4.2\n",
-    );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &["line 2, field start_x", "a non-negative integer", "\"x\""],
-    );
-    let scen = write(
-        dir.path(),
-        "b.map.scen",
-        "version 1\n0\tb.map\t4\t4\t0\t0\t3\t3\tNaN\n",
-    );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &["line 2, field optimal_length", "a non-negative number"],
-    );
 }
 
 // ---------------------------------------------------------------------------------------------
