@@ -60,6 +60,22 @@ pub fn check_levels(levels: &[f64]) -> Result<(), IoError> {
     Ok(())
 }
 
+/// The field the contour crate traces for isochrones of `cost` up to level `top`. Contours
+/// enclose values at or above a threshold, so this is −cost; cells not reached get a finite value
+/// below every level, which keeps the interpolation finite.
+pub(crate) fn contour_field(cost: &[f64], top: f64) -> Vec<f64> {
+    let floor = -(2.0 * top + 1.0);
+    cost.iter()
+        .map(|&c| {
+            if c.is_finite() {
+                (-c).max(floor)
+            } else {
+                floor
+            }
+        })
+        .collect()
+}
+
 /// The isochrones of `cost` (one value per cell of `raster`, row-major; `+∞` or NaN where not
 /// reached) at `levels`, as a FeatureCollection with a `crs` member when the EPSG code is
 /// known. Each feature has the property `level` (lines), or `min` and `max` (bands).
@@ -81,20 +97,7 @@ pub fn isochrones(
             cost.len()
         )));
     }
-    // Contours enclose values at or above a threshold, so work on −cost; cells not reached get
-    // a finite value below every level, which keeps the interpolation finite.
-    let top = levels[levels.len() - 1];
-    let floor = -(2.0 * top + 1.0);
-    let values: Vec<f64> = cost
-        .iter()
-        .map(|&c| {
-            if c.is_finite() {
-                (-c).max(floor)
-            } else {
-                floor
-            }
-        })
-        .collect();
+    let values = contour_field(cost, levels[levels.len() - 1]);
     let gt = &raster.geotransform;
     let builder = contour::ContourBuilder::new(w, h, true)
         .x_origin(gt.origin_x)

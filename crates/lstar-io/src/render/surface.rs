@@ -281,19 +281,7 @@ fn isochrone_lines(s: &Scene<'_>, l: &Layout) -> Result<Vec<Vec<(f32, f32)>>, Io
         return Ok(Vec::new());
     }
     let (w, h) = (s.input.dem.width(), s.input.dem.height());
-    let floor = -(2.0 * s.levels[s.levels.len() - 1] + 1.0);
-    let values: Vec<f64> = s
-        .input
-        .cost
-        .iter()
-        .map(|&c| {
-            if c.is_finite() {
-                (-c).max(floor)
-            } else {
-                floor
-            }
-        })
-        .collect();
+    let values = crate::isochrones::contour_field(s.input.cost, s.levels[s.levels.len() - 1]);
     let negated: Vec<f64> = s.levels.iter().map(|v| -v).collect();
     let lines = contour::ContourBuilder::new(w, h, true)
         .lines(&values, &negated)
