@@ -184,7 +184,10 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
     }
     if !args.levels.is_empty() {
         check_levels(&args.levels).map_err(|e| match e {
-            lstar_io::IoError::InvalidInput { what, .. } => anyhow::anyhow!("--levels: {what}"),
+            lstar_io::IoError {
+                kind: lstar_io::IoErrorKind::InvalidInput { what },
+                ..
+            } => anyhow::anyhow!("--levels: {what}"),
             other => other.into(),
         })?;
     }
@@ -395,15 +398,19 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     // From here on Ctrl-C sets the flag (and exits 130) rather than killing the process.
     interrupt::flag();
     check_flags(args)?;
-    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let t = Instant::now();
     let raster = load(&args.dem, &model, cli.quiet)?;
     let read_ms = t.elapsed().as_secs_f64() * 1e3;
     let allocation = args.allocation.is_some();
-    check_memory(raster.len(), allocation || args.json, args.max_memory)
-        .with_context(|| args.dem.display().to_string())?;
+    check_memory(
+        raster.len(),
+        allocation || args.common.json,
+        args.max_memory,
+    )
+    .with_context(|| args.dem.display().to_string())?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
-    let cost = args.cost.resolve(&model.model)?;
+    let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
         args,
         cli,
@@ -444,7 +451,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         // Only what an output needs is kept: with one source every reached cell is its own, and
         // the parents only make the backlinks.
         let mut search = CostField::new()
-            .with_sources((allocation || args.json) && nodes.len() > 1)
+            .with_sources((allocation || args.common.json) && nodes.len() > 1)
             .with_parents(args.backlinks.is_some())
             .with_targets(&targets)
             .with_queue(match args.queue {
@@ -481,7 +488,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         report["read_ms"] = json!(read_ms);
         report["terrain_ms"] = json!(terrain_ms);
         report["write_ms"] = json!(t.elapsed().as_secs_f64() * 1e3);
-        if args.json {
+        if args.common.json {
             crate::output::outln!("{report}");
         } else {
             crate::output::outln!(
