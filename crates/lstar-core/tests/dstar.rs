@@ -3,10 +3,12 @@
 //! is compared with a textbook Dijkstra, with a fresh L* search on the changed grid and with a
 //! D* Lite that searches from scratch with its own loop, for every way of searching from scratch.
 
+#[path = "../../../testing/dijkstra.rs"]
+mod dijkstra;
+
+use dijkstra::dijkstra_cost;
 use lstar_core::{DStarError, DStarLite, FreshSearch, LStar, NodeId, ReverseSpace, Space};
 use proptest::prelude::*;
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 const TOL: f64 = 1e-9;
 const DIRS: [(i64, i64, f64); 8] = [
@@ -105,42 +107,6 @@ impl ReverseSpace for Grid {
     }
 }
 
-/// Textbook Dijkstra, written here so the reference shares no code with the crate.
-fn dijkstra(space: &Grid, start: NodeId, goal: NodeId) -> Option<f64> {
-    #[derive(PartialEq)]
-    struct Item(f64, NodeId);
-    impl Eq for Item {}
-    impl PartialOrd for Item {
-        fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-            Some(self.cmp(other))
-        }
-    }
-    impl Ord for Item {
-        fn cmp(&self, other: &Self) -> Ordering {
-            other.0.total_cmp(&self.0)
-        }
-    }
-    let mut dist = vec![f64::INFINITY; space.len()];
-    let mut heap = BinaryHeap::new();
-    dist[start as usize] = 0.0;
-    heap.push(Item(0.0, start));
-    while let Some(Item(d, u)) = heap.pop() {
-        if u == goal {
-            return Some(d);
-        }
-        if d > dist[u as usize] {
-            continue;
-        }
-        space.for_each_successor(u, |v, c| {
-            if d + c < dist[v as usize] {
-                dist[v as usize] = d + c;
-                heap.push(Item(d + c, v));
-            }
-        });
-    }
-    None
-}
-
 #[derive(Clone, Debug)]
 enum Op {
     /// Set cell `i % len`'s cost (`None`: block it).
@@ -182,7 +148,7 @@ fn check(grid: &Grid, planner: &mut DStarLite, plain: &mut DStarLite) -> Result<
     prop_assert_eq!(plain.start(), start);
     let got = planner.replan(grid).unwrap().cost;
     let twin = plain.replan(grid).unwrap().cost;
-    let want = dijkstra(grid, start, goal);
+    let want = dijkstra_cost(grid, start, goal);
     let lstar = LStar::default().search(grid, start, goal).unwrap().cost();
     match (got, want, lstar, twin) {
         (None, None, None, None) => {}
@@ -318,7 +284,7 @@ fn a_field_search_from_scratch_leaves_little_to_do() {
         heuristic: true,
     };
     let (start, goal) = (0, 599);
-    let want = dijkstra(&grid, start, goal).unwrap();
+    let want = dijkstra_cost(&grid, start, goal).unwrap();
     for how in [FreshSearch::ToStart, FreshSearch::Exhaustive] {
         let mut planner = DStarLite::new(&grid, start, goal)
             .unwrap()
@@ -339,7 +305,7 @@ fn a_field_search_from_scratch_leaves_little_to_do() {
         }
         let path = planner.path(&grid).unwrap();
         for node in 0..600 {
-            let exact = dijkstra(&grid, node, goal).unwrap();
+            let exact = dijkstra_cost(&grid, node, goal).unwrap();
             let known = planner.cost_to_goal(node);
             // Never below the least cost; exact on the path, and everywhere after a search to
             // exhaustion.

@@ -22,7 +22,6 @@ use geojson::{Feature, FeatureCollection, Geometry, JsonObject};
 use lstar_terrain::{Crs, PathMetrics};
 use serde_json::{json, Value};
 
-use crate::error::NO_PATH;
 use crate::util::{read_file, write_file};
 use crate::wgs84::ToWgs84;
 use crate::IoError;
@@ -172,8 +171,10 @@ fn positions(metrics: &PathMetrics, convert: Option<&ToWgs84>) -> Result<Vec<Vec
 /// `cumulative_cost` (NaN written as `null`).
 ///
 /// # Errors
-/// For RFC 7946 output, [`IoError::Unsupported`] when the CRS has no EPSG code `proj4rs` knows,
-/// and [`IoError::InvalidInput`] for a point the projection cannot invert.
+/// For RFC 7946 output, [`IoErrorKind::Unsupported`](crate::IoErrorKind::Unsupported) when the CRS
+/// has no EPSG code `proj4rs` knows, and
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for a point the projection
+/// cannot invert.
 pub fn to_geojson(
     metrics: &PathMetrics,
     crs: &Crs,
@@ -209,10 +210,7 @@ pub fn to_geojson(
             text(&collection, options.pretty)
         }
     };
-    out.map_err(|e| IoError::Json {
-        path: NO_PATH.into(),
-        source: e,
-    })
+    out.map_err(IoError::json)
 }
 
 /// Serialises straight to text, which keeps `type` first (a `serde_json::Value` would sort the
@@ -228,7 +226,8 @@ fn text<T: serde::Serialize>(value: &T, pretty: bool) -> serde_json::Result<Stri
 /// Writes [`to_geojson`] to a file, atomically.
 ///
 /// # Errors
-/// As [`to_geojson`], or [`IoError::Io`] if the file cannot be written; each naming `file`.
+/// As [`to_geojson`], or [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written;
+/// each naming `file`.
 pub fn write_geojson_path(
     file: &Path,
     metrics: &PathMetrics,
@@ -266,28 +265,12 @@ fn as_usize(v: &Value, at: &str) -> Result<usize, IoError> {
 /// steps fields are NaN.
 ///
 /// # Errors
-/// [`IoError::Json`] for invalid JSON, [`IoError::Malformed`] naming the member that is missing
-/// or of the wrong type.
-#[allow(clippy::too_many_lines)]
+/// [`IoErrorKind::Json`](crate::IoErrorKind::Json) for invalid JSON,
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the member that is missing or
+/// of the wrong type.
 pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoError> {
-    let root: Value = serde_json::from_slice(text).map_err(|e| IoError::Json {
-        path: NO_PATH.into(),
-        source: e,
-    })?;
-    let feature = match root.get("type").and_then(Value::as_str) {
-        Some("Feature") => &root,
-        Some("FeatureCollection") => root
-            .get("features")
-            .and_then(|f| f.get(0))
-            .ok_or_else(|| bad("features", "at least one feature", &root))?,
-        _ => {
-            return Err(bad(
-                "type",
-                "\"Feature\" or \"FeatureCollection\"",
-                root.get("type").unwrap_or(&Value::Null),
-            ))
-        }
-    };
+    let root: Value = serde_json::from_slice(text).map_err(IoError::json)?;
+    let feature = path_feature(&root)?;
     let epsg = feature
         .get("crs")
         .or_else(|| root.get("crs"))
@@ -295,6 +278,51 @@ pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoEr
         .and_then(Value::as_str)
         .and_then(|name| name.rsplit(':').next())
         .and_then(|code| code.parse().ok());
+    let coords = line_coordinates(feature)?;
+    let props = feature
+        .get("properties")
+        .and_then(Value::as_object)
+        .cloned()
+        .unwrap_or_default();
+    let properties = path_properties(&props)?;
+    let columns = StepColumns {
+        cells: per_position(&props, "cells", coords.len())?,
+        slopes: per_position(&props, "slope", coords.len())?,
+        costs: per_position(&props, "cumulative_cost", coords.len())?,
+    };
+    let mut cells = Vec::new();
+    let mut steps = Vec::with_capacity(coords.len());
+    for (i, pos) in coords.iter().enumerate() {
+        steps.push(step(i, pos, &columns, &mut cells)?);
+    }
+    Ok((
+        PathExport {
+            cells,
+            steps,
+            properties,
+        },
+        epsg,
+    ))
+}
+
+/// The path's Feature: the root, or the first feature of a FeatureCollection.
+fn path_feature(root: &Value) -> Result<&Value, IoError> {
+    match root.get("type").and_then(Value::as_str) {
+        Some("Feature") => Ok(root),
+        Some("FeatureCollection") => root
+            .get("features")
+            .and_then(|f| f.get(0))
+            .ok_or_else(|| bad("features", "at least one feature", root)),
+        _ => Err(bad(
+            "type",
+            "\"Feature\" or \"FeatureCollection\"",
+            root.get("type").unwrap_or(&Value::Null),
+        )),
+    }
+}
+
+/// The positions of the feature's LineString geometry.
+fn line_coordinates(feature: &Value) -> Result<&Vec<Value>, IoError> {
     let geometry = feature
         .get("geometry")
         .ok_or_else(|| bad("geometry", "a LineString geometry", &Value::Null))?;
@@ -305,19 +333,18 @@ pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoEr
             geometry.get("type").unwrap_or(&Value::Null),
         ));
     }
-    let coords = geometry
+    geometry
         .get("coordinates")
         .and_then(Value::as_array)
-        .ok_or_else(|| bad("geometry.coordinates", "an array of positions", geometry))?;
-    let props = feature
-        .get("properties")
-        .and_then(Value::as_object)
-        .cloned()
-        .unwrap_or_default();
+        .ok_or_else(|| bad("geometry.coordinates", "an array of positions", geometry))
+}
+
+/// The path's summary properties (NaN, empty or 0 where a member is missing).
+fn path_properties(props: &JsonObject) -> Result<PathProperties, IoError> {
     let get_f = |key: &str| -> Result<f64, IoError> {
         props.get(key).map_or(Ok(f64::NAN), |v| as_f64(v, key))
     };
-    let properties = PathProperties {
+    Ok(PathProperties {
         cost: get_f("cost")?,
         planar_length: get_f("planar_length")?,
         surface_length: get_f("surface_length")?,
@@ -330,78 +357,86 @@ pub fn parse_geojson_path(text: &[u8]) -> Result<(PathExport, Option<u32>), IoEr
             .unwrap_or_default()
             .to_owned(),
         expansions: props.get("expansions").and_then(Value::as_u64).unwrap_or(0),
+    })
+}
+
+/// The property `key`, which must hold one entry per position, if present.
+fn per_position<'a>(
+    props: &'a JsonObject,
+    key: &str,
+    positions: usize,
+) -> Result<Option<&'a Vec<Value>>, IoError> {
+    let Some(v) = props.get(key) else {
+        return Ok(None);
     };
-    let array = |key: &str| -> Result<Option<&Vec<Value>>, IoError> {
-        match props.get(key) {
-            None => Ok(None),
-            Some(v) => {
-                let a = v.as_array().ok_or_else(|| bad(key, "an array", v))?;
-                if a.len() != coords.len() {
-                    return Err(IoError::malformed(
-                        format!("properties.{key}"),
-                        format!("{} entries, one per position", coords.len()),
-                        format!("{}", a.len()),
-                    ));
-                }
-                Ok(Some(a))
-            }
-        }
-    };
-    let cells_v = array("cells")?;
-    let slopes = array("slope")?;
-    let costs = array("cumulative_cost")?;
-    let mut cells = Vec::new();
-    let mut steps = Vec::with_capacity(coords.len());
-    for (i, pos) in coords.iter().enumerate() {
-        let at = format!("geometry.coordinates[{i}]");
-        let p = pos
-            .as_array()
-            .filter(|p| p.len() >= 2)
-            .ok_or_else(|| bad(&at, "a position [x, y] or [x, y, z]", pos))?;
-        let x = as_f64(&p[0], &at)?;
-        let y = as_f64(&p[1], &at)?;
-        let z = p.get(2).map_or(Ok(f64::NAN), |v| as_f64(v, &at))?;
-        let (col, row) = match cells_v {
-            Some(c) => {
-                let at = format!("properties.cells[{i}]");
-                let pair = c[i]
-                    .as_array()
-                    .filter(|p| p.len() == 2)
-                    .ok_or_else(|| bad(&at, "[col, row]", &c[i]))?;
-                let cr = (as_usize(&pair[0], &at)?, as_usize(&pair[1], &at)?);
-                cells.push(cr);
-                cr
-            }
-            None => (0, 0),
-        };
-        let slope = slopes.map_or(Ok(f64::NAN), |s| as_f64(&s[i], "properties.slope"))?;
-        let cumulative_cost = costs.map_or(Ok(f64::NAN), |s| {
-            as_f64(&s[i], "properties.cumulative_cost")
-        })?;
-        steps.push(StepRecord {
-            col,
-            row,
-            x,
-            y,
-            z,
-            slope,
-            cumulative_cost,
-        });
+    let a = v.as_array().ok_or_else(|| bad(key, "an array", v))?;
+    if a.len() != positions {
+        return Err(IoError::malformed(
+            format!("properties.{key}"),
+            format!("{positions} entries, one per position"),
+            format!("{}", a.len()),
+        ));
     }
-    Ok((
-        PathExport {
-            cells,
-            steps,
-            properties,
-        },
-        epsg,
-    ))
+    Ok(Some(a))
+}
+
+/// The per-position properties of a path (each one entry per position, or absent).
+struct StepColumns<'a> {
+    cells: Option<&'a Vec<Value>>,
+    slopes: Option<&'a Vec<Value>>,
+    costs: Option<&'a Vec<Value>>,
+}
+
+/// Step `i` from its position and the per-position properties; pushes its cell onto `cells`
+/// when the file has them.
+fn step(
+    i: usize,
+    pos: &Value,
+    columns: &StepColumns<'_>,
+    cells: &mut Vec<(usize, usize)>,
+) -> Result<StepRecord, IoError> {
+    let at = format!("geometry.coordinates[{i}]");
+    let p = pos
+        .as_array()
+        .filter(|p| p.len() >= 2)
+        .ok_or_else(|| bad(&at, "a position [x, y] or [x, y, z]", pos))?;
+    let x = as_f64(&p[0], &at)?;
+    let y = as_f64(&p[1], &at)?;
+    let z = p.get(2).map_or(Ok(f64::NAN), |v| as_f64(v, &at))?;
+    let (col, row) = match columns.cells {
+        Some(c) => {
+            let at = format!("properties.cells[{i}]");
+            let pair = c[i]
+                .as_array()
+                .filter(|p| p.len() == 2)
+                .ok_or_else(|| bad(&at, "[col, row]", &c[i]))?;
+            let cr = (as_usize(&pair[0], &at)?, as_usize(&pair[1], &at)?);
+            cells.push(cr);
+            cr
+        }
+        None => (0, 0),
+    };
+    let slope = columns
+        .slopes
+        .map_or(Ok(f64::NAN), |s| as_f64(&s[i], "properties.slope"))?;
+    let cumulative_cost = columns.costs.map_or(Ok(f64::NAN), |s| {
+        as_f64(&s[i], "properties.cumulative_cost")
+    })?;
+    Ok(StepRecord {
+        col,
+        row,
+        x,
+        y,
+        z,
+        slope,
+        cumulative_cost,
+    })
 }
 
 /// Reads a GeoJSON path file (see [`parse_geojson_path`]).
 ///
 /// # Errors
-/// [`IoError::Io`], or as [`parse_geojson_path`] naming `file`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`parse_geojson_path`] naming `file`.
 pub fn read_geojson_path(file: &Path) -> Result<(PathExport, Option<u32>), IoError> {
     let bytes = read_file(file)?;
     parse_geojson_path(&bytes).map_err(|e| e.with_path(file))
@@ -431,7 +466,7 @@ pub fn to_csv(metrics: &PathMetrics) -> String {
 /// Writes [`to_csv`] to a file, atomically.
 ///
 /// # Errors
-/// [`IoError::Io`] if the file cannot be written.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be written.
 pub fn write_csv_path(file: &Path, metrics: &PathMetrics) -> Result<(), IoError> {
     write_file(file, to_csv(metrics).as_bytes())
 }
@@ -439,7 +474,7 @@ pub fn write_csv_path(file: &Path, metrics: &PathMetrics) -> Result<(), IoError>
 /// Parses CSV written by [`write_csv_path`] (header required, columns in that order; CRLF ok).
 ///
 /// # Errors
-/// [`IoError::Malformed`] naming the line and column.
+/// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line and column.
 pub fn parse_csv_path(text: &[u8]) -> Result<Vec<StepRecord>, IoError> {
     let text = String::from_utf8_lossy(text);
     let mut lines = text.lines().enumerate();
@@ -492,7 +527,7 @@ pub fn parse_csv_path(text: &[u8]) -> Result<Vec<StepRecord>, IoError> {
 /// Reads a CSV path file (see [`parse_csv_path`]).
 ///
 /// # Errors
-/// [`IoError::Io`], or as [`parse_csv_path`] naming `file`.
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`parse_csv_path`] naming `file`.
 pub fn read_csv_path(file: &Path) -> Result<Vec<StepRecord>, IoError> {
     let bytes = read_file(file)?;
     parse_csv_path(&bytes).map_err(|e| e.with_path(file))

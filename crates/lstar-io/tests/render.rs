@@ -14,7 +14,8 @@ use lstar_io::render::{
     regions, render_image, Image, PathSummary, Regions, RenderInput, RenderOptions, Style,
 };
 use lstar_io::{
-    read_raster, render_png, render_svg, Crs, GeoTransform, IoError, Raster, ReadOptions,
+    read_raster, render_png, render_svg, Crs, GeoTransform, IoError, IoErrorKind, Raster,
+    ReadOptions,
 };
 
 /// The panel and title background.
@@ -278,7 +279,6 @@ fn ridge() -> Raster<f32> {
 #[test]
 fn large_terrain_is_averaged_down_with_every_piece() {
     let raster = ridge();
-    let (w, h) = (raster.width(), raster.height());
     let path: Vec<(usize, usize)> = (0..2900)
         .step_by(10)
         .map(|x| (x + 50, 500 + (x / 10) % 200))
@@ -342,14 +342,23 @@ fn large_terrain_is_averaged_down_with_every_piece() {
         !texts.iter().any(|t| t.starts_with("expanded")),
         "no legend entry for an unused colour"
     );
-    // A bad input is refused, not drawn.
+}
+
+/// A bad input is refused, not drawn: a path cell outside the raster, a mask of the wrong length.
+#[test]
+fn bad_render_input_is_refused() {
+    let raster = ridge();
+    let opts = RenderOptions::default();
     let bad = RenderInput {
-        path: &[(w, 0)],
+        path: &[(raster.width(), 0)],
         ..RenderInput::new(&raster)
     };
     assert!(matches!(
         render_image(&bad, &opts),
-        Err(IoError::InvalidInput { .. })
+        Err(IoError {
+            kind: IoErrorKind::InvalidInput { .. },
+            ..
+        })
     ));
     let short = [true; 3];
     let bad = RenderInput {
@@ -358,9 +367,11 @@ fn large_terrain_is_averaged_down_with_every_piece() {
     };
     assert!(matches!(
         regions(&bad, &opts),
-        Err(IoError::InvalidInput { .. })
+        Err(IoError {
+            kind: IoErrorKind::InvalidInput { .. },
+            ..
+        })
     ));
-    let _ = h;
 }
 
 /// A 300 × 200 geographic raster of 3″ cells whose top edge is at `lat`.

@@ -184,7 +184,10 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
     }
     if !args.levels.is_empty() {
         check_levels(&args.levels).map_err(|e| match e {
-            lstar_io::IoError::InvalidInput { what, .. } => anyhow::anyhow!("--levels: {what}"),
+            lstar_io::IoError {
+                kind: lstar_io::IoErrorKind::InvalidInput { what },
+                ..
+            } => anyhow::anyhow!("--levels: {what}"),
             other => other.into(),
         })?;
     }
@@ -377,7 +380,7 @@ fn summary<C: MoveCost>(
             FieldOutcome::Cancelled => "cancelled",
         },
         "reachable_cells": field.settled,
-        "unit": space.cost_function().unit().symbol(),
+        "cost_unit": space.cost_function().unit().symbol(),
         "max_cost": max_cost,
         "per_source": surface.per_source(),
         "targets": targets,
@@ -393,13 +396,17 @@ fn summary<C: MoveCost>(
 /// Bad flags or sources, unreadable input, unwritable outputs.
 pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     check_flags(args)?;
-    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let raster = load(&args.dem, &model, cli.quiet)?;
     let allocation = args.allocation.is_some();
-    check_memory(raster.len(), allocation || args.json, args.max_memory)
-        .with_context(|| args.dem.display().to_string())?;
+    check_memory(
+        raster.len(),
+        allocation || args.common.json,
+        args.max_memory,
+    )
+    .with_context(|| args.dem.display().to_string())?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
-    let cost = args.cost.resolve(&model.model)?;
+    let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
         args,
         cli,
@@ -443,7 +450,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             targets.push(target_node(&space, &origin, cell)?);
         }
         let mut search = CostField::new()
-            .with_sources(allocation || args.json)
+            .with_sources(allocation || args.common.json)
             .with_targets(&targets)
             .with_queue(match args.queue {
                 QueueArg::Buckets => FieldQueue::Buckets,
@@ -458,7 +465,8 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             return Ok(Exit::Interrupted);
         }
         let report = summary(&surface, search_ms, &targets, &space);
-        let mut pending = outputs(args, raster, &mut surface)?;
+        let unit = space.cost_function().unit().symbol();
+        let mut pending = outputs(args, raster, &mut surface, unit)?;
         if let Some(file) = &args.png {
             let bytes = picture(
                 args,
@@ -474,7 +482,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
         }
-        if args.json {
+        if args.common.json {
             crate::output::outln!("{report}");
         } else {
             crate::output::outln!(
@@ -498,7 +506,7 @@ fn picture(
     report: &Value,
     points: &[SurfacePoint],
 ) -> Result<Vec<u8>> {
-    let unit = report["unit"].as_str().unwrap_or("cost");
+    let unit = report["cost_unit"].as_str().unwrap_or("cost");
     let lines = picture_lines(report, unit, points.len());
     let cost = pending_cost(pending);
     let input = SurfaceInput {
@@ -569,12 +577,25 @@ pub fn space_with<'r, C: MoveCost>(
     )?)
 }
 
+/// Writes `cost_unit` into the properties of every feature of an isochrone collection.
+fn label_unit(collection: &mut Value, unit: &str) {
+    let features = collection
+        .get_mut("features")
+        .and_then(Value::as_array_mut)
+        .into_iter()
+        .flatten();
+    for properties in features.filter_map(|f| f.get_mut("properties")?.as_object_mut()) {
+        properties.insert("cost_unit".into(), Value::from(unit));
+    }
+}
+
 /// Prepares every requested output in memory, giving up the search's parents once the
 /// backlinks are made.
 fn outputs(
     args: &SurfaceArgs,
     dem: &Raster<f32>,
     surface: &mut CostSurface,
+    unit: &str,
 ) -> Result<Vec<Pending>> {
     let mut pending = Vec::new();
     if let Some(file) = &args.backlinks {
@@ -595,8 +616,9 @@ fn outputs(
         } else {
             Isochrones::Lines
         };
-        let value = isochrones(dem, surface.cost(), &args.levels, kind)
+        let mut value = isochrones(dem, surface.cost(), &args.levels, kind)
             .with_context(|| file.display().to_string())?;
+        label_unit(&mut value, unit);
         let mut text = serde_json::to_string(&value)?;
         text.push('\n');
         pending.push(Pending::Bytes(file.clone(), text.into_bytes()));

@@ -149,11 +149,7 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
         }
         self.validate(changes)?;
         let region = self.region(changes);
-        let before = self.count_moves(&region);
         let new_costs = self.apply(changes);
-        let after = self.count_moves(&region);
-        self.counts.candidates = self.counts.candidates + after.0 - before.0;
-        self.counts.forbidden = self.counts.forbidden + after.1 - before.1;
 
         let mut edited = Vec::new();
         let mut top = self.dg_max.unwrap_or(0.0);
@@ -239,11 +235,12 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
     /// formulas of the constructor (no roughness term here), so that the bits are those of a
     /// space built anew with that least friction.
     fn set_fric_min(&mut self, m: f64) {
+        // The heuristic's planar part reads the move lengths only.
         let grid = Grid {
             width: self.width,
             height: self.height,
             z: self.raster.data(),
-            free: &self.free,
+            free: &[],
             ds: &self.ds,
             uniform: self.uniform,
             offsets: self.offsets,
@@ -324,26 +321,13 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             }
             let free = self.raster.data()[i].is_finite() && !marked && self.fric.free(i);
             set_bit(&mut self.free, i, free);
-            match (was_free, free) {
-                (true, false) => self.counts.obstacles += 1,
-                (false, true) => self.counts.obstacles -= 1,
-                _ => {}
-            }
         }
         repriced
     }
 
-    /// Candidate and forbidden moves of `cells`, as [`Grid::moves`](super::Grid) counts them.
-    fn count_moves(&self, cells: &[usize]) -> (u64, u64) {
-        cells.iter().fold((0, 0), |(c, f), &i| {
-            let (_, cand, forb) = self.decide(i);
-            (c + cand, f + forb)
-        })
-    }
-
     /// The accepted-move mask of cell `i` with its candidate and forbidden counts: the rules of
     /// the space's construction, for one cell.
-    fn decide(&self, i: usize) -> (u16, u64, u64) {
+    pub(super) fn decide(&self, i: usize) -> (u16, u64, u64) {
         if !bit(&self.free, i) {
             return (0, 0, 0);
         }
