@@ -109,7 +109,8 @@ pub(super) fn marks_of(
 impl<C: MoveCost> TerrainSpace<'_, C> {
     /// Applies `changes` in order and decides again the moves of the changed cells and of the
     /// cells whose moves reach them (or pass beside them), so that the space is what building it
-    /// anew on the changed raster and mask gives (the same masks, costs and heuristic).
+    /// anew on the changed raster, mask and friction gives: the same masks and move costs, and
+    /// the same heuristic unless a friction rose (see below).
     ///
     /// Returns the nodes whose outgoing moves changed (added, removed or re-priced), sorted:
     /// what [`lstar_core::DStarLite::notify`] needs. A borrowed raster is copied on the first
