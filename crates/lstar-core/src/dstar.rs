@@ -303,7 +303,7 @@ pub struct DStarLite {
     buf: Vec<NodeId>,
     /// How searches from scratch are done.
     fresh: FreshSearch,
-    /// A search from scratch by a cost field is due at the next replan (nothing is known).
+    /// A bucket-queue search from scratch is due at the next replan (nothing is known).
     seed_due: bool,
 }
 
