@@ -354,7 +354,7 @@ impl DStarLite {
         self.fresh
     }
 
-    /// Queues the goal (D\* Lite's own start), or marks a cost-field search due.
+    /// Queues the goal (D\* Lite's own start), or marks a bucket-queue search due.
     fn start_over<S: ReverseSpace>(&mut self, space: &S) {
         self.km = 0.0;
         if self.fresh == FreshSearch::Keyed {
