@@ -303,7 +303,7 @@ pub struct DStarLite {
     buf: Vec<NodeId>,
     /// How searches from scratch are done.
     fresh: FreshSearch,
-    /// A search from scratch by a cost field is due at the next replan (nothing is known).
+    /// A bucket-queue search from scratch is due at the next replan (nothing is known).
     seed_due: bool,
 }
 
@@ -354,7 +354,7 @@ impl DStarLite {
         self.fresh
     }
 
-    /// Queues the goal (D\* Lite's own start), or marks a cost-field search due.
+    /// Queues the goal (D\* Lite's own start), or marks a bucket-queue search due.
     fn start_over<S: ReverseSpace>(&mut self, space: &S) {
         self.km = 0.0;
         if self.fresh == FreshSearch::Keyed {

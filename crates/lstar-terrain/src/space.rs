@@ -339,6 +339,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         };
         let moves = grid.moves(neighbourhood, options.corners, &model, &cost);
         let bounds = grid.bounds(neighbourhood, &model, &cost, &free, &fric, &rough)?;
+        let marks = update::marks_of(options.obstacles.as_ref(), fric.is_on(), raster.len());
         Ok(Self {
             vs: model.vertical_scale,
             k: model.roughness.as_ref().map_or(0.0, |r| r.k),
@@ -358,7 +359,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             moves,
             free: free.bits,
             rough,
-            marks: update::marks_of(options.obstacles.as_ref(), fric.is_on(), width * height),
+            marks,
             fric,
             fric_min: bounds.fric_min,
             ds,

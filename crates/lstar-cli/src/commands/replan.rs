@@ -89,12 +89,12 @@ pub struct ReplanArgs {
     /// The terrain and cost model.
     #[command(flatten)]
     pub model: ModelArgs,
-    /// The move cost function.
-    #[command(flatten)]
-    pub cost: crate::cost_args::CostArgs,
     /// Friction (its cells may change: `friction` lines of --changes).
     #[command(flatten)]
     pub friction: crate::friction_args::FrictionArgs,
+    /// The move cost function.
+    #[command(flatten)]
+    pub cost: crate::cost_args::CostArgs,
     /// Write every step's path as a GeoJSON FeatureCollection (one Feature per step).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
@@ -398,6 +398,17 @@ impl CostVisitor<Result<Exit>> for Drive<'_> {
     }
 }
 
+/// The changes file line of `c` at `step`.
+fn change_line(step: usize, c: &CellChange) -> String {
+    let kind = match c.change {
+        Change::Obstacle(true) => "obstacle".to_owned(),
+        Change::Obstacle(false) => "free".to_owned(),
+        Change::Height(z) => format!("height,{z}"),
+        Change::Friction(f) => format!("friction,{f}"),
+    };
+    format!("{step},{},{},{kind}", c.col, c.row)
+}
+
 fn drive<C: MoveCost>(
     args: &ReplanArgs,
     planner: &mut Replanner<'_, C>,
@@ -428,14 +439,7 @@ fn drive<C: MoveCost>(
             .update_cells(&next.changes)
             .with_context(|| format!("step {}", next.step))?;
         for c in &next.changes {
-            let _ = writeln!(
-                log,
-                "{},{},{},{}",
-                next.step,
-                c.col,
-                c.row,
-                kind_of(c.change)
-            );
+            let _ = writeln!(log, "{}", change_line(next.step, c));
         }
         let mut record = timed(planner, next.step, start, changed)?;
         record.changed = changed;
@@ -453,16 +457,6 @@ fn drive<C: MoveCost>(
     } else {
         Exit::NoPath
     })
-}
-
-/// The `kind[,value]` of a change, as the changes file writes it.
-fn kind_of(change: Change) -> String {
-    match change {
-        Change::Obstacle(true) => "obstacle".into(),
-        Change::Obstacle(false) => "free".into(),
-        Change::Height(z) => format!("height,{z}"),
-        Change::Friction(f) => format!("friction,{f}"),
-    }
 }
 
 fn timed<C: MoveCost>(
