@@ -70,7 +70,8 @@ pub struct TerrainInfo {
 }
 
 impl TerrainInfo {
-    /// The counts of a space (computed when it was built: O(1)).
+    /// The counts of a space, decided again from its masks and heights: O(cells × neighbours),
+    /// so that building a space does not pay for them.
     #[must_use]
     pub fn of<C: MoveCost>(space: &TerrainSpace<'_, C>) -> Self {
         let counts = space.counts();
