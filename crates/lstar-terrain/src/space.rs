@@ -740,40 +740,8 @@ struct FreeCells {
 impl FreeCells {
     /// A cell is free when its height is finite, no obstacle mark or NaN friction blocks it and
     /// its roughness is finite and within the model's limit. Each rule is one pass over a byte
-    /// per cell, so the common case (heights only) is one vectorised loop; compiled for AVX2
-    /// where the processor has it, as [`Grid::moves`].
+    /// per cell, so the common case (heights only) is one vectorised loop.
     fn of(
-        raster: &Raster<f32>,
-        options: &TerrainOptions,
-        fric: &crate::friction::FrictionTerm,
-        rough: &[f32],
-        model: &CostModel,
-    ) -> Self {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            debug_assert!(std::arch::is_x86_feature_detected!("avx2"));
-            // SAFETY: `of_avx2` needs AVX2, which the processor was just found to have.
-            return unsafe { Self::of_avx2(raster, options, fric, rough, model) };
-        }
-        Self::of_portable(raster, options, fric, rough, model)
-    }
-
-    /// [`FreeCells::of_portable`] compiled with AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn of_avx2(
-        raster: &Raster<f32>,
-        options: &TerrainOptions,
-        fric: &crate::friction::FrictionTerm,
-        rough: &[f32],
-        model: &CostModel,
-    ) -> Self {
-        Self::of_portable(raster, options, fric, rough, model)
-    }
-
-    #[inline(always)]
-    #[allow(clippy::inline_always)] // inlined into `of_avx2`, which compiles it for AVX2
-    fn of_portable(
         raster: &Raster<f32>,
         options: &TerrainOptions,
         fric: &crate::friction::FrictionTerm,
@@ -837,8 +805,6 @@ impl FreeCells {
 /// The lowest and highest height of the free cells (`+∞`, `−∞` without one), in eight lanes so
 /// that the loop is vectorised. Free heights are finite, so min and max are plain comparisons
 /// and their order does not matter.
-#[inline(always)]
-#[allow(clippy::inline_always)] // inlined into `FreeCells::of_avx2`, which compiles it for AVX2
 fn free_range(free: &[u8], z: &[f32]) -> (f32, f32) {
     const LANES: usize = 8;
     let (mut lo, mut hi) = ([f32::INFINITY; LANES], [f32::NEG_INFINITY; LANES]);
@@ -985,41 +951,8 @@ impl Stripe<'_> {
 impl Grid<'_> {
     /// The accepted-move mask of every cell, decided for one direction and its reverse at a
     /// time over whole rows: the border is the range of each row a direction covers, not a test
-    /// per cell. On an x86-64 processor with AVX2 the same code runs compiled for it (four
-    /// `f64` lanes instead of two; the same IEEE operations, so the same masks).
+    /// per cell.
     fn moves<C: MoveCost>(
-        &self,
-        neighbourhood: Neighbourhood,
-        corners: Corners,
-        model: &CostModel,
-        cost: &C,
-    ) -> Vec<u16> {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            debug_assert!(std::arch::is_x86_feature_detected!("avx2"));
-            // SAFETY: `moves_avx2` needs AVX2, which the processor was just found to have.
-            return unsafe { self.moves_avx2(neighbourhood, corners, model, cost) };
-        }
-        self.moves_portable(neighbourhood, corners, model, cost)
-    }
-
-    /// [`Grid::moves_portable`] compiled with AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn moves_avx2<C: MoveCost>(
-        &self,
-        neighbourhood: Neighbourhood,
-        corners: Corners,
-        model: &CostModel,
-        cost: &C,
-    ) -> Vec<u16> {
-        self.moves_portable(neighbourhood, corners, model, cost)
-    }
-
-    /// The masks, for any processor.
-    #[inline(always)]
-    #[allow(clippy::inline_always)] // inlined into `moves_avx2`, which compiles it for AVX2
-    fn moves_portable<C: MoveCost>(
         &self,
         neighbourhood: Neighbourhood,
         corners: Corners,
@@ -1041,8 +974,6 @@ impl Grid<'_> {
     /// The bits of direction `d` in row `r` and of its reverse `d_back` in the row it leads to.
     #[allow(clippy::cast_possible_wrap, clippy::cast_sign_loss)] // indices inside the raster
     #[allow(clippy::too_many_arguments)]
-    #[allow(clippy::inline_always)] // inlined into `moves_avx2`, which compiles it for AVX2
-    #[inline(always)]
     fn mark_row<C: MoveCost>(
         &self,
         moves: &mut [u16],
@@ -1400,22 +1331,8 @@ mod tests {
             let space =
                 TerrainSpace::with_options(Cow::Borrowed(&dem), neighbourhood, model, &options)
                     .unwrap();
-            let free: Vec<u8> = (0..w * h).map(|i| u8::from(bit(&space.free, i))).collect();
-            let grid = Grid {
-                width: w,
-                height: h,
-                z: dem.data(),
-                free: &free,
-                ds: &space.ds,
-                uniform: space.uniform,
-                offsets: space.offsets,
-            };
-            // The path `with_options` took (AVX2 where the processor has it) and the portable
-            // one.
-            let portable = grid.moves_portable(neighbourhood, corners, &space.model, &space.cost);
-            for (i, &mask) in portable.iter().enumerate() {
+            for i in 0..w * h {
                 assert_eq!(space.moves[i], space.decide(i).0, "case {case}, cell {i}");
-                assert_eq!(mask, space.moves[i], "case {case}, cell {i}");
             }
         }
     }
