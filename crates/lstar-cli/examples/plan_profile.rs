@@ -67,6 +67,12 @@ impl CostVisitor<()> for Run<'_> {
             result.stats.generated,
             result.cost()
         );
+        // A checksum of the move masks, to compare builds and runs (native against valgrind).
+        #[allow(clippy::cast_possible_truncation)] // node ids fit u32
+        let masks = (0..space.len() as u32).fold(0u64, |h, node| {
+            (h ^ u64::from(space.move_mask(node))).wrapping_mul(0x100_0000_01b3)
+        });
+        println!("mask checksum {masks:016x}");
         println!(
             "wall: prepare {:.1} ms, search {:.1} ms",
             prep * 1e3,
