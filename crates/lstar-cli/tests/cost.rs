@@ -68,6 +68,17 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1.0)
 }
 
+/// `gdalinfo -json` of `file`, with `extra` options.
+fn gdalinfo(file: &Path, extra: &[&str]) -> Value {
+    let out = Process::new("gdalinfo")
+        .arg("-json")
+        .args(extra)
+        .arg(file)
+        .output()
+        .unwrap();
+    json(&out.stdout)
+}
+
 fn gdal_or_skip() -> bool {
     let ok = |tool: &str| {
         Process::new(tool)
@@ -199,7 +210,9 @@ fn surface_and_allocation_equal_single_pair_searches() {
         .map(|v| v.as_u64().unwrap())
         .sum();
     assert_eq!(per_source, reached);
-    assert!(report["search_ms"].as_f64().unwrap() >= 0.0);
+    for phase in ["read_ms", "terrain_ms", "search_ms", "write_ms"] {
+        assert!(report[phase].as_f64().unwrap() >= 0.0, "{phase}: {report}");
+    }
     assert_eq!(report["outcome"], "exhausted");
 }
 
@@ -211,14 +224,7 @@ fn gdal_reads_the_same_values_and_georeferencing() {
     let dir = tempfile::tempdir().unwrap();
     run_cost(dir.path(), &[]);
     let cost_tif = dir.path().join("cost.tif");
-    let info: Value = json(
-        &Process::new("gdalinfo")
-            .args(["-json", "-stats"])
-            .arg(&cost_tif)
-            .output()
-            .unwrap()
-            .stdout,
-    );
+    let info: Value = gdalinfo(&cost_tif, &["-stats"]);
     assert_eq!(info["size"], serde_json::json!([W, H]));
     assert_eq!(
         info["geoTransform"],
@@ -260,23 +266,9 @@ fn gdal_reads_the_same_values_and_georeferencing() {
         "GDAL's maximum {stat_max}, ours {max}"
     );
     // Backlinks: u8 with 0 at the sources; allocation: u32.
-    let links = json(
-        &Process::new("gdalinfo")
-            .arg("-json")
-            .arg(dir.path().join("back.tif"))
-            .output()
-            .unwrap()
-            .stdout,
-    );
+    let links = gdalinfo(&dir.path().join("back.tif"), &[]);
     assert_eq!(links["bands"][0]["type"], "Byte");
-    let alloc = json(
-        &Process::new("gdalinfo")
-            .arg("-json")
-            .arg(dir.path().join("alloc.tif"))
-            .output()
-            .unwrap()
-            .stdout,
-    );
+    let alloc = gdalinfo(&dir.path().join("alloc.tif"), &[]);
     assert_eq!(alloc["bands"][0]["type"], "UInt32");
     assert_eq!(alloc["bands"][0]["noDataValue"], 0.0);
 }
@@ -519,6 +511,16 @@ fn corridor_equals_two_single_pair_plans() {
     assert_eq!(*mask.get(1, 1).unwrap(), 1.0);
 }
 
+/// [`refused`] for each `(command and flags, needle)`: the words of the first, split at spaces,
+/// with the DEM `dem` after the command.
+fn refused_each(dir: &Path, dem: &str, cases: &[(&str, &str)]) {
+    for (words, needle) in cases {
+        let mut args: Vec<&str> = words.split(' ').collect();
+        args.insert(1, dem);
+        refused(dir, &args, needle);
+    }
+}
+
 /// Runs a command that must fail with exit 2, a message containing `needle`, and no output.
 fn refused(dir: &Path, args: &[&str], needle: &str) {
     let out_file = dir.join("out.tif");
@@ -555,81 +557,69 @@ fn bad_input_exits_2_and_writes_nothing() {
     std::fs::write(&far_csv, "4,4\n99,2\n").unwrap();
     let b = bad_csv.to_str().unwrap();
     let f = far_csv.to_str().unwrap();
-    let cases: Vec<(Vec<&str>, &str)> = vec![
-        (vec!["cost", d], "no source given"),
-        (
-            vec!["cost", d, "--from", "40,0"],
-            "--from 40,0: source 1 (40, 0) is outside the 40 x 30 raster",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--from", "3,3"],
-            "--from 3,3: source 2 (3, 3) is an obstacle",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--from", "2,2", "--from", "1,1"],
-            "sources 1 and 3 are the same cell (1, 1)",
-        ),
-        (
-            vec!["cost", d, "--sources", b],
-            "bad.csv line 3: expected two comma-separated values",
-        ),
-        (
-            vec!["cost", d, "--sources", f],
-            "far.csv line 2: source 2 (99, 2) is outside",
-        ),
-        (
-            vec!["cost", d, "--from-xy", "0,0"],
-            "--from-xy 0,0: the point (0, 0) is outside the raster",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--max-cost", "0"],
-            "--max-cost 0: expected a finite cost > 0",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--max-cost", "NaN"],
-            "--max-cost NaN",
-        ),
-        (
-            vec![
-                "cost",
-                d,
-                "--from",
-                "1,1",
-                "--isochrones",
-                "i.geojson",
-                "--levels",
-                "5,5",
-            ],
-            "--levels: isochrone levels must increase",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--isochrones", "i.geojson"],
-            "--isochrones needs --levels",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--to", "3,3"],
-            "--to 3,3: target cell (3, 3) is an obstacle",
-        ),
-        (
-            vec!["cost", d, "--from", "1,1", "--max-memory", "0.00001"],
-            "fits about",
-        ),
-        (
-            vec![
-                "corridor", d, "--from", "1,1", "--to", "2,2", "--within", "0",
-            ],
-            "--within 0: expected a percentage > 0",
-        ),
-        (
-            vec!["corridor", d, "--from", "1,1", "--to", "3,3"],
-            "--to 3,3: source 1 (3, 3) is an obstacle",
-        ),
+    refused_each(
+        dir.path(),
+        d,
+        &[
+            ("cost", "no source given"),
+            (
+                "cost --from 40,0",
+                "--from 40,0: source 1 (40, 0) is outside the 40 x 30 raster",
+            ),
+            (
+                "cost --from 1,1 --from 3,3",
+                "--from 3,3: source 2 (3, 3) is an obstacle",
+            ),
+            (
+                "cost --from 1,1 --from 2,2 --from 1,1",
+                "sources 1 and 3 are the same cell (1, 1)",
+            ),
+            (
+                "cost --from-xy 0,0",
+                "--from-xy 0,0: the point (0, 0) is outside the raster",
+            ),
+            (
+                "cost --from 1,1 --max-cost 0",
+                "--max-cost 0: expected a finite cost > 0",
+            ),
+            ("cost --from 1,1 --max-cost NaN", "--max-cost NaN"),
+            (
+                "cost --from 1,1 --isochrones i.geojson --levels 5,5",
+                "--levels: isochrone levels must increase",
+            ),
+            (
+                "cost --from 1,1 --isochrones i.geojson",
+                "--isochrones needs --levels",
+            ),
+            (
+                "cost --from 1,1 --to 3,3",
+                "--to 3,3: target cell (3, 3) is an obstacle",
+            ),
+            ("cost --from 1,1 --max-memory 0.00001", "fits about"),
+            (
+                "corridor --from 1,1 --to 2,2 --within 0",
+                "--within 0: expected a percentage > 0",
+            ),
+            (
+                "corridor --from 1,1 --to 3,3",
+                "--to 3,3: source 1 (3, 3) is an obstacle",
+            ),
+        ],
+    );
+    let sources = [
+        (b, "bad.csv line 3: expected two comma-separated values"),
+        (f, "far.csv line 2: source 2 (99, 2) is outside"),
     ];
-    for (args, needle) in cases {
-        refused(dir.path(), &args, needle);
+    for (file, needle) in sources {
+        refused(dir.path(), &["cost", d, "--sources", file], needle);
     }
-    // A backlink raster that is not one of ours, or not of this DEM.
-    let other = dir.path().join("other.asc");
+    refused_backlinks(dir.path(), d);
+}
+
+/// `lstar path` on a backlink raster that is not one of ours, or not of the DEM `dem`: exit 2,
+/// no GeoJSON.
+fn refused_backlinks(dir: &Path, d: &str) {
+    let other = dir.join("other.asc");
     std::fs::write(
         &other,
         "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 1\n1 1\n",
@@ -644,7 +634,7 @@ fn bad_input_exits_2_and_writes_nothing() {
     ] {
         let out = lstar()
             .args(["path", links, "--dem", d, "--from", "1,1", "--geojson"])
-            .arg(dir.path().join("p.geojson"))
+            .arg(dir.join("p.geojson"))
             .output()
             .unwrap();
         assert_eq!(out.status.code(), Some(2));
@@ -653,7 +643,7 @@ fn bad_input_exits_2_and_writes_nothing() {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        assert!(!dir.path().join("p.geojson").exists());
+        assert!(!dir.join("p.geojson").exists());
     }
 }
 
@@ -870,4 +860,126 @@ fn gdal_opens_the_path_geojson() {
     let first = &line[line.find('(').unwrap() + 1..];
     let lon: f64 = first.split_whitespace().next().unwrap().parse().unwrap();
     assert!((-120.0..-114.0).contains(&lon), "{line}");
+}
+
+/// A 5000 × 5000 DEM (a gentle slope, 10 m cells) as GeoTIFF: large enough that `lstar cost`
+/// runs for seconds.
+fn big_dem(dir: &Path) -> PathBuf {
+    let side = 5000;
+    #[allow(clippy::cast_precision_loss)]
+    let z: Vec<f32> = (0..side * side)
+        .map(|i| ((i % side) as f32 * 0.3).sin() * 2.0 + (i / side) as f32 * 0.05)
+        .collect();
+    let gt =
+        lstar_io::GeoTransform::from_gdal([500_000.0, 10.0, 0.0, 4_100_000.0, 0.0, -10.0]).unwrap();
+    let raster = Raster::new(side, side, z)
+        .unwrap()
+        .with_geotransform(gt)
+        .unwrap();
+    let path = dir.join("big.tif");
+    lstar_io::geotiff_write::write_geotiff(&path, &raster, &Default::default()).unwrap();
+    path
+}
+
+#[test]
+fn sigint_during_cost_exits_130_and_leaves_no_output() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let dem = big_dem(dir.path());
+    let mut child = Process::new(env!("CARGO_BIN_EXE_lstar"))
+        .arg("cost")
+        .arg(&dem)
+        .args([
+            "--from",
+            "10,10",
+            "--from",
+            "4000,3000",
+            "--quiet",
+            "--json",
+        ])
+        .arg("--out")
+        .arg(dir.path().join("cost.tif"))
+        .arg("--backlinks")
+        .arg(dir.path().join("back.tif"))
+        .arg("--allocation")
+        .arg(dir.path().join("alloc.tif"))
+        .arg("--isochrones")
+        .arg(dir.path().join("iso.geojson"))
+        .args(["--levels", "1000,2000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(800));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "lstar cost finished before the interrupt; use a bigger DEM"
+    );
+    let pid = libc::pid_t::try_from(child.id()).unwrap();
+    // SAFETY: sending a signal to our own child.
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
+    let sent = Instant::now();
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("lstar: interrupted"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(out.stdout.is_empty(), "no report after an interrupt");
+    // Reading the DEM and building the terrain are not interruptible; the search polls the
+    // flag every 4,096 settlements and the writer between files.
+    assert!(
+        sent.elapsed() < Duration::from_secs(30),
+        "{:?}",
+        sent.elapsed()
+    );
+    let left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "big.tif")
+        .collect();
+    assert_eq!(left, Vec::<String>::new(), "partial outputs left");
+}
+
+/// One source without `--backlinks`: the search keeps neither parents nor sources, and the
+/// cost, allocation and counts are those of the run that keeps everything.
+#[test]
+fn one_source_without_backlinks_gives_the_same_products() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let run = |name: &str, extra: &[&str]| {
+        let out = lstar()
+            .arg("cost")
+            .arg(&dem)
+            .args(["--from", "20,27", "--json"])
+            .args(MODEL)
+            .arg("--out")
+            .arg(dir.path().join(format!("{name}.tif")))
+            .arg("--allocation")
+            .arg(dir.path().join(format!("{name}_alloc.tif")))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0));
+        json(&out.stdout)
+    };
+    let back = dir.path().join("back.tif");
+    let full = run("full", &["--backlinks", back.to_str().unwrap()]);
+    let lean = run("lean", &[]);
+    for key in ["reachable_cells", "max_cost", "per_source", "generated"] {
+        assert_eq!(full[key], lean[key], "{key}");
+    }
+    assert_eq!(lean["per_source"][0], lean["reachable_cells"]);
+    for (a, b) in [("full", "lean"), ("full_alloc", "lean_alloc")] {
+        let (x, y) = (
+            read(&dir.path().join(format!("{a}.tif"))),
+            read(&dir.path().join(format!("{b}.tif"))),
+        );
+        let same = x
+            .data()
+            .iter()
+            .zip(y.data())
+            .all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
+        assert!(same, "{a} and {b} differ");
+    }
 }

@@ -376,43 +376,49 @@ fn scen_naming_a_missing_map() {
 #[test]
 fn scen_points_outside_the_map() {
     let dir = tempdir();
-    // Outside the size the line itself states: a parse error naming line and field.
     write(dir.path(), "m.map", map(&["....", "....", "....", "...."]));
-    let scen = write(
-        dir.path(),
-        "m.map.scen",
-        "version 1\n0\tm.map\t4\t4\t0\t0\t4\t3\t4.2\n",
-    );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &[
-            "line 2, field goal",
-            "a cell inside the stated 4 x 4 map",
-            "(4, 3)",
-        ],
-    );
-    // Inside the stated size but outside the real map.
-    let scen = write(
-        dir.path(),
-        "m.map.scen",
-        "version 1\n0\tm.map\t9\t9\t0\t0\t8\t8\t11.3\n",
-    );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &["line 2", "goal (8, 8) is outside the 4 x 4 map", "m.map"],
-    );
-    // On a blocked cell.
     write(dir.path(), "b.map", map(&["..@.", "....", "....", "...."]));
+    // (scenario file, its text, fragments of the error)
+    let cases: [(&str, &str, &[&str]); 4] = [
+        // Outside the size the line itself states: a parse error naming line and field.
+        (
+            "m.map.scen",
+            "version 1\n0\tm.map\t4\t4\t0\t0\t4\t3\t4.2\n",
+            &[
+                "line 2, field goal",
+                "a cell inside the stated 4 x 4 map",
+                "(4, 3)",
+            ],
+        ),
+        // Inside the stated size but outside the real map.
+        (
+            "m.map.scen",
+            "version 1\n0\tm.map\t9\t9\t0\t0\t8\t8\t11.3\n",
+            &["line 2", "goal (8, 8) is outside the 4 x 4 map", "m.map"],
+        ),
+        // A field that is not a number.
+        (
+            "b.map.scen",
+            "version 1\n0\tb.map\t4\t4\tx\t0\t3\t3\t4.2\n",
+            &["line 2, field start_x", "a non-negative integer", "\"x\""],
+        ),
+        (
+            "b.map.scen",
+            "version 1\n0\tb.map\t4\t4\t0\t0\t3\t3\tNaN\n",
+            &["line 2, field optimal_length", "a non-negative number"],
+        ),
+    ];
+    for (name, text, fragments) in cases {
+        let scen = write(dir.path(), name, text);
+        let r = run(["scen", scen.to_str().unwrap()]);
+        assert_error(&r, &scen, fragments);
+    }
+    // A problem on a blocked cell is reported and counted invalid, not fatal (tests/scen.rs).
     let scen = write(
         dir.path(),
         "b.map.scen",
         "version 1\n0\tb.map\t4\t4\t2\t0\t3\t3\t4.2\n",
     );
-    // A problem on a blocked cell is reported and counted invalid, not fatal (tests/scen.rs).
     let r = run(["scen", scen.to_str().unwrap()]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     for fragment in [
@@ -423,29 +429,6 @@ fn scen_points_outside_the_map() {
     ] {
         assert!(r.stderr.contains(fragment), "{fragment}: {}", r.stderr);
     }
-    // A field that is not a number.
-    let scen = write(
-        dir.path(),
-        "b.map.scen",
-        "version 1\n0\tb.map\t4\t4\tx\t0\t3\t3\t4.2\n",
-    );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &["line 2, field start_x", "a non-negative integer", "\"x\""],
-    );
-    let scen = write(
-        dir.path(),
-        "b.map.scen",
-        "version 1\n0\tb.map\t4\t4\t0\t0\t3\t3\tNaN\n",
-    );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(
-        &r,
-        &scen,
-        &["line 2, field optimal_length", "a non-negative number"],
-    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -635,28 +618,26 @@ fn parameters_out_of_range() {
     for (flags, fragments) in cases {
         let mut args = vec!["plan", f.to_str().unwrap(), "--from", "0,0", "--to", "1,1"];
         args.extend_from_slice(flags);
-        let r = run(&args);
-        assert_eq!(r.code, 2, "{flags:?}: {}", r.stderr);
+        let r = refused_naming(&args, fragments);
         assert!(
             r.stderr.starts_with("lstar: error: "),
             "{flags:?}: {}",
             r.stderr
         );
-        for frag in fragments {
-            assert!(
-                r.stderr.contains(frag),
-                "{flags:?}: lacks {frag:?}: {}",
-                r.stderr
-            );
-        }
         assert!(
             !r.stderr.contains("0000000000"),
             "{flags:?}: a number printed in full: {}",
             r.stderr
         );
     }
-    // --roughness, flags clap rejects (usage errors) and scen parameters: exit 2, and every
-    // fragment in the message.
+}
+
+/// --roughness, flags clap rejects (usage errors) and scen parameters: exit 2, and every
+/// fragment in the message.
+#[test]
+fn usage_and_scen_parameters_out_of_range() {
+    let dir = tempdir();
+    let f = wall_map(dir.path());
     let (scen, maps) = (fixtures().join("tiny.map.scen"), fixtures());
     let (f, scen, maps) = (
         f.to_str().unwrap(),
@@ -696,16 +677,22 @@ fn parameters_out_of_range() {
         ),
     ];
     for (args, fragments) in more {
-        let r = run(&args);
-        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
-        for frag in fragments {
-            assert!(
-                r.stderr.contains(frag),
-                "{args:?}: lacks {frag:?}: {}",
-                r.stderr
-            );
-        }
+        refused_naming(&args, fragments);
     }
+}
+
+/// Runs `args`, which must exit 2 with every fragment in the message; returns the run.
+fn refused_naming(args: &[&str], fragments: &[&str]) -> robust_support::Run {
+    let r = run(args);
+    assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+    for frag in fragments {
+        assert!(
+            r.stderr.contains(frag),
+            "{args:?}: lacks {frag:?}: {}",
+            r.stderr
+        );
+    }
+    r
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1332,36 +1319,30 @@ fn plan_corner_to_corner(file: &std::path::Path, flags: &[&str]) -> robust_suppo
 fn extreme_parameters_give_an_answer_or_name_the_flag() {
     let dir = tempdir();
     let (asc, npy) = ramp(dir.path());
-    // (file, flags, exit code, fragments of stdout + stderr)
-    let cases: [(&std::path::Path, &[&str], i32, &[&str]); 13] = [
+    // (file, flags split at spaces, exit code, fragments of stdout + stderr)
+    let cases: [(&std::path::Path, &str, i32, &[&str]); 13] = [
         (
             &asc,
-            &["--roughness", "1e308"],
+            "--roughness 1e308",
             2,
             &["roughness k", "(set by --roughness)", "use roughness k <="],
         ),
         (
             &asc,
-            &[
-                "--surface",
-                "--roughness",
-                "1e200",
-                "--uphill-weight",
-                "1e200",
-            ],
+            "--surface --roughness 1e200 --uphill-weight 1e200",
             2,
             &["roughness k = 1e200", "(set by --roughness)"],
         ),
         (
             &asc,
-            &["--roughness", "1e300", "--algorithm", "astar"],
+            "--roughness 1e300 --algorithm astar",
             0,
             &["  cost ", "e30"],
         ),
-        (&asc, &["--roughness", "1e300"], 0, &["  cost ", "e30"]),
+        (&asc, "--roughness 1e300", 0, &["  cost ", "e30"]),
         (
             &asc,
-            &["--vertical-scale", "1e308"],
+            "--vertical-scale 1e308",
             2,
             &[
                 "vertical_scale = 1e308",
@@ -1371,7 +1352,7 @@ fn extreme_parameters_give_an_answer_or_name_the_flag() {
         ),
         (
             &asc,
-            &["--uphill-weight", "1e308"],
+            "--uphill-weight 1e308",
             2,
             &[
                 "up_weight = 1e308",
@@ -1381,19 +1362,19 @@ fn extreme_parameters_give_an_answer_or_name_the_flag() {
         ),
         (
             &asc,
-            &["--downhill-weight", "1e308"],
+            "--downhill-weight 1e308",
             2,
             &["down_weight = 1e308", "(set by --downhill-weight)"],
         ),
         (
             &asc,
-            &["--uphill-weight", "1e308", "--algorithm", "astar"],
+            "--uphill-weight 1e308 --algorithm astar",
             2,
             &["up_weight"],
         ),
         (
             &asc,
-            &["--cell-size", "2"],
+            "--cell-size 2",
             2,
             &[
                 "--cell-size 2",
@@ -1401,18 +1382,19 @@ fn extreme_parameters_give_an_answer_or_name_the_flag() {
                 "carries its own georeferencing",
             ],
         ),
-        (&asc, &["--cell-size", "1"], 0, &["  cost "]),
-        (&npy, &["--cell-size", "2"], 0, &["length 17"]),
+        (&asc, "--cell-size 1", 0, &["  cost "]),
+        (&npy, "--cell-size 2", 0, &["length 17"]),
         (
             &asc,
-            &["--approximate", "--df", "100"],
+            "--approximate --df 100",
             2,
             &["unexpected argument '--approximate'"],
         ),
-        (&asc, &["--vertical-scale", "5e-324"], 0, &["ascent 0.0 m"]),
+        (&asc, "--vertical-scale 5e-324", 0, &["ascent 0.0 m"]),
     ];
     for (file, flags, code, fragments) in cases {
-        let r = plan_corner_to_corner(file, flags);
+        let flags: Vec<&str> = flags.split(' ').collect();
+        let r = plan_corner_to_corner(file, &flags);
         let text = format!("{}{}", r.stdout, r.stderr);
         assert_eq!(r.code, code, "{flags:?}: {text}");
         for frag in fragments {

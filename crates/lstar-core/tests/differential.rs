@@ -7,7 +7,8 @@
 
 mod common;
 
-use common::{check_result, random_grid, reference_cost, Conn, Grid, Rng};
+use common::dijkstra::dijkstra_cost;
+use common::{check_result, random_grid, Conn, Grid, Rng};
 use lstar_core::{
     AStar, BucketWidth, CsrGraph, Dijkstra, HeapKind, LStar, Limits, NodeId, Outcome, Scratch,
     SearchResult, Space,
@@ -22,7 +23,7 @@ fn check_all<S: Space>(
     ws: &[f64],
     scratch: &mut Scratch,
 ) -> Result<(), String> {
-    let reference = reference_cost(space, start, goal);
+    let reference = dijkstra_cost(space, start, goal);
     let limits = Limits::default();
     let mut results: Vec<(String, SearchResult)> = Vec::new();
     for &w in ws {
@@ -109,32 +110,16 @@ fn config(cases: u32) -> ProptestConfig {
 }
 
 proptest! {
-    #![proptest_config(config(300))]
+    // 300 cases per neighbourhood.
+    #![proptest_config(config(900))]
 
     #[test]
-    fn grids_4_connected(
+    fn grids_4_8_and_16_connected(
+        conn in prop::sample::select(vec![Conn::Four, Conn::Eight, Conn::Sixteen]),
         width in 1u32..=64, height in 1u32..=64, blocked in 0.0f64..0.45,
         lo in 0.05f64..10.0, ratio in 1.0f64..50.0, seed: u64, w in 0.0f64..0.99,
     ) {
-        grid_case(Conn::Four, width, height, blocked, lo, ratio, seed, w)
-            .map_err(TestCaseError::fail)?;
-    }
-
-    #[test]
-    fn grids_8_connected(
-        width in 1u32..=64, height in 1u32..=64, blocked in 0.0f64..0.45,
-        lo in 0.05f64..10.0, ratio in 1.0f64..50.0, seed: u64, w in 0.0f64..0.99,
-    ) {
-        grid_case(Conn::Eight, width, height, blocked, lo, ratio, seed, w)
-            .map_err(TestCaseError::fail)?;
-    }
-
-    #[test]
-    fn grids_16_connected(
-        width in 1u32..=64, height in 1u32..=64, blocked in 0.0f64..0.45,
-        lo in 0.05f64..10.0, ratio in 1.0f64..50.0, seed: u64, w in 0.0f64..0.99,
-    ) {
-        grid_case(Conn::Sixteen, width, height, blocked, lo, ratio, seed, w)
+        grid_case(conn, width, height, blocked, lo, ratio, seed, w)
             .map_err(TestCaseError::fail)?;
     }
 }
@@ -258,7 +243,7 @@ proptest! {
         let lstar = LStar::new(w).unwrap().with_bucket_width(BucketWidth::Approximate(df)).unwrap();
         prop_assert_eq!(lstar.resolve_df(&grid).unwrap(), (df, false));
         let r = lstar.search(&grid, start, goal).unwrap();
-        let reference = reference_cost(&grid, start, goal);
+        let reference = dijkstra_cost(&grid, start, goal);
         let edges = reference.map_or(1.0, |c| (c / dg_min).floor().max(1.0));
         let slack = df + (edges - 1.0) * (df - (1.0 - w) * dg_min) + 1e-9 * df;
         check_result(&grid, start, goal, reference, &r, slack, "approximate L*")

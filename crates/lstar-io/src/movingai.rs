@@ -135,9 +135,11 @@ impl MovingAiMap {
     /// Parses a `.map` file's bytes with the default cell budget.
     ///
     /// # Errors
-    /// [`IoError::Malformed`] naming the line (a missing or repeated header field, a map line of
-    /// the wrong length, an unknown terrain character), [`IoError::Truncated`] if there are
-    /// fewer than `height` map lines, [`IoError::TooLarge`] for a header beyond the budget.
+    /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line (a missing or
+    /// repeated header field, a map line of the wrong length, an unknown terrain character),
+    /// [`IoErrorKind::Truncated`](crate::IoErrorKind::Truncated) if there are fewer than `height`
+    /// map lines, [`IoErrorKind::TooLarge`](crate::IoErrorKind::TooLarge) for a header beyond the
+    /// budget.
     pub fn parse(bytes: &[u8]) -> Result<Self, IoError> {
         Self::parse_with_budget(bytes, crate::ReadOptions::DEFAULT_MAX_CELLS)
     }
@@ -190,7 +192,8 @@ impl MovingAiMap {
     /// Reads a `.map` file.
     ///
     /// # Errors
-    /// [`IoError::Io`] if the file cannot be read, else as [`MovingAiMap::parse`], naming `path`.
+    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io) if the file cannot be read, else as
+    /// [`MovingAiMap::parse`], naming `path`.
     pub fn read(path: &Path, max_cells: u64) -> Result<Self, IoError> {
         let bytes = read_file_within(path, max_cells, 4, "Moving AI .map")?;
         Self::parse_with_budget(&bytes, max_cells).map_err(|e| e.with_path(path))
@@ -212,7 +215,7 @@ impl MovingAiMap {
     /// 1-unit cells, origin (0, 0), row 0 at the top.
     ///
     /// # Errors
-    /// [`IoError::Raster`] if the grid is empty.
+    /// [`IoErrorKind::Raster`](crate::IoErrorKind::Raster) if the grid is empty.
     pub fn to_raster(&self) -> Result<Raster<f32>, IoError> {
         let data = self
             .passable
@@ -267,12 +270,90 @@ pub struct Scenario {
     pub entries: Vec<ScenEntry>,
 }
 
+impl ScenEntry {
+    /// The problem on line `n` (its text trimmed, not empty).
+    fn parse(n: usize, trimmed: &str) -> Result<Self, IoError> {
+        const NAMES: [&str; 9] = [
+            "bucket",
+            "map",
+            "width",
+            "height",
+            "start_x",
+            "start_y",
+            "goal_x",
+            "goal_y",
+            "optimal_length",
+        ];
+        let fields: Vec<&str> = if trimmed.contains('\t') {
+            trimmed.split('\t').map(str::trim).collect()
+        } else {
+            trimmed.split_whitespace().collect()
+        };
+        if fields.len() != 9 {
+            return Err(IoError::malformed(
+                format!("line {n}"),
+                "9 fields: bucket map width height start_x start_y goal_x goal_y optimal_length",
+                format!("{} fields: {trimmed}", fields.len()),
+            ));
+        }
+        let int = |i: usize| -> Result<usize, IoError> {
+            fields[i].parse::<usize>().map_err(|_| {
+                IoError::malformed(
+                    format!("line {n}, field {}", NAMES[i]),
+                    "a non-negative integer",
+                    fields[i],
+                )
+            })
+        };
+        let bucket = u32::try_from(int(0)?).map_err(|_| {
+            IoError::malformed(
+                format!("line {n}, field bucket"),
+                "a 32-bit bucket",
+                fields[0],
+            )
+        })?;
+        let optimal_length = fields[8]
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite() && *v >= 0.0)
+            .ok_or_else(|| {
+                IoError::malformed(
+                    format!("line {n}, field optimal_length"),
+                    "a non-negative number",
+                    fields[8],
+                )
+            })?;
+        let entry = Self {
+            bucket,
+            map: fields[1].to_owned(),
+            map_width: int(2)?,
+            map_height: int(3)?,
+            start: (int(4)?, int(5)?),
+            goal: (int(6)?, int(7)?),
+            optimal_length,
+        };
+        for (what, (x, y)) in [("start", entry.start), ("goal", entry.goal)] {
+            if x >= entry.map_width || y >= entry.map_height {
+                return Err(IoError::malformed(
+                    format!("line {n}, field {what}"),
+                    format!(
+                        "a cell inside the stated {} x {} map",
+                        entry.map_width, entry.map_height
+                    ),
+                    format!("({x}, {y})"),
+                ));
+            }
+        }
+        Ok(entry)
+    }
+}
+
 impl Scenario {
     /// Parses a `.scen` file's bytes.
     ///
     /// # Errors
-    /// [`IoError::Malformed`] naming the line and field that is missing or not a number.
-    #[allow(clippy::items_after_statements)]
+    /// [`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed) naming the line and field that is
+    /// missing or not a number.
     pub fn parse(bytes: &[u8]) -> Result<Self, IoError> {
         let mut out = Self::default();
         for (n, line) in lines(bytes) {
@@ -287,78 +368,7 @@ impl Scenario {
                     continue;
                 }
             }
-            let fields: Vec<&str> = if trimmed.contains('\t') {
-                trimmed.split('\t').map(str::trim).collect()
-            } else {
-                trimmed.split_whitespace().collect()
-            };
-            if fields.len() != 9 {
-                return Err(IoError::malformed(
-                    format!("line {n}"),
-                    "9 fields: bucket map width height start_x start_y goal_x goal_y optimal_length",
-                    format!("{} fields: {trimmed}", fields.len()),
-                ));
-            }
-            const NAMES: [&str; 9] = [
-                "bucket",
-                "map",
-                "width",
-                "height",
-                "start_x",
-                "start_y",
-                "goal_x",
-                "goal_y",
-                "optimal_length",
-            ];
-            let int = |i: usize| -> Result<usize, IoError> {
-                fields[i].parse::<usize>().map_err(|_| {
-                    IoError::malformed(
-                        format!("line {n}, field {}", NAMES[i]),
-                        "a non-negative integer",
-                        fields[i],
-                    )
-                })
-            };
-            let bucket = u32::try_from(int(0)?).map_err(|_| {
-                IoError::malformed(
-                    format!("line {n}, field bucket"),
-                    "a 32-bit bucket",
-                    fields[0],
-                )
-            })?;
-            let optimal_length = fields[8]
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v >= 0.0)
-                .ok_or_else(|| {
-                    IoError::malformed(
-                        format!("line {n}, field optimal_length"),
-                        "a non-negative number",
-                        fields[8],
-                    )
-                })?;
-            let entry = ScenEntry {
-                bucket,
-                map: fields[1].to_owned(),
-                map_width: int(2)?,
-                map_height: int(3)?,
-                start: (int(4)?, int(5)?),
-                goal: (int(6)?, int(7)?),
-                optimal_length,
-            };
-            for (what, (x, y)) in [("start", entry.start), ("goal", entry.goal)] {
-                if x >= entry.map_width || y >= entry.map_height {
-                    return Err(IoError::malformed(
-                        format!("line {n}, field {what}"),
-                        format!(
-                            "a cell inside the stated {} x {} map",
-                            entry.map_width, entry.map_height
-                        ),
-                        format!("({x}, {y})"),
-                    ));
-                }
-            }
-            out.entries.push(entry);
+            out.entries.push(ScenEntry::parse(n, trimmed)?);
         }
         Ok(out)
     }
@@ -366,7 +376,7 @@ impl Scenario {
     /// Reads a `.scen` file.
     ///
     /// # Errors
-    /// [`IoError::Io`], or as [`Scenario::parse`] naming `path`.
+    /// [`IoErrorKind::Io`](crate::IoErrorKind::Io), or as [`Scenario::parse`] naming `path`.
     pub fn read(path: &Path) -> Result<Self, IoError> {
         let bytes = read_file(path)?;
         Self::parse(&bytes).map_err(|e| e.with_path(path))
@@ -384,8 +394,9 @@ impl Scenario {
 /// scenario's folder.
 ///
 /// # Errors
-/// [`IoError::MapNotFound`] listing every path tried; [`IoError::Io`]/[`IoError::Malformed`] if
-/// the scenario must be read to learn the map column and cannot be.
+/// [`IoErrorKind::MapNotFound`](crate::IoErrorKind::MapNotFound) listing every path tried;
+/// [`IoErrorKind::Io`](crate::IoErrorKind::Io)/[`IoErrorKind::Malformed`](crate::IoErrorKind::Malformed)
+/// if the scenario must be read to learn the map column and cannot be.
 pub fn find_scen_map(scen_path: &Path, maps_dir: Option<&Path>) -> Result<PathBuf, IoError> {
     let mut names: Vec<String> = Vec::new();
     if let Some(name) = scen_path.file_name().and_then(|n| n.to_str()) {
@@ -456,9 +467,11 @@ pub fn find_scen_map(scen_path: &Path, maps_dir: Option<&Path>) -> Result<PathBu
             searched.push(relative);
         }
     }
-    Err(IoError::MapNotFound {
-        scen: scen_path.to_path_buf(),
-        map_name: names.join(" or "),
-        searched,
-    })
+    Err(IoError::new(
+        scen_path,
+        crate::IoErrorKind::MapNotFound {
+            map_name: names.join(" or "),
+            searched,
+        },
+    ))
 }

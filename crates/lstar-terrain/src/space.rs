@@ -167,6 +167,8 @@ pub struct TerrainSpace<'a, C: MoveCost = SlopeCost> {
     fric: crate::friction::FrictionTerm,
     /// The least friction factor on lower bounds (1 without a multiplying friction).
     fric_min: f64,
+    /// Obstacle-mask bits, with a friction raster only (see `update::marks_of`).
+    marks: Vec<u64>,
     /// Planar lengths: 16 per row (geographic) or 16 in all (`uniform`); `∞` where the move
     /// would leave the raster.
     ds: Vec<f64>,
@@ -356,6 +358,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             moves,
             free: free.bits,
             rough,
+            marks: update::marks_of(options.obstacles.as_ref(), fric.is_on(), width * height),
             fric,
             fric_min: bounds.fric_min,
             ds,
@@ -500,18 +503,29 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         if self.moves[from as usize] >> d & 1 == 0 {
             return None;
         }
-        let (ds, dh) = self.move_geometry(from, to)?;
+        Some(self.cost_of(from as usize, d, to as usize))
+    }
+
+    /// The cost of move `d` from cell `from` to cell `to` (both inside the raster): the same
+    /// operations as the hot loop, so the same bits.
+    #[allow(clippy::inline_always)] // the reversed searches' hot loop
+    #[inline(always)]
+    pub(crate) fn cost_of(&self, from: usize, d: usize, to: usize) -> f64 {
+        let z = self.raster.data();
+        let dh = self.vs * (f64::from(z[to]) - f64::from(z[from]));
+        // from < len() < u32::MAX.
+        #[allow(clippy::cast_possible_truncation)]
+        let ds = self.ds_of(from as NodeId, d);
         let cost = self.cost.cost(ds, dh);
-        // The same operations as the hot loop, so the same bits.
-        let cost = match self.roughness(to) {
-            Some(r) => cost * (1.0 + self.k * r),
+        let cost = match self.rough.get(to) {
+            Some(&r) => cost * (1.0 + self.k * f64::from(r)),
             None => cost,
         };
-        Some(if self.fric.is_on() {
-            self.fric.apply(cost, ds, from as usize, to as usize)
+        if self.fric.is_on() {
+            self.fric.apply(cost, ds, from, to)
         } else {
             cost
-        })
+        }
     }
 
     /// The accepted moves of a node as a bit mask over [`Neighbourhood::offsets`].

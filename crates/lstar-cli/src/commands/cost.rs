@@ -184,7 +184,10 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
     }
     if !args.levels.is_empty() {
         check_levels(&args.levels).map_err(|e| match e {
-            lstar_io::IoError::InvalidInput { what, .. } => anyhow::anyhow!("--levels: {what}"),
+            lstar_io::IoError {
+                kind: lstar_io::IoErrorKind::InvalidInput { what },
+                ..
+            } => anyhow::anyhow!("--levels: {what}"),
             other => other.into(),
         })?;
     }
@@ -392,20 +395,29 @@ fn summary<C: MoveCost>(
 /// # Errors
 /// Bad flags or sources, unreadable input, unwritable outputs.
 pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
+    // From here on Ctrl-C sets the flag (and exits 130) rather than killing the process.
+    interrupt::flag();
     check_flags(args)?;
-    let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
+    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
+    let t = Instant::now();
     let raster = load(&args.dem, &model, cli.quiet)?;
+    let read_ms = t.elapsed().as_secs_f64() * 1e3;
     let allocation = args.allocation.is_some();
-    check_memory(raster.len(), allocation || args.json, args.max_memory)
-        .with_context(|| args.dem.display().to_string())?;
+    check_memory(
+        raster.len(),
+        allocation || args.common.json,
+        args.max_memory,
+    )
+    .with_context(|| args.dem.display().to_string())?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
-    let cost = args.cost.resolve(&model.model)?;
+    let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
         args,
         cli,
         raster: &raster,
         model: &model,
         sources: &sources,
+        read_ms,
     })
 }
 
@@ -416,6 +428,8 @@ struct Run<'a> {
     raster: &'a Raster<f32>,
     model: &'a ModelConfig,
     sources: &'a [Source],
+    /// Time to read the DEM, for `--json`.
+    read_ms: f64,
 }
 
 impl CostVisitor<Result<Exit>> for Run<'_> {
@@ -426,24 +440,19 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             raster,
             model,
             sources,
+            read_ms,
         } = self;
+        let t = Instant::now();
         let space = space_with(raster, model, cost)?;
+        let terrain_ms = t.elapsed().as_secs_f64() * 1e3;
         let allocation = args.allocation.is_some();
         let nodes = source_nodes(&space, sources)?;
-        let mut targets = Vec::new();
-        for text in &args.to {
-            let cell = parse_pair("--to", text)?;
-            targets.push(target_node(&space, &format!("--to {text}"), cell)?);
-        }
-        for text in &args.to_xy {
-            let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
-            let origin = format!("--to-xy {text}");
-            let (c, r) = cell_of_point(raster, &origin, x, y)?;
-            let cell = (usize::try_from(c)?, usize::try_from(r)?);
-            targets.push(target_node(&space, &origin, cell)?);
-        }
+        let targets = target_nodes(args, raster, &space)?;
+        // Only what an output needs is kept: with one source every reached cell is its own, and
+        // the parents only make the backlinks.
         let mut search = CostField::new()
-            .with_sources(allocation || args.json)
+            .with_sources((allocation || args.common.json) && nodes.len() > 1)
+            .with_parents(args.backlinks.is_some())
             .with_targets(&targets)
             .with_queue(match args.queue {
                 QueueArg::Buckets => FieldQueue::Buckets,
@@ -457,7 +466,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
         }
-        let report = summary(&surface, search_ms, &targets, &space);
+        let mut report = summary(&surface, search_ms, &targets, &space);
         let unit = space.cost_function().unit().symbol();
         let mut pending = outputs(args, raster, &mut surface, unit)?;
         if let Some(file) = &args.png {
@@ -471,11 +480,15 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             .with_context(|| file.display().to_string())?;
             pending.push(Pending::Bytes(file.clone(), bytes));
         }
+        let t = Instant::now();
         if !write_all(&pending, &args.dem)? {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
         }
-        if args.json {
+        report["read_ms"] = json!(read_ms);
+        report["terrain_ms"] = json!(terrain_ms);
+        report["write_ms"] = json!(t.elapsed().as_secs_f64() * 1e3);
+        if args.common.json {
             crate::output::outln!("{report}");
         } else {
             crate::output::outln!(
@@ -489,6 +502,27 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         }
         Ok(Exit::Ok)
     }
+}
+
+/// The checked cells of `--to` and `--to-xy`.
+fn target_nodes<C: MoveCost>(
+    args: &SurfaceArgs,
+    raster: &Raster<f32>,
+    space: &TerrainSpace<'_, C>,
+) -> Result<Vec<NodeId>> {
+    let mut targets = Vec::new();
+    for text in &args.to {
+        let cell = parse_pair("--to", text)?;
+        targets.push(target_node(space, &format!("--to {text}"), cell)?);
+    }
+    for text in &args.to_xy {
+        let (x, y): (f64, f64) = parse_pair("--to-xy", text)?;
+        let origin = format!("--to-xy {text}");
+        let (c, r) = cell_of_point(raster, &origin, x, y)?;
+        let cell = (usize::try_from(c)?, usize::try_from(r)?);
+        targets.push(target_node(space, &origin, cell)?);
+    }
+    Ok(targets)
 }
 
 /// The PNG of the surface (the cost raster, last of `pending`) with the sources marked.

@@ -281,19 +281,7 @@ fn isochrone_lines(s: &Scene<'_>, l: &Layout) -> Result<Vec<Vec<(f32, f32)>>, Io
         return Ok(Vec::new());
     }
     let (w, h) = (s.input.dem.width(), s.input.dem.height());
-    let floor = -(2.0 * s.levels[s.levels.len() - 1] + 1.0);
-    let values: Vec<f64> = s
-        .input
-        .cost
-        .iter()
-        .map(|&c| {
-            if c.is_finite() {
-                (-c).max(floor)
-            } else {
-                floor
-            }
-        })
-        .collect();
+    let values = crate::isochrones::contour_field(s.input.cost, s.levels[s.levels.len() - 1]);
     let negated: Vec<f64> = s.levels.iter().map(|v| -v).collect();
     let lines = contour::ContourBuilder::new(w, h, true)
         .lines(&values, &negated)
@@ -351,8 +339,8 @@ fn draw_overlay(p: &mut Canvas, s: &Scene<'_>, l: &Layout) -> Result<(Rect, Rect
 /// Renders the picture of a cost surface.
 ///
 /// # Errors
-/// [`IoError::InvalidInput`] if the cost has the wrong length, a point is outside the raster or
-/// the levels are not increasing.
+/// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) if the cost has the wrong
+/// length, a point is outside the raster or the levels are not increasing.
 ///
 /// ```
 /// use lstar_io::render::surface::{render_surface, SurfaceInput};
@@ -415,7 +403,7 @@ fn check(input: &SurfaceInput<'_>) -> Result<(), IoError> {
 /// Renders the picture of a cost surface as PNG bytes.
 ///
 /// # Errors
-/// As [`render_surface`], and [`IoError::Png`] if encoding fails.
+/// As [`render_surface`], and [`IoErrorKind::Png`](crate::IoErrorKind::Png) if encoding fails.
 pub fn surface_png(input: &SurfaceInput<'_>, size: u32) -> Result<Vec<u8>, IoError> {
     super::encode_png(&render_surface(input, size)?.0)
 }
