@@ -269,7 +269,8 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         };
         let (ds, uniform) = ds_table(&raster, model.ds)?;
         let rough = roughness(&model, &raster)?;
-        let free = FreeCells::of(&raster, options, &fric, &rough, &model);
+        let mut free = FreeCells::of(&raster, options, &fric, &rough, &model);
+        let finite_is_free = FreeCells::finite_is_free(options, &fric, &model);
         let grid = Grid {
             width,
             height,
@@ -279,7 +280,14 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             uniform,
             offsets: offsets(width),
         };
-        let moves = grid.moves(neighbourhood, options.corners, &model, &cost);
+        let (moves, (zmin, zmax)) = grid.moves(
+            neighbourhood,
+            options.corners,
+            &model,
+            &cost,
+            finite_is_free,
+        );
+        (free.zmin, free.zmax) = (f64::from(zmin), f64::from(zmax));
         let bounds = grid.bounds(neighbourhood, &model, &cost, &free, &fric, &rough)?;
         let marks = update::marks_of(options.obstacles.as_ref(), fric.is_on(), raster.len());
         Ok(Self {

@@ -11,6 +11,8 @@ use crate::raster::Raster;
 
 use super::{aligned, Heuristic, TerrainOptions};
 
+mod rows;
+
 /// The planar length of each direction from a row: 16 per table row.
 pub(super) fn ds_table(
     raster: &Raster<f32>,
@@ -112,7 +114,8 @@ pub(super) struct FreeCells {
     pub(super) bits: Vec<u64>,
     /// One byte per cell (0 or 1), for the vectorised move decisions.
     pub(super) bytes: Vec<u8>,
-    /// The lowest and highest free height (`+∞`, `−∞` without a free cell).
+    /// The lowest and highest free height (`+∞`, `−∞` without a free cell), found while the
+    /// moves are decided ([`Grid::moves`]).
     pub(super) zmin: f64,
     pub(super) zmax: f64,
     /// The least and largest roughness multiplier over the free cells (1 without roughness).
@@ -132,7 +135,10 @@ impl FreeCells {
         model: &CostModel,
     ) -> Self {
         let z = raster.data();
-        let mut bytes: Vec<u8> = z.iter().map(|h| u8::from(h.is_finite())).collect();
+        let mut bytes = vec![0u8; z.len()];
+        for (b, h) in bytes.iter_mut().zip(z) {
+            *b = u8::from(h.is_finite());
+        }
         if let Some(mask) = &options.obstacles {
             for (b, &blocked) in bytes.iter_mut().zip(mask.data()) {
                 *b &= u8::from(!blocked);
@@ -162,57 +168,44 @@ impl FreeCells {
         if !m_min.is_finite() {
             m_min = 1.0;
         }
-        // In f32 (then widened, exactly): the free heights are finite, so min and max are
-        // plain comparisons.
-        let (lo, hi) = free_range(&bytes, z);
-        let bits = bytes
-            .chunks(64)
-            .map(|chunk| {
-                chunk
-                    .iter()
-                    .enumerate()
-                    .fold(0u64, |word, (k, &b)| word | u64::from(b) << k)
-            })
-            .collect();
         Self {
-            bits,
+            bits: pack_bits(&bytes),
             bytes,
-            zmin: f64::from(lo),
-            zmax: f64::from(hi),
+            zmin: f64::INFINITY,
+            zmax: f64::NEG_INFINITY,
             m_min,
             m_max,
         }
     }
+
+    /// Whether the free cells are exactly the finite heights.
+    pub(super) fn finite_is_free(
+        options: &TerrainOptions,
+        fric: &crate::friction::FrictionTerm,
+        model: &CostModel,
+    ) -> bool {
+        options.obstacles.is_none() && !fric.is_on() && model.roughness.is_none()
+    }
 }
 
-/// The lowest and highest height of the free cells (`+∞`, `−∞` without one), in eight lanes so
-/// that the loop is vectorised. Free heights are finite, so min and max are plain comparisons
-/// and their order does not matter.
-fn free_range(free: &[u8], z: &[f32]) -> (f32, f32) {
-    const LANES: usize = 8;
-    let (mut lo, mut hi) = ([f32::INFINITY; LANES], [f32::NEG_INFINITY; LANES]);
-    let mut add = |k: usize, b: u8, h: f32| {
-        let (l, u) = if b != 0 {
-            (h, h)
-        } else {
-            (f32::INFINITY, f32::NEG_INFINITY)
-        };
-        lo[k] = if l < lo[k] { l } else { lo[k] };
-        hi[k] = if u > hi[k] { u } else { hi[k] };
+/// Bytes of 0 or 1 as bits, 64 to a word: eight bytes at a time, each byte's bit moved to its
+/// place by one multiply (the partial products land on distinct bits, so nothing carries).
+fn pack_bits(bytes: &[u8]) -> Vec<u64> {
+    const GATHER: u64 = 0x0102_0408_1020_4080;
+    let byte_of = |eight: &[u8]| {
+        let mut b = [0u8; 8];
+        b[..eight.len()].copy_from_slice(eight);
+        u64::from_le_bytes(b).wrapping_mul(GATHER) >> 56
     };
-    let (bytes, heights) = (free.chunks_exact(LANES), z.chunks_exact(LANES));
-    let tail = bytes.remainder().iter().zip(heights.remainder());
-    for (b, h) in bytes.zip(heights) {
-        for k in 0..LANES {
-            add(k, b[k], h[k]);
-        }
-    }
-    for (&b, &h) in tail {
-        add(0, b, h);
-    }
-    let lo = lo.iter().copied().fold(f32::INFINITY, f32::min);
-    let hi = hi.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-    (lo, hi)
+    bytes
+        .chunks(64)
+        .map(|chunk| {
+            chunk
+                .chunks(8)
+                .enumerate()
+                .fold(0u64, |word, (k, eight)| word | byte_of(eight) << (8 * k))
+        })
+        .collect()
 }
 
 /// What the searches need besides the moves: the heuristic and the edge-cost bounds.
@@ -332,26 +325,69 @@ impl Stripe<'_> {
 }
 
 impl Grid<'_> {
-    /// The accepted-move mask of every cell, decided for one direction and its reverse at a
-    /// time over whole rows: the border is the range of each row a direction covers, not a test
-    /// per cell.
+    /// The accepted-move mask of every cell, and the range of the free heights: the eight
+    /// nearest moves row by row ([`rows`]), the knight moves of 16 neighbours one direction and
+    /// its reverse at a time over whole rows (the border is the range of each row a direction
+    /// covers, not a test per cell), then the cost function's own test.
     pub(super) fn moves<C: MoveCost>(
         &self,
         neighbourhood: Neighbourhood,
         corners: Corners,
         model: &CostModel,
         cost: &C,
-    ) -> Vec<u16> {
+        finite_is_free: bool,
+    ) -> (Vec<u16>, rows::Range) {
         let mut moves = Vec::with_capacity(self.z.len());
         lstar_core::mem::advise_huge_pages(&moves);
         moves.resize(self.z.len(), 0u16);
-        let mut back = vec![0u16; self.width];
-        for r in 0..self.height {
-            for &(d, d_back) in &FORWARD[..neighbourhood.len() / 2] {
-                self.mark_row(&mut moves, &mut back, r, (d, d_back), corners, model, cost);
+        let keep = if neighbourhood == Neighbourhood::Four {
+            0x0F
+        } else {
+            0xFF
+        };
+        let range = rows::eight(
+            self,
+            (model.limit(), model.vertical_scale),
+            corners,
+            keep,
+            finite_is_free,
+            &mut moves,
+        );
+        if neighbourhood == Neighbourhood::Sixteen {
+            let mut back = vec![0u16; self.width];
+            for r in 0..self.height {
+                for &(d, d_back) in &FORWARD[4..] {
+                    self.mark_row(&mut moves, &mut back, r, (d, d_back), corners, model, cost);
+                }
             }
         }
-        moves
+        self.filter_allowed(&mut moves, model, cost);
+        (moves, range)
+    }
+
+    /// Clears the moves the cost function's own test refuses. For a function without one (the
+    /// default `allows`), the loop does nothing and is compiled away: no read can fail (`get`)
+    /// and nothing is written but the same mask.
+    fn filter_allowed<C: MoveCost>(&self, moves: &mut [u16], model: &CostModel, cost: &C) {
+        let vs = model.vertical_scale;
+        for (i, mask) in moves.iter_mut().enumerate() {
+            let (mut bits, mut keep) = (*mask, *mask);
+            let row = if self.uniform { 0 } else { i / self.width * 16 };
+            let z0 = self.z.get(i).map_or(f64::NAN, |&v| f64::from(v));
+            while bits != 0 {
+                let d = bits.trailing_zeros() as usize & 15;
+                bits &= bits - 1;
+                let j = i.wrapping_add_signed(self.offsets[d]);
+                let zj = self.z.get(j).map_or(f64::NAN, |&v| f64::from(v));
+                let dh = vs * (zj - z0);
+                let ds = self.ds.get(row + d).copied().unwrap_or(f64::NAN);
+                debug_assert!(model.accepts(ds, dh), "move {d} of cell {i}");
+                if !cost.allows(ds, dh) {
+                    keep &= !(1 << d);
+                }
+            }
+            *mask = keep;
+        }
     }
 
     /// The bits of direction `d` in row `r` and of its reverse `d_back` in the row it leads to.
@@ -591,38 +627,60 @@ mod tests {
         u
     }
 
+    /// A small random raster for [`row_wise_masks_match_the_per_cell_rules`]: 10 % nodata;
+    /// with `coarse`, heights on a 0.25 grid (some one ulp off) so that many differences hit the
+    /// slope limit exactly or by one ulp (the single-precision test then leaves rows to the double one).
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // small random sizes
+    fn random_dem(state: &mut u64, coarse: bool, geographic: bool) -> Raster<f32> {
+        use crate::raster::{Crs, GeoTransform};
+        let w = 1 + (uniform(state) * 7.0) as usize;
+        let h = 1 + (uniform(state) * 7.0) as usize;
+        let z: Vec<f32> = (0..w * h)
+            .map(|_| {
+                let (u, v) = (uniform(state), uniform(state));
+                if u < 0.1 {
+                    f32::NAN
+                } else if coarse {
+                    // Some one ulp off the grid, so that differences one ulp above or below
+                    // the limit occur too.
+                    let q = (v * 12.0).floor() as f32 / 4.0;
+                    match (uniform(state) * 6.0) as u32 {
+                        0 => f32::from_bits(q.to_bits() + 1),
+                        1 if q > 0.0 => f32::from_bits(q.to_bits() - 1),
+                        _ => q,
+                    }
+                } else {
+                    (v * 3.0) as f32
+                }
+            })
+            .collect();
+        let dem = Raster::new(w, h, z).unwrap();
+        if !geographic {
+            return dem;
+        }
+        let step = 1.0 / 1200.0;
+        let gt = GeoTransform {
+            origin_x: 10.0,
+            origin_y: 60.0,
+            pixel_x: step,
+            pixel_y: -step,
+        };
+        dem.with_geotransform(gt).unwrap().with_crs(Crs::wgs84())
+    }
+
     /// The row-wise mask builder against the per-cell rules `update_cells` uses (an
     /// independent formulation of the same decisions), on small random rasters with nodata,
-    /// obstacle marks, every neighbourhood, corner rule and border shape, metric and geographic.
+    /// with and without obstacle marks, every neighbourhood, corner rule and border shape,
+    /// metric and geographic, symmetric and asymmetric slope rules (limits hit exactly or
+    /// not), vertical scales other than 1, and no slope rule.
     #[test]
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // small random sizes
     fn row_wise_masks_match_the_per_cell_rules() {
-        use crate::raster::{Crs, GeoTransform};
         let mut state = 7u64;
-        for case in 0..400 {
-            let w = 1 + (uniform(&mut state) * 7.0) as usize;
-            let h = 1 + (uniform(&mut state) * 7.0) as usize;
-            let z: Vec<f32> = (0..w * h)
-                .map(|_| {
-                    let u = uniform(&mut state);
-                    if u < 0.1 {
-                        f32::NAN
-                    } else {
-                        (uniform(&mut state) * 3.0) as f32
-                    }
-                })
-                .collect();
-            let mut dem = Raster::new(w, h, z).unwrap();
-            if case % 3 == 0 {
-                let step = 1.0 / 1200.0;
-                let gt = GeoTransform {
-                    origin_x: 10.0,
-                    origin_y: 60.0,
-                    pixel_x: step,
-                    pixel_y: -step,
-                };
-                dem = dem.with_geotransform(gt).unwrap().with_crs(Crs::wgs84());
-            }
+        for case in 0..1200 {
+            let coarse = case % 2 == 0;
+            let dem = random_dem(&mut state, coarse, case % 5 == 0);
+            let (w, h) = (dem.width(), dem.height());
             let marks: Vec<bool> = (0..w * h).map(|_| uniform(&mut state) < 0.1).collect();
             let neighbourhood = [
                 Neighbourhood::Four,
@@ -633,17 +691,24 @@ mod tests {
                 [Corners::NoCutting, Corners::AllowCutting, Corners::Ignore][case / 3 % 3];
             let options = TerrainOptions {
                 corners,
-                obstacles: Some(Raster::new(w, h, marks).unwrap()),
+                obstacles: (case % 4 != 1).then(|| Raster::new(w, h, marks).unwrap()),
                 friction: None,
             };
-            let limit = 0.2 + uniform(&mut state);
+            let limit = if coarse {
+                [0.25, 0.5, 1.0][case / 2 % 3]
+            } else {
+                0.2 + uniform(&mut state)
+            };
+            let down = if case % 4 < 2 { limit } else { limit * 1.5 };
+            let vs = [1.0, 1.0, 0.5, 3.0][case / 7 % 4];
             let model = if case % 7 == 0 {
                 CostModel::slope_rule().without_slope_limit()
             } else {
                 CostModel::slope_rule()
-                    .with_slope_limit(limit, limit * 1.5)
+                    .with_slope_limit(limit, down)
                     .unwrap()
             };
+            let model = model.with_vertical_scale(vs).unwrap();
             let space =
                 TerrainSpace::with_options(Cow::Borrowed(&dem), neighbourhood, model, &options)
                     .unwrap();
