@@ -269,7 +269,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         };
         let (ds, uniform) = ds_table(&raster, model.ds)?;
         let rough = roughness(&model, &raster)?;
-        let mut free = FreeCells::of(&raster, options, &fric, &rough, &model);
+        let mut free = FreeCells::of(&raster, options, &fric, &rough, &model, neighbourhood);
         let finite_is_free = FreeCells::finite_is_free(options, &fric, &model);
         let grid = Grid {
             width,

@@ -127,14 +127,28 @@ impl FreeCells {
     /// A cell is free when its height is finite, no obstacle mark or NaN friction blocks it and
     /// its roughness is finite and within the model's limit. Each rule is one pass over a byte
     /// per cell, so the common case (heights only) is one vectorised loop.
+    ///
+    /// Without another rule than finite heights and without knight moves (which read the free
+    /// bytes), the bytes are not kept: the bits come from the heights directly.
     pub(super) fn of(
         raster: &Raster<f32>,
         options: &TerrainOptions,
         fric: &crate::friction::FrictionTerm,
         rough: &[f32],
         model: &CostModel,
+        neighbourhood: Neighbourhood,
     ) -> Self {
         let z = raster.data();
+        if Self::finite_is_free(options, fric, model) && neighbourhood != Neighbourhood::Sixteen {
+            return Self {
+                bits: finite_bits(z),
+                bytes: Vec::new(),
+                zmin: f64::INFINITY,
+                zmax: f64::NEG_INFINITY,
+                m_min: 1.0,
+                m_max: 1.0,
+            };
+        }
         let mut bytes = vec![0u8; z.len()];
         for (b, h) in bytes.iter_mut().zip(z) {
             *b = u8::from(h.is_finite());
@@ -188,24 +202,80 @@ impl FreeCells {
     }
 }
 
+/// The finite heights as bits, 64 to a word (as [`pack_bits`] of their bytes).
+fn finite_bits(z: &[f32]) -> Vec<u64> {
+    let chunks = z.chunks_exact(64);
+    let tail = chunks.remainder();
+    let mut bits: Vec<u64> = chunks
+        .map(|chunk| finite_word(chunk.try_into().expect("64 heights")))
+        .collect();
+    if !tail.is_empty() {
+        let bytes: Vec<u8> = tail.iter().map(|h| u8::from(h.is_finite())).collect();
+        bits.extend(pack_bits(&bytes));
+    }
+    bits
+}
+
+/// Bit `k` set when `z[k]` is finite: SSE2 (part of every x86-64) compares 16 heights' exponent
+/// bits at a time and gathers the signs with `pmovmskb`.
+#[cfg(target_arch = "x86_64")]
+fn finite_word(z: &[f32; 64]) -> u64 {
+    use core::arch::x86_64::{
+        __m128i, _mm_and_si128, _mm_cmpeq_epi32, _mm_loadu_si128, _mm_movemask_epi8,
+        _mm_packs_epi16, _mm_packs_epi32, _mm_set1_epi32,
+    };
+    let mut word = 0u64;
+    for (k, sixteen) in z.chunks_exact(16).enumerate() {
+        debug_assert_eq!(sixteen.len(), 16);
+        // SAFETY: SSE2 is in the x86-64 baseline, so the intrinsics exist; each unaligned load
+        // reads four f32 inside `sixteen` (offsets 0, 4, 8, 12 of its 16).
+        let mask = unsafe {
+            let exp = _mm_set1_epi32(0x7F80_0000);
+            let load = |o: usize| -> __m128i {
+                // An all-ones exponent: infinite or NaN.
+                _mm_cmpeq_epi32(
+                    _mm_and_si128(_mm_loadu_si128(sixteen.as_ptr().add(o).cast()), exp),
+                    exp,
+                )
+            };
+            let lo = _mm_packs_epi32(load(0), load(4));
+            let hi = _mm_packs_epi32(load(8), load(12));
+            _mm_movemask_epi8(_mm_packs_epi16(lo, hi))
+        };
+        // The mask has a bit per non-finite height.
+        #[allow(clippy::cast_sign_loss)]
+        let finite = !(mask as u32) & 0xFFFF;
+        word |= u64::from(finite) << (16 * k);
+    }
+    word
+}
+
+/// Bit `k` set when `z[k]` is finite.
+#[cfg(not(target_arch = "x86_64"))]
+fn finite_word(z: &[f32; 64]) -> u64 {
+    let bytes: Vec<u8> = z.iter().map(|h| u8::from(h.is_finite())).collect();
+    pack_bits(&bytes)[0]
+}
+
 /// Bytes of 0 or 1 as bits, 64 to a word: eight bytes at a time, each byte's bit moved to its
 /// place by one multiply (the partial products land on distinct bits, so nothing carries).
 fn pack_bits(bytes: &[u8]) -> Vec<u64> {
     const GATHER: u64 = 0x0102_0408_1020_4080;
-    let byte_of = |eight: &[u8]| {
-        let mut b = [0u8; 8];
-        b[..eight.len()].copy_from_slice(eight);
-        u64::from_le_bytes(b).wrapping_mul(GATHER) >> 56
+    let byte_of = |eight: [u8; 8]| u64::from_le_bytes(eight).wrapping_mul(GATHER) >> 56;
+    let word_of = |chunk: &[u8]| {
+        let mut word = 0u64;
+        for (k, eight) in chunk.chunks_exact(8).enumerate() {
+            word |= byte_of(eight.try_into().expect("8 bytes")) << (8 * k);
+        }
+        let tail = chunk.chunks_exact(8).remainder();
+        if !tail.is_empty() {
+            let mut eight = [0u8; 8];
+            eight[..tail.len()].copy_from_slice(tail);
+            word |= byte_of(eight) << (chunk.len() / 8 * 8);
+        }
+        word
     };
-    bytes
-        .chunks(64)
-        .map(|chunk| {
-            chunk
-                .chunks(8)
-                .enumerate()
-                .fold(0u64, |word, (k, eight)| word | byte_of(eight) << (8 * k))
-        })
-        .collect()
+    bytes.chunks(64).map(word_of).collect()
 }
 
 /// What the searches need besides the moves: the heuristic and the edge-cost bounds.
@@ -337,9 +407,10 @@ impl Grid<'_> {
         cost: &C,
         finite_is_free: bool,
     ) -> (Vec<u16>, rows::Range) {
-        let mut moves = Vec::with_capacity(self.z.len());
+        // Zeroed by the allocator (fresh pages for a large raster), not by a loop: every mask is
+        // written once below.
+        let mut moves = vec![0u16; self.z.len()];
         lstar_core::mem::advise_huge_pages(&moves);
-        moves.resize(self.z.len(), 0u16);
         let keep = if neighbourhood == Neighbourhood::Four {
             0x0F
         } else {
@@ -613,7 +684,7 @@ fn relief(z: &[f32], width: usize, height: usize, vs: f64) -> Vec<f32> {
 mod tests {
     use std::borrow::Cow;
 
-    use super::super::TerrainSpace;
+    use super::super::{bit, TerrainSpace};
     use super::*;
 
     /// A seeded splitmix64 stream in `[0, 1)`.
@@ -714,6 +785,30 @@ mod tests {
                     .unwrap();
             for i in 0..w * h {
                 assert_eq!(space.moves[i], space.decide(i).0, "case {case}, cell {i}");
+            }
+        }
+    }
+
+    /// The two ways to the free bits agree: from the heights and from bytes of 0 or 1.
+    #[test]
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // small random values
+    fn finite_bits_match_packed_bytes() {
+        let mut state = 3u64;
+        for len in [0, 1, 7, 8, 63, 64, 65, 130, 1000] {
+            let z: Vec<f32> = (0..len)
+                .map(|_| match (uniform(&mut state) * 8.0) as u32 {
+                    0 => f32::NAN,
+                    1 => f32::INFINITY,
+                    2 => f32::NEG_INFINITY,
+                    3 => -f32::MAX,
+                    4 => f32::MIN_POSITIVE / 2.0,
+                    _ => (uniform(&mut state) * 100.0 - 50.0) as f32,
+                })
+                .collect();
+            let bytes: Vec<u8> = z.iter().map(|h| u8::from(h.is_finite())).collect();
+            assert_eq!(finite_bits(&z), pack_bits(&bytes), "{len} heights");
+            for (i, &b) in bytes.iter().enumerate() {
+                assert_eq!(bit(&pack_bits(&bytes), i), b == 1, "bit {i} of {len}");
             }
         }
     }

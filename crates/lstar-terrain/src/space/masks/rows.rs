@@ -54,9 +54,10 @@ impl Row {
         }
     }
 
-    /// Row `r` of the grid, or an all-obstacle row beyond the last. `finite_is_free`: the free
-    /// cells are the finite heights (no other rule), so the free bytes need not be read.
-    fn load(&mut self, grid: &Grid<'_>, r: usize, finite_is_free: bool) {
+    /// Row `r` of the grid, or an all-obstacle row beyond the last, with its heights added to
+    /// `range`. `finite_is_free`: the free cells are the finite heights (no other rule), so the
+    /// free bytes need not be read.
+    fn load(&mut self, grid: &Grid<'_>, r: usize, finite_is_free: bool, range: &mut Columns) {
         let w = grid.width;
         let z = &mut self.z[1..=w];
         if r >= grid.height {
@@ -65,37 +66,54 @@ impl Row {
         }
         let src_z = &grid.z[r * w..][..w];
         if finite_is_free {
-            for (to, &v) in z.iter_mut().zip(src_z) {
+            for ((to, &v), (lo, hi)) in z.iter_mut().zip(src_z).zip(range.lanes()) {
                 *to = if v.is_finite() { v } else { f32::NAN };
+                Columns::add(*to, lo, hi);
             }
         } else {
             let src_free = &grid.free[r * w..][..w];
-            for ((to, &v), &free) in z.iter_mut().zip(src_z).zip(src_free) {
+            let cells = z.iter_mut().zip(src_z).zip(src_free);
+            for (((to, &v), &free), (lo, hi)) in cells.zip(range.lanes()) {
                 *to = if free != 0 { v } else { f32::NAN };
+                Columns::add(*to, lo, hi);
             }
         }
     }
+}
 
-    /// The row's heights in `range` (lowest, highest): eight lanes so that the loop is
-    /// vectorised; NaN (not free) fails both comparisons, and free heights are finite, so the
-    /// order does not matter.
-    fn widen(&self, range: &mut Range) {
-        const LANES: usize = 8;
-        let z = &self.z[1..self.z.len() - 1];
-        let (mut lo, mut hi) = ([range.0; LANES], [range.1; LANES]);
-        let chunks = z.chunks_exact(LANES);
-        for &v in chunks.remainder() {
-            lo[0] = if v < lo[0] { v } else { lo[0] };
-            hi[0] = if v > hi[0] { v } else { hi[0] };
+/// The lowest and highest free height of each column so far: kept per column rather than in
+/// one pair so that the loop that adds a row is vectorised (a `min` of each lane).
+struct Columns {
+    lo: Vec<f32>,
+    hi: Vec<f32>,
+}
+
+impl Columns {
+    fn new(width: usize) -> Self {
+        Self {
+            lo: vec![f32::INFINITY; width],
+            hi: vec![f32::NEG_INFINITY; width],
         }
-        for chunk in chunks {
-            for k in 0..LANES {
-                lo[k] = if chunk[k] < lo[k] { chunk[k] } else { lo[k] };
-                hi[k] = if chunk[k] > hi[k] { chunk[k] } else { hi[k] };
-            }
-        }
-        range.0 = lo.iter().copied().fold(range.0, f32::min);
-        range.1 = hi.iter().copied().fold(range.1, f32::max);
+    }
+
+    fn lanes(&mut self) -> impl Iterator<Item = (&mut f32, &mut f32)> {
+        self.lo.iter_mut().zip(self.hi.iter_mut())
+    }
+
+    /// NaN (not free) fails both comparisons; free heights are finite, so the order in which
+    /// they come does not matter.
+    #[inline(always)]
+    #[allow(clippy::inline_always)]
+    fn add(v: f32, lo: &mut f32, hi: &mut f32) {
+        *lo = if v < *lo { v } else { *lo };
+        *hi = if v > *hi { v } else { *hi };
+    }
+
+    /// `(lowest, highest)`: `(+∞, −∞)` without a free cell.
+    fn range(&self) -> Range {
+        let lo = self.lo.iter().copied().fold(f32::INFINITY, f32::min);
+        let hi = self.hi.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        (lo, hi)
     }
 }
 
@@ -337,14 +355,13 @@ pub(super) fn eight(
     let (w, h) = (grid.width, grid.height);
     debug_assert_eq!(masks.len(), w * h);
     let (mut above, mut below) = (Row::new(w), Row::new(w));
-    below.load(grid, 0, finite_is_free);
-    let mut range = (f32::INFINITY, f32::NEG_INFINITY);
+    let mut range = Columns::new(w);
+    below.load(grid, 0, finite_is_free, &mut range);
     let mut words = vec![0u16; w + 2];
     let mut carry = vec![0u16; w];
     for r in 0..h {
         std::mem::swap(&mut above, &mut below);
-        below.load(grid, r + 1, finite_is_free);
-        above.widen(&mut range);
+        below.load(grid, r + 1, finite_is_free, &mut range);
         let rules = Rules::of(grid, r, limit, vs);
         let decided = rules
             .single
@@ -359,5 +376,5 @@ pub(super) fn eight(
             Corners::AllowCutting => gather::<SIDES_EITHER>(&words, keep, &mut carry, row),
         }
     }
-    range
+    range.range()
 }
