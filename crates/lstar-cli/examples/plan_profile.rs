@@ -3,7 +3,7 @@
 //! apart (BENCHMARKS.md, "Close to the machine").
 //!
 //! ```text
-//! cargo run --release -p lstar-cli --example plan_profile -- [SIDE] [COST] [ALGORITHM] [--npy OUT]
+//! cargo run --release -p lstar-cli --example plan_profile -- [SIDE] [COST] [ALGORITHM] [--npy OUT] [--neighbours N]
 //! scripts/profile-plan.sh [SIDE] [COST] [ALGORITHM]   # the same under callgrind: Ir per cell, per expansion
 //! ```
 //!
@@ -11,9 +11,10 @@
 //!   W1 (default 1024);
 //! - `COST`: a cost function as `lstar plan --cost` takes it (default `slope:up_weight=2`);
 //! - `ALGORITHM`: `lstar`, `astar` or `dijkstra` (default `lstar`);
-//! - `--npy OUT`: also write the DEM as a `.npy` file for `lstar plan OUT --cell-size CELL`.
+//! - `--npy OUT`: also write the DEM as a `.npy` file for `lstar plan OUT --cell-size CELL`;
+//! - `--neighbours N`: 4, 8 (default) or 16.
 //!
-//! The query is corner to corner, (0, 0) to (SIDE − 1, SIDE − 1), 8 neighbours, the 0.85 slope
+//! The query is corner to corner, (0, 0) to (SIDE − 1, SIDE − 1), 8 neighbours unless told, the 0.85 slope
 //! rule. It prints the cells, the expansions and the wall time of each part.
 
 use std::borrow::Cow;
@@ -27,10 +28,14 @@ use lstar_terrain::{CostModel, MoveCost, Neighbourhood, Raster, TerrainOptions, 
 
 /// Builds the space: what callgrind counts as the preparation.
 #[inline(never)]
-fn profile_prepare<C: MoveCost>(raster: &Raster<f32>, cost: C) -> TerrainSpace<'_, C> {
+fn profile_prepare<C: MoveCost>(
+    raster: &Raster<f32>,
+    cost: C,
+    neighbourhood: Neighbourhood,
+) -> TerrainSpace<'_, C> {
     TerrainSpace::with_cost(
         Cow::Borrowed(raster),
-        Neighbourhood::Eight,
+        neighbourhood,
         CostModel::slope_rule(),
         cost,
         &TerrainOptions::default(),
@@ -50,12 +55,13 @@ fn profile_search<C: MoveCost>(space: &TerrainSpace<'_, C>, algorithm: Algorithm
 struct Run<'r> {
     raster: &'r Raster<f32>,
     algorithm: Algorithm,
+    neighbourhood: Neighbourhood,
 }
 
 impl CostVisitor<()> for Run<'_> {
     fn visit<C: MoveCost + 'static>(self, cost: C) {
         let t = Instant::now();
-        let space = black_box(profile_prepare(self.raster, cost));
+        let space = black_box(profile_prepare(self.raster, cost, self.neighbourhood));
         let prep = t.elapsed().as_secs_f64();
         let t = Instant::now();
         let result = profile_search(&space, self.algorithm);
@@ -112,6 +118,19 @@ fn main() {
         args.drain(i..=i + 1);
         out
     });
+    let neighbourhood = match args.iter().position(|a| a == "--neighbours") {
+        None => Neighbourhood::Eight,
+        Some(i) => {
+            let n = args.get(i + 1).cloned().expect("--neighbours 4, 8 or 16");
+            args.drain(i..=i + 1);
+            match n.as_str() {
+                "4" => Neighbourhood::Four,
+                "8" => Neighbourhood::Eight,
+                "16" => Neighbourhood::Sixteen,
+                other => panic!("--neighbours {other:?}: 4, 8 or 16"),
+            }
+        }
+    };
     let side: usize = args.first().map_or(1024, |s| s.parse().expect("SIDE"));
     let spec = args.get(1).map_or("slope:up_weight=2", String::as_str);
     let algorithm = match args.get(2).map_or("lstar", String::as_str) {
@@ -134,5 +153,6 @@ fn main() {
     cost.with_cost(Run {
         raster: &raster,
         algorithm,
+        neighbourhood,
     });
 }
