@@ -407,9 +407,8 @@ impl Grid<'_> {
         cost: &C,
         finite_is_free: bool,
     ) -> (Vec<u16>, rows::Range) {
-        // Zeroed by the allocator (fresh pages for a large raster), not by a loop: every mask is
-        // written once below.
-        let mut moves = vec![0u16; self.z.len()];
+        let n = self.z.len();
+        let mut moves = Vec::with_capacity(n);
         lstar_core::mem::advise_huge_pages(&moves);
         let keep = if neighbourhood == Neighbourhood::Four {
             0x0F
@@ -422,8 +421,13 @@ impl Grid<'_> {
             corners,
             keep,
             finite_is_free,
-            &mut moves,
+            &mut moves.spare_capacity_mut()[..n],
         );
+        // SAFETY: `rows::eight` wrote all `n` masks (each of the `height` rows' `width`), so the
+        // first `n` elements are initialised; `n` is within the capacity reserved above. Not
+        // zeroing them first saves a pass over the masks.
+        unsafe { moves.set_len(n) };
+        debug_assert!(moves.iter().all(|&m| m & !keep == 0));
         if neighbourhood == Neighbourhood::Sixteen {
             let mut back = vec![0u16; self.width];
             for r in 0..self.height {

@@ -25,6 +25,8 @@
 //! by the comparisons of [`CostModel::accepts`](crate::CostModel::accepts). The `f32` loop runs
 //! four lanes per SSE2 instruction where the `f64` one runs two.
 
+use std::mem::MaybeUninit;
+
 use super::Grid;
 use crate::cost::SlopeLimit;
 use crate::neighbourhood::Corners;
@@ -323,7 +325,12 @@ fn side<const RULE: u8>(a: u16, b: u16) -> u16 {
 /// one); of the south-west move, `(c − 1, r)` and `(c, r + 1)`.
 #[inline(always)]
 #[allow(clippy::inline_always)]
-fn gather<const RULE: u8>(words: &[u16], keep: u16, carry: &mut [u16], masks: &mut [u16]) {
+fn gather<const RULE: u8>(
+    words: &[u16],
+    keep: u16,
+    carry: &mut [u16],
+    masks: &mut [MaybeUninit<u16>],
+) {
     let w = masks.len();
     let (left, mid, right) = (&words[..w], &words[1..=w], &words[2..w + 2]);
     let carry = &mut carry[..w];
@@ -331,7 +338,7 @@ fn gather<const RULE: u8>(words: &[u16], keep: u16, carry: &mut [u16], masks: &m
         let (l, m, r) = (left[c], mid[c], right[c]);
         let se = m & SE & side::<RULE>(r >> 4, m >> 5);
         let sw = m & SW & side::<RULE>(l >> 3, m >> 4);
-        masks[c] = (m & (E | S) | se | sw | l & W_OF_NEXT | carry[c]) & keep;
+        masks[c] = MaybeUninit::new((m & (E | S) | se | sw | l & W_OF_NEXT | carry[c]) & keep);
         // The reverse of the south-east move from (c − 1, r): sides (c, r) and (c − 1, r + 1);
         // of the south-west move from (c + 1, r): sides (c, r) and (c + 1, r + 1).
         let nw = l & NW_OF_BELOW_RIGHT & side::<RULE>(m >> 2, l >> 3);
@@ -341,7 +348,7 @@ fn gather<const RULE: u8>(words: &[u16], keep: u16, carry: &mut [u16], masks: &m
 }
 
 /// Writes the masks of the eight-neighbour (or, with `keep = 0xF`, four-neighbour) moves into
-/// `masks` (one per cell, overwritten) under the slope rule `limit`, and returns the range of
+/// `masks` (one per cell, every one written: the caller need not initialise them) under the slope rule `limit`, and returns the range of
 /// the free heights; the cost function's own test is the caller's. `finite_is_free`: as
 /// [`Row::load`].
 pub(super) fn eight(
@@ -350,7 +357,7 @@ pub(super) fn eight(
     corners: Corners,
     keep: u16,
     finite_is_free: bool,
-    masks: &mut [u16],
+    masks: &mut [MaybeUninit<u16>],
 ) -> Range {
     let (w, h) = (grid.width, grid.height);
     debug_assert_eq!(masks.len(), w * h);
