@@ -241,16 +241,23 @@ fn decode_values(
             finite_or_nan((v * scale) as f32)
         }
     };
-    // One monomorphic loop per dtype (the endianness test is the only branch per value).
+    // Little-endian `f4` at scale 1, what numpy writes for `float32` (and the DEM of every
+    // benchmark): straight into the heights, a loop without a branch.
+    if dtype == Dtype::F4 && !big_endian && unscaled {
+        return data
+            .chunks_exact(4)
+            .take(cells)
+            .map(|c| finite_or_nan(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
+            .collect();
+    }
+    // One monomorphic loop per dtype and byte order.
     macro_rules! decode {
         ($t:ty) => {
-            decode(data, cells, convert, |b| {
-                f64::from(if big_endian {
-                    <$t>::from_be_bytes(b)
-                } else {
-                    <$t>::from_le_bytes(b)
-                })
-            })
+            if big_endian {
+                decode(data, cells, convert, |b| f64::from(<$t>::from_be_bytes(b)))
+            } else {
+                decode(data, cells, convert, |b| f64::from(<$t>::from_le_bytes(b)))
+            }
         };
     }
     match dtype {
