@@ -244,11 +244,11 @@ fn decode_values(
     // Little-endian `f4` at scale 1, what numpy writes for `float32` (and the DEM of every
     // benchmark): straight into the heights, a loop without a branch.
     if dtype == Dtype::F4 && !big_endian && unscaled {
-        return data
-            .chunks_exact(4)
-            .take(cells)
-            .map(|c| finite_or_nan(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
-            .collect();
+        let mut heights = vec![0f32; cells];
+        for (h, b) in heights.iter_mut().zip(data.chunks_exact(4)) {
+            *h = finite_or_nan(f32::from_le_bytes(b.try_into().expect("4 bytes")));
+        }
+        return heights;
     }
     // One monomorphic loop per dtype and byte order.
     macro_rules! decode {
@@ -317,6 +317,53 @@ mod tests {
             bytes.extend(v.to_le_bytes());
         }
         bytes
+    }
+
+    /// An `f4` array of `values` in either byte order.
+    fn f4(values: &[f32], big_endian: bool) -> Vec<u8> {
+        let descr = if big_endian { ">f4" } else { "<f4" };
+        let mut header = format!(
+            "{{'descr': '{descr}', 'fortran_order': False, 'shape': (1, {}), }}",
+            values.len()
+        )
+        .into_bytes();
+        while (10 + header.len() + 1) % 64 != 0 {
+            header.push(b' ');
+        }
+        header.push(b'\n');
+        let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+        bytes.extend(u16::try_from(header.len()).unwrap().to_le_bytes());
+        bytes.extend(header);
+        for v in values {
+            bytes.extend(if big_endian {
+                v.to_be_bytes()
+            } else {
+                v.to_le_bytes()
+            });
+        }
+        bytes
+    }
+
+    /// The little-endian loop (no scale) gives what the general decoding gives.
+    #[test]
+    fn little_endian_f4_decodes_as_the_general_path() {
+        let values = [
+            1.5f32,
+            f32::INFINITY,
+            f32::NAN,
+            -0.0,
+            -7.25,
+            f32::MIN_POSITIVE / 4.0,
+        ];
+        let fast = parse(&f4(&values, false), &ReadOptions::default()).unwrap();
+        let general = parse(&f4(&values, true), &ReadOptions::default()).unwrap();
+        let bits = |r: &lstar_terrain::Raster<f32>| {
+            r.data().iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&fast), bits(&general));
+        assert_eq!(fast.data()[0], 1.5);
+        assert!(fast.data()[1].is_nan() && fast.data()[2].is_nan());
+        assert!(fast.data()[3] == 0.0 && fast.data()[3].is_sign_negative());
     }
 
     #[test]
