@@ -1,9 +1,11 @@
 //! Many-source searches that settle a whole cost field: per node its least cost from the nearest
 //! source, its parent on a least-cost path and that source.
 //!
-//! The field keeps 8 bytes per node (`g`; 12 with the parents, 16 with the sources too),
-//! against 24 for the single-pair engine's slots and bucket links: a cost surface of a large
-//! raster is the product itself, so the state is the output and nothing is copied. A settled
+//! The field keeps 8 bytes per node (`g`; 12 with the parents, 16 with the sources too; the
+//! parents can be kept in one byte instead, as the code of the move into each node, see
+//! [`MoveCodes`]), against 24 for the single-pair engine's slots and bucket links: a cost
+//! surface of a large raster is the product itself, so the state is the output and nothing is
+//! copied. A settled
 //! node is marked by the sign of its `g` (costs are never negative), which also makes the
 //! successor test a single comparison; the signs are cleared when the search ends. The
 //! open list holds bare node ids (4 bytes per entry) and discards stale entries when popped.
@@ -27,8 +29,95 @@ use crate::space::{NodeId, Space};
 pub const NO_PARENT: u32 = u32::MAX;
 /// The source of a node that was not settled.
 pub const NO_SOURCE: u32 = u32::MAX;
+/// The move code of a source (see [`MoveCodes`]).
+pub const CODE_SOURCE: u8 = 0;
+/// The move code of a node that was not settled (see [`MoveCodes`]).
+pub const CODE_NONE: u8 = 255;
 /// Settlements between two reads of the cancel flag and two progress updates.
 const POLL: u64 = 4096;
+/// What the loop keeps of each node's predecessor: nothing, its id, or the code of the move.
+const LINKS_NONE: u8 = 0;
+const LINKS_IDS: u8 = 1;
+const LINKS_CODES: u8 = 2;
+
+/// One-byte codes for the moves of a space whose moves are fixed id differences
+/// (`next − node`), such as a raster's neighbourhood: a field that keeps these codes
+/// ([`CostField::with_move_codes`]) needs 1 byte per node for its parents instead of 4, and the
+/// codes are the backlink raster itself.
+///
+/// Move `k` of the list given gets code `k + 1`; [`CODE_SOURCE`] marks a source and
+/// [`CODE_NONE`] a node not settled.
+///
+/// # Example
+/// ```
+/// use lstar_core::{CostField, CsrGraph, MoveCodes};
+///
+/// // A path 0 → 1 → 2: the only move is "+1".
+/// let graph = CsrGraph::from_edges(3, &[(0, 1, 1.0), (1, 2, 1.0)]).unwrap();
+/// let codes = MoveCodes::new(&[1]).unwrap();
+/// let field = CostField::new().with_move_codes(codes).run(&graph, &[0]).unwrap();
+/// assert_eq!(field.moves, vec![0, 1, 1]);
+/// assert_eq!(field.path_to(2), vec![0, 1, 2]);
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MoveCodes {
+    /// The smallest difference: `table[d - low]` is the code of difference `d`.
+    low: isize,
+    table: Vec<u8>,
+    /// The difference of code `k + 1`.
+    deltas: Vec<isize>,
+}
+
+impl MoveCodes {
+    /// Codes `1, 2, …` for the id differences `deltas`, in order.
+    ///
+    /// # Errors
+    /// [`FieldError::InvalidMoveCodes`] for none, more than 254, a repeated difference, or
+    /// differences spanning more than 2²⁴ ids (the lookup table would be too large).
+    pub fn new(deltas: &[isize]) -> Result<Self, FieldError> {
+        let bad = |why: &str| Err(FieldError::InvalidMoveCodes(why.into()));
+        if deltas.is_empty() || deltas.len() > 254 {
+            return bad("between 1 and 254 moves are needed");
+        }
+        let low = *deltas.iter().min().unwrap_or(&0);
+        let high = *deltas.iter().max().unwrap_or(&0);
+        let span = high.abs_diff(low) + 1;
+        if span > 1 << 24 {
+            return bad("the moves span more than 2^24 ids");
+        }
+        let mut table = vec![CODE_NONE; span];
+        for (k, &d) in deltas.iter().enumerate() {
+            let slot = &mut table[d.abs_diff(low)];
+            if *slot != CODE_NONE {
+                return bad("two moves have the same id difference");
+            }
+            *slot = u8::try_from(k + 1).unwrap_or(CODE_NONE);
+        }
+        Ok(Self {
+            low,
+            table,
+            deltas: deltas.to_vec(),
+        })
+    }
+
+    /// The code of the move `from → to`; [`CODE_NONE`] if it is not one of the moves.
+    #[inline]
+    #[must_use]
+    #[allow(clippy::cast_possible_wrap)] // ids are below u32::MAX
+    pub fn code(&self, from: NodeId, to: NodeId) -> u8 {
+        let d = (to as isize).wrapping_sub(from as isize);
+        #[allow(clippy::cast_sign_loss)]
+        let slot = d.wrapping_sub(self.low) as usize;
+        self.table.get(slot).copied().unwrap_or(CODE_NONE)
+    }
+
+    /// The id difference `to − from` of a move code (`None` for a source, an unsettled node or
+    /// a code not in the table).
+    #[must_use]
+    pub fn delta(&self, code: u8) -> Option<isize> {
+        self.deltas.get(usize::from(code).checked_sub(1)?).copied()
+    }
+}
 
 /// Which open list a field search uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -79,6 +168,8 @@ pub enum FieldError {
     InvalidDgMin(f64),
     /// The space has `u32::MAX` nodes or more.
     TooManyNodes(usize),
+    /// A move code table that cannot be built (see [`MoveCodes::new`]).
+    InvalidMoveCodes(String),
 }
 
 impl fmt::Display for FieldError {
@@ -104,6 +195,7 @@ impl fmt::Display for FieldError {
                 "the bucket queue needs a smallest edge cost dg_min > 0, but the space reports {d}"
             ),
             Self::TooManyNodes(n) => write!(f, "{n} nodes exceed the u32 id range"),
+            Self::InvalidMoveCodes(why) => write!(f, "move codes: {why}"),
         }
     }
 }
@@ -137,6 +229,7 @@ pub struct CostField {
     targets: Vec<NodeId>,
     track_sources: bool,
     track_parents: bool,
+    codes: Option<Arc<MoveCodes>>,
     cancel: Option<Arc<AtomicBool>>,
     progress: Option<Arc<AtomicU64>>,
 }
@@ -147,8 +240,14 @@ pub struct Field {
     /// Least cost from the nearest source; `+∞` where not settled.
     pub g: Vec<f64>,
     /// The previous node on a least-cost path; [`NO_PARENT`] for sources and unsettled nodes.
-    /// Empty if not asked for (see [`CostField::with_parents`]).
+    /// Empty if not asked for (see [`CostField::with_parents`]) or kept as move codes.
     pub parent: Vec<u32>,
+    /// The code of the move into each node ([`MoveCodes`]: [`CODE_SOURCE`] for sources,
+    /// [`CODE_NONE`] where not settled); empty unless asked for with
+    /// [`CostField::with_move_codes`].
+    pub moves: Vec<u8>,
+    /// The table the move codes were made with.
+    pub codes: Option<Arc<MoveCodes>>,
     /// The 0-based number of the source each node was reached from ([`NO_SOURCE`] if not
     /// settled); empty unless asked for with [`CostField::with_sources`].
     pub source: Vec<u32>,
@@ -162,17 +261,34 @@ pub struct Field {
 
 impl Field {
     /// The nodes from the source to `node`, both included; empty if `node` was not settled or
-    /// the parents were not kept.
+    /// neither the parents nor the move codes were kept.
     #[must_use]
     pub fn path_to(&self, node: NodeId) -> Vec<NodeId> {
         let mut nodes = Vec::new();
-        if self.parent.is_empty() || !self.g.get(node as usize).is_some_and(|g| g.is_finite()) {
+        if !self.g.get(node as usize).is_some_and(|g| g.is_finite()) {
             return nodes;
         }
-        let mut at = node;
-        while at != NO_PARENT {
+        if let (Some(codes), false) = (&self.codes, self.moves.is_empty()) {
+            let mut at = node;
             nodes.push(at);
-            at = self.parent[at as usize];
+            while let Some(d) = codes.delta(self.moves[at as usize]) {
+                // A settled node's move leads back to a settled node inside the space.
+                #[allow(
+                    clippy::cast_possible_truncation,
+                    clippy::cast_possible_wrap,
+                    clippy::cast_sign_loss
+                )]
+                {
+                    at = (at as isize - d) as NodeId;
+                }
+                nodes.push(at);
+            }
+        } else if !self.parent.is_empty() {
+            let mut at = node;
+            while at != NO_PARENT {
+                nodes.push(at);
+                at = self.parent[at as usize];
+            }
         }
         nodes.reverse();
         nodes
@@ -211,6 +327,7 @@ impl CostField {
             targets: Vec::new(),
             track_sources: true,
             track_parents: true,
+            codes: None,
             cancel: None,
             progress: None,
         }
@@ -252,6 +369,38 @@ impl CostField {
             track_parents,
             ..self
         }
+    }
+
+    /// Keeps the code of the move into each node (1 byte, [`Field::moves`]) instead of the
+    /// parent's id (4 bytes): the same links, for spaces whose moves are the id differences
+    /// of `codes`. A move outside the table would be recorded as [`CODE_NONE`], so the table
+    /// must hold every move of the space.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{CostField, CsrGraph, MoveCodes, CODE_NONE};
+    ///
+    /// let graph = CsrGraph::from_edges(4, &[(0, 1, 1.0), (1, 3, 1.0), (3, 2, 1.0)]).unwrap();
+    /// let codes = MoveCodes::new(&[1, 2, -1]).unwrap();
+    /// let search = CostField::new().with_move_codes(codes);
+    /// assert_eq!(search.bytes_per_node(), 13.0); // cost 8, source 4, move 1
+    /// let field = search.with_max_cost(2.5).unwrap().run(&graph, &[0]).unwrap();
+    /// assert_eq!(field.moves, vec![0, 1, CODE_NONE, 2]);
+    /// assert!(field.parent.is_empty());
+    /// ```
+    #[must_use]
+    pub fn with_move_codes(self, codes: MoveCodes) -> Self {
+        Self {
+            codes: Some(Arc::new(codes)),
+            track_parents: false,
+            ..self
+        }
+    }
+
+    /// Whether this search keeps the parents, as ids or as move codes.
+    #[must_use]
+    pub fn keeps_links(&self) -> bool {
+        self.track_parents || self.codes.is_some()
     }
 
     /// Settles nothing whose cost exceeds `max_cost`.
@@ -299,11 +448,13 @@ impl CostField {
     }
 
     /// Bytes per node this search keeps for the whole space: `g` (8), the parent and the source
-    /// when kept (4 each); the open list comes on top and scales with the frontier.
+    /// when kept (4 each; the parent as a move code 1); the open list comes on top and scales
+    /// with the frontier.
     #[must_use]
     pub fn bytes_per_node(&self) -> f64 {
         let kept = |on: bool| if on { 4.0 } else { 0.0 };
-        8.0 + kept(self.track_parents) + kept(self.track_sources)
+        let code = if self.codes.is_some() { 1.0 } else { 0.0 };
+        8.0 + kept(self.track_parents) + kept(self.track_sources) + code
     }
 
     /// Settles the field of `sources` (source `i` gets number `i`) over `space`.
@@ -359,32 +510,44 @@ impl CostField {
 
     /// Seeds the sources, runs the loop, and keeps only what was settled.
     fn settle<S: Space, Q: Frontier>(&self, space: &S, sources: &[NodeId], open: &mut Q) -> Field {
-        let mut state = State::new(space.len(), self.track_sources, self.track_parents);
+        let links = if self.codes.is_some() {
+            LINKS_CODES
+        } else if self.track_parents {
+            LINKS_IDS
+        } else {
+            LINKS_NONE
+        };
+        let mut state = State::new(space.len(), self.track_sources, links);
         for (i, &s) in sources.iter().enumerate() {
             state.g[s as usize] = 0.0;
             if let Some(slot) = state.source.get_mut(s as usize) {
                 *slot = u32::try_from(i).unwrap_or(NO_SOURCE); // fewer than u32::MAX nodes
             }
+            if let Some(slot) = state.code.get_mut(s as usize) {
+                *slot = CODE_SOURCE;
+            }
             open.push(s, 0.0);
         }
         let mut counts = Counts::default();
         let (s, p) = (&mut state, &mut counts);
-        let outcome = match (self.track_sources, self.track_parents) {
-            (true, true) => self.drain::<S, Q, true, true>(space, open, s, p),
-            (true, false) => self.drain::<S, Q, true, false>(space, open, s, p),
-            (false, true) => self.drain::<S, Q, false, true>(space, open, s, p),
-            (false, false) => self.drain::<S, Q, false, false>(space, open, s, p),
+        let outcome = match (self.track_sources, links) {
+            (true, LINKS_IDS) => self.drain::<S, Q, true, LINKS_IDS>(space, open, s, p),
+            (true, LINKS_CODES) => self.drain::<S, Q, true, LINKS_CODES>(space, open, s, p),
+            (true, _) => self.drain::<S, Q, true, LINKS_NONE>(space, open, s, p),
+            (false, LINKS_IDS) => self.drain::<S, Q, false, LINKS_IDS>(space, open, s, p),
+            (false, LINKS_CODES) => self.drain::<S, Q, false, LINKS_CODES>(space, open, s, p),
+            (false, _) => self.drain::<S, Q, false, LINKS_NONE>(space, open, s, p),
         };
         if let Some(p) = &self.progress {
             p.store(counts.settled, Ordering::Relaxed);
         }
-        state.into_field(counts, outcome)
+        state.into_field(counts, outcome, self.codes.clone())
     }
 
-    /// The one loop: pop, skip stale entries, settle, relax the successors. `SOURCES` and
-    /// `PARENTS`: whether the source and the parent of each node are kept (constants, so the
-    /// loop has no test for them).
-    fn drain<S: Space, Q: Frontier, const SOURCES: bool, const PARENTS: bool>(
+    /// The one loop: pop, skip stale entries, settle, relax the successors. `SOURCES`: whether
+    /// the source of each node is kept; `LINKS`: what is kept of its parent (`LINKS_*`);
+    /// constants, so the loop has no test for them.
+    fn drain<S: Space, Q: Frontier, const SOURCES: bool, const LINKS: u8>(
         &self,
         space: &S,
         open: &mut Q,
@@ -393,7 +556,13 @@ impl CostField {
     ) -> FieldOutcome {
         let limit = self.max_cost.unwrap_or(f64::INFINITY);
         let mut remaining = self.targets.len();
-        let State { g, parent, source } = state;
+        let State {
+            g,
+            parent,
+            source,
+            code,
+        } = state;
+        let codes = self.codes.as_deref();
         loop {
             let Some(node) = open.pop() else {
                 return FieldOutcome::Exhausted;
@@ -428,8 +597,11 @@ impl CostField {
                 // Settled nodes hold `-g ≤ 0` here and fail the first test.
                 if g_next < g[j] && g_next <= limit {
                     g[j] = g_next;
-                    if PARENTS {
+                    if LINKS == LINKS_IDS {
                         parent[j] = node;
+                    }
+                    if LINKS == LINKS_CODES {
+                        code[j] = codes.map_or(CODE_NONE, |c| c.code(node, next));
                     }
                     if SOURCES {
                         source[j] = src;
@@ -465,28 +637,37 @@ struct State {
     parent: Vec<u32>,
     /// Empty unless sources are kept.
     source: Vec<u32>,
+    /// Empty unless move codes are kept.
+    code: Vec<u8>,
 }
 
 impl State {
-    fn new(n: usize, track_sources: bool, track_parents: bool) -> Self {
-        let kept = |on: bool, value: u32| {
-            if on {
-                alloc_filled(n, value)
+    /// Ordinary pages, not huge ones: on virtual machines that hand free memory back to the
+    /// host, a fresh 2 MiB page costs far more to fault in than its fewer TLB misses save
+    /// (BENCHMARKS.md, "Cost surfaces: the search loop").
+    fn new(n: usize, track_sources: bool, links: u8) -> Self {
+        let kept = |on: bool, value: u32| if on { vec![value; n] } else { Vec::new() };
+        Self {
+            g: vec![f64::INFINITY; n],
+            parent: kept(links == LINKS_IDS, NO_PARENT),
+            source: kept(track_sources, NO_SOURCE),
+            code: if links == LINKS_CODES {
+                vec![CODE_NONE; n]
             } else {
                 Vec::new()
-            }
-        };
-        Self {
-            g: alloc_filled(n, f64::INFINITY),
-            parent: kept(track_parents, NO_PARENT),
-            source: kept(track_sources, NO_SOURCE),
+            },
         }
     }
 
     /// The field: settled costs made positive again, and the tentative costs of nodes left
     /// open cleared, as they are not results. After exhaustion there are none (every node
     /// given a cost was queued, so settled).
-    fn into_field(mut self, counts: Counts, outcome: FieldOutcome) -> Field {
+    fn into_field(
+        mut self,
+        counts: Counts,
+        outcome: FieldOutcome,
+        codes: Option<Arc<MoveCodes>>,
+    ) -> Field {
         if outcome == FieldOutcome::Exhausted {
             self.g.iter_mut().for_each(|g| *g = g.abs());
         } else {
@@ -501,6 +682,9 @@ impl State {
                     if let Some(s) = self.source.get_mut(i) {
                         *s = NO_SOURCE;
                     }
+                    if let Some(c) = self.code.get_mut(i) {
+                        *c = CODE_NONE;
+                    }
                 }
             }
         }
@@ -508,19 +692,13 @@ impl State {
             g: self.g,
             parent: self.parent,
             source: self.source,
+            moves: self.code,
+            codes,
             settled: counts.settled,
             generated: counts.generated,
             outcome,
         }
     }
-}
-
-/// A vector of `n` copies of `value`, on huge pages where the platform allows.
-fn alloc_filled<T: Copy>(n: usize, value: T) -> Vec<T> {
-    let mut v = Vec::with_capacity(n);
-    crate::mem::advise_huge_pages(&v);
-    v.resize(n, value);
-    v
 }
 
 /// The open list of a field search: node ids keyed on the `g` they were pushed with.

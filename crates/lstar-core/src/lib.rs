@@ -51,7 +51,10 @@ mod space;
 mod stats;
 
 pub use dstar::{DStarError, DStarLite, FreshSearch, Replan};
-pub use field::{CostField, Field, FieldError, FieldOutcome, FieldQueue, NO_PARENT, NO_SOURCE};
+pub use field::{
+    CostField, Field, FieldError, FieldOutcome, FieldQueue, MoveCodes, CODE_NONE, CODE_SOURCE,
+    NO_PARENT, NO_SOURCE,
+};
 pub use graph::{CsrGraph, FnSpace, GraphError, Heuristic, ZeroHeuristic};
 pub use readable::Readable;
 pub use reverse::{ReverseSpace, Reversed};

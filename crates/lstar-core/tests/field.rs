@@ -7,8 +7,8 @@ mod common;
 use common::dijkstra::dijkstra_all;
 use common::{random_grid, rel_diff, Conn, Rng};
 use lstar_core::{
-    CostField, CsrGraph, Field, FieldError, FieldOutcome, FieldQueue, NodeId, ReverseSpace,
-    Reversed, Space, NO_PARENT, NO_SOURCE,
+    CostField, CsrGraph, Field, FieldError, FieldOutcome, FieldQueue, MoveCodes, NodeId,
+    ReverseSpace, Reversed, Space, CODE_NONE, CODE_SOURCE, NO_PARENT, NO_SOURCE,
 };
 use proptest::prelude::*;
 
@@ -102,6 +102,45 @@ fn check_field<S: Space>(
     Ok(())
 }
 
+/// The move codes of a grid's moves (`None` where two moves share an id difference, on grids
+/// narrower than the moves' reach).
+fn grid_codes(conn: Conn, width: u32) -> Option<MoveCodes> {
+    let w = isize::try_from(width).unwrap();
+    let deltas: Vec<isize> = conn
+        .moves()
+        .iter()
+        .map(|&(dc, dr)| isize::try_from(dr).unwrap() * w + isize::try_from(dc).unwrap())
+        .collect();
+    MoveCodes::new(&deltas).ok()
+}
+
+/// The same search keeping move codes instead of parent ids: the same costs and counts, each
+/// code the move from the parent `ids` kept, and the same paths.
+fn check_codes(ids: &Field, coded: &Field, codes: &MoveCodes) -> Result<(), String> {
+    if coded.g != ids.g || (coded.settled, coded.generated) != (ids.settled, ids.generated) {
+        return Err("move codes changed the costs or counts".into());
+    }
+    if !coded.parent.is_empty() || coded.moves.len() != ids.g.len() {
+        return Err("move codes not kept instead of the parents".into());
+    }
+    for (v, &code) in coded.moves.iter().enumerate() {
+        #[allow(clippy::cast_possible_truncation)]
+        let want = match ids.parent[v] {
+            _ if !ids.g[v].is_finite() => CODE_NONE,
+            NO_PARENT => CODE_SOURCE,
+            p => codes.code(p, v as NodeId),
+        };
+        if code != want {
+            return Err(format!("node {v}: code {code}, the parent gives {want}"));
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        if coded.path_to(v as NodeId) != ids.path_to(v as NodeId) {
+            return Err(format!("node {v}: the paths differ"));
+        }
+    }
+    Ok(())
+}
+
 fn distinct_sources(rng: &mut Rng, n: u32, k: usize) -> Vec<NodeId> {
     let mut out: Vec<NodeId> = Vec::new();
     while out.len() < k.min(n as usize) {
@@ -148,6 +187,11 @@ proptest! {
             prop_assert_eq!(field.outcome, FieldOutcome::Exhausted);
             check_field(&grid, &field, &sources, &reference, Some(&per))
                 .map_err(|e| TestCaseError::fail(format!("{queue:?}: {e}")))?;
+            if let Some(codes) = grid_codes(conn, w) {
+                let coded = CostField::new().with_queue(queue).with_move_codes(codes.clone())
+                    .run(&grid, &sources).unwrap();
+                check_codes(&field, &coded, &codes).map_err(|e| TestCaseError::fail(format!("{queue:?}: {e}")))?;
+            }
             // Keeping fewer arrays changes no cost (the same pops in the same order).
             for (sources_kept, parents_kept) in [(false, false), (true, false), (false, true)] {
                 let lean = CostField::new().with_queue(queue).with_sources(sources_kept)
@@ -199,6 +243,10 @@ proptest! {
             let lean = CostField::new().with_queue(queue).with_max_cost(limit).unwrap()
                 .with_sources(false).with_parents(false).run(&grid, &sources).unwrap();
             prop_assert_eq!(&lean.g, &field.g);
+            let codes = grid_codes(Conn::Eight, w).unwrap();
+            let coded = CostField::new().with_queue(queue).with_max_cost(limit).unwrap()
+                .with_move_codes(codes.clone()).run(&grid, &sources).unwrap();
+            check_codes(&field, &coded, &codes).map_err(TestCaseError::fail)?;
             for (v, (&g, &d)) in field.g.iter().zip(&full).enumerate() {
                 if d <= limit * (1.0 - TOL) {
                     prop_assert!(rel_diff(g, d) <= TOL, "{:?} node {} within the limit: {} vs {}", queue, v, g, d);
@@ -223,6 +271,11 @@ proptest! {
             .run(&grid, &sources).unwrap();
         prop_assert_eq!(&lean.g, &field.g);
         prop_assert_eq!(lean.outcome, field.outcome);
+        // Nodes left open are cleared in the codes as in the parents.
+        let codes = grid_codes(Conn::Eight, w).unwrap();
+        let coded = CostField::new().with_targets(&targets).with_move_codes(codes.clone())
+            .run(&grid, &sources).unwrap();
+        check_codes(&field, &coded, &codes).map_err(TestCaseError::fail)?;
         let all_reachable = targets.iter().all(|&t| full[t as usize].is_finite());
         let expected = if all_reachable { FieldOutcome::TargetsSettled } else { FieldOutcome::Exhausted };
         prop_assert_eq!(field.outcome, expected);

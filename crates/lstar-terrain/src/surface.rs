@@ -12,8 +12,14 @@
 //!
 //! The cell a code points back to is `(col − dcol, row − drow)`. The table does not depend on
 //! the neighbourhood, so a backlink raster can be walked without knowing it.
+//!
+//! The search writes these codes itself ([`lstar_core::MoveCodes`], one byte per cell) when
+//! the raster is at least 5 cells wide, so that every move has its own id difference; narrower
+//! rasters keep the parents' ids and convert them.
 
-use lstar_core::{CostField, Field, FieldError, NodeId, Reversed, NO_PARENT};
+use std::borrow::Cow;
+
+use lstar_core::{CostField, Field, FieldError, MoveCodes, NodeId, Reversed, NO_PARENT};
 
 use crate::move_cost::MoveCost;
 use crate::neighbourhood::OFFSETS;
@@ -23,6 +29,9 @@ use crate::space::TerrainSpace;
 pub const BACKLINK_SOURCE: u8 = 0;
 /// The backlink code of a cell that was not reached.
 pub const BACKLINK_NONE: u8 = 255;
+// The search writes these codes itself.
+const _: () =
+    assert!(BACKLINK_SOURCE == lstar_core::CODE_SOURCE && BACKLINK_NONE == lstar_core::CODE_NONE);
 
 /// Why a surface could not be computed or walked. Sources are numbered from 1 in the order given.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -156,7 +165,9 @@ impl CostSurface {
         search: &CostField,
     ) -> Result<Self, SurfaceError> {
         let nodes = source_nodes(space, sources)?;
-        let field = search.run(space, &nodes).map_err(SurfaceError::Search)?;
+        let field = links_as_codes(search, space.width())
+            .run(space, &nodes)
+            .map_err(SurfaceError::Search)?;
         Ok(Self::from_field(space, field, nodes))
     }
 
@@ -173,7 +184,7 @@ impl CostSurface {
         search: &CostField,
     ) -> Result<Self, SurfaceError> {
         let nodes = source_nodes(space, &[target])?;
-        let field = search
+        let field = links_as_codes(search, space.width())
             .run(&Reversed(space), &nodes)
             .map_err(SurfaceError::Search)?;
         Ok(Self::from_field(space, field, nodes))
@@ -227,12 +238,35 @@ impl CostSurface {
         core::mem::take(&mut self.field.parent)
     }
 
-    /// Backlink codes (see the module docs) from the parents.
+    /// Backlink codes (see the module docs).
     ///
     /// # Panics
     /// If the parents were not kept ([`CostField::with_parents`]) or were taken with
-    /// [`CostSurface::take_parents`].
+    /// [`CostSurface::take_parents`] or [`CostSurface::take_backlinks`].
     pub fn backlinks(&self) -> Vec<u8> {
+        self.backlink_codes().into_owned()
+    }
+
+    /// The backlink codes, moved out of the surface when the search wrote them (no copy), else
+    /// made from the parents, which are then dropped.
+    ///
+    /// # Panics
+    /// As [`CostSurface::backlinks`].
+    pub fn take_backlinks(&mut self) -> Vec<u8> {
+        if self.field.moves.is_empty() {
+            let codes = self.backlinks();
+            drop(self.take_parents());
+            codes
+        } else {
+            core::mem::take(&mut self.field.moves)
+        }
+    }
+
+    /// The backlink codes, borrowed when the search wrote them.
+    fn backlink_codes(&self) -> Cow<'_, [u8]> {
+        if self.field.moves.len() == self.field.g.len() {
+            return Cow::Borrowed(&self.field.moves);
+        }
         assert_eq!(self.field.parent.len(), self.field.g.len(), "parents taken");
         let w = self.width;
         self.field
@@ -249,7 +283,8 @@ impl CostSurface {
                     code_of(p as usize, v, w)
                 }
             })
-            .collect()
+            .collect::<Vec<u8>>()
+            .into()
     }
 
     /// The 1-based number of the source each cell was reached from, 0 where not reached.
@@ -284,7 +319,23 @@ impl CostSurface {
     /// # Errors
     /// As [`walk_backlinks`].
     pub fn walk(&self, col: usize, row: usize) -> Result<Vec<(usize, usize)>, SurfaceError> {
-        walk_backlinks(&self.backlinks(), self.width, self.height, col, row)
+        walk_backlinks(&self.backlink_codes(), self.width, self.height, col, row)
+    }
+}
+
+/// The search with its links kept as the backlink codes themselves, where the raster is wide
+/// enough for every move of [`OFFSETS`] to have its own id difference; else unchanged.
+fn links_as_codes(search: &CostField, width: usize) -> Cow<'_, CostField> {
+    let Ok(w) = isize::try_from(width) else {
+        return Cow::Borrowed(search);
+    };
+    let deltas: Vec<isize> = OFFSETS
+        .iter()
+        .map(|&(dc, dr)| dr as isize * w + dc as isize)
+        .collect();
+    match MoveCodes::new(&deltas) {
+        Ok(codes) if search.keeps_links() => Cow::Owned(search.clone().with_move_codes(codes)),
+        _ => Cow::Borrowed(search),
     }
 }
 
@@ -426,8 +477,9 @@ impl Corridor {
 }
 
 /// Bytes per cell `lstar cost` holds at its peak, at most: the heights (4), the move masks (2)
-/// and obstacle bits of the terrain, the field (cost 8, parent 4, source 4 with allocation) and
-/// the backlinks (1) made from the parents.
+/// and obstacle bits of the terrain, the field (cost 8, the backlink code 1, source 4 with
+/// allocation), for rasters at least 5 cells wide (narrower ones keep 4-byte parents, a few
+/// bytes in all).
 pub fn bytes_per_cell(allocation: bool) -> f64 {
-    4.0 + 2.0 + 0.125 + 12.0 + 1.0 + if allocation { 4.0 } else { 0.0 }
+    4.0 + 2.0 + 0.125 + 8.0 + 1.0 + if allocation { 4.0 } else { 0.0 }
 }

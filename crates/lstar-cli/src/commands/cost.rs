@@ -207,12 +207,16 @@ fn settle<C: MoveCost>(
     search: CostField,
     quiet: bool,
 ) -> Result<(CostSurface, f64)> {
-    let free = (0..space.len())
-        .filter(|&n| space.is_free_node(NodeId::try_from(n).unwrap_or(NodeId::MAX)))
-        .count() as u64;
+    let bar = progress::bar(0, "settled", quiet);
+    if !bar.is_hidden() {
+        // The length is one pass over the raster: only paid for when the bar is shown.
+        let free = (0..space.len())
+            .filter(|&n| space.is_free_node(NodeId::try_from(n).unwrap_or(NodeId::MAX)))
+            .count() as u64;
+        bar.set_length(free);
+    }
     let counter = Arc::new(AtomicU64::new(0));
     let done = Arc::new(AtomicBool::new(false));
-    let bar = progress::bar(free, "settled", quiet);
     let ticker = {
         let (counter, done, bar) = (Arc::clone(&counter), Arc::clone(&done), bar.clone());
         std::thread::spawn(move || {
@@ -357,12 +361,7 @@ fn summary<C: MoveCost>(
     space: &TerrainSpace<'_, C>,
 ) -> Value {
     let field = surface.field();
-    let max_cost = surface
-        .cost()
-        .iter()
-        .copied()
-        .filter(|c| c.is_finite())
-        .fold(0.0, f64::max);
+    let max_cost = max_finite(surface.cost());
     #[allow(clippy::cast_precision_loss)]
     let rate = field.settled as f64 / (search_ms / 1e3).max(1e-9);
     let targets: Vec<Value> = targets
@@ -388,6 +387,28 @@ fn summary<C: MoveCost>(
         "search_ms": search_ms,
         "cells_per_second": rate,
     })
+}
+
+/// The largest finite value of `costs` (never negative, no NaN), 0 if none: eight lanes, so
+/// that the pass over a large surface is vectorised.
+fn max_finite(costs: &[f64]) -> f64 {
+    let keep = |m: f64, c: f64| {
+        let c = if c < f64::INFINITY { c } else { 0.0 };
+        if c > m {
+            c
+        } else {
+            m
+        }
+    };
+    let mut lanes = [0.0f64; 8];
+    let chunks = costs.chunks_exact(8);
+    let tail = chunks.remainder().iter().fold(0.0, |m, &c| keep(m, c));
+    for chunk in chunks {
+        for (lane, &c) in lanes.iter_mut().zip(chunk) {
+            *lane = keep(*lane, c);
+        }
+    }
+    lanes.iter().fold(tail, |m, &c| keep(m, c))
 }
 
 /// Runs `lstar cost`.
@@ -616,8 +637,8 @@ fn label_unit(collection: &mut Value, unit: &str) {
     }
 }
 
-/// Prepares every requested output in memory, giving up the search's parents once the
-/// backlinks are made.
+/// Prepares every requested output in memory, moving the search's arrays into them (the
+/// backlink codes and the costs are written as the search left them, not copied).
 fn outputs(
     args: &SurfaceArgs,
     dem: &Raster<f32>,
@@ -626,7 +647,7 @@ fn outputs(
 ) -> Result<Vec<Pending>> {
     let mut pending = Vec::new();
     if let Some(file) = &args.backlinks {
-        let codes = surface.backlinks();
+        let codes = surface.take_backlinks();
         pending.push(Pending::U8(file.clone(), aligned(dem, codes)?, None));
     }
     drop(surface.take_parents());
