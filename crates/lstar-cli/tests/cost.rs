@@ -613,6 +613,24 @@ fn bad_input_exits_2_and_writes_nothing() {
     for (file, needle) in sources {
         refused(dir.path(), &["cost", d, "--sources", file], needle);
     }
+    // A header claiming 50,000² cells, more than 24 GiB holds: refused from the header, with
+    // the size that fits, before the heights are read or allocated.
+    let huge = dir.path().join("huge.asc");
+    std::fs::write(
+        &huge,
+        "ncols 50000\nnrows 50000\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 0\n",
+    )
+    .unwrap();
+    let huge = huge.to_str().unwrap();
+    let big_budget = ["--max-cells", "10000000000", "--from", "1,1"];
+    for (extra, fits) in [("--quiet", "41276 x 41276"), ("--json", "36707 x 36707")] {
+        let args = [&["cost", huge, extra][..], &big_budget[..]].concat();
+        refused(
+            dir.path(),
+            &args,
+            &format!("more than --max-memory 24 GiB (which fits about {fits} cells)"),
+        );
+    }
     refused_backlinks(dir.path(), d);
 }
 

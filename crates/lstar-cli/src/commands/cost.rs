@@ -147,6 +147,42 @@ pub fn check_memory(cells: usize, allocation: bool, budget_gib: f64) -> Result<(
     check_memory_per_cell(cells, bytes_per_cell(allocation), budget_gib)
 }
 
+/// How many cells fit `budget_gib` GiB at `per_cell` bytes each.
+#[must_use]
+pub fn cells_within(per_cell: f64, budget_gib: f64) -> u64 {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let cells = (budget_gib * f64::from(1u32 << 30) / per_cell) as u64;
+    cells
+}
+
+/// The reader's refusal of a raster larger than the cell budget `--max-memory` set, told as
+/// the memory error it is.
+fn memory_refusal(
+    err: anyhow::Error,
+    path: &Path,
+    per_cell: f64,
+    budget_gib: f64,
+) -> anyhow::Error {
+    let claimed =
+        err.chain().find_map(
+            |cause| match cause.downcast_ref::<lstar_io::IoError>()?.kind() {
+                lstar_io::IoErrorKind::TooLarge { width, height, .. } => {
+                    Some(width.saturating_mul(*height))
+                }
+                _ => None,
+            },
+        );
+    match claimed.and_then(|cells| usize::try_from(cells).ok()) {
+        Some(cells) => match check_memory_per_cell(cells, per_cell, budget_gib) {
+            Err(memory) => memory.context(path.display().to_string()),
+            Ok(()) => err,
+        },
+        None => err.context(format!(
+            "the cell budget is what --max-memory {budget_gib} GiB holds at {per_cell:.2} bytes per cell"
+        )),
+    }
+}
+
 /// Refuses `cells` cells at `per_cell` bytes each beyond `budget_gib` GiB.
 ///
 /// # Errors
@@ -419,17 +455,25 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     // From here on Ctrl-C sets the flag (and exits 130) rather than killing the process.
     interrupt::flag();
     check_flags(args)?;
-    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
+    let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
+    let keeps_sources = args.allocation.is_some() || args.common.json;
+    // The reader refuses a header claiming more cells than the memory holds, before the
+    // heights are allocated.
+    let per_cell = bytes_per_cell(keeps_sources);
+    let fit = cells_within(per_cell, args.max_memory);
+    let capped = fit < model.read.max_cells;
+    model.read.max_cells = model.read.max_cells.min(fit);
     let t = Instant::now();
-    let raster = load(&args.dem, &model, cli.quiet)?;
+    let raster = load(&args.dem, &model, cli.quiet).map_err(|e| {
+        if capped {
+            memory_refusal(e, &args.dem, per_cell, args.max_memory)
+        } else {
+            e
+        }
+    })?;
     let read_ms = t.elapsed().as_secs_f64() * 1e3;
-    let allocation = args.allocation.is_some();
-    check_memory(
-        raster.len(),
-        allocation || args.common.json,
-        args.max_memory,
-    )
-    .with_context(|| args.dem.display().to_string())?;
+    check_memory(raster.len(), keeps_sources, args.max_memory)
+        .with_context(|| args.dem.display().to_string())?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
     let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
