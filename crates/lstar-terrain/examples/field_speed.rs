@@ -8,8 +8,9 @@
 //!   `scripts/bench-cost-surface.sh`) or `hills` (a sum of sines on 10 m cells, default slope
 //!   rule); default `flat`;
 //! - `queue`: `buckets` (default) or `heap`;
-//! - `keep`: `all` (parents and sources, the default) or `cost` (neither: what `lstar cost`
-//!   keeps for one source without `--backlinks`).
+//! - `keep`: `all` (parents and sources, the default), `cost` (neither: what `lstar cost`
+//!   keeps for one source without `--backlinks`) or `codes` (the parents as one-byte move
+//!   codes, no sources: what `lstar cost --backlinks` keeps for one source).
 //!
 //! One source at (size/3, size/2), to exhaustion. Under callgrind, collect
 //! `*CostField*run*` to count the search alone.
@@ -17,7 +18,7 @@
 use std::time::Instant;
 
 use lstar_core::{CostField, FieldQueue};
-use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainSpace};
+use lstar_terrain::{CostModel, CostSurface, GeoTransform, Neighbourhood, Raster, TerrainSpace};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -45,25 +46,36 @@ fn main() {
         .expect("transform");
     let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule())
         .expect("terrain space");
-    let source = u32::try_from((n / 2) * n + n / 3).expect("node id");
-    let (t, cpu) = (Instant::now(), cpu_seconds());
-    let all = args.get(3).is_none_or(|k| k != "cost");
-    let field = CostField::new()
+    let source = (
+        i64::try_from(n / 3).expect("col"),
+        i64::try_from(n / 2).expect("row"),
+    );
+    let keep = args.get(3).map_or("all", String::as_str);
+    let all = keep == "all";
+    let search = CostField::new()
         .with_queue(queue)
         .with_sources(all)
-        .with_parents(all)
-        .run(&space, &[source])
-        .expect("field");
+        .with_parents(all || keep == "codes");
+    let (t, cpu) = (Instant::now(), cpu_seconds());
+    // The surface keeps the parents as move codes; `all` asks for the ids.
+    let (settled, generated) = if keep == "codes" {
+        let surface = CostSurface::compute(&space, &[source], &search).expect("surface");
+        (surface.field().settled, surface.field().generated)
+    } else {
+        let node = space.node(n / 3, n / 2).expect("source inside the raster");
+        let field = search.run(&space, &[node]).expect("field");
+        (field.settled, field.generated)
+    };
     let s = t.elapsed().as_secs_f64();
     let on_cpu = cpu_seconds().zip(cpu).map(|(b, a)| b - a);
     #[allow(clippy::cast_precision_loss)]
-    let rate = |s: f64| field.settled as f64 / s / 1e6;
+    let rate = |s: f64| settled as f64 / s / 1e6;
     println!(
         "{n}x{n} {terrain} {queue:?} {}: {} settled, {} edges, {s:.3} s wall, {:.1} M cells/s; \
          on the CPU {}",
-        if all { "all" } else { "cost only" },
-        field.settled,
-        field.generated,
+        keep,
+        settled,
+        generated,
         rate(s),
         on_cpu.map_or("unknown".into(), |c| format!(
             "{c:.3} s, {:.1} M cells/s",

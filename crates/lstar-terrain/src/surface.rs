@@ -309,6 +309,21 @@ impl CostSurface {
             .collect()
     }
 
+    /// The allocation (as [`CostSurface::allocation`]) made in place of the search's sources,
+    /// which are given up: no second array of 4 bytes per cell.
+    ///
+    /// # Panics
+    /// As [`CostSurface::allocation`].
+    pub fn take_allocation(&mut self) -> Vec<u32> {
+        if self.field.source.is_empty() {
+            return self.allocation();
+        }
+        let mut numbers = core::mem::take(&mut self.field.source);
+        // `NO_SOURCE` (u32::MAX) wraps to 0, "not reached".
+        numbers.iter_mut().for_each(|s| *s = s.wrapping_add(1));
+        numbers
+    }
+
     /// Cells reached from each source, in source order.
     pub fn per_source(&self) -> Vec<u64> {
         self.field.per_source(self.sources.len())

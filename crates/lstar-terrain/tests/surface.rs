@@ -114,6 +114,10 @@ proptest! {
         let per: Vec<Vec<f64>> = sources.iter().map(|&s| dijkstra_all(&space, node_of(&space, s))).collect();
         let allocation = surface.allocation();
         let backlinks = surface.backlinks();
+        // Moved out of the surface (the search's own arrays, in place): the same rasters.
+        let mut taken = surface.clone();
+        prop_assert_eq!(&taken.take_backlinks(), &backlinks);
+        prop_assert_eq!(&taken.take_allocation(), &allocation);
         for v in 0..space.len() {
             let want = per.iter().map(|d| d[v]).fold(f64::INFINITY, f64::min);
             let got = surface.cost()[v];

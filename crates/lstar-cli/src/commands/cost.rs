@@ -698,7 +698,7 @@ fn outputs(
     if let Some(file) = &args.allocation {
         pending.push(Pending::U32(
             file.clone(),
-            aligned(dem, surface.allocation())?,
+            aligned(dem, surface.take_allocation())?,
             Some(0.0),
         ));
     }
