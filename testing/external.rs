@@ -4,6 +4,7 @@
 //! `#[path = "…/testing/external.rs"] mod external;`.
 #![allow(dead_code)] // each test crate uses a part
 
+use std::ffi::OsString;
 use std::path::PathBuf;
 
 /// Whether `ci` (the value of `CI`) asks for strict runs: `true` or `1`, as CI services set it.
@@ -34,13 +35,24 @@ pub fn missing(what: &str) {
     }
 }
 
+/// The folder that `value` (the value of `LSTAR_DATA`) names; an empty value counts as unset,
+/// since `LSTAR_DATA=` would otherwise send every test to paths relative to its own folder.
+fn root_from(value: Option<OsString>) -> Option<PathBuf> {
+    value.filter(|v| !v.is_empty()).map(PathBuf::from)
+}
+
+/// The folder `LSTAR_DATA` names, when it is set and not empty; no message when it is not.
+pub fn data_root() -> Option<PathBuf> {
+    root_from(std::env::var_os("LSTAR_DATA"))
+}
+
 /// `$LSTAR_DATA/<rel>` when it exists; otherwise [`missing`] says why and this returns `None`.
 pub fn lstar_data(rel: &str) -> Option<PathBuf> {
-    let Some(dir) = std::env::var_os("LSTAR_DATA") else {
+    let Some(dir) = data_root() else {
         missing("LSTAR_DATA is not set (export LSTAR_DATA=/path/to/data, see the data README)");
         return None;
     };
-    let path = PathBuf::from(dir).join(rel);
+    let path = dir.join(rel);
     if path.exists() {
         Some(path)
     } else {
@@ -62,4 +74,14 @@ fn missing_data_skips_on_a_developer_machine_and_fails_under_ci() {
             "{fail}"
         );
     }
+}
+
+#[test]
+fn an_empty_lstar_data_counts_as_unset() {
+    assert_eq!(root_from(None), None);
+    assert_eq!(root_from(Some(OsString::new())), None);
+    assert_eq!(
+        root_from(Some(OsString::from("/data"))),
+        Some(PathBuf::from("/data"))
+    );
 }

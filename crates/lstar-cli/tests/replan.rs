@@ -3,6 +3,9 @@
 //! of every step, replaying a rover's discoveries, and bad input (exit 2 naming the line), an
 //! unreachable goal (exit 1).
 
+#[path = "../../../testing/external.rs"]
+mod external;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -451,22 +454,99 @@ fn a_rover_drive_replays_from_its_changes_file() {
     assert_eq!(replayed[..], live[..replayed.len()]);
 }
 
+/// A uniform index below `n` drawn from `rng`.
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+fn index_below(rng: &mut lstar_core::rng::SplitMix64, n: usize) -> usize {
+    (rng.next_f64() * n as f64) as usize
+}
+
+/// About 30 cells within 3 of `centre` (clamped to the `w` × `h` map), all but `at` and `to`,
+/// each made an obstacle (9 in 10) or freed.
+fn obstacles_near(
+    rng: &mut lstar_core::rng::SplitMix64,
+    centre: (usize, usize),
+    (w, h): (usize, usize),
+    keep: [(usize, usize); 2],
+) -> Vec<lstar_terrain::CellChange> {
+    let mut near =
+        |c: usize, limit: usize| (c + index_below(rng, 7)).saturating_sub(3).min(limit - 1);
+    let cells: Vec<(usize, usize)> = (0..30)
+        .map(|_| (near(centre.0, w), near(centre.1, h)))
+        .collect();
+    cells
+        .into_iter()
+        .filter(|c| !keep.contains(c))
+        .map(|(col, row)| lstar_terrain::CellChange {
+            col,
+            row,
+            change: lstar_terrain::Change::Obstacle(rng.next_f64() < 0.9),
+        })
+        .collect()
+}
+
+/// Drives a robot over one Moving AI map, dropping obstacles near its path up to 12 times; each
+/// replan must equal a fresh L* search and Dijkstra. Returns how many replans were checked.
+fn replan_on_map(file: &Path, rng: &mut lstar_core::rng::SplitMix64) -> usize {
+    use lstar_core::{Dijkstra, LStar, Space};
+    use lstar_terrain::{CostModel, Neighbourhood, Replanner, TerrainSpace};
+
+    let map = lstar_io::MovingAiMap::read(file, 1 << 24).unwrap();
+    let dem = map.to_raster().unwrap();
+    let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
+    let free: Vec<(usize, usize)> = (0..space.len() as u32)
+        .filter(|&n| space.is_free_node(n))
+        .map(|n| space.cell(n))
+        .collect();
+    let from = free[index_below(rng, free.len())];
+    let to = free[index_below(rng, free.len())];
+    let goal = space.node(to.0, to.1).unwrap();
+    let mut planner = Replanner::new(space, from, to).unwrap();
+    let mut step = planner.replan();
+    let mut checked = 0;
+    for _ in 0..12 {
+        let Some(path) = step.path.clone() else { break };
+        let at = planner.space().cell(path[5.min(path.len() - 1)]);
+        planner.move_start(at).unwrap();
+        let centre = planner.space().cell(path[index_below(rng, path.len())]);
+        let changes = obstacles_near(rng, centre, (dem.width(), dem.height()), [at, to]);
+        planner.update_cells(&changes).unwrap();
+        step = planner.replan();
+        let start = planner.start();
+        let l = LStar::default()
+            .search(planner.space(), start, goal)
+            .unwrap()
+            .cost();
+        let d = Dijkstra
+            .search(planner.space(), start, goal)
+            .unwrap()
+            .cost();
+        match (step.cost, l, d) {
+            (Some(a), Some(b), Some(c)) => {
+                let what = file.display();
+                assert!(
+                    (a - c).abs() <= 1e-9 * c.max(1.0),
+                    "{what}: replan {a} vs Dijkstra {c}"
+                );
+                assert!(
+                    (b - c).abs() <= 1e-9 * c.max(1.0),
+                    "{what}: L* {b} vs Dijkstra {c}"
+                );
+            }
+            (None, None, None) => {}
+            other => panic!("{}: reachability differs: {other:?}", file.display()),
+        }
+        checked += 1;
+    }
+    checked
+}
+
 /// Moving AI maps (`LSTAR_DATA`) with obstacles dropped on and beside the current path while
 /// the robot drives: every replan equals a fresh L* search and Dijkstra on the changed map.
 #[test]
 fn movingai_maps_with_obstacles_dropped_in_replan_exactly() {
-    use lstar_core::{rng::SplitMix64, Dijkstra, LStar, Space};
-    use lstar_terrain::{CellChange, Change, CostModel, Neighbourhood, Replanner, TerrainSpace};
-
-    let Some(root) = std::env::var_os("LSTAR_DATA").map(PathBuf::from) else {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "CI=true needs LSTAR_DATA"
-        );
-        eprintln!("skipping: LSTAR_DATA not set");
+    let Some(dir) = external::lstar_data("movingai/maps/dao") else {
         return;
     };
-    let dir = root.join("movingai/maps/dao");
     let mut maps: Vec<PathBuf> = fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
@@ -474,78 +554,12 @@ fn movingai_maps_with_obstacles_dropped_in_replan_exactly() {
         .collect();
     maps.sort();
     assert!(!maps.is_empty(), "no .map in {}", dir.display());
-    let mut rng = SplitMix64::new(15);
-    let mut checked = 0;
-    for file in maps.iter().take(4) {
-        let map = lstar_io::MovingAiMap::read(file, 1 << 24).unwrap();
-        let dem = map.to_raster().unwrap();
-        let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
-        let free: Vec<(usize, usize)> = (0..space.len() as u32)
-            .filter(|&n| space.is_free_node(n))
-            .map(|n| space.cell(n))
-            .collect();
-        #[allow(clippy::cast_possible_truncation)]
-        let pick = |rng: &mut SplitMix64| free[(rng.next_f64() * free.len() as f64) as usize];
-        let (from, to) = (pick(&mut rng), pick(&mut rng));
-        let goal = space.node(to.0, to.1).unwrap();
-        let mut planner = Replanner::new(space, from, to).unwrap();
-        let mut step = planner.replan();
-        for _ in 0..12 {
-            let Some(path) = step.path.clone() else { break };
-            let at = planner.space().cell(path[5.min(path.len() - 1)]);
-            planner.move_start(at).unwrap();
-            #[allow(clippy::cast_possible_truncation)]
-            let centre = planner
-                .space()
-                .cell(path[(rng.next_f64() * path.len() as f64) as usize]);
-            let (w, h) = (dem.width(), dem.height());
-            let mut near = |c: usize, limit: usize| {
-                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-                let d = (rng.next_f64() * 7.0) as usize;
-                (c + d).saturating_sub(3).min(limit - 1)
-            };
-            let cells: Vec<(usize, usize)> = (0..30)
-                .map(|_| (near(centre.0, w), near(centre.1, h)))
-                .collect();
-            let changes: Vec<CellChange> = cells
-                .into_iter()
-                .filter(|&c| c != at && c != to)
-                .map(|(col, row)| CellChange {
-                    col,
-                    row,
-                    change: Change::Obstacle(rng.next_f64() < 0.9),
-                })
-                .collect();
-            planner.update_cells(&changes).unwrap();
-            step = planner.replan();
-            let start = planner.start();
-            let l = LStar::default()
-                .search(planner.space(), start, goal)
-                .unwrap()
-                .cost();
-            let d = Dijkstra
-                .search(planner.space(), start, goal)
-                .unwrap()
-                .cost();
-            match (step.cost, l, d) {
-                (Some(a), Some(b), Some(c)) => {
-                    assert!(
-                        (a - c).abs() <= 1e-9 * c.max(1.0),
-                        "{}: replan {a} vs Dijkstra {c}",
-                        file.display()
-                    );
-                    assert!(
-                        (b - c).abs() <= 1e-9 * c.max(1.0),
-                        "{}: L* {b} vs Dijkstra {c}",
-                        file.display()
-                    );
-                }
-                (None, None, None) => {}
-                other => panic!("{}: reachability differs: {other:?}", file.display()),
-            }
-            checked += 1;
-        }
-    }
+    let mut rng = lstar_core::rng::SplitMix64::new(15);
+    let checked: usize = maps
+        .iter()
+        .take(4)
+        .map(|file| replan_on_map(file, &mut rng))
+        .sum();
     assert!(checked > 10, "only {checked} replans checked");
 }
 

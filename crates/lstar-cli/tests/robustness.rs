@@ -1315,84 +1315,87 @@ fn plan_corner_to_corner(file: &std::path::Path, flags: &[&str]) -> robust_suppo
     run(&args)
 }
 
+/// Extreme flags for `plan` corner to corner on the ramp: the ramp file's extension, the flags
+/// (split at spaces), the exit code, fragments of stdout + stderr.
+const EXTREME_CASES: [(&str, &str, i32, &[&str]); 13] = [
+    (
+        "asc",
+        "--roughness 1e308",
+        2,
+        &["roughness k", "(set by --roughness)", "use roughness k <="],
+    ),
+    (
+        "asc",
+        "--surface --roughness 1e200 --uphill-weight 1e200",
+        2,
+        &["roughness k = 1e200", "(set by --roughness)"],
+    ),
+    (
+        "asc",
+        "--roughness 1e300 --algorithm astar",
+        0,
+        &["  cost ", "e30"],
+    ),
+    ("asc", "--roughness 1e300", 0, &["  cost ", "e30"]),
+    (
+        "asc",
+        "--vertical-scale 1e308",
+        2,
+        &[
+            "vertical_scale = 1e308",
+            "(set by --vertical-scale)",
+            "use vertical_scale <=",
+        ],
+    ),
+    (
+        "asc",
+        "--uphill-weight 1e308",
+        2,
+        &[
+            "up_weight = 1e308",
+            "(set by --uphill-weight)",
+            "use up_weight <=",
+        ],
+    ),
+    (
+        "asc",
+        "--downhill-weight 1e308",
+        2,
+        &["down_weight = 1e308", "(set by --downhill-weight)"],
+    ),
+    (
+        "asc",
+        "--uphill-weight 1e308 --algorithm astar",
+        2,
+        &["up_weight"],
+    ),
+    (
+        "asc",
+        "--cell-size 2",
+        2,
+        &[
+            "--cell-size 2",
+            "ramp.asc",
+            "carries its own georeferencing",
+        ],
+    ),
+    ("asc", "--cell-size 1", 0, &["  cost "]),
+    ("npy", "--cell-size 2", 0, &["length 17"]),
+    (
+        "asc",
+        "--approximate --df 100",
+        2,
+        &["unexpected argument '--approximate'"],
+    ),
+    ("asc", "--vertical-scale 5e-324", 0, &["ascent 0.0 m"]),
+];
+
 #[test]
 fn extreme_parameters_give_an_answer_or_name_the_flag() {
     let dir = tempdir();
     let (asc, npy) = ramp(dir.path());
-    // (file, flags split at spaces, exit code, fragments of stdout + stderr)
-    let cases: [(&std::path::Path, &str, i32, &[&str]); 13] = [
-        (
-            &asc,
-            "--roughness 1e308",
-            2,
-            &["roughness k", "(set by --roughness)", "use roughness k <="],
-        ),
-        (
-            &asc,
-            "--surface --roughness 1e200 --uphill-weight 1e200",
-            2,
-            &["roughness k = 1e200", "(set by --roughness)"],
-        ),
-        (
-            &asc,
-            "--roughness 1e300 --algorithm astar",
-            0,
-            &["  cost ", "e30"],
-        ),
-        (&asc, "--roughness 1e300", 0, &["  cost ", "e30"]),
-        (
-            &asc,
-            "--vertical-scale 1e308",
-            2,
-            &[
-                "vertical_scale = 1e308",
-                "(set by --vertical-scale)",
-                "use vertical_scale <=",
-            ],
-        ),
-        (
-            &asc,
-            "--uphill-weight 1e308",
-            2,
-            &[
-                "up_weight = 1e308",
-                "(set by --uphill-weight)",
-                "use up_weight <=",
-            ],
-        ),
-        (
-            &asc,
-            "--downhill-weight 1e308",
-            2,
-            &["down_weight = 1e308", "(set by --downhill-weight)"],
-        ),
-        (
-            &asc,
-            "--uphill-weight 1e308 --algorithm astar",
-            2,
-            &["up_weight"],
-        ),
-        (
-            &asc,
-            "--cell-size 2",
-            2,
-            &[
-                "--cell-size 2",
-                "ramp.asc",
-                "carries its own georeferencing",
-            ],
-        ),
-        (&asc, "--cell-size 1", 0, &["  cost "]),
-        (&npy, "--cell-size 2", 0, &["length 17"]),
-        (
-            &asc,
-            "--approximate --df 100",
-            2,
-            &["unexpected argument '--approximate'"],
-        ),
-        (&asc, "--vertical-scale 5e-324", 0, &["ascent 0.0 m"]),
-    ];
-    for (file, flags, code, fragments) in cases {
+    for (ext, flags, code, fragments) in EXTREME_CASES {
+        let file = if ext == "npy" { &npy } else { &asc };
         let flags: Vec<&str> = flags.split(' ').collect();
         let r = plan_corner_to_corner(file, &flags);
         let text = format!("{}{}", r.stdout, r.stderr);

@@ -23,10 +23,6 @@ fn gdal_available() -> bool {
     ok("gdal_translate") && ok("gdalinfo")
 }
 
-fn data_dir() -> Option<PathBuf> {
-    std::env::var_os("LSTAR_DATA").map(PathBuf::from)
-}
-
 fn run(cmd: &mut Command) -> std::process::Output {
     let out = cmd.output().expect("run GDAL tool");
     assert!(
@@ -268,7 +264,7 @@ fn geotiff_variants_match_gdal() {
 /// the committed fixture.
 fn variant_sources() -> Vec<(PathBuf, Vec<&'static str>)> {
     let mut sources = Vec::new();
-    if let Some(data) = data_dir() {
+    if let Some(data) = external::data_root() {
         for (name, win) in [
             ("aletsch_200m.tif", "-srcwin 100 80 70 45"),
             ("topotoolbox_bigtujunga_30m.tif", "-srcwin 0 0 150 70"),

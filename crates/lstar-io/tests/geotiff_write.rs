@@ -48,12 +48,8 @@ fn inputs(tmp: &Path) -> Vec<(&'static str, PathBuf, Option<u64>)> {
         ("pixel-is-point", point, Some(4326)),
         ("ungeoreferenced", fixture("tiny.map"), None),
     ];
-    if let Some(data) = std::env::var_os("LSTAR_DATA") {
-        v.push((
-            "lidar",
-            PathBuf::from(data).join("dem/lidar_dem_1m.tif"),
-            Some(26915),
-        ));
+    if let Some(data) = gdal_support::external::data_root() {
+        v.push(("lidar", data.join("dem/lidar_dem_1m.tif"), Some(26915)));
     }
     v
 }

@@ -27,17 +27,8 @@ fn fixture(name: &str) -> PathBuf {
 /// The DEMs of `$LSTAR_DATA` this test needs; `None` (skip) on a developer machine without it,
 /// a failure on CI.
 fn data() -> Option<PathBuf> {
-    match std::env::var_os("LSTAR_DATA").map(PathBuf::from) {
-        Some(d) if d.join("dem/lidar_dem_1m.tif").exists() => Some(d),
-        _ => {
-            assert!(
-                std::env::var("CI").as_deref() != Ok("true"),
-                "LSTAR_DATA with dem/lidar_dem_1m.tif and dem/N44W072.hgt is needed on CI"
-            );
-            println!("SKIP: LSTAR_DATA not set");
-            None
-        }
-    }
+    let dem = gdal_support::external::lstar_data("dem/lidar_dem_1m.tif")?;
+    Some(dem.parent()?.parent()?.to_path_buf())
 }
 
 /// One case: label, raster file, start and goal cells, the EPSG code of the raster's CRS.

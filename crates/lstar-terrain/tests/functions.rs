@@ -42,24 +42,15 @@ fn all_functions() -> Vec<CostFunction> {
 
 type Row = (f64, f64);
 
-fn check_rows<C: MoveCost>(name: &str, f: &C, rows: &[Row]) {
-    for &(s, want) in rows {
-        for ds in [1.0, 7.5, 30.0] {
-            let got = f.cost(ds, s * ds) / ds;
-            assert!(
-                close(got, want, 1e-12),
-                "{name} at s = {s}: {got} != {want}"
-            );
-        }
-    }
-}
+/// A published function: its name, its cost of a move (planar length, dh), and rows of its
+/// published values.
+type Published = (&'static str, fn(f64, f64) -> f64, &'static [Row]);
 
-#[test]
-fn published_values() {
+const PUBLISHED: [Published; 11] = [
     // Tobler 1993: t = 3.6 / (6·exp(−3.5·|s + 0.05|)) s/m.
-    check_rows(
+    (
         "tobler",
-        &Tobler::on_path(),
+        |ds, dh| Tobler::on_path().cost(ds, dh),
         &[
             (-0.5, 2.898_444_970_866_167),
             (-0.05, 0.6),
@@ -67,27 +58,27 @@ fn published_values() {
             (0.1, 1.014_275_309_027_455),
             (0.85, 14.001_638_748_565_625),
         ],
-    );
+    ),
     // Tobler 1993, off path: speed × 0.6.
-    check_rows(
+    (
         "tobler-offpath",
-        &Tobler::off_path(),
+        |ds, dh| Tobler::off_path().cost(ds, dh),
         &[(-0.05, 1.0), (0.3, 3.404_166_082_790_818_7)],
-    );
+    ),
     // Márquez-Pérez et al. 2017: 3.6 / (4.8·exp(−5.3·|0.7·s + 0.03|)).
-    check_rows(
+    (
         "marquez-perez",
-        &MarquezPerez,
+        |ds, dh| MarquezPerez.cost(ds, dh),
         &[
             (-0.5, 4.089_071_501_556_745),
             (0.0, 0.879_253_460_010_538_4),
             (0.3, 2.675_986_045_451_651),
         ],
-    );
+    ),
     // Naismith 1892 / Langmuir 1984 (bands at tan 5° and tan 12°).
-    check_rows(
+    (
         "naismith-langmuir",
-        &NaismithLangmuir,
+        |ds, dh| NaismithLangmuir.cost(ds, dh),
         &[
             (-0.5, 1.72),
             (-0.2125, 0.295),
@@ -97,11 +88,11 @@ fn published_values() {
             (0.1, 1.32),
             (0.85, 5.82),
         ],
-    );
+    ),
     // GRASS r.walk defaults (main.c): a + k·s with k = b, c or d.
-    check_rows(
+    (
         "rwalk",
-        &Rwalk::default(),
+        |ds, dh| Rwalk::default().cost(ds, dh),
         &[
             (-0.5, 1.7199),
             (-0.2125, 0.295_042_5),
@@ -109,62 +100,77 @@ fn published_values() {
             (0.0, 0.72),
             (0.3, 2.52),
         ],
-    );
+    ),
     // Irmischer & Clarke 2018: 1 / (0.11 + exp(−(100·s + 5)²/(2·30²))), signed slope.
-    check_rows(
+    (
         "irmischer-clarke",
-        &IrmischerClarke::on_road(),
+        |ds, dh| IrmischerClarke::on_road().cost(ds, dh),
         &[
             (-0.5, 2.300_688_653_805_682_5),
             (-0.05, 0.900_900_900_900_900_8),
             (0.0, 0.912_236_369_136_443_9),
             (0.3, 1.622_492_637_109_684_2),
         ],
-    );
+    ),
     // Irmischer & Clarke 2018, off road: 0.11 + 0.67·exp(−(100·s + 2)²/(2·30²)).
-    check_rows(
+    (
         "irmischer-clarke-offpath",
-        &IrmischerClarke::off_road(),
+        |ds, dh| IrmischerClarke::off_road().cost(ds, dh),
         &[(-0.5, 3.375_128_775_845_333), (0.0, 1.284_500_455_195_685)],
-    );
+    ),
     // Llobera & Sluckin 2007, kJ/m.
-    check_rows(
+    (
         "llobera-sluckin",
-        &LloberaSluckin,
+        |ds, dh| LloberaSluckin.cost(ds, dh),
         &[
             (-0.5, 8.154_375),
             (-0.2125, 1.093_224_798_095_702_6),
             (0.0, 2.635),
             (0.3, 11.201_623),
         ],
-    );
+    ),
     // Herzog 2010: the sixth-degree polynomial.
-    check_rows(
+    (
         "herzog",
-        &Herzog,
+        |ds, dh| Herzog.cost(ds, dh),
         &[
             (-0.5, 4.729_937_5),
             (-0.1, 0.616_705_9),
             (0.0, 1.64),
             (0.85, 395.866_705_824_999_9),
         ],
-    );
+    ),
     // Herzog 2013, vehicles: 1 + (100·|s|/12)².
-    check_rows(
+    (
         "herzog-vehicle",
-        &HerzogVehicle::default(),
+        |ds, dh| HerzogVehicle::default().cost(ds, dh),
         &[(-0.5, 18.361_111_111_111_114), (0.0, 1.0), (0.3, 7.25)],
-    );
+    ),
     // Campbell et al. 2019, median Lorentz coefficients, angle in degrees.
-    check_rows(
+    (
         "campbell2019",
-        &Campbell2019,
+        |ds, dh| Campbell2019.cost(ds, dh),
         &[
             (-0.5, 0.957_988_002_083_169_5),
             (0.0, 0.391_858_122_930_190_1),
             (0.85, 1.825_309_483_863_252_2),
         ],
-    );
+    ),
+];
+
+#[test]
+fn published_values() {
+    for (name, cost, rows) in PUBLISHED {
+        for &(s, want) in rows {
+            for ds in [1.0, 7.5, 30.0] {
+                let got = cost(ds, s * ds) / ds;
+                assert!(
+                    close(got, want, 1e-12),
+                    "{name} at s = {s}: {got} != {want}"
+                );
+            }
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -172,41 +178,53 @@ fn published_values() {
 // (speed, or the reciprocal of a cost); the closures below are its R expressions transcribed
 // term by term, and the time or cost per metre is their reciprocal.
 
-#[test]
-fn matches_leastcostpath_formulas() {
-    let slopes: Vec<f64> = (-40..=40).map(|i| f64::from(i) * 0.02).collect();
-    let slope2deg = |x: f64| x.atan() * 180.0 / std::f64::consts::PI;
-    let deg2rad = |d: f64| d * std::f64::consts::PI / 180.0;
-    // "tobler": (6 * exp(-3.5 * abs(x + 0.05))) / 3.6, in m/s.
-    let tobler = |x: f64| (6.0 * (-3.5 * (x + 0.05).abs()).exp()) / 3.6;
-    // "tobler offpath": ((6 * exp(-3.5 * abs(x + 0.05))) * 0.6) / 3.6.
-    let offpath = |x: f64| ((6.0 * (-3.5 * (x + 0.05).abs()).exp()) * 0.6) / 3.6;
-    // "modified tobler": (4.8 * exp(-5.3 * abs((x * 0.7) + 0.03))), in km/h.
-    let modified = |x: f64| 4.8 * (-5.3 * ((x * 0.7) + 0.03).abs()).exp() / 3.6;
-    // "llobera-sluckin": 1/(2.635 + 17.37x + 42.37x^2 - 21.43x^3 + 14.93x^4).
-    let llobera = |x: f64| {
+/// `leastcostpath`'s conductances, its R expressions transcribed term by term (`x` the slope).
+mod leastcostpath {
+    use std::f64::consts::PI;
+
+    pub fn slope2deg(x: f64) -> f64 {
+        x.atan() * 180.0 / PI
+    }
+    fn deg2rad(d: f64) -> f64 {
+        d * PI / 180.0
+    }
+    /// "tobler": (6 * exp(-3.5 * abs(x + 0.05))) / 3.6, in m/s.
+    pub fn tobler(x: f64) -> f64 {
+        (6.0 * (-3.5 * (x + 0.05).abs()).exp()) / 3.6
+    }
+    /// "tobler offpath": ((6 * exp(-3.5 * abs(x + 0.05))) * 0.6) / 3.6.
+    pub fn offpath(x: f64) -> f64 {
+        ((6.0 * (-3.5 * (x + 0.05).abs()).exp()) * 0.6) / 3.6
+    }
+    /// "modified tobler": (4.8 * exp(-5.3 * abs((x * 0.7) + 0.03))), in km/h.
+    pub fn modified(x: f64) -> f64 {
+        4.8 * (-5.3 * ((x * 0.7) + 0.03).abs()).exp() / 3.6
+    }
+    /// "llobera-sluckin": 1/(2.635 + 17.37x + 42.37x^2 - 21.43x^3 + 14.93x^4).
+    pub fn llobera(x: f64) -> f64 {
         1.0 / (2.635 + (17.37 * x) + (42.37 * x.powi(2)) - (21.43 * x.powi(3))
             + (14.93 * x.powi(4)))
-    };
-    // "herzog".
-    let herzog = |x: f64| {
+    }
+    /// "herzog".
+    pub fn herzog(x: f64) -> f64 {
         1.0 / ((1337.8 * x.powi(6)) + (278.19 * x.powi(5))
             - (517.39 * x.powi(4))
             - (78.199 * x.powi(3))
             + (93.419 * x.powi(2))
             + (19.825 * x)
             + 1.64)
-    };
-    // "wheeled transport", crit_slope = 12.
-    let wheeled = |x: f64| 1.0 / (1.0 + ((x.abs() * 100.0) / 12.0).powi(2));
-    // "campbell 2019", percentile = 0.5.
-    let campbell = |x: f64| {
+    }
+    /// "wheeled transport", crit_slope = 12.
+    pub fn wheeled(x: f64) -> f64 {
+        1.0 / (1.0 + ((x.abs() * 100.0) / 12.0).powi(2))
+    }
+    /// "campbell 2019", percentile = 0.5.
+    pub fn campbell(x: f64) -> f64 {
         let (a, b, c, d, e) = (-2.171, 10.064, 63.66, 0.628, -0.00463);
-        (c * (1.0 / (std::f64::consts::PI * b * (1.0 + ((slope2deg(x) - a) / b).powi(2)))) + d)
-            + e * slope2deg(x)
-    };
-    // "naismith": four bands on the angle; 1.40 m/s in the (−5°, 0] band.
-    let naismith = |x: f64| {
+        (c * (1.0 / (PI * b * (1.0 + ((slope2deg(x) - a) / b).powi(2)))) + d) + e * slope2deg(x)
+    }
+    /// "naismith": four bands on the angle; 1.40 m/s in the (−5°, 0] band.
+    pub fn naismith(x: f64) -> f64 {
         let (d, r) = (slope2deg(x), deg2rad(slope2deg(x)));
         if d > 0.0 {
             1.0 / (0.72 + 6.0 * r.tan())
@@ -217,56 +235,66 @@ fn matches_leastcostpath_formulas() {
         } else {
             1.40
         }
-    };
-    // "irmischer-clarke male": (0.11 + exp(-(abs(x) * 100 + 5)^2/(2 * 30^2))): |S|.
-    let ic = |x: f64| 0.11 + (-((x.abs() * 100.0 + 5.0).powi(2)) / (2.0 * 30f64.powi(2))).exp();
+    }
+    /// "irmischer-clarke male": (0.11 + exp(-(abs(x) * 100 + 5)^2/(2 * 30^2))): |S|.
+    pub fn irmischer_clarke(x: f64) -> f64 {
+        0.11 + (-((x.abs() * 100.0 + 5.0).powi(2)) / (2.0 * 30f64.powi(2))).exp()
+    }
+}
 
-    for &s in &slopes {
-        let per = |f: &dyn Fn(f64, f64) -> f64| f(10.0, 10.0 * s) / 10.0;
-        let pairs: [(&str, f64, f64); 7] = [
-            (
-                "tobler",
-                per(&|a, b| Tobler::on_path().cost(a, b)),
-                tobler(s),
-            ),
-            (
-                "offpath",
-                per(&|a, b| Tobler::off_path().cost(a, b)),
-                offpath(s),
-            ),
-            (
-                "modified",
-                per(&|a, b| MarquezPerez.cost(a, b)),
-                modified(s),
-            ),
-            (
-                "llobera",
-                per(&|a, b| LloberaSluckin.cost(a, b)),
-                llobera(s),
-            ),
-            ("herzog", per(&|a, b| Herzog.cost(a, b)), herzog(s)),
-            (
-                "wheeled",
-                per(&|a, b| HerzogVehicle::default().cost(a, b)),
-                wheeled(s),
-            ),
-            (
-                "campbell",
-                per(&|a, b| Campbell2019.cost(a, b)),
-                campbell(s),
-            ),
-        ];
-        for (name, ours, conductance) in pairs {
+/// The functions that equal `leastcostpath`'s on every slope: name, our cost of a move
+/// (planar length, dh), its conductance.
+type SameAsLeastcostpath = (&'static str, fn(f64, f64) -> f64, fn(f64) -> f64);
+
+const SAME_AS_LEASTCOSTPATH: [SameAsLeastcostpath; 7] = [
+    (
+        "tobler",
+        |a, b| Tobler::on_path().cost(a, b),
+        leastcostpath::tobler,
+    ),
+    (
+        "offpath",
+        |a, b| Tobler::off_path().cost(a, b),
+        leastcostpath::offpath,
+    ),
+    (
+        "modified",
+        |a, b| MarquezPerez.cost(a, b),
+        leastcostpath::modified,
+    ),
+    (
+        "llobera",
+        |a, b| LloberaSluckin.cost(a, b),
+        leastcostpath::llobera,
+    ),
+    ("herzog", |a, b| Herzog.cost(a, b), leastcostpath::herzog),
+    (
+        "wheeled",
+        |a, b| HerzogVehicle::default().cost(a, b),
+        leastcostpath::wheeled,
+    ),
+    (
+        "campbell",
+        |a, b| Campbell2019.cost(a, b),
+        leastcostpath::campbell,
+    ),
+];
+
+#[test]
+fn matches_leastcostpath_formulas() {
+    for s in (-40..=40).map(|i| f64::from(i) * 0.02) {
+        for (name, cost, conductance) in SAME_AS_LEASTCOSTPATH {
+            let ours = cost(10.0, 10.0 * s) / 10.0;
+            let theirs = 1.0 / conductance(s);
             assert!(
-                close(ours, 1.0 / conductance, 1e-12),
-                "{name} at {s}: {ours} vs leastcostpath {}",
-                1.0 / conductance
+                close(ours, theirs, 1e-12),
+                "{name} at {s}: {ours} vs leastcostpath {theirs}"
             );
         }
         // Naismith: equal outside the flat band, where leastcostpath uses 1.40 m/s.
         let ours = NaismithLangmuir.per_metre(s);
-        let theirs = 1.0 / naismith(s);
-        let deg = slope2deg(s);
+        let theirs = 1.0 / leastcostpath::naismith(s);
+        let deg = leastcostpath::slope2deg(s);
         if deg > -5.0 && deg <= 0.0 {
             assert!(close(ours, 0.72, 1e-15) && close(theirs, 1.0 / 1.40, 1e-15));
         } else {
@@ -277,13 +305,11 @@ fn matches_leastcostpath_formulas() {
         }
         // Irmischer-Clarke: equal on climbs; leastcostpath's |S| differs on descents.
         let ours = IrmischerClarke::on_road().per_metre(s);
+        let theirs = 1.0 / leastcostpath::irmischer_clarke(s);
         if s >= 0.0 {
-            assert!(close(ours, 1.0 / ic(s), 1e-12), "ic at {s}");
+            assert!(close(ours, theirs, 1e-12), "ic at {s}");
         } else if s > -0.1 {
-            assert!(
-                ours < 1.0 / ic(s),
-                "ic at {s}: signed slope is faster downhill"
-            );
+            assert!(ours < theirs, "ic at {s}: signed slope is faster downhill");
         }
     }
 }

@@ -23,10 +23,6 @@ use dijkstra::dijkstra_all;
 use lstar_terrain::functions::Rwalk;
 use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainOptions, TerrainSpace};
 
-fn skip_or_fail(why: &str) {
-    external::missing(why);
-}
-
 /// A GRASS ASCII grid (`r.out.ascii`): header `north: … cols:` then rows of values, `*` null.
 struct Grid {
     north: f64,
@@ -189,15 +185,11 @@ fn max_rel_diff(ours: &[f64], theirs: &[f64]) -> f64 {
 
 #[test]
 fn rwalk_matches_grass_r_walk() {
-    let Ok(data) = std::env::var("LSTAR_DATA") else {
-        return skip_or_fail("LSTAR_DATA is not set");
+    let Some(dem) = external::lstar_data("dem/lidar_dem_1m.tif") else {
+        return;
     };
-    let dem = PathBuf::from(data).join("dem/lidar_dem_1m.tif");
-    if !dem.exists() {
-        return skip_or_fail(&format!("{} is missing", dem.display()));
-    }
     if Command::new("grass").arg("--version").output().is_err() {
-        return skip_or_fail("GRASS GIS (`grass`) is not installed");
+        return external::missing("GRASS GIS (`grass`) is not installed");
     }
     let dir = std::env::temp_dir().join(format!("lstar-rwalk-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

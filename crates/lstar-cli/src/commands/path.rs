@@ -1,6 +1,8 @@
 //! `lstar path`: the least-cost path from a cell back to its source, walking the backlinks of
 //! `lstar cost` (GRASS r.path), written as the GeoJSON `plan` writes.
 
+use std::path::Path;
+
 use anyhow::{bail, Context, Result};
 use lstar_io::export::{to_geojson, GeoJsonOptions, SearchLabel};
 use lstar_io::ReadOptions;
@@ -83,21 +85,7 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     let links = lstar_io::read_raster(&args.backlinks, &read)?;
     let codes = backlink_codes(&links, &dem, &name)?;
     drop(links);
-    let (col, row) = match (&args.from, &args.from_xy) {
-        (Some(text), _) => parse_pair::<i64>("--from", text)?,
-        (None, Some(text)) => {
-            let (x, y): (f64, f64) = parse_pair("--from-xy", text)?;
-            cell_of_point(&dem, &format!("--from-xy {text}"), x, y)?
-        }
-        (None, None) => bail!("give the cell with --from C,R or --from-xy X,Y"),
-    };
-    let (Ok(c), Ok(r)) = (usize::try_from(col), usize::try_from(row)) else {
-        bail!(
-            "--from ({col}, {row}) is outside the {} x {} raster",
-            dem.width(),
-            dem.height()
-        );
-    };
+    let (c, r) = from_cell(args, &dem)?;
     let cells = walk_backlinks(&codes, dem.width(), dem.height(), c, r)
         .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
     if cells.len() == 1 && codes[r * dem.width() + c] != 0 {
@@ -118,20 +106,51 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
             )
         })?;
     if let Some(file) = &args.geojson {
-        let label = SearchLabel {
-            algorithm: "backlinks",
-            expansions: 0,
-        };
-        let options = GeoJsonOptions {
-            cost_unit: Some(unit),
-            ..GeoJsonOptions::default()
-        };
-        let text =
-            to_geojson(&metrics, &dem.crs, &label, &options).map_err(|e| e.with_path(file))?;
-        write_atomic(file, text.as_bytes())?;
+        write_geojson(file, &metrics, &dem, unit)?;
     }
+    print_path(&metrics, &cells, (c, r), args.common.json);
+    Ok(Exit::Ok)
+}
+
+/// The cell `--from` or `--from-xy` names, inside `dem`.
+fn from_cell(args: &PathArgs, dem: &Raster<f32>) -> Result<(usize, usize)> {
+    let (col, row) = match (&args.from, &args.from_xy) {
+        (Some(text), _) => parse_pair::<i64>("--from", text)?,
+        (None, Some(text)) => {
+            let (x, y): (f64, f64) = parse_pair("--from-xy", text)?;
+            cell_of_point(dem, &format!("--from-xy {text}"), x, y)?
+        }
+        (None, None) => bail!("give the cell with --from C,R or --from-xy X,Y"),
+    };
+    let (Ok(c), Ok(r)) = (usize::try_from(col), usize::try_from(row)) else {
+        bail!(
+            "--from ({col}, {row}) is outside the {} x {} raster",
+            dem.width(),
+            dem.height()
+        );
+    };
+    Ok((c, r))
+}
+
+/// Writes the walked path to `file` as the GeoJSON `plan` writes.
+fn write_geojson(file: &Path, metrics: &PathMetrics, dem: &Raster<f32>, unit: &str) -> Result<()> {
+    let label = SearchLabel {
+        algorithm: "backlinks",
+        expansions: 0,
+    };
+    let options = GeoJsonOptions {
+        cost_unit: Some(unit),
+        ..GeoJsonOptions::default()
+    };
+    let text = to_geojson(metrics, &dem.crs, &label, &options).map_err(|e| e.with_path(file))?;
+    write_atomic(file, text.as_bytes())?;
+    Ok(())
+}
+
+/// Prints the path from `(c, r)` back to its source, as JSON or one line of text.
+fn print_path(metrics: &PathMetrics, cells: &[(usize, usize)], (c, r): (usize, usize), json: bool) {
     let source = cells[0];
-    if args.common.json {
+    if json {
         crate::output::outln!(
             "{}",
             json!({
@@ -157,7 +176,6 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
             metrics.planar_length
         );
     }
-    Ok(Exit::Ok)
 }
 
 /// Measures a path of cells under the chosen cost function.

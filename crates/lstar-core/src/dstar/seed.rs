@@ -47,11 +47,14 @@ impl DStarLite {
     pub(super) fn seed<S: ReverseSpace>(&mut self, space: &S, stats: &mut Stats) {
         self.seed_due = false;
         let lstar = LStar::default();
-        let usable = self.fresh != FreshSearch::Keyed && lstar.resolve_df(space).is_ok();
-        if usable {
+        let width = match self.fresh {
+            FreshSearch::Keyed => None,
+            _ => lstar.resolve_df(space).ok(),
+        };
+        if let Some(width) = width {
             let mut touched = core::mem::take(&mut self.buf);
             touched.clear();
-            if let Some((settled, generated)) = self.settle(space, lstar, &mut touched) {
+            if let Some((settled, generated)) = self.settle(space, lstar, width, &mut touched) {
                 stats.expansions += settled;
                 stats.generated += generated;
                 self.queue_inconsistent(space, &touched, stats);
@@ -71,14 +74,15 @@ impl DStarLite {
     /// The L\* search from the goal over the reversed edges, as D\* Lite's loop would do it
     /// with another queue: `rhs` is the least `c + g` over the settled successors seen so far
     /// (the tentative cost of an open node), and settling a node sets `g = rhs`. `touched` gets
-    /// every node given an `rhs`. `g` and `rhs` are all `∞` before.
+    /// every node given an `rhs`. `g` and `rhs` are all `∞` before. `(df, exact)` is
+    /// [`LStar::resolve_df`] of `lstar` on `space`.
     fn settle<S: ReverseSpace>(
         &mut self,
         space: &S,
         lstar: LStar,
+        (df, exact): (f64, bool),
         touched: &mut Vec<NodeId>,
     ) -> Settled {
-        let (df, exact) = lstar.resolve_df(space).ok()?;
         let w = lstar.w();
         let span = space.dg_max().map_or(0.0, |d| (1.0 + w) * d);
         let mut open = BucketQueue::new(df, span, exact);

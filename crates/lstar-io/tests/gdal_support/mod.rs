@@ -1,6 +1,9 @@
 //! GDAL as the reference in tests: run its tools, read `gdalinfo -json`, dump a band.
 #![allow(dead_code)]
 
+#[path = "../../../../testing/external.rs"]
+pub mod external;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -18,11 +21,7 @@ pub fn gdal_or_skip() -> bool {
     if ok("gdal_translate") && ok("gdalinfo") && ok("ogrinfo") {
         return true;
     }
-    assert!(
-        std::env::var("CI").as_deref() != Ok("true"),
-        "GDAL tools missing on CI (apt-get install gdal-bin)"
-    );
-    println!("SKIP: gdalinfo/gdal_translate/ogrinfo not found (apt-get install gdal-bin)");
+    external::missing("gdalinfo/gdal_translate/ogrinfo not found (apt-get install gdal-bin)");
     false
 }
 

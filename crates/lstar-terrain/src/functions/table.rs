@@ -101,6 +101,24 @@ fn header(line: &str) -> Option<(SlopeColumn, ValueColumn)> {
     cols.next().is_none().then_some((slope, value))
 }
 
+/// Why the row `(x, v)` cannot follow a row of slope `prev` in a table whose slopes are
+/// `slope`, if it cannot.
+fn row_error(x: f64, v: f64, prev: Option<f64>, slope: SlopeColumn) -> Option<String> {
+    if !x.is_finite() {
+        return Some(format!("slope {x} is not finite"));
+    }
+    if let Some(prev) = prev.filter(|&prev| x <= prev) {
+        return Some(format!("slope {x} is not above the previous row's {prev}"));
+    }
+    if !(v.is_finite() && v > 0.0) {
+        return Some(format!("value {v} must be a finite number > 0"));
+    }
+    if slope == SlopeColumn::Degrees && !(x > -90.0 && x < 90.0) {
+        return Some(format!("angle {x} must be within (-90, 90)"));
+    }
+    None
+}
+
 fn fields(line: &str) -> impl Iterator<Item = &str> {
     line.split(|c: char| c == ',' || c.is_whitespace())
         .filter(|f| !f.is_empty())
@@ -161,25 +179,8 @@ impl Table {
                 _ => return Err(fail(line_no, format!("expected two numbers, got `{line}`"))),
             };
             seen_row = true;
-            if !x.is_finite() {
-                return Err(fail(line_no, format!("slope {x} is not finite")));
-            }
-            if let Some(&prev) = xs.last() {
-                if x <= prev {
-                    return Err(fail(
-                        line_no,
-                        format!("slope {x} is not above the previous row's {prev}"),
-                    ));
-                }
-            }
-            if !(v.is_finite() && v > 0.0) {
-                return Err(fail(
-                    line_no,
-                    format!("value {v} must be a finite number > 0"),
-                ));
-            }
-            if slope == SlopeColumn::Degrees && !(x > -90.0 && x < 90.0) {
-                return Err(fail(line_no, format!("angle {x} must be within (-90, 90)")));
+            if let Some(message) = row_error(x, v, xs.last().copied(), slope) {
+                return Err(fail(line_no, message));
             }
             xs.push(x);
             vs.push(v);
@@ -190,6 +191,17 @@ impl Table {
                 format!("a table needs at least two rows, found {}", xs.len()),
             ));
         }
+        Ok(Self::from_rows(slope, value, xs, vs, source))
+    }
+
+    /// The table of the checked rows `(xs, vs)`, at least two, slopes in the file's unit.
+    fn from_rows(
+        slope: SlopeColumn,
+        value: ValueColumn,
+        mut xs: Vec<f64>,
+        vs: Vec<f64>,
+        source: PathBuf,
+    ) -> Self {
         if slope == SlopeColumn::Degrees {
             for x in &mut xs {
                 *x = x.to_radians();
@@ -202,14 +214,14 @@ impl Table {
                 rate: (vs[i] - vs[i - 1]) / (xs[i] - xs[i - 1]),
             })
             .collect();
-        Ok(Self {
+        Self {
             slope,
             value,
             xs: xs.into(),
             vs: vs.into(),
             segments: segments.into(),
             source,
-        })
+        }
     }
 
     /// The file the table came from.
