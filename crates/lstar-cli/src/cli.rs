@@ -170,14 +170,9 @@ pub struct DemoArgs {
     pub search: SearchArgs,
 }
 
-/// The demo's slope limit.
-pub const DEMO_MAX_SLOPE: f64 = 0.25;
-
-/// `lstar plan`.
+/// The start of a path (`path`: the cell to walk back from): `--from C,R` or `--from-xy X,Y`.
 #[derive(Debug, Args)]
-pub struct PlanArgs {
-    /// The map or DEM.
-    pub map: PathBuf,
+pub struct StartArgs {
     /// Start cell as COL,ROW.
     #[arg(
         long,
@@ -186,6 +181,14 @@ pub struct PlanArgs {
         required_unless_present = "from_xy"
     )]
     pub from: Option<String>,
+    /// Start in map coordinates X,Y (lon,lat or projected).
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub from_xy: Option<String>,
+}
+
+/// The goal of a path: `--to C,R` or `--to-xy X,Y`.
+#[derive(Debug, Args)]
+pub struct GoalArgs {
     /// Goal cell as COL,ROW.
     #[arg(
         long,
@@ -194,12 +197,25 @@ pub struct PlanArgs {
         required_unless_present = "to_xy"
     )]
     pub to: Option<String>,
-    /// Start in map coordinates X,Y (lon,lat or projected).
-    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
-    pub from_xy: Option<String>,
-    /// Goal in map coordinates X,Y.
+    /// Goal in map coordinates X,Y (lon,lat or projected).
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub to_xy: Option<String>,
+}
+
+/// The demo's slope limit.
+pub const DEMO_MAX_SLOPE: f64 = 0.25;
+
+/// `lstar plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// The map or DEM.
+    pub map: PathBuf,
+    /// The start.
+    #[command(flatten)]
+    pub start: StartArgs,
+    /// The goal.
+    #[command(flatten)]
+    pub goal: GoalArgs,
     /// The terrain and cost model.
     #[command(flatten)]
     pub model: ModelArgs,
@@ -412,17 +428,9 @@ pub struct PathArgs {
     /// The DEM the backlinks were computed on (for heights, costs and georeferencing).
     #[arg(long, value_name = "DEM")]
     pub dem: PathBuf,
-    /// The cell to walk back from, COL,ROW.
-    #[arg(
-        long,
-        value_name = "C,R",
-        conflicts_with = "from_xy",
-        required_unless_present = "from_xy"
-    )]
-    pub from: Option<String>,
-    /// The same in map coordinates.
-    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
-    pub from_xy: Option<String>,
+    /// The cell to walk back from.
+    #[command(flatten)]
+    pub start: StartArgs,
     /// Write the path as a GeoJSON Feature (the properties `plan` writes).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
@@ -436,28 +444,12 @@ pub struct PathArgs {
 pub struct CorridorArgs {
     /// The DEM.
     pub dem: PathBuf,
-    /// One end, COL,ROW.
-    #[arg(
-        long,
-        value_name = "C,R",
-        conflicts_with = "from_xy",
-        required_unless_present = "from_xy"
-    )]
-    pub from: Option<String>,
-    /// The same in map coordinates.
-    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
-    pub from_xy: Option<String>,
-    /// The other end, COL,ROW.
-    #[arg(
-        long,
-        value_name = "C,R",
-        conflicts_with = "to_xy",
-        required_unless_present = "to_xy"
-    )]
-    pub to: Option<String>,
-    /// The same in map coordinates.
-    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
-    pub to_xy: Option<String>,
+    /// One end.
+    #[command(flatten)]
+    pub start: StartArgs,
+    /// The other end.
+    #[command(flatten)]
+    pub goal: GoalArgs,
     /// The corridor GeoTIFF: cost(A→u) + cost(u→B) − cost(A→B) per cell (nodata -1).
     #[arg(long, value_name = "C.tif")]
     pub out: PathBuf,

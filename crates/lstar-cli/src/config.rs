@@ -163,3 +163,16 @@ pub fn parse_pair<T: std::str::FromStr>(flag: &str, text: &str) -> Result<(T, T)
     }
     bail!("{flag} {text:?}: expected two numbers separated by a comma")
 }
+
+/// The map coordinates `raster` spans, `x X0 .. X1, y Y0 .. Y1`, for a message about a point
+/// outside it.
+#[must_use]
+pub fn raster_span(raster: &lstar_terrain::Raster<f32>) -> String {
+    let gt = raster.geotransform;
+    #[allow(clippy::cast_precision_loss)]
+    let (x1, y1) = (
+        gt.origin_x + raster.width() as f64 * gt.pixel_x,
+        gt.origin_y + raster.height() as f64 * gt.pixel_y,
+    );
+    format!("x {} .. {x1}, y {y1} .. {}", gt.origin_x, gt.origin_y)
+}

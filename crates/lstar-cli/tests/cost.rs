@@ -3,24 +3,26 @@
 //! and L* searches, read back by our reader and by GDAL; every bad input exits 2 and writes
 //! nothing.
 
+mod support;
+
+#[path = "../../lstar-io/tests/gdal_support/mod.rs"]
+mod gdal_support;
+
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command as Process;
 
-use assert_cmd::Command;
+use gdal_support::{band_f64 as gdal_band, gdal_or_skip, gdalinfo};
 use lstar_core::LStar;
 use lstar_io::ReadOptions;
 use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
 use serde_json::Value;
+use support::{assert_exit, lstar};
 
 const W: usize = 40;
 const H: usize = 30;
 /// Flags of a direction-dependent model: climbing weighs 2, descending 0.5.
 const MODEL: [&str; 4] = ["--uphill-weight", "2", "--downhill-weight", "0.5"];
-
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").expect("the lstar binary is built")
-}
 
 fn height(c: usize, r: usize) -> Option<f64> {
     #[allow(clippy::cast_precision_loss)]
@@ -68,59 +70,6 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1.0)
 }
 
-/// `gdalinfo -json` of `file`, with `extra` options.
-fn gdalinfo(file: &Path, extra: &[&str]) -> Value {
-    let out = Process::new("gdalinfo")
-        .arg("-json")
-        .args(extra)
-        .arg(file)
-        .output()
-        .unwrap();
-    json(&out.stdout)
-}
-
-fn gdal_or_skip() -> bool {
-    let ok = |tool: &str| {
-        Process::new(tool)
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    if ok("gdalinfo") && ok("gdal_translate") {
-        return true;
-    }
-    assert!(
-        std::env::var("CI").as_deref() != Ok("true"),
-        "GDAL tools missing on CI (apt-get install gdal-bin)"
-    );
-    println!("SKIP: gdalinfo/gdal_translate not found (apt-get install gdal-bin)");
-    false
-}
-
-/// Band 1 as GDAL reads it, as f64 (exact for every type written).
-fn gdal_band(path: &Path, dir: &Path) -> Vec<f64> {
-    let raw = dir.join(format!(
-        "{}.bin",
-        path.file_name().unwrap().to_string_lossy()
-    ));
-    let out = Process::new("gdal_translate")
-        .args(["-q", "-of", "ENVI", "-ot", "Float64"])
-        .arg(path)
-        .arg(&raw)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    std::fs::read(&raw)
-        .unwrap()
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-        .collect()
-}
-
 const SOURCES: [(usize, usize); 3] = [(1, 1), (37, 2), (20, 27)];
 
 /// Runs `cost` from the three sources with every raster output.
@@ -141,12 +90,7 @@ fn run_cost(dir: &Path, extra: &[&str]) -> Value {
         .args(extra)
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     json(&out.stdout)
 }
 
@@ -224,7 +168,7 @@ fn gdal_reads_the_same_values_and_georeferencing() {
     let dir = tempfile::tempdir().unwrap();
     run_cost(dir.path(), &[]);
     let cost_tif = dir.path().join("cost.tif");
-    let info: Value = gdalinfo(&cost_tif, &["-stats"]);
+    let info: Value = gdalinfo(&cost_tif, true);
     assert_eq!(info["size"], serde_json::json!([W, H]));
     assert_eq!(
         info["geoTransform"],
@@ -266,9 +210,9 @@ fn gdal_reads_the_same_values_and_georeferencing() {
         "GDAL's maximum {stat_max}, ours {max}"
     );
     // Backlinks: u8 with 0 at the sources; allocation: u32.
-    let links = gdalinfo(&dir.path().join("back.tif"), &[]);
+    let links = gdalinfo(&dir.path().join("back.tif"), false);
     assert_eq!(links["bands"][0]["type"], "Byte");
-    let alloc = gdalinfo(&dir.path().join("alloc.tif"), &[]);
+    let alloc = gdalinfo(&dir.path().join("alloc.tif"), false);
     assert_eq!(alloc["bands"][0]["type"], "UInt32");
     assert_eq!(alloc["bands"][0]["noDataValue"], 0.0);
 }
@@ -293,12 +237,7 @@ fn path_from_backlinks_costs_the_surface_value() {
             .arg("--json")
             .output()
             .unwrap();
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert_exit(&out, 0);
         let report = json(&out.stdout);
         let surface = f64::from(*cost.get(c, r).unwrap());
         let walked = report["cost"].as_f64().unwrap();
@@ -398,12 +337,7 @@ fn isochrones_and_sources_file() {
         .args(["--levels", "300,600,1200", "--json"])
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     // Same sources as run_cost (the --from source comes first here).
     let per = json(&out.stdout)["per_source"].clone();
     let reference = run_cost(dir.path(), &[])["per_source"].clone();
@@ -444,12 +378,7 @@ fn corridor_equals_two_single_pair_plans() {
         .arg("--json")
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     let optimum = json(&out.stdout)["optimum"].as_f64().unwrap();
     let raster = read(&dem);
     let space = space_of(&raster);
@@ -490,12 +419,7 @@ fn corridor_equals_two_single_pair_plans() {
         .arg(dir.path().join("mask.tif"))
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     let near = read(&dir.path().join("near.tif"));
     let mask = read(&dir.path().join("mask.tif"));
     for ((n, m), e) in near.data().iter().zip(mask.data()).zip(excess.data()) {
@@ -687,12 +611,7 @@ fn cost_function_flag_gives_times_in_seconds() {
         .arg(dir.path().join("t.tif"))
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     assert_eq!(json(&out.stdout)["cost_unit"], "s");
     let raster = read(&dem);
     let space = TerrainSpace::with_cost(
@@ -720,12 +639,7 @@ fn cost_function_flag_gives_times_in_seconds() {
         .arg(dir.path().join("c.tif"))
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     assert!(rel(json(&out.stdout)["optimum"].as_f64().unwrap(), single) < 1e-9);
     let u = space.node(10, 12).unwrap();
     let via = LStar::default()
@@ -823,12 +737,7 @@ fn gdal_opens_the_path_geojson() {
         .arg("--json")
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     let cells = json(&std::fs::read(&geojson).unwrap())["geometry"]["coordinates"]
         .as_array()
         .unwrap()

@@ -1,12 +1,10 @@
 //! `--friction`, `--friction-mode` and `--friction-lambda` from the command line.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").expect("the lstar binary is built")
-}
+use support::{assert_exit, lstar};
 
 /// An ESRI ASCII grid of `cols` × `rows` cells of `size` m, with `value(c, r)` in each.
 fn grid(path: &Path, cols: usize, rows: usize, size: u32, value: impl Fn(usize, usize) -> String) {
@@ -216,12 +214,7 @@ fn geojson_barriers_block_and_combine_with_a_mask() {
     )
     .unwrap();
     let out = plan(&map, &["--barriers", wall.to_str().unwrap()]);
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 1);
     let info = |extra: &[&str]| -> serde_json::Value {
         let out = lstar()
             .arg("info")

@@ -1,13 +1,11 @@
 //! `--png-size` on `lstar plan` and `lstar demo`, and the figures written on the picture.
 
+mod support;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").expect("the lstar binary is built")
-}
+use support::{assert_exit, lstar};
 
 fn asset() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/jacksboro_fault_dem.asc")
@@ -42,12 +40,7 @@ fn plan_png_size_sets_the_long_side_and_svg_carries_the_figures() {
         .arg(&svg)
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     let (w, h) = png_size(&fs::read(&png).unwrap());
     assert_eq!(w.max(h), 700, "{w} x {h}");
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

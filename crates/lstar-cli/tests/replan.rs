@@ -3,36 +3,81 @@
 //! of every step, replaying a rover's discoveries, and bad input (exit 2 naming the line), an
 //! unreachable goal (exit 1).
 
+mod support;
+
 #[path = "../../../testing/external.rs"]
 mod external;
 
 use std::fs;
 use std::path::{Path, PathBuf};
+use std::process::Output;
 
-use assert_cmd::Command;
+use support::{assert_exit, lstar};
 
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").unwrap()
+/// An ESRI ASCII grid of 1 m cells, height 0; `#` marks nodata.
+fn write_asc(dir: &Path, name: &str, rows: &[&str]) -> PathBuf {
+    let values: Vec<Vec<f32>> = rows
+        .iter()
+        .map(|row| {
+            row.chars()
+                .map(|c| if c == '#' { f32::NAN } else { 0.0 })
+                .collect()
+        })
+        .collect();
+    write_values(dir, name, &values)
 }
 
-/// An ESRI ASCII grid of 1 m cells; `#` marks nodata.
-fn write_asc(dir: &Path, name: &str, rows: &[&str]) -> PathBuf {
-    let mut text = format!(
-        "ncols {}\nnrows {}\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n",
-        rows[0].len(),
-        rows.len()
-    );
-    for row in rows {
-        let cells: Vec<&str> = row
-            .chars()
-            .map(|c| if c == '#' { "-9999" } else { "0" })
-            .collect();
-        text.push_str(&cells.join(" "));
-        text.push('\n');
-    }
-    let file = dir.join(name);
+/// `text` written as `changes.csv` in `dir`.
+fn write_changes(dir: &Path, text: &str) -> PathBuf {
+    let file = dir.join("changes.csv");
     fs::write(&file, text).unwrap();
     file
+}
+
+/// `lstar replan MAP --from FROM --to 7,3 --changes CHANGES extra…` (the maps here are 8 × 5).
+fn replan(map: &Path, from: &str, changes: &Path, extra: &[&str]) -> Output {
+    lstar()
+        .arg("replan")
+        .arg(map)
+        .args(["--from", from, "--to", "7,3", "--changes"])
+        .arg(changes)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+/// [`replan`] from (0, 3), advancing 1 cell a step, writing `paths.geojson` beside `map`; asserts
+/// exit 0 and returns the run and the GeoJSON file.
+fn replan_to_geojson(map: &Path, changes: &Path) -> (Output, PathBuf) {
+    let geojson = map.with_file_name("paths.geojson");
+    let flags = ["--advance", "1", "--geojson", geojson.to_str().unwrap()];
+    let out = replan(map, "0,3", changes, &flags);
+    assert_exit(&out, 0);
+    (out, geojson)
+}
+
+/// Asserts a refused run: exit 2, no panic, and every needle in stderr (`what` names the case).
+fn assert_refused(out: &Output, what: &str, needles: &[&str]) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{what}: {stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "{what}: {stderr} lacks {needle:?}");
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// Asserts that every step found a path of the wanted cost, to the 3 decimals printed.
+fn assert_costs(costs: &[Option<f64>], want: &[f64]) {
+    assert_eq!(costs.len(), want.len(), "{costs:?} vs {want:?}");
+    for (got, want) in costs.iter().zip(want) {
+        let got = got.expect("a path");
+        assert!((got - want).abs() <= 1e-3, "{got} vs {want}");
+    }
+}
+
+/// The GeoJSON file `file`, parsed.
+fn read_json(file: &Path) -> serde_json::Value {
+    serde_json::from_slice(&fs::read(file).unwrap()).unwrap()
 }
 
 /// The `cost X` of each `step N:` line.
@@ -48,21 +93,12 @@ fn step_costs(stdout: &[u8]) -> Vec<Option<f64>> {
         .collect()
 }
 
-fn plan_cost(map: &Path, from: &str, to: &str) -> f64 {
-    plan_cost_with(map, from, to, &[])
-}
-
-fn plan_cost_with(map: &Path, from: &str, to: &str, flags: &[&str]) -> f64 {
+/// The cost `lstar plan MAP --from FROM --to TO flags…` gives.
+fn plan_cost(map: &Path, from: &str, to: &str, flags: &[&str]) -> f64 {
     let out = lstar()
-        .args([
-            "plan",
-            map.to_str().unwrap(),
-            "--from",
-            from,
-            "--to",
-            to,
-            "--json",
-        ])
+        .arg("plan")
+        .arg(map)
+        .args(["--from", from, "--to", to, "--json"])
         .args(flags)
         .output()
         .unwrap();
@@ -78,46 +114,20 @@ fn every_step_costs_what_plan_gives_on_the_changed_map() {
     let dir = tempfile::tempdir().unwrap();
     let map = write_asc(dir.path(), "open.asc", &OPEN);
     let walled = write_asc(dir.path(), "walled.asc", &WALLED);
-    let changes = dir.path().join("changes.csv");
-    fs::write(
-        &changes,
+    let changes = write_changes(
+        dir.path(),
         "step,col,row,kind,value\n# a wall appears, then the robot is put at (1, 3)\n\
          1,3,1,obstacle\n1,3,2,obstacle\n1,3,3,obstacle\n1,3,4,obstacle\n2,1,3,start\n",
-    )
-    .unwrap();
-    let geojson = dir.path().join("paths.geojson");
-    let out = lstar()
-        .args([
-            "replan",
-            map.to_str().unwrap(),
-            "--from",
-            "0,3",
-            "--to",
-            "7,3",
-        ])
-        .args(["--changes", changes.to_str().unwrap(), "--advance", "1"])
-        .args(["--geojson", geojson.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
     );
-    let costs = step_costs(&out.stdout);
-    assert_eq!(costs.len(), 3, "{}", String::from_utf8_lossy(&out.stdout));
+    let (out, geojson) = replan_to_geojson(&map, &changes);
     let want = [
-        plan_cost(&map, "0,3", "7,3"),
-        plan_cost(&walled, "1,3", "7,3"),
-        plan_cost(&walled, "1,3", "7,3"),
+        plan_cost(&map, "0,3", "7,3", &[]),
+        plan_cost(&walled, "1,3", "7,3", &[]),
+        plan_cost(&walled, "1,3", "7,3", &[]),
     ];
-    for (got, want) in costs.iter().zip(want) {
-        let got = got.expect("a path");
-        assert!((got - want).abs() <= 1e-3, "{got} vs {want}");
-    }
+    assert_costs(&step_costs(&out.stdout), &want);
     assert!(want[1] > want[0]);
-    let v: serde_json::Value = serde_json::from_slice(&fs::read(&geojson).unwrap()).unwrap();
+    let v = read_json(&geojson);
     assert_eq!(v["type"], "FeatureCollection");
     let features = v["features"].as_array().unwrap();
     assert_eq!(features.len(), 3);
@@ -130,43 +140,26 @@ fn a_named_cost_function_replans_in_its_unit() {
     let dir = tempfile::tempdir().unwrap();
     let map = write_asc(dir.path(), "open.asc", &OPEN);
     let walled = write_asc(dir.path(), "walled.asc", &WALLED);
-    let changes = dir.path().join("changes.csv");
     let wall: String = (1..5).map(|r| format!("1,3,{r},obstacle\n")).collect();
-    fs::write(&changes, wall).unwrap();
+    let changes = write_changes(dir.path(), &wall);
     let geojson = dir.path().join("paths.geojson");
-    let out = lstar()
-        .args([
-            "replan",
-            map.to_str().unwrap(),
-            "--from",
-            "0,3",
-            "--to",
-            "7,3",
-        ])
-        .args(["--changes", changes.to_str().unwrap(), "--advance", "0"])
-        .args(["--cost", "tobler", "--geojson", geojson.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let flags = ["--advance", "0", "--cost", "tobler", "--geojson"];
+    let out = replan(
+        &map,
+        "0,3",
+        &changes,
+        &[&flags[..], &[geojson.to_str().unwrap()]].concat(),
     );
-    let costs = step_costs(&out.stdout);
+    assert_exit(&out, 0);
     let tobler = ["--cost", "tobler"];
     let want = [
-        plan_cost_with(&map, "0,3", "7,3", &tobler),
-        plan_cost_with(&walled, "0,3", "7,3", &tobler),
+        plan_cost(&map, "0,3", "7,3", &tobler),
+        plan_cost(&walled, "0,3", "7,3", &tobler),
     ];
-    assert_eq!(costs.len(), 2, "{}", String::from_utf8_lossy(&out.stdout));
-    for (got, want) in costs.iter().zip(want) {
-        let got = got.expect("a path");
-        assert!((got - want).abs() <= 1e-3, "{got} vs {want}");
-    }
+    assert_costs(&step_costs(&out.stdout), &want);
     // Seconds, not metres: 7 m on the flat at Tobler's 5.04 km/h.
     assert!((want[0] - 7.0 / (6.0 * (-3.5f64 * 0.05).exp() / 3.6)).abs() < 1e-9);
-    let v: serde_json::Value = serde_json::from_slice(&fs::read(&geojson).unwrap()).unwrap();
+    let v = read_json(&geojson);
     for feature in v["features"].as_array().unwrap() {
         assert_eq!(feature["properties"]["cost_unit"], "s");
     }
@@ -176,21 +169,9 @@ fn a_named_cost_function_replans_in_its_unit() {
 fn a_goal_walled_in_is_an_answer_exit_1() {
     let dir = tempfile::tempdir().unwrap();
     let map = write_asc(dir.path(), "open.asc", &OPEN);
-    let changes = dir.path().join("changes.csv");
     let wall: String = (0..5).map(|r| format!("1,6,{r},obstacle\n")).collect();
-    fs::write(&changes, wall).unwrap();
-    let out = lstar()
-        .args([
-            "replan",
-            map.to_str().unwrap(),
-            "--from",
-            "0,3",
-            "--to",
-            "7,3",
-        ])
-        .args(["--changes", changes.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let changes = write_changes(dir.path(), &wall);
+    let out = replan(&map, "0,3", &changes, &[]);
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(step_costs(&out.stdout).last(), Some(&None));
     assert!(String::from_utf8_lossy(&out.stdout).contains("no path"));
@@ -247,47 +228,24 @@ fn friction_changes_cost_what_plan_gives_on_the_changed_friction() {
             }
         }
     }
-    let changes = dir.path().join("changes.csv");
-    fs::write(&changes, lines).unwrap();
-    let out = lstar()
-        .args([
-            "replan",
-            map.to_str().unwrap(),
-            "--from",
+    let changes = write_changes(dir.path(), &lines);
+    let out = replan(
+        &map,
+        "0,3",
+        &changes,
+        &["--friction", friction.to_str().unwrap()],
+    );
+    assert_exit(&out, 0);
+    let plan = |friction: &Path| {
+        plan_cost(
+            &map,
             "0,3",
-            "--to",
             "7,3",
-        ])
-        .args(["--changes", changes.to_str().unwrap()])
-        .args(["--friction", friction.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{stderr}");
-    let costs = step_costs(&out.stdout);
-    assert_eq!(costs.len(), 2, "{}", String::from_utf8_lossy(&out.stdout));
-    let plan = |friction: &Path| -> f64 {
-        let out = lstar()
-            .args([
-                "plan",
-                map.to_str().unwrap(),
-                "--from",
-                "0,3",
-                "--to",
-                "7,3",
-                "--json",
-            ])
-            .args(["--friction", friction.to_str().unwrap()])
-            .output()
-            .unwrap();
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        v["cost"].as_f64().unwrap()
+            &["--friction", friction.to_str().unwrap()],
+        )
     };
     let want = [plan(&friction), plan(&changed)];
-    for (got, want) in costs.iter().zip(want) {
-        let got = got.expect("a path");
-        assert!((got - want).abs() <= 1e-3 * want, "{got} vs {want}");
-    }
+    assert_costs(&step_costs(&out.stdout), &want);
     assert!(want[1] < want[0], "the cheap row is used: {want:?}");
     assert!(String::from_utf8_lossy(&out.stdout).contains("(fresh search)"));
 }
@@ -324,55 +282,12 @@ fn bad_friction_changes_are_exit_2_naming_the_step_and_value() {
         ),
     ];
     for (text, with_friction, needles) in cases {
-        let changes = dir.path().join("changes.csv");
-        fs::write(&changes, text).unwrap();
-        let mut cmd = lstar();
-        cmd.args([
-            "replan",
-            map.to_str().unwrap(),
-            "--from",
-            "0,3",
-            "--to",
-            "7,3",
-        ])
-        .args(["--changes", changes.to_str().unwrap()]);
-        if with_friction {
-            cmd.args(["--friction", friction.to_str().unwrap()]);
-        }
-        let out = cmd.output().unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{text:?}: {stderr}");
-        for needle in needles {
-            assert!(
-                stderr.contains(needle),
-                "{text:?}: {stderr} lacks {needle:?}"
-            );
-        }
-        assert!(!stderr.contains("panicked"), "{stderr}");
+        let changes = write_changes(dir.path(), text);
+        let flags = ["--friction", friction.to_str().unwrap()];
+        let flags: &[&str] = if with_friction { &flags } else { &[] };
+        let out = replan(&map, "0,3", &changes, flags);
+        assert_refused(&out, &format!("{text:?}"), needles);
     }
-}
-
-fn run_bad(changes_text: &str, from: &str) -> (Option<i32>, String) {
-    let dir = tempfile::tempdir().unwrap();
-    let map = write_asc(dir.path(), "open.asc", &OPEN);
-    let changes = dir.path().join("changes.csv");
-    fs::write(&changes, changes_text).unwrap();
-    let out = lstar()
-        .args([
-            "replan",
-            map.to_str().unwrap(),
-            "--from",
-            from,
-            "--to",
-            "7,3",
-        ])
-        .args(["--changes", changes.to_str().unwrap()])
-        .output()
-        .unwrap();
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]
@@ -398,16 +313,12 @@ fn bad_input_is_exit_2_naming_the_line_or_cell() {
         ),
         ("1,2,2,obstacle\n", "8,3", &["start cell (8, 3) is outside"]),
     ];
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_asc(dir.path(), "open.asc", &OPEN);
     for (text, from, needles) in cases {
-        let (code, stderr) = run_bad(text, from);
-        assert_eq!(code, Some(2), "{text:?}: {stderr}");
-        for needle in needles {
-            assert!(
-                stderr.contains(needle),
-                "{text:?}: {stderr} lacks {needle:?}"
-            );
-        }
-        assert!(!stderr.contains("panicked"), "{stderr}");
+        let changes = write_changes(dir.path(), text);
+        let out = replan(&map, from, &changes, &[]);
+        assert_refused(&out, &format!("{text:?}"), needles);
     }
 }
 
@@ -429,12 +340,7 @@ fn a_rover_drive_replays_from_its_changes_file() {
         .args(["--write-changes", log.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     let live = step_costs(&out.stdout);
     assert!(live.len() > 10);
     let text = fs::read_to_string(&log).unwrap();
@@ -572,12 +478,7 @@ fn gdal_opens_the_replan_geojson() {
         .output()
         .is_ok_and(|o| o.status.success());
     if !has_ogrinfo {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "ogrinfo missing on CI (apt-get install gdal-bin)"
-        );
-        println!("SKIP: ogrinfo not found (apt-get install gdal-bin)");
-        return;
+        return external::missing("ogrinfo not found (apt-get install gdal-bin)");
     }
     let dir = tempfile::tempdir().unwrap();
     let mut text =
@@ -589,25 +490,8 @@ fn gdal_opens_the_replan_geojson() {
     fs::write(&map, text).unwrap();
     let prj = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lstar-io/tests/fixtures/tiny.prj");
     fs::copy(prj, dir.path().join("utm.prj")).unwrap();
-    let changes = dir.path().join("changes.csv");
-    fs::write(&changes, "1,3,2,obstacle\n1,3,3,obstacle\n2,1,3,start\n").unwrap();
-    let geojson = dir.path().join("paths.geojson");
-    let out = lstar()
-        .arg("replan")
-        .arg(&map)
-        .args(["--from", "0,3", "--to", "7,3", "--advance", "1"])
-        .arg("--changes")
-        .arg(&changes)
-        .arg("--geojson")
-        .arg(&geojson)
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let changes = write_changes(dir.path(), "1,3,2,obstacle\n1,3,3,obstacle\n2,1,3,start\n");
+    let (_, geojson) = replan_to_geojson(&map, &changes);
     let summary = std::process::Command::new("ogrinfo")
         .args(["-ro", "-al", "-so"])
         .arg(&geojson)
@@ -617,7 +501,7 @@ fn gdal_opens_the_replan_geojson() {
     assert!(summary.contains("Feature Count: 3"), "{summary}");
     assert!(summary.contains("Geometry: 3D Line String"), "{summary}");
     assert!(summary.contains("ID[\"EPSG\",4979]"), "{summary}");
-    let v: serde_json::Value = serde_json::from_slice(&fs::read(&geojson).unwrap()).unwrap();
+    let v = read_json(&geojson);
     let first = &v["features"][0]["geometry"]["coordinates"][0];
     // UTM zone 11's central meridian is −117°; easting 500,000 lies on it.
     let lon = first[0].as_f64().unwrap();

@@ -443,41 +443,65 @@ fn wall_map(dir: &Path) -> std::path::PathBuf {
 fn start_or_goal_out_of_bounds() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    let p = f.to_str().unwrap();
-    // The start/goal messages name the map file; the flag errors name the flag.
-    let r = run(["plan", p, "--from", "5,0", "--to", "0,0"]);
-    assert_error(
-        &r,
-        &f,
-        &[
-            "start cell (5, 0) is outside the 5 x 4 raster",
-            "columns 0..5, rows 0..4",
-        ],
-    );
-    let r = run(["plan", p, "--from", "0,0", "--to", "0,4"]);
-    assert_error(&r, &f, &["goal cell (0, 4) is outside the 5 x 4 raster"]);
-    let r = run(["plan", p, "--from=-1,0", "--to", "0,0"]);
-    assert_error_unnamed(&r, &["--from \"-1,0\": expected two numbers"]);
-    let r = run(["plan", p, "--from", "99999999999999999999,0", "--to", "0,0"]);
-    assert_error_unnamed(&r, &["--from"]);
-    let r = run(["plan", p, "--from-xy", "100,100", "--to", "0,0"]);
-    assert_error_unnamed(&r, &["--from-xy 100,100: the point is outside the raster"]);
-    let r = run(["plan", p, "--from-xy", "NaN,0", "--to", "0,0"]);
-    assert_error_unnamed(&r, &["--from-xy NaN,0"]);
+    // The start/goal messages name the map file (`true`); the flag errors name the flag.
+    let cases: [(&[&str], bool, &[&str]); 6] = [
+        (
+            &["--from", "5,0", "--to", "0,0"],
+            true,
+            &[
+                "start cell (5, 0) is outside the 5 x 4 raster",
+                "columns 0..5, rows 0..4",
+            ],
+        ),
+        (
+            &["--from", "0,0", "--to", "0,4"],
+            true,
+            &["goal cell (0, 4) is outside the 5 x 4 raster"],
+        ),
+        (
+            &["--from=-1,0", "--to", "0,0"],
+            false,
+            &["--from \"-1,0\": expected two numbers"],
+        ),
+        (
+            &["--from", "99999999999999999999,0", "--to", "0,0"],
+            false,
+            &["--from"],
+        ),
+        (
+            &["--from-xy", "100,100", "--to", "0,0"],
+            false,
+            &["--from-xy 100,100: the point is outside the raster"],
+        ),
+        (
+            &["--from-xy", "NaN,0", "--to", "0,0"],
+            false,
+            &["--from-xy NaN,0"],
+        ),
+    ];
+    for (flags, names_the_file, fragments) in cases {
+        let mut args = vec!["plan", f.to_str().unwrap()];
+        args.extend_from_slice(flags);
+        let r = run(args);
+        if names_the_file {
+            assert_error(&r, &f, fragments);
+        } else {
+            assert_error_unnamed(&r, fragments);
+        }
+    }
 }
 
 #[test]
 fn start_or_goal_on_an_obstacle() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    let p = f.to_str().unwrap();
-    let r = run(["plan", p, "--from", "2,1", "--to", "0,0"]);
+    let r = plan_between(&f, "2,1", "0,0", &[]);
     assert_error(
         &r,
         &f,
         &["start cell (2, 1) is an obstacle", "choose a free cell"],
     );
-    let r = run(["plan", p, "--from", "0,0", "--to", "2,3"]);
+    let r = plan_between(&f, "0,0", "2,3", &[]);
     assert_error(&r, &f, &["goal cell (2, 3) is an obstacle"]);
 }
 

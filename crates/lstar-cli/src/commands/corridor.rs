@@ -114,8 +114,18 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     let dem = load(&args.dem, &model, cli.quiet)?;
     check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
-    let a = end(&dem, "--from", args.from.as_ref(), args.from_xy.as_ref())?;
-    let b = end(&dem, "--to", args.to.as_ref(), args.to_xy.as_ref())?;
+    let a = end(
+        &dem,
+        "--from",
+        args.start.from.as_ref(),
+        args.start.from_xy.as_ref(),
+    )?;
+    let b = end(
+        &dem,
+        "--to",
+        args.goal.to.as_ref(),
+        args.goal.to_xy.as_ref(),
+    )?;
     let ends = [a, b];
     let resolved = args.common.cost.resolve(&model.model)?;
     let unit = resolved.unit().symbol().to_owned();

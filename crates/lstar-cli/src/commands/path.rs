@@ -114,7 +114,7 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
 
 /// The cell `--from` or `--from-xy` names, inside `dem`.
 fn from_cell(args: &PathArgs, dem: &Raster<f32>) -> Result<(usize, usize)> {
-    let (col, row) = match (&args.from, &args.from_xy) {
+    let (col, row) = match (&args.start.from, &args.start.from_xy) {
         (Some(text), _) => parse_pair::<i64>("--from", text)?,
         (None, Some(text)) => {
             let (x, y): (f64, f64) = parse_pair("--from-xy", text)?;
@@ -133,7 +133,12 @@ fn from_cell(args: &PathArgs, dem: &Raster<f32>) -> Result<(usize, usize)> {
 }
 
 /// Writes the walked path to `file` as the GeoJSON `plan` writes.
-fn write_geojson(file: &Path, metrics: &PathMetrics, dem: &Raster<f32>, unit: &str) -> Result<()> {
+fn write_geojson(
+    file: &Path,
+    metrics: &PathMetrics,
+    dem: &Raster<f32>,
+    unit: &'static str,
+) -> Result<()> {
     let label = SearchLabel {
         algorithm: "backlinks",
         expansions: 0,

@@ -15,7 +15,7 @@ use lstar_terrain::{reachable, CostUnit, MoveCost, PathMetrics, Raster, TerrainS
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, PlanArgs};
-use crate::config::{parse_pair, ModelConfig, SearchConfig};
+use crate::config::{parse_pair, raster_span, ModelConfig, SearchConfig};
 use crate::exit::Exit;
 use crate::interrupt;
 use crate::output::write_atomic;
@@ -384,15 +384,9 @@ pub fn space_of<'r>(raster: &'r Raster<f32>, model: &ModelConfig) -> Result<Terr
 fn cell_of_xy(raster: &Raster<f32>, flag: &str, text: &str) -> Result<(usize, usize)> {
     let (x, y): (f64, f64) = parse_pair(flag, text)?;
     raster.map_to_cell(x, y).with_context(|| {
-        let gt = raster.geotransform;
-        #[allow(clippy::cast_precision_loss)]
-        let (x1, y1) = (
-            gt.origin_x + raster.width() as f64 * gt.pixel_x,
-            gt.origin_y + raster.height() as f64 * gt.pixel_y,
-        );
         format!(
-            "{flag} {text}: the point is outside the raster, which spans x {} .. {x1}, y {y1} .. {}",
-            gt.origin_x, gt.origin_y
+            "{flag} {text}: the point is outside the raster, which spans {}",
+            raster_span(raster)
         )
     })
 }
@@ -457,12 +451,12 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
     let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
     let search = SearchConfig::from_args(&args.search, Some(interrupt::flag()))?;
     let raster = load(&args.map, &model, cli.quiet)?;
-    let from = match (&args.from, &args.from_xy) {
+    let from = match (&args.start.from, &args.start.from_xy) {
         (Some(text), _) => parse_pair("--from", text)?,
         (None, Some(text)) => cell_of_xy(&raster, "--from-xy", text)?,
         (None, None) => bail!("give the start with --from C,R or --from-xy X,Y"),
     };
-    let to = match (&args.to, &args.to_xy) {
+    let to = match (&args.goal.to, &args.goal.to_xy) {
         (Some(text), _) => parse_pair("--to", text)?,
         (None, Some(text)) => cell_of_xy(&raster, "--to-xy", text)?,
         (None, None) => bail!("give the goal with --to C,R or --to-xy X,Y"),
