@@ -279,18 +279,8 @@ fn corner_query(space: &TerrainSpace<'_>) -> Option<((NodeId, NodeId), Vec<bool>
         }
     }
     let (_, start, reach) = best?;
-    for shell in 0..(w + h) {
-        for dc in 0..=shell {
-            let dr = shell - dc;
-            if dc < w && dr < h {
-                let node = space.node(w - 1 - dc, h - 1 - dr)?;
-                if reach[node as usize] {
-                    return Some(((start, node), reach));
-                }
-            }
-        }
-    }
-    None
+    let (goal, _) = lstar_cli::commands::bench::nearest_reachable(space, &reach, w, h)?;
+    Some(((start, goal), reach))
 }
 
 /// `n` random pairs of distinct cells of the component `reach`.

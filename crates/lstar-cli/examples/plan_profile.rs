@@ -81,30 +81,6 @@ impl CostVisitor<()> for Run<'_> {
     }
 }
 
-fn write_npy(path: &str, raster: &Raster<f32>) {
-    let mut head = format!(
-        "{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}",
-        raster.height(),
-        raster.width()
-    );
-    while (10 + head.len() + 1) % 64 != 0 {
-        head.push(' ');
-    }
-    head.push('\n');
-    let mut bytes = Vec::with_capacity(10 + head.len() + 4 * raster.len());
-    bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
-    bytes.extend_from_slice(
-        &u16::try_from(head.len())
-            .expect("short header")
-            .to_le_bytes(),
-    );
-    bytes.extend_from_slice(head.as_bytes());
-    for v in raster.data() {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
-    std::fs::write(path, bytes).expect("write the .npy");
-}
-
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let npy = args.iter().position(|a| a == "--npy").map(|i| {
@@ -127,7 +103,7 @@ fn main() {
         algorithm.name()
     );
     if let Some(out) = npy {
-        write_npy(&out, &raster);
+        std::fs::write(&out, lstar_io::npy::to_npy(&raster)).expect("write the .npy");
         println!("wrote {out}");
     }
     let cost = CostFunction::parse(spec).expect("cost function");

@@ -5,21 +5,14 @@
 
 #[path = "../../../testing/external.rs"]
 mod external;
+mod support;
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
-
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").expect("the lstar binary is built")
-}
-
-fn asset() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/jacksboro_fault_dem.asc")
-}
+use support::{asset, lstar, plan, plan_on_asset};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -37,10 +30,8 @@ fn json_of(output: &[u8]) -> Value {
 }
 
 fn plan_json(extra: &[&str]) -> (Value, i32) {
-    let out = lstar()
-        .arg("plan")
-        .arg(asset())
-        .args(["--from", "20,320", "--to", "380,25", "--json"])
+    let out = plan(asset(), "20,320", "380,25")
+        .arg("--json")
         .args(extra)
         .output()
         .unwrap();
@@ -67,10 +58,8 @@ fn help_documents_the_exit_codes() {
 fn usage_errors_exit_2() {
     lstar().arg("frobnicate").assert().code(2);
     lstar().args(["plan", "x.map"]).assert().code(2);
-    lstar()
-        .arg("plan")
-        .arg(asset())
-        .args(["--from", "1,1", "--to", "2,2", "--connectivity", "6"])
+    plan(asset(), "1,1", "2,2")
+        .args(["--connectivity", "6"])
         .assert()
         .code(2)
         .stderr(predicate::str::contains("expected 4, 8 or 16"));
@@ -189,10 +178,7 @@ fn plan_rejects_bad_parameters_naming_the_flag() {
         ),
         (&["--algorithm", "astar", "--w", "0.5"][..], "lstar only"),
     ] {
-        lstar()
-            .arg("plan")
-            .arg(asset())
-            .args(["--from", "1,1", "--to", "5,5"])
+        plan(asset(), "1,1", "5,5")
             .args(args)
             .assert()
             .code(2)
@@ -210,17 +196,8 @@ fn plan_exports_read_back_to_the_same_path() {
         dir.path().join("p.png"),
         dir.path().join("p.svg"),
     );
-    let out = lstar()
-        .arg("plan")
-        .arg(asset())
-        .args([
-            "--from",
-            "100,100",
-            "--to",
-            "300,200",
-            "--json",
-            "--geojson",
-        ])
+    let out = plan_on_asset()
+        .args(["--geojson"])
         .arg(&gj)
         .arg("--csv")
         .arg(&csv)
@@ -296,60 +273,32 @@ fn unreachable_goal_exits_1_and_bad_cells_exit_2() {
         "type octile\nheight 4\nwidth 5\nmap\n.....\n...@@\n...@.\n...@@\n",
     )
     .unwrap();
-    lstar()
-        .arg("plan")
-        .arg(&map)
-        .args(["--from", "0,0", "--to", "4,2"])
+    plan(&map, "0,0", "4,2")
         .assert()
         .code(1)
         .stdout(predicate::str::contains("no path"));
-    let out = lstar()
-        .arg("plan")
-        .arg(&map)
-        .args(["--from", "0,0", "--to", "4,2", "--json"])
-        .output()
-        .unwrap();
+    let out = plan(&map, "0,0", "4,2").arg("--json").output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let v = json_of(&out.stdout);
     assert_eq!(v["found"], false);
     assert_eq!(v["outcome"], "unreachable");
-    lstar()
-        .arg("plan")
-        .arg(&map)
-        .args(["--from", "0,0", "--to", "3,1"])
+    plan(&map, "0,0", "3,1")
         .assert()
         .code(2)
         .stderr(predicate::str::contains("goal cell (3, 1) is an obstacle"));
-    lstar()
-        .arg("plan")
-        .arg(&map)
-        .args(["--from", "9,0", "--to", "1,1"])
+    plan(&map, "9,0", "1,1")
         .assert()
         .code(2)
         .stderr(predicate::str::contains("start cell (9, 0) is outside"));
     // Start = goal is a path of one cell and cost 0.
-    let out = lstar()
-        .arg("plan")
-        .arg(&map)
-        .args(["--from", "1,1", "--to", "1,1", "--json"])
-        .output()
-        .unwrap();
+    let out = plan(&map, "1,1", "1,1").arg("--json").output().unwrap();
     assert_eq!(out.status.code(), Some(0));
     let v = json_of(&out.stdout);
     assert_eq!(v["cost"].as_f64(), Some(0.0));
     assert_eq!(v["path"], serde_json::json!([[1, 1]]));
     // The expansion limit is "no path", exit 1.
-    lstar()
-        .arg("plan")
-        .arg(asset())
-        .args([
-            "--from",
-            "20,320",
-            "--to",
-            "380,25",
-            "--max-expansions",
-            "10",
-        ])
+    plan(asset(), "20,320", "380,25")
+        .args(["--max-expansions", "10"])
         .assert()
         .code(1)
         .stdout(predicate::str::contains("max-expansions"));
@@ -372,10 +321,7 @@ fn a_bad_file_of_each_format_exits_2_naming_it() {
     ] {
         let path = dir.path().join(name);
         fs::write(&path, bytes).unwrap();
-        lstar()
-            .arg("plan")
-            .arg(&path)
-            .args(["--from", "0,0", "--to", "1,1"])
+        plan(&path, "0,0", "1,1")
             .assert()
             .code(2)
             .stderr(predicate::str::contains(name))

@@ -1,11 +1,9 @@
 //! `--cost`, `lstar costs` and `--barrier-mask` from the command line.
 
-use assert_cmd::Command;
-use lstar_terrain::functions::FUNCTIONS;
+mod support;
 
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").expect("the lstar binary is built")
-}
+use lstar_terrain::functions::FUNCTIONS;
+use support::{lstar, plan};
 
 /// A 6 × 5 ESRI ASCII DEM with 10 m cells and a gentle ramp.
 fn dem(dir: &std::path::Path) -> std::path::PathBuf {
@@ -45,10 +43,8 @@ fn plan_reports_the_unit_and_refuses_bad_functions() {
     let dir = tempfile::tempdir().unwrap();
     let map = dem(dir.path());
     let run = |cost: &str| {
-        lstar()
-            .arg("plan")
-            .arg(&map)
-            .args(["--from", "0,0", "--to", "5,4", "--json", "--cost", cost])
+        plan(&map, "0,0", "5,4")
+            .args(["--json", "--cost", cost])
             .output()
             .unwrap()
     };
@@ -78,10 +74,8 @@ fn plan_reports_the_unit_and_refuses_bad_functions() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains("--cost"), "{bad}: {err}");
     }
-    let text = lstar()
-        .arg("plan")
-        .arg(&map)
-        .args(["--from", "0,0", "--to", "5,4", "--cost", "tobler"])
+    let text = plan(&map, "0,0", "5,4")
+        .args(["--cost", "tobler"])
         .output()
         .unwrap();
     let text = String::from_utf8(text.stdout).unwrap();
@@ -101,10 +95,8 @@ fn barrier_mask_blocks_cells() {
         text.push_str("0 0 1 0 0 0\n");
     }
     std::fs::write(&mask, text).unwrap();
-    let out = lstar()
-        .arg("plan")
-        .arg(&map)
-        .args(["--from", "0,0", "--to", "5,4", "--barrier-mask"])
+    let out = plan(&map, "0,0", "5,4")
+        .arg("--barrier-mask")
         .arg(&mask)
         .output()
         .unwrap();

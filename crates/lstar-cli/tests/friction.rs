@@ -26,10 +26,8 @@ fn dem(dir: &Path) -> PathBuf {
 }
 
 fn plan(map: &Path, extra: &[&str]) -> std::process::Output {
-    lstar()
-        .arg("plan")
-        .arg(map)
-        .args(["--from", "0,0", "--to", "5,4", "--json"])
+    support::plan(map, "0,0", "5,4")
+        .arg("--json")
         .args(extra)
         .output()
         .unwrap()

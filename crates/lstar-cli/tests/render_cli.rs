@@ -3,13 +3,8 @@
 mod support;
 
 use std::fs;
-use std::path::{Path, PathBuf};
 
-use support::{assert_exit, lstar};
-
-fn asset() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/jacksboro_fault_dem.asc")
-}
+use support::{assert_exit, lstar, plan_on_asset};
 
 /// Width and height from a PNG's IHDR chunk.
 fn png_size(bytes: &[u8]) -> (u32, u32) {
@@ -22,18 +17,8 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
 fn plan_png_size_sets_the_long_side_and_svg_carries_the_figures() {
     let dir = tempfile::tempdir().unwrap();
     let (png, svg) = (dir.path().join("p.png"), dir.path().join("p.svg"));
-    let out = lstar()
-        .arg("plan")
-        .arg(asset())
-        .args([
-            "--from",
-            "100,100",
-            "--to",
-            "300,200",
-            "--json",
-            "--png-size",
-            "700",
-        ])
+    let out = plan_on_asset()
+        .args(["--png-size", "700"])
         .arg("--png")
         .arg(&png)
         .arg("--svg")

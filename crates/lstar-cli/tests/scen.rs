@@ -1,13 +1,11 @@
 //! `lstar scen` on problems whose start or goal is blocked, and on `version 1.0` files.
 
+mod support;
+
 use std::fs;
 use std::path::Path;
 
-use assert_cmd::Command;
-
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").unwrap()
-}
+use support::lstar;
 
 /// A 4 × 4 map with a wall segment at (2, 0) and (2, 1).
 const MAP: &str = "type octile\nheight 4\nwidth 4\nmap\n..@.\n..@.\n....\n....\n";

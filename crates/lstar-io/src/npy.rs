@@ -84,6 +84,44 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
         .map_err(IoError::raster)
 }
 
+/// The cells of `raster` as a `.npy` file (version 1.0, little-endian `f4`, C order): the form
+/// the Python tools read a DEM in. Nodata cells are written as NaN.
+///
+/// # Example
+/// ```
+/// use lstar_io::{npy, ReadOptions, Raster};
+///
+/// let dem = Raster::new(3, 2, vec![1.0f32, 2.0, 3.0, 4.0, f32::NAN, 6.0]).unwrap();
+/// let back = npy::parse(&npy::to_npy(&dem), &ReadOptions::default()).unwrap();
+/// assert_eq!((back.width(), back.height()), (3, 2));
+/// assert_eq!(back.get(2, 1), Some(&6.0));
+/// assert!(back.get(1, 1).unwrap().is_nan());
+/// ```
+#[must_use]
+pub fn to_npy(raster: &Raster<f32>) -> Vec<u8> {
+    let mut head = format!(
+        "{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}",
+        raster.height(),
+        raster.width()
+    );
+    // Magic, version and length take 10 bytes; the header ends in a newline at a multiple of 64.
+    while (10 + head.len() + 1) % 64 != 0 {
+        head.push(' ');
+    }
+    head.push('\n');
+    let mut bytes = Vec::with_capacity(10 + head.len() + 4 * raster.len());
+    bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
+    // Two numbers of at most 20 digits: the header is under 200 bytes.
+    #[allow(clippy::cast_possible_truncation)]
+    let len = head.len() as u16;
+    bytes.extend_from_slice(&len.to_le_bytes());
+    bytes.extend_from_slice(head.as_bytes());
+    for v in raster.data() {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    bytes
+}
+
 /// Checks the magic and version; returns the header text and where the data starts.
 fn header(bytes: &[u8]) -> Result<(String, usize), IoError> {
     if bytes.get(..6) != Some(b"\x93NUMPY".as_slice()) {

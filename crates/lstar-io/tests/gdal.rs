@@ -4,34 +4,14 @@
 //! every cell. Skips with a message when GDAL (or `LSTAR_DATA`) is absent, and fails then under
 //! `CI=true` (`testing/external.rs`).
 
-#[path = "../../../testing/external.rs"]
-mod external;
+mod gdal_support;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use gdal_support::{band_f64, external, gdal_or_skip, gdalinfo, run};
 use lstar_io::{read_raster, ReadOptions};
 use serde_json::Value;
-
-fn gdal_available() -> bool {
-    let ok = |tool: &str| {
-        Command::new(tool)
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    ok("gdal_translate") && ok("gdalinfo")
-}
-
-fn run(cmd: &mut Command) -> std::process::Output {
-    let out = cmd.output().expect("run GDAL tool");
-    assert!(
-        out.status.success(),
-        "{cmd:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
 
 struct Reference {
     width: usize,
@@ -45,8 +25,7 @@ struct Reference {
 }
 
 fn reference(path: &Path, scratch: &Path) -> Reference {
-    let info = run(Command::new("gdalinfo").arg("-json").arg(path));
-    let info: Value = serde_json::from_slice(&info.stdout).unwrap();
+    let info = gdalinfo(path, false);
     let size = info["size"].as_array().unwrap();
     let (width, height) = (
         size[0].as_u64().unwrap() as usize,
@@ -71,28 +50,12 @@ fn reference(path: &Path, scratch: &Path) -> Reference {
         }
         _ => (None, false),
     };
-    let raw = scratch.join(format!(
-        "ref-{}.bin",
-        path.file_name().unwrap().to_string_lossy()
-    ));
-    run(Command::new("gdal_translate")
-        .args(["-q", "-of", "ENVI", "-ot", "Float32"])
-        .arg(path)
-        .arg(&raw));
-    let bytes = std::fs::read(&raw).unwrap();
-    let header = std::fs::read_to_string(raw.with_extension("hdr")).unwrap_or_default();
-    let big = header.contains("byte order = 1");
-    let values = bytes
-        .chunks_exact(4)
-        .map(|c| {
-            let b = [c[0], c[1], c[2], c[3]];
-            if big {
-                f32::from_be_bytes(b)
-            } else {
-                f32::from_le_bytes(b)
-            }
-        })
-        .collect::<Vec<_>>();
+    // Exact: GDAL rounds to Float32 as `as` does.
+    #[allow(clippy::cast_possible_truncation)]
+    let values: Vec<f32> = band_f64(path, scratch)
+        .into_iter()
+        .map(|v| v as f32)
+        .collect();
     assert_eq!(values.len(), width * height);
     Reference {
         width,
@@ -168,8 +131,7 @@ fn compare(path: &Path, scratch: &Path, check_crs: bool) {
 
 #[test]
 fn shipped_dems_match_gdal() {
-    if !gdal_available() {
-        external::missing("gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
+    if !gdal_or_skip() {
         return;
     }
     let Some(data) = external::lstar_data("dem").and_then(|d| d.parent().map(Path::to_path_buf))
@@ -202,8 +164,7 @@ fn shipped_dems_match_gdal() {
 
 #[test]
 fn committed_fixtures_match_gdal() {
-    if !gdal_available() {
-        external::missing("gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
+    if !gdal_or_skip() {
         return;
     }
     let scratch = tempfile::tempdir().unwrap();
@@ -228,8 +189,7 @@ fn translate(src: &Path, dst: &Path, args: &[&str]) {
 
 #[test]
 fn geotiff_variants_match_gdal() {
-    if !gdal_available() {
-        external::missing("gdal_translate/gdalinfo not found (apt-get install gdal-bin)");
+    if !gdal_or_skip() {
         return;
     }
     let scratch = tempfile::tempdir().unwrap();

@@ -8,7 +8,7 @@ mod gdal_support;
 use std::path::Path;
 use std::process::Command;
 
-use gdal_support::{gdal_or_skip, run};
+use gdal_support::{gdal_or_skip, ogrinfo_summary, run, summary_field};
 use lstar_io::isochrones::{isochrones, Isochrones};
 use lstar_terrain::{Crs, GeoTransform, Raster};
 use serde_json::Value;
@@ -57,23 +57,8 @@ fn total_vertices(collection: &Value) -> usize {
         .sum()
 }
 
-fn summary_field(summary: &str, key: &str) -> String {
-    summary
-        .lines()
-        .find_map(|l| l.strip_prefix(key))
-        .unwrap_or_else(|| panic!("no {key} in\n{summary}"))
-        .trim()
-        .to_owned()
-}
-
 fn check(file: &Path, ours: &Value, geometry: &str) {
-    let summary = String::from_utf8(
-        run(Command::new("ogrinfo")
-            .args(["-ro", "-al", "-so"])
-            .arg(file))
-        .stdout,
-    )
-    .unwrap();
+    let summary = ogrinfo_summary(file);
     let features = ours["features"].as_array().unwrap().len();
     assert_eq!(
         summary_field(&summary, "Feature Count:"),

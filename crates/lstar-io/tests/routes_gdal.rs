@@ -11,7 +11,7 @@ mod gdal_support;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use gdal_support::{gdal_or_skip, run};
+use gdal_support::{gdal_or_skip, ogrinfo_summary, run};
 use lstar_core::LStar;
 use lstar_io::{
     read_raster, write_geojson_path, GeoJsonCrs, GeoJsonOptions, ReadOptions, SearchLabel,
@@ -98,13 +98,7 @@ struct OgrInfo {
 }
 
 fn ogrinfo(file: &Path) -> OgrInfo {
-    let summary = String::from_utf8(
-        run(Command::new("ogrinfo")
-            .args(["-ro", "-al", "-so"])
-            .arg(file))
-        .stdout,
-    )
-    .unwrap();
+    let summary = ogrinfo_summary(file);
     let field = |key: &str| {
         summary
             .lines()

@@ -12,6 +12,9 @@
 //! 10 m cells (generated), from (0, 0) to the opposite corner. Under callgrind, collect
 //! `*search_with*` to count the search alone.
 
+#[path = "common/sines.rs"]
+mod sines;
+
 use std::borrow::Cow;
 
 use lstar_core::{AStar, Dijkstra, LStar, Limits, Scratch};
@@ -67,15 +70,7 @@ fn main() {
         .map_or_else(CostFunction::default, |s| s.parse().expect("cost function"));
     let algorithm = args.next().unwrap_or_else(|| "lstar".into());
     let mut z = Vec::with_capacity(n * n);
-    for r in 0..n {
-        for c in 0..n {
-            let (x, y) = (c as f64 * 10.0, r as f64 * 10.0);
-            let v = 40.0 * (x / 900.0).sin() * (y / 1300.0).cos()
-                + 15.0 * (x / 230.0 + y / 310.0).sin()
-                + 4.0 * (x / 47.0).cos() * (y / 61.0).sin();
-            z.push(v as f32);
-        }
-    }
+    sines::push_sines(&mut z, n);
     let dem = Raster::new(n, n, z)
         .unwrap()
         .with_geotransform(GeoTransform::unit(10.0))

@@ -18,6 +18,9 @@
 //!
 //! The terrain is a seeded sum of sines on 10 m cells, labelled generated.
 
+#[path = "common/sines.rs"]
+mod sines;
+
 use std::time::Instant;
 
 use lstar_core::{AStar, Dijkstra, LStar, Limits, Scratch, SearchResult, Space};
@@ -86,15 +89,7 @@ fn sines_dem(n: usize) -> Raster<f32> {
     if std::env::var_os("LSTAR_SMALL_PAGES").is_none() {
         lstar_core::mem::advise_huge_pages(&z);
     }
-    for r in 0..n {
-        for c in 0..n {
-            let (x, y) = (c as f64 * 10.0, r as f64 * 10.0);
-            let v = 40.0 * (x / 900.0).sin() * (y / 1300.0).cos()
-                + 15.0 * (x / 230.0 + y / 310.0).sin()
-                + 4.0 * (x / 47.0).cos() * (y / 61.0).sin();
-            z.push(v as f32);
-        }
-    }
+    sines::push_sines(&mut z, n);
     Raster::new(n, n, z)
         .unwrap()
         .with_geotransform(GeoTransform::unit(10.0))

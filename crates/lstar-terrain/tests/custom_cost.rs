@@ -64,13 +64,8 @@ impl MoveCost for Stroll {
 }
 
 fn dem(w: usize, h: usize, seed: u64) -> Raster<f32> {
-    let mut s = seed | 1;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = lstar_core::rng::SplitMix64::new(seed);
+    let mut next = move || rng.next_f64();
     let z: Vec<f32> = (0..w * h)
         .map(|_| {
             if next() < 0.1 {

@@ -314,6 +314,26 @@ fn matches_leastcostpath_formulas() {
     }
 }
 
+/// Dijkstra, A* and L* find the same cost from `s` to `g` (or all find no path).
+fn three_searches_agree<S: Space>(space: &S, s: NodeId, g: NodeId) -> Result<(), String> {
+    let cost = |r: Result<lstar_core::SearchResult, lstar_core::SearchError>| {
+        r.map(|r| r.cost()).map_err(|e| e.to_string())
+    };
+    let d = cost(Dijkstra.search(space, s, g))?;
+    let a = cost(AStar::default().search(space, s, g))?;
+    let l = cost(LStar::default().search(space, s, g))?;
+    let same = |x: Option<f64>| match (x, d) {
+        (Some(x), Some(d)) => close(x, d, 1e-9),
+        (None, None) => true,
+        _ => false,
+    };
+    if same(a) && same(l) {
+        Ok(())
+    } else {
+        Err(format!("{s} → {g}: Dijkstra {d:?}, A* {a:?}, L* {l:?}"))
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The contract of move_cost.rs, on random moves, for every function.
 
@@ -515,25 +535,6 @@ struct Dem<C> {
     dg_max: f64,
 }
 
-const DIRS16: [(i64, i64); 16] = [
-    (1, 0),
-    (0, 1),
-    (-1, 0),
-    (0, -1),
-    (1, 1),
-    (-1, 1),
-    (-1, -1),
-    (1, -1),
-    (2, 1),
-    (1, 2),
-    (-1, 2),
-    (-2, 1),
-    (-2, -1),
-    (-1, -2),
-    (1, -2),
-    (2, -1),
-];
-
 impl<C: MoveCost> Dem<C> {
     fn new(
         w: usize,
@@ -544,7 +545,12 @@ impl<C: MoveCost> Dem<C> {
         cost: C,
         limit: SlopeLimit,
     ) -> Self {
-        let dirs = DIRS16[..n].to_vec();
+        let dirs: Vec<(i64, i64)> = lstar_terrain::Neighbourhood::from_count(n)
+            .expect("8 or 16 neighbours")
+            .offsets()
+            .iter()
+            .map(|&(c, r)| (i64::from(c), i64::from(r)))
+            .collect();
         let len = |(a, b): (i64, i64)| cell * ((a * a + b * b) as f64).sqrt();
         let shortest = dirs.iter().copied().map(len).fold(f64::INFINITY, f64::min);
         let relief = z.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b))
@@ -655,26 +661,7 @@ impl CostVisitor<Result<(), String>> for &Agree {
         }
         for &(s, g) in &self.pairs {
             let (s, g) = ((s % dem.len()) as NodeId, (g % dem.len()) as NodeId);
-            let d = Dijkstra
-                .search(&dem, s, g)
-                .map_err(|e| e.to_string())?
-                .cost();
-            let a = AStar::default()
-                .search(&dem, s, g)
-                .map_err(|e| e.to_string())?
-                .cost();
-            let l = LStar::default()
-                .search(&dem, s, g)
-                .map_err(|e| e.to_string())?
-                .cost();
-            let same = |x: Option<f64>| match (x, d) {
-                (Some(x), Some(d)) => close(x, d, 1e-9),
-                (None, None) => true,
-                _ => false,
-            };
-            if !same(a) || !same(l) {
-                return Err(format!("{s} → {g}: Dijkstra {d:?}, A* {a:?}, L* {l:?}"));
-            }
+            three_searches_agree(&dem, s, g)?;
         }
         Ok(())
     }
@@ -696,15 +683,8 @@ proptest! {
         (up, down) in (prop_oneof![Just(0.85), 0.05f64..2.0], prop_oneof![Just(0.85), 0.05f64..2.0]),
         pairs in prop::collection::vec((0usize..200, 0usize..200), 1..4),
     ) {
-        let mut s = seed | 1;
-        let z = (0..w * h)
-            .map(|_| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                amplitude * (s >> 11) as f64 / (1u64 << 53) as f64
-            })
-            .collect();
+        let mut rng = lstar_core::rng::SplitMix64::new(seed);
+        let z = (0..w * h).map(|_| amplitude * rng.next_f64()).collect();
         let limit = SlopeLimit { max_up: up, max_down: down };
         let case = Agree { w, h, z, cell, n, limit, pairs };
         if let Err(e) = f.with_cost(&case) {
@@ -908,26 +888,7 @@ impl CostVisitor<Result<(), String>> for &OnTerrain {
             if !space.is_free_node(s) || !space.is_free_node(g) {
                 continue;
             }
-            let d = Dijkstra
-                .search(&space, s, g)
-                .map_err(|e| e.to_string())?
-                .cost();
-            let a = AStar::default()
-                .search(&space, s, g)
-                .map_err(|e| e.to_string())?
-                .cost();
-            let l = LStar::default()
-                .search(&space, s, g)
-                .map_err(|e| e.to_string())?
-                .cost();
-            let same = |x: Option<f64>| match (x, d) {
-                (Some(x), Some(d)) => close(x, d, 1e-9),
-                (None, None) => true,
-                _ => false,
-            };
-            if !same(a) || !same(l) {
-                return Err(format!("{s} → {g}: Dijkstra {d:?}, A* {a:?}, L* {l:?}"));
-            }
+            three_searches_agree(&space, s, g)?;
         }
         Ok(())
     }
@@ -948,13 +909,8 @@ proptest! {
         (up, down) in (0.05f64..2.0, 0.05f64..2.0),
         pairs in prop::collection::vec((0usize..200, 0usize..200), 1..4),
     ) {
-        let mut s = seed | 1;
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = lstar_core::rng::SplitMix64::new(seed);
+        let mut next = move || rng.next_f64();
         #[allow(clippy::cast_possible_truncation)]
         let z = (0..w * h)
             .map(|_| if next() < holes { f32::NAN } else { (amplitude * next()) as f32 })

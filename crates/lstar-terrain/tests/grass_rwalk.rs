@@ -16,7 +16,7 @@ mod dijkstra;
 mod external;
 
 use std::borrow::Cow;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use dijkstra::dijkstra_all;

@@ -35,13 +35,8 @@ fn dem() -> impl Strategy<Value = (usize, usize, Vec<f32>)> {
     )
         .prop_map(|(w, h, smooth, holes, seed)| {
             // A small deterministic generator, so that a failing case shrinks by its seed.
-            let mut s = seed | 1;
-            let mut next = move || {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                (s >> 11) as f64 / (1u64 << 53) as f64
-            };
+            let mut rng = lstar_core::rng::SplitMix64::new(seed);
+            let mut next = move || rng.next_f64();
             let waves: Vec<(f64, f64, f64, f64)> = (0..4)
                 .map(|_| (next() * 3.0, next() * 0.5, next() * 0.5, next() * 6.3))
                 .collect();

@@ -350,11 +350,7 @@ fn a_goal_walled_in_is_unreachable_then_reachable_again() {
         }])
         .unwrap();
     let cost = planner.replan().cost.unwrap();
-    let fresh = LStar::default()
-        .search(planner.space(), 0, 24)
-        .unwrap()
-        .cost()
-        .unwrap();
+    let fresh = fresh_cost(&planner, 0, 24);
     assert!((cost - fresh).abs() <= TOL * fresh);
 }
 
@@ -375,6 +371,15 @@ fn roughness_models_are_refused() {
         UpdateError::Roughness
     );
     assert_eq!(space.z(4), 0.0);
+}
+
+/// The cost of a fresh L* search on the planner's space, which must find a path.
+fn fresh_cost(planner: &Replanner<'_>, start: NodeId, goal: NodeId) -> f64 {
+    LStar::default()
+        .search(planner.space(), start, goal)
+        .unwrap()
+        .cost()
+        .expect("a path")
 }
 
 fn friction_space(dem: &Raster<f32>, values: Vec<f32>, mode: FrictionMode) -> TerrainSpace<'_> {
@@ -460,11 +465,7 @@ fn a_lower_friction_restarts_the_replanner_and_its_cost_stays_exact() {
     assert_eq!(planner.space().lower_bound_factor(), 0.5);
     let step = planner.replan();
     assert!(step.fresh, "a lower bound fell: the replan starts over");
-    let fresh = LStar::default()
-        .search(planner.space(), 16, 23)
-        .unwrap()
-        .cost()
-        .unwrap();
+    let fresh = fresh_cost(&planner, 16, 23);
     assert!((step.cost.unwrap() - fresh).abs() <= TOL * fresh);
     assert!(step.cost.unwrap() < 14.0);
     // A friction that rises does not lower the bounds: a repair, not a restart.
@@ -477,10 +478,6 @@ fn a_lower_friction_restarts_the_replanner_and_its_cost_stays_exact() {
         .unwrap();
     let step = planner.replan();
     assert!(!step.fresh);
-    let fresh = LStar::default()
-        .search(planner.space(), 16, 23)
-        .unwrap()
-        .cost()
-        .unwrap();
+    let fresh = fresh_cost(&planner, 16, 23);
     assert!((step.cost.unwrap() - fresh).abs() <= TOL * fresh);
 }

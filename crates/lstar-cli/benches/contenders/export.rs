@@ -3,26 +3,6 @@
 #[allow(clippy::wildcard_imports)]
 use super::*;
 
-pub(super) fn write_npy(path: &Path, raster: &Raster<f32>) {
-    let mut head = format!(
-        "{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}",
-        raster.height(),
-        raster.width()
-    );
-    while (10 + head.len() + 1) % 64 != 0 {
-        head.push(' ');
-    }
-    head.push('\n');
-    let mut bytes = Vec::with_capacity(10 + head.len() + 4 * raster.len());
-    bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
-    bytes.extend_from_slice(&(head.len() as u16).to_le_bytes());
-    bytes.extend_from_slice(head.as_bytes());
-    for v in raster.data() {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
-    std::fs::write(path, bytes).expect("write npy");
-}
-
 pub(super) fn write_asc(path: &Path, raster: &Raster<f32>, cell: f64) {
     let mut s = format!(
         "ncols {}\nnrows {}\nxllcorner 0\nyllcorner 0\ncellsize {cell:?}\nNODATA_value -9999\n",
@@ -87,7 +67,7 @@ pub(super) fn export(opts: &Opts, dir: &Path) {
     drop(space);
     let npy = dir.join(format!("fractal{side}.npy"));
     let asc = dir.join(format!("fractal{side}.asc"));
-    write_npy(&npy, &raster);
+    std::fs::write(&npy, lstar_io::npy::to_npy(&raster)).expect("write npy");
     write_asc(&asc, &raster, cell);
     let k = 1.0;
     let walk = CostModel::slope_rule()

@@ -90,8 +90,10 @@ fn corner_query(space: &TerrainSpace<'_>) -> Option<(NodeId, NodeId)> {
     fallback
 }
 
-/// The reachable cell nearest the bottom-right corner, and its anti-diagonal distance from it.
-fn nearest_reachable(
+/// The reachable cell nearest the bottom-right corner of the `w` × `h` space, and its
+/// anti-diagonal distance from it; `None` if `reach` holds no cell.
+#[must_use]
+pub fn nearest_reachable(
     space: &TerrainSpace<'_>,
     reach: &[bool],
     w: usize,

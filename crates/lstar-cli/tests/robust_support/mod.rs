@@ -90,25 +90,13 @@ pub fn plan_between(file: &Path, from: &str, to: &str, extra: &[&str]) -> Run {
 
 /// Asserts an error run: exit 2, one `lstar: error:` line naming `file` and every fragment.
 pub fn assert_error(run: &Run, file: &Path, fragments: &[&str]) {
-    assert_eq!(run.code, 2, "exit code; stderr: {}", run.stderr);
-    assert!(
-        run.stderr.starts_with("lstar: error: "),
-        "message: {}",
-        run.stderr
-    );
+    assert_error_unnamed(run, fragments);
     let name = file.file_name().unwrap().to_string_lossy();
     assert!(
         run.stderr.contains(name.as_ref()),
         "message does not name {name}: {}",
         run.stderr
     );
-    for f in fragments {
-        assert!(
-            run.stderr.contains(f),
-            "message lacks {f:?}: {}",
-            run.stderr
-        );
-    }
 }
 
 /// Asserts an error run (exit 2, one `lstar: error:` line with every fragment) whose message

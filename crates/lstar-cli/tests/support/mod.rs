@@ -18,3 +18,24 @@ pub fn assert_exit(out: &Output, code: i32) {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// The DEM the CLI ships as its demo asset (Jacksboro fault, ESRI ASCII).
+pub fn asset() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/jacksboro_fault_dem.asc")
+}
+
+/// `lstar plan ASSET --from 100,100 --to 300,200 --json`, to add more flags to.
+pub fn plan_on_asset() -> assert_cmd::Command {
+    let mut cmd = lstar();
+    cmd.arg("plan")
+        .arg(asset())
+        .args(["--from", "100,100", "--to", "300,200", "--json"]);
+    cmd
+}
+
+/// `lstar plan MAP --from FROM --to TO`, to add more flags to.
+pub fn plan(map: impl AsRef<std::ffi::OsStr>, from: &str, to: &str) -> assert_cmd::Command {
+    let mut cmd = lstar();
+    cmd.arg("plan").arg(map).args(["--from", from, "--to", to]);
+    cmd
+}

@@ -76,3 +76,27 @@ pub fn band_f64(path: &Path, scratch: &Path) -> Vec<f64> {
         })
         .collect()
 }
+
+/// `ogrinfo -ro -al -so FILE`: the summary of every layer, as text (GDAL 3.6 has no `-json`).
+pub fn ogrinfo_summary(file: &Path) -> String {
+    String::from_utf8(
+        run(Command::new("ogrinfo")
+            .args(["-ro", "-al", "-so"])
+            .arg(file))
+        .stdout,
+    )
+    .unwrap()
+}
+
+/// The value after `key` on the first line of an `ogrinfo` summary that starts with it.
+///
+/// # Panics
+/// If no line does.
+pub fn summary_field(summary: &str, key: &str) -> String {
+    summary
+        .lines()
+        .find_map(|l| l.strip_prefix(key))
+        .unwrap_or_else(|| panic!("no {key} in\n{summary}"))
+        .trim()
+        .to_owned()
+}

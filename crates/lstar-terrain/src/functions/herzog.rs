@@ -1,8 +1,6 @@
 //! Herzog's sixth-degree polynomial for the energy of walking.
 
-use crate::cost::SlopeLimit;
-use crate::functions::bounds::{maximise, minimise, move_range, poly, slope_range};
-use crate::move_cost::{CostUnit, MoveCost};
+use crate::functions::bounds::{maximise, minimise, poly};
 
 /// `1.64 + 19.825·s + 93.419·s² − 78.199·s³ − 517.39·s⁴ + 278.19·s⁵ + 1337.8·s⁶`.
 const C: [f64; 7] = [1.64, 19.825, 93.419, -78.199, -517.39, 278.19, 1337.8];
@@ -43,23 +41,9 @@ impl Herzog {
     }
 }
 
-impl MoveCost for Herzog {
-    #[inline]
-    fn cost(&self, ds: f64, dh: f64) -> f64 {
-        ds * self.per_metre(dh / ds)
-    }
-
-    fn unit(&self) -> CostUnit {
-        CostUnit::Cost
-    }
-
-    fn min_cost_per_metre(&self, limit: SlopeLimit) -> f64 {
-        let (lo, hi) = slope_range(limit);
-        minimise(|s| self.per_metre(s), lo.max(-R), hi.min(R))
-    }
-
-    fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
-        let (lo, hi) = move_range(ds, climb, descent);
-        ds * maximise(|s| self.per_metre(s), lo, hi)
-    }
-}
+slope_function_cost!(
+    Herzog,
+    Cost,
+    min: |f, lo, hi| minimise(|s| f.per_metre(s), lo.max(-R), hi.min(R)),
+    max: |f, lo, hi| maximise(|s| f.per_metre(s), lo, hi),
+);

@@ -1,9 +1,5 @@
 //! Herzog's cost for wheeled vehicles, with a critical slope.
 
-use crate::cost::SlopeLimit;
-use crate::functions::bounds::{max_of, move_range};
-use crate::move_cost::{CostUnit, MoveCost};
-
 /// Herzog's cost for wheeled vehicles (carts), per planar metre:
 /// `1 + (100·|s| / s_crit)²`, with the slope `s = dh/ds` and the critical slope `s_crit` in
 /// percent (default 12 %, settable: `herzog-vehicle:s_crit=8`). An abstract cost: 1 on the
@@ -59,23 +55,5 @@ impl HerzogVehicle {
     }
 }
 
-impl MoveCost for HerzogVehicle {
-    #[inline]
-    fn cost(&self, ds: f64, dh: f64) -> f64 {
-        ds * self.per_metre(dh / ds)
-    }
-
-    fn unit(&self) -> CostUnit {
-        CostUnit::Cost
-    }
-
-    /// 1: the flat is always allowed.
-    fn min_cost_per_metre(&self, _limit: SlopeLimit) -> f64 {
-        1.0
-    }
-
-    fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
-        let (lo, hi) = move_range(ds, climb, descent);
-        ds * max_of(&[self.per_metre(lo), self.per_metre(hi)])
-    }
-}
+// The least cost per metre is 1: the flat is always allowed.
+slope_function_cost!(HerzogVehicle, Cost, min: |_f, _, _| 1.0);

@@ -1,8 +1,6 @@
 //! Llobera and Sluckin's metabolic energy of walking.
 
-use crate::cost::SlopeLimit;
-use crate::functions::bounds::{increasing_root, max_of, move_range, poly, slope_range, MARGIN};
-use crate::move_cost::{CostUnit, MoveCost};
+use crate::functions::bounds::{increasing_root, poly, MARGIN};
 
 /// `2.635 + 17.37·s + 42.37·s² − 21.43·s³ + 14.93·s⁴`.
 const C: [f64; 5] = [2.635, 17.37, 42.37, -21.43, 14.93];
@@ -40,25 +38,12 @@ impl LloberaSluckin {
     }
 }
 
-impl MoveCost for LloberaSluckin {
-    #[inline]
-    fn cost(&self, ds: f64, dh: f64) -> f64 {
-        ds * self.per_metre(dh / ds)
-    }
-
-    fn unit(&self) -> CostUnit {
-        CostUnit::Kilojoules
-    }
-
-    fn min_cost_per_metre(&self, limit: SlopeLimit) -> f64 {
-        let (lo, hi) = slope_range(limit);
-        // E′ is increasing, and its root lies in [−1, 1].
+slope_function_cost!(
+    LloberaSluckin,
+    Kilojoules,
+    // E′ is increasing, and its root lies in [−1, 1].
+    min: |f, lo, hi| {
         let s = increasing_root(|x| poly(&D, x), lo.max(-1.0), hi.min(1.0));
-        self.per_metre(s.clamp(lo, hi)) * (1.0 - MARGIN)
-    }
-
-    fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
-        let (lo, hi) = move_range(ds, climb, descent);
-        ds * max_of(&[self.per_metre(lo), self.per_metre(hi)])
-    }
-}
+        f.per_metre(s.clamp(lo, hi)) * (1.0 - MARGIN)
+    },
+);

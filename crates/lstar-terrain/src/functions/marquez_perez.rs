@@ -1,9 +1,5 @@
 //! Márquez-Pérez et al.'s modified Tobler hiking function.
 
-use crate::cost::SlopeLimit;
-use crate::functions::bounds::{max_of, move_range, slope_range};
-use crate::move_cost::{CostUnit, MoveCost};
-
 /// The modified Tobler hiking function: speed `v(s) = 4.8·exp(−5.3·|0.7·s + 0.03|)` km/h for
 /// the signed slope `s = dh/ds`, time `ds / v` in seconds. Fastest at `s = −0.03/0.7`
 /// (4.8 km/h, 0.75 s/m).
@@ -33,23 +29,8 @@ impl MarquezPerez {
     }
 }
 
-impl MoveCost for MarquezPerez {
-    #[inline]
-    fn cost(&self, ds: f64, dh: f64) -> f64 {
-        ds * self.per_metre(dh / ds)
-    }
-
-    fn unit(&self) -> CostUnit {
-        CostUnit::Seconds
-    }
-
-    fn min_cost_per_metre(&self, limit: SlopeLimit) -> f64 {
-        let (lo, hi) = slope_range(limit);
-        self.per_metre((-0.03f64 / 0.7).clamp(lo, hi))
-    }
-
-    fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
-        let (lo, hi) = move_range(ds, climb, descent);
-        ds * max_of(&[self.per_metre(lo), self.per_metre(hi)])
-    }
-}
+slope_function_cost!(
+    MarquezPerez,
+    Seconds,
+    min: |f, lo, hi| f.per_metre((-0.03f64 / 0.7).clamp(lo, hi)),
+);

@@ -28,6 +28,47 @@
 //! assert!("herzog-vehicle:s_crit=0".parse::<CostFunction>().is_err());
 //! ```
 
+/// [`MoveCost`] for a function of the slope alone, with an inherent `per_metre(s)`: a move
+/// costs `ds · per_metre(dh / ds)`. `min` is the least cost per metre on the slopes `[lo, hi]`
+/// a limit allows (either end may be infinite); `max`, the largest on the finite `[lo, hi]` of
+/// one move, defaults to the larger end (for a function that falls, then rises).
+macro_rules! slope_function_cost {
+    (
+        $ty:ty, $unit:ident,
+        min: |$this:ident, $lo:pat_param, $hi:pat_param| $min:expr
+        $(, max: |$mthis:ident, $mlo:ident, $mhi:ident| $max:expr)? $(,)?
+    ) => {
+        impl $crate::move_cost::MoveCost for $ty {
+            #[inline]
+            fn cost(&self, ds: f64, dh: f64) -> f64 {
+                ds * self.per_metre(dh / ds)
+            }
+
+            fn unit(&self) -> $crate::move_cost::CostUnit {
+                $crate::move_cost::CostUnit::$unit
+            }
+
+            fn min_cost_per_metre(&self, limit: $crate::cost::SlopeLimit) -> f64 {
+                let $this = self;
+                let ($lo, $hi) = $crate::functions::bounds::slope_range(limit);
+                $min
+            }
+
+            fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
+                let (lo, hi) = $crate::functions::bounds::move_range(ds, climb, descent);
+                ds * slope_function_cost!(@max self, lo, hi $(, |$mthis, $mlo, $mhi| $max)?)
+            }
+        }
+    };
+    (@max $self:ident, $lo:ident, $hi:ident) => {
+        $crate::functions::bounds::max_of(&[$self.per_metre($lo), $self.per_metre($hi)])
+    };
+    (@max $self:ident, $lo:ident, $hi:ident, |$mthis:ident, $mlo:ident, $mhi:ident| $max:expr) => {{
+        let ($mthis, $mlo, $mhi) = ($self, $lo, $hi);
+        $max
+    }};
+}
+
 mod bounds;
 mod campbell2019;
 mod error;

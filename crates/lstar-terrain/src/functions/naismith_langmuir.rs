@@ -1,8 +1,6 @@
 //! Naismith's rule with Langmuir's corrections for descents.
 
-use crate::cost::SlopeLimit;
-use crate::functions::bounds::{max_of, move_range, slope_range};
-use crate::move_cost::{CostUnit, MoveCost};
+use crate::functions::bounds::max_of;
 
 /// Flat pace: 5 km/h, in seconds per metre.
 const FLAT: f64 = 0.72;
@@ -57,31 +55,18 @@ impl NaismithLangmuir {
     }
 }
 
-impl MoveCost for NaismithLangmuir {
-    #[inline]
-    fn cost(&self, ds: f64, dh: f64) -> f64 {
-        ds * self.per_metre(dh / ds)
-    }
-
-    fn unit(&self) -> CostUnit {
-        CostUnit::Seconds
-    }
-
-    /// The infimum over the allowed slopes: the pace just above `θ = −12°` when the limit
-    /// reaches it, else at the steepest allowed gentle descent, else the flat pace.
-    fn min_cost_per_metre(&self, limit: SlopeLimit) -> f64 {
-        let (lo, _) = slope_range(limit);
-        if lo <= -TAN_12 {
-            FLAT - 2.0 * TAN_12
-        } else if lo <= -TAN_5 {
-            FLAT + 2.0 * lo
-        } else {
-            FLAT
-        }
-    }
-
-    fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
-        let (lo, hi) = move_range(ds, climb, descent);
-        ds * max_of(&[self.per_metre(lo), self.per_metre(hi), FLAT])
-    }
-}
+// The least cost per metre is the infimum over the allowed slopes: the pace just above
+// `θ = −12°` when the limit reaches it, else at the steepest allowed gentle descent, else the
+// flat pace.
+slope_function_cost!(
+    NaismithLangmuir,
+    Seconds,
+    min: |_f, lo, _| if lo <= -TAN_12 {
+        FLAT - 2.0 * TAN_12
+    } else if lo <= -TAN_5 {
+        FLAT + 2.0 * lo
+    } else {
+        FLAT
+    },
+    max: |f, lo, hi| max_of(&[f.per_metre(lo), f.per_metre(hi), FLAT]),
+);

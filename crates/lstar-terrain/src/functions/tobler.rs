@@ -1,9 +1,5 @@
 //! Tobler's hiking function, on and off path.
 
-use crate::cost::SlopeLimit;
-use crate::functions::bounds::{max_of, move_range, slope_range};
-use crate::move_cost::{CostUnit, MoveCost};
-
 /// Tobler's hiking function: walking speed `v(s) = f · 6·exp(−3.5·|s + 0.05|)` km/h for the
 /// signed slope `s = dh/ds`, time `ds / v` in seconds.
 ///
@@ -58,23 +54,4 @@ impl Tobler {
     }
 }
 
-impl MoveCost for Tobler {
-    #[inline]
-    fn cost(&self, ds: f64, dh: f64) -> f64 {
-        ds * self.per_metre(dh / ds)
-    }
-
-    fn unit(&self) -> CostUnit {
-        CostUnit::Seconds
-    }
-
-    fn min_cost_per_metre(&self, limit: SlopeLimit) -> f64 {
-        let (lo, hi) = slope_range(limit);
-        self.per_metre((-0.05f64).clamp(lo, hi))
-    }
-
-    fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
-        let (lo, hi) = move_range(ds, climb, descent);
-        ds * max_of(&[self.per_metre(lo), self.per_metre(hi)])
-    }
-}
+slope_function_cost!(Tobler, Seconds, min: |f, lo, hi| f.per_metre((-0.05f64).clamp(lo, hi)));
