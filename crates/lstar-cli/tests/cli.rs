@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use predicates::prelude::*;
 use serde_json::Value;
-use support::{asset, lstar, plan, plan_on_asset};
+use support::{asset, file_flags, lstar, plan, plan_on_asset};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -196,17 +196,13 @@ fn plan_exports_read_back_to_the_same_path() {
         dir.path().join("p.png"),
         dir.path().join("p.svg"),
     );
-    let out = plan_on_asset()
-        .args(["--geojson"])
-        .arg(&gj)
-        .arg("--csv")
-        .arg(&csv)
-        .arg("--png")
-        .arg(&png)
-        .arg("--svg")
-        .arg(&svg)
-        .output()
-        .unwrap();
+    let outputs = [
+        ("--geojson", gj.as_path()),
+        ("--csv", csv.as_path()),
+        ("--png", png.as_path()),
+        ("--svg", svg.as_path()),
+    ];
+    let out = plan_on_asset().args(file_flags(&outputs)).output().unwrap();
     assert_eq!(out.status.code(), Some(0));
     let v = json_of(&out.stdout);
     let cells: Vec<(usize, usize)> = v["path"]

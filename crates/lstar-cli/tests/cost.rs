@@ -17,7 +17,7 @@ use lstar_core::LStar;
 use lstar_io::ReadOptions;
 use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
 use serde_json::Value;
-use support::{assert_exit, lstar};
+use support::{assert_exit, lstar, lstar_on};
 
 const W: usize = 40;
 const H: usize = 30;
@@ -70,14 +70,30 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1.0)
 }
 
+/// `lstar path BACKLINKS --dem DEM`, to add more flags to.
+fn walk_back(backlinks: impl AsRef<std::ffi::OsStr>, dem: &Path) -> assert_cmd::Command {
+    let mut cmd = lstar_on("path", backlinks);
+    cmd.arg("--dem").arg(dem);
+    cmd
+}
+
+/// A folder where [`run_cost`] has run, if GDAL is there to check its outputs (else the test
+/// skips, or fails under `CI=true`).
+fn costed_for_gdal() -> Option<tempfile::TempDir> {
+    if !gdal_or_skip() {
+        return None;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    run_cost(dir.path(), &[]);
+    Some(dir)
+}
+
 const SOURCES: [(usize, usize); 3] = [(1, 1), (37, 2), (20, 27)];
 
 /// Runs `cost` from the three sources with every raster output.
 fn run_cost(dir: &Path, extra: &[&str]) -> Value {
     let dem = dem(dir);
-    let out = lstar()
-        .arg("cost")
-        .arg(&dem)
+    let out = lstar_on("cost", &dem)
         .args(["--from", "1,1", "--from", "37,2", "--from", "20,27"])
         .args(MODEL)
         .arg("--out")
@@ -162,11 +178,9 @@ fn surface_and_allocation_equal_single_pair_searches() {
 
 #[test]
 fn gdal_reads_the_same_values_and_georeferencing() {
-    if !gdal_or_skip() {
+    let Some(dir) = costed_for_gdal() else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    run_cost(dir.path(), &[]);
+    };
     let cost_tif = dir.path().join("cost.tif");
     let info: Value = gdalinfo(&cost_tif, true);
     assert_eq!(info["size"], serde_json::json!([W, H]));
@@ -225,11 +239,7 @@ fn path_from_backlinks_costs_the_surface_value() {
     let cost = read(&dir.path().join("cost.tif"));
     for (c, r) in [(10, 10), (35, 25), (0, 29)] {
         let geojson = dir.path().join(format!("p{c}_{r}.geojson"));
-        let out = lstar()
-            .arg("path")
-            .arg(dir.path().join("back.tif"))
-            .arg("--dem")
-            .arg(&dem)
+        let out = walk_back(dir.path().join("back.tif"), &dem)
             .args(["--from", &format!("{c},{r}")])
             .args(MODEL)
             .arg("--geojson")
@@ -269,9 +279,7 @@ fn path_from_backlinks_costs_the_surface_value() {
         assert!(rel(feature["properties"]["cost"].as_f64().unwrap(), walked) < 1e-12);
         assert_eq!(feature["properties"]["cost_unit"], "cost");
         // And `plan` between the same cells finds the same cost.
-        let plan = lstar()
-            .arg("plan")
-            .arg(&dem)
+        let plan = lstar_on("plan", &dem)
             .args([
                 "--from",
                 &format!("{},{}", source.0, source.1),
@@ -323,9 +331,7 @@ fn isochrones_and_sources_file() {
     // Map coordinates of the centres of (1, 1) and (37, 2).
     std::fs::write(&csv, "x,y\n500045,4000855\n# a comment\n\n501125,4000825\n").unwrap();
     let iso = dir.path().join("iso.geojson");
-    let out = lstar()
-        .arg("cost")
-        .arg(dem(dir.path()))
+    let out = lstar_on("cost", dem(dir.path()))
         .arg("--sources")
         .arg(&csv)
         .args(["--from", "20,27"])
@@ -368,9 +374,7 @@ fn isochrones_and_sources_file() {
 fn corridor_equals_two_single_pair_plans() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
-    let out = lstar()
-        .arg("corridor")
-        .arg(&dem)
+    let out = lstar_on("corridor", &dem)
         .args(["--from", "1,1", "--to", "38,27"])
         .args(MODEL)
         .arg("--out")
@@ -408,9 +412,7 @@ fn corridor_equals_two_single_pair_plans() {
         }
     }
     // --within keeps the cells near the optimum, and the mask marks the same ones.
-    let out = lstar()
-        .arg("corridor")
-        .arg(&dem)
+    let out = lstar_on("corridor", &dem)
         .args(["--from", "1,1", "--to", "38,27", "--within", "5"])
         .args(MODEL)
         .arg("--out")
@@ -576,9 +578,7 @@ fn unreachable_cell_and_no_corridor() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
     // A cost limit leaves far cells unreached: walking from one is an error naming it.
-    let out = lstar()
-        .arg("cost")
-        .arg(&dem)
+    let out = lstar_on("cost", &dem)
         .args(["--from", "1,1", "--max-cost", "100"])
         .arg("--out")
         .arg(dir.path().join("c.tif"))
@@ -587,11 +587,7 @@ fn unreachable_cell_and_no_corridor() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
-    let out = lstar()
-        .arg("path")
-        .arg(dir.path().join("b.tif"))
-        .arg("--dem")
-        .arg(&dem)
+    let out = walk_back(dir.path().join("b.tif"), &dem)
         .args(["--from", "39,29"])
         .output()
         .unwrap();
@@ -604,9 +600,7 @@ fn cost_function_flag_gives_times_in_seconds() {
     // Tobler's walking time is direction-dependent; the corridor's reverse search must honour it.
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
-    let out = lstar()
-        .arg("cost")
-        .arg(&dem)
+    let out = lstar_on("cost", &dem)
         .args(["--from", "1,1", "--cost", "tobler", "--json", "--out"])
         .arg(dir.path().join("t.tif"))
         .output()
@@ -630,9 +624,7 @@ fn cost_function_flag_gives_times_in_seconds() {
         .cost()
         .unwrap();
     assert!(rel(f64::from(*cost.get(30, 20).unwrap()), single) < 1e-6);
-    let out = lstar()
-        .arg("corridor")
-        .arg(&dem)
+    let out = lstar_on("corridor", &dem)
         .args([
             "--from", "1,1", "--to", "30,20", "--cost", "tobler", "--json", "--out",
         ])
@@ -684,9 +676,7 @@ fn cost_and_corridor_write_their_pictures() {
     assert!(distinct.len() > 200, "a coloured map, not a blank page");
     let dem = dem(dir.path());
     let cor = dir.path().join("cor.png");
-    let out = lstar()
-        .arg("corridor")
-        .arg(&dem)
+    let out = lstar_on("corridor", &dem)
         .args(["--from", "1,1", "--to", "38,27", "--within", "20"])
         .arg("--out")
         .arg(dir.path().join("cor.tif"))
@@ -699,9 +689,7 @@ fn cost_and_corridor_write_their_pictures() {
     assert_eq!(w.max(h), 1200);
     // Bad levels: exit 2, no picture.
     let bad = dir.path().join("bad.png");
-    let out = lstar()
-        .arg("cost")
-        .arg(&dem)
+    let out = lstar_on("cost", &dem)
         .args(["--from", "1,1", "--levels", "5,2", "--png"])
         .arg(&bad)
         .arg("--out")
@@ -716,20 +704,14 @@ fn cost_and_corridor_write_their_pictures() {
 /// 3D line string with one vertex per path cell, in WGS 84 (RFC 7946; EPSG:4979 with heights).
 #[test]
 fn gdal_opens_the_path_geojson() {
-    if !gdal_or_skip() {
+    let Some(dir) = costed_for_gdal() else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    run_cost(dir.path(), &[]);
+    };
     let dem = dem(dir.path());
     let prj = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lstar-io/tests/fixtures/tiny.prj");
     std::fs::copy(prj, dir.path().join("dem.prj")).unwrap();
     let geojson = dir.path().join("path.geojson");
-    let out = lstar()
-        .arg("path")
-        .arg(dir.path().join("back.tif"))
-        .arg("--dem")
-        .arg(&dem)
+    let out = walk_back(dir.path().join("back.tif"), &dem)
         .args(["--from", "35,25"])
         .args(MODEL)
         .arg("--geojson")
@@ -857,9 +839,7 @@ fn one_source_without_backlinks_gives_the_same_products() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
     let run = |name: &str, extra: &[&str]| {
-        let out = lstar()
-            .arg("cost")
-            .arg(&dem)
+        let out = lstar_on("cost", &dem)
             .args(["--from", "20,27", "--json"])
             .args(MODEL)
             .arg("--out")

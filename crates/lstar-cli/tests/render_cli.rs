@@ -4,7 +4,7 @@ mod support;
 
 use std::fs;
 
-use support::{assert_exit, lstar, plan_on_asset};
+use support::{assert_exit, file_flags, lstar, plan_on_asset};
 
 /// Width and height from a PNG's IHDR chunk.
 fn png_size(bytes: &[u8]) -> (u32, u32) {
@@ -19,10 +19,10 @@ fn plan_png_size_sets_the_long_side_and_svg_carries_the_figures() {
     let (png, svg) = (dir.path().join("p.png"), dir.path().join("p.svg"));
     let out = plan_on_asset()
         .args(["--png-size", "700"])
-        .arg("--png")
-        .arg(&png)
-        .arg("--svg")
-        .arg(&svg)
+        .args(file_flags(&[
+            ("--png", png.as_path()),
+            ("--svg", svg.as_path()),
+        ]))
         .output()
         .unwrap();
     assert_exit(&out, 0);

@@ -25,6 +25,11 @@ use serde_json::Value;
 #[path = "../../../fuzz/plan_check.rs"]
 mod plan_check;
 
+/// `lstar scen SCEN`.
+fn run_scen(scen: &Path) -> robust_support::Run {
+    run(["scen", scen.to_str().unwrap()])
+}
+
 fn tempdir() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()
 }
@@ -58,7 +63,7 @@ fn empty_file_of_each_format() {
     }
     // An empty .scen has no problems; it still needs its map, and the message names both.
     let scen = write(dir.path(), "empty.scen", b"");
-    let r = run(["scen", scen.to_str().unwrap()]);
+    let r = run_scen(&scen);
     assert_error(&r, &scen, &["no map named empty found; searched"]);
     // With the map present, an empty scenario file is zero queries: valid, exit 0.
     write(dir.path(), "empty", map(&["...."]));
@@ -100,7 +105,7 @@ fn truncated_file_of_each_format() {
         "cut.scen",
         "version 1\n0\tok.map\t4\t4\t0\t0\t3\t3\t4.24264069\n0\tok.map\t4\t4\t0\t",
     );
-    let r = run(["scen", scen.to_str().unwrap()]);
+    let r = run_scen(&scen);
     assert_error(&r, &scen, &["line 3", "expected 9 fields"]);
 }
 
@@ -114,7 +119,7 @@ fn random_bytes_under_each_extension() {
             assert_error(&plan(&file, &[]), &file, &[]);
         }
         let scen = write(dir.path(), "r.scen", &bytes);
-        assert_error(&run(["scen", scen.to_str().unwrap()]), &scen, &["line"]);
+        assert_error(&run_scen(&scen), &scen, &["line"]);
     }
     // Random bytes after a valid magic get past the first check.
     for seed in 1..=8u64 {
@@ -363,7 +368,7 @@ fn scen_naming_a_missing_map() {
         "lost.map.scen",
         "version 1\n0\tlost.map\t4\t4\t0\t0\t3\t3\t4.24264069\n",
     );
-    let r = run(["scen", scen.to_str().unwrap()]);
+    let r = run_scen(&scen);
     assert_error(&r, &scen, &["no map named lost.map found; searched"]);
     let searched = r.stderr.split("searched ").nth(1).unwrap().trim();
     let list: Vec<&str> = searched.split(", ").collect();
@@ -410,7 +415,7 @@ fn scen_points_outside_the_map() {
     ];
     for (name, text, fragments) in cases {
         let scen = write(dir.path(), name, text);
-        let r = run(["scen", scen.to_str().unwrap()]);
+        let r = run_scen(&scen);
         assert_error(&r, &scen, fragments);
     }
     // A problem on a blocked cell is reported and counted invalid, not fatal (tests/scen.rs).
@@ -419,7 +424,7 @@ fn scen_points_outside_the_map() {
         "b.map.scen",
         "version 1\n0\tb.map\t4\t4\t2\t0\t3\t3\t4.2\n",
     );
-    let r = run(["scen", scen.to_str().unwrap()]);
+    let r = run_scen(&scen);
     assert_eq!(r.code, 0, "{}", r.stderr);
     for fragment in [
         "line 2",
@@ -722,48 +727,35 @@ fn refused_naming(args: &[&str], fragments: &[&str]) -> robust_support::Run {
 // ---------------------------------------------------------------------------------------------
 // Cell budget and memory
 
+/// `lstar --max-cells BUDGET plan FILE --from 0,0 --to TO`.
+fn plan_within(budget: &str, file: &str, to: &str) -> robust_support::Run {
+    run([
+        "--max-cells",
+        budget,
+        "plan",
+        file,
+        "--from",
+        "0,0",
+        "--to",
+        to,
+    ])
+}
+
 #[test]
 fn map_larger_than_max_cells_is_refused() {
     let dir = tempdir();
     let z = vec![0.0f32; 100 * 100];
     let f = write(dir.path(), "hundred.npy", npy(100, 100, &z));
-    let r = run([
-        "--max-cells",
-        "9999",
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-    ]);
+    let r = plan_within("9999", f.to_str().unwrap(), "1,1");
     assert_error(
         &r,
         &f,
         &["100 x 100 cells exceeds the cell budget of 9999 cells"],
     );
-    let r = run([
-        "--max-cells",
-        "10000",
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-    ]);
+    let r = plan_within("10000", f.to_str().unwrap(), "1,1");
     assert_eq!(r.code, 0, "{}", r.stderr);
     let m = write(dir.path(), "wide.map", map(&[&".".repeat(200)]));
-    let r = run([
-        "--max-cells",
-        "100",
-        "plan",
-        m.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,0",
-    ]);
+    let r = plan_within("100", m.to_str().unwrap(), "1,0");
     assert_error(
         &r,
         &m,
@@ -811,16 +803,7 @@ fn map_above_max_cells_is_refused_before_allocation() {
         "peak RSS {} MiB: the file was loaded",
         rss >> 20
     );
-    let r = run([
-        "--max-cells",
-        "1000000",
-        "plan",
-        p,
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-    ]);
+    let r = plan_within("1000000", p, "1,1");
     assert_error(
         &r,
         &path,
