@@ -77,6 +77,21 @@ fn walk_back(backlinks: impl AsRef<std::ffi::OsStr>, dem: &Path) -> assert_cmd::
     cmd
 }
 
+/// `lstar path` from `from` over the backlinks [`run_cost`] wrote in `dir`, under [`MODEL`],
+/// writing `geojson`: its JSON report (asserting exit 0).
+fn walk_to_geojson(dir: &Path, dem: &Path, from: &str, geojson: &Path) -> Value {
+    let out = walk_back(dir.join("back.tif"), dem)
+        .args(["--from", from])
+        .args(MODEL)
+        .arg("--geojson")
+        .arg(geojson)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    json(&out.stdout)
+}
+
 /// A folder where [`run_cost`] has run, if GDAL is there to check its outputs (else the test
 /// skips, or fails under `CI=true`).
 fn costed_for_gdal() -> Option<tempfile::TempDir> {
@@ -239,16 +254,7 @@ fn path_from_backlinks_costs_the_surface_value() {
     let cost = read(&dir.path().join("cost.tif"));
     for (c, r) in [(10, 10), (35, 25), (0, 29)] {
         let geojson = dir.path().join(format!("p{c}_{r}.geojson"));
-        let out = walk_back(dir.path().join("back.tif"), &dem)
-            .args(["--from", &format!("{c},{r}")])
-            .args(MODEL)
-            .arg("--geojson")
-            .arg(&geojson)
-            .arg("--json")
-            .output()
-            .unwrap();
-        assert_exit(&out, 0);
-        let report = json(&out.stdout);
+        let report = walk_to_geojson(dir.path(), &dem, &format!("{c},{r}"), &geojson);
         let surface = f64::from(*cost.get(c, r).unwrap());
         let walked = report["cost"].as_f64().unwrap();
         assert!(
@@ -711,15 +717,7 @@ fn gdal_opens_the_path_geojson() {
     let prj = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lstar-io/tests/fixtures/tiny.prj");
     std::fs::copy(prj, dir.path().join("dem.prj")).unwrap();
     let geojson = dir.path().join("path.geojson");
-    let out = walk_back(dir.path().join("back.tif"), &dem)
-        .args(["--from", "35,25"])
-        .args(MODEL)
-        .arg("--geojson")
-        .arg(&geojson)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert_exit(&out, 0);
+    walk_to_geojson(dir.path(), &dem, "35,25", &geojson);
     let cells = json(&std::fs::read(&geojson).unwrap())["geometry"]["coordinates"]
         .as_array()
         .unwrap()
