@@ -114,19 +114,7 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     let dem = load(&args.dem, &model, cli.quiet)?;
     check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
-    let a = end(
-        &dem,
-        "--from",
-        args.start.from.as_ref(),
-        args.start.from_xy.as_ref(),
-    )?;
-    let b = end(
-        &dem,
-        "--to",
-        args.goal.to.as_ref(),
-        args.goal.to_xy.as_ref(),
-    )?;
-    let ends = [a, b];
+    let ends = ends(&dem, args)?;
     let resolved = args.common.cost.resolve(&model.model)?;
     let unit = resolved.unit().symbol().to_owned();
     let (corridor, search_ms) = resolved.with_cost(Between {
@@ -177,19 +165,31 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
         eprintln!("lstar: interrupted; nothing written");
         return Ok(Exit::Interrupted);
     }
+    let within = mask.is_some().then_some(inside);
+    print_summary(args, corridor.optimum, within, search_ms);
+    Ok(Exit::Ok)
+}
+
+/// The two ends, `--from`/`--from-xy` and `--to`/`--to-xy`.
+fn ends(dem: &Raster<f32>, args: &CorridorArgs) -> Result<[Source; 2]> {
+    let (start, goal) = (&args.start, &args.goal);
+    Ok([
+        end(dem, "--from", start.from.as_ref(), start.from_xy.as_ref())?,
+        end(dem, "--to", goal.to.as_ref(), goal.to_xy.as_ref())?,
+    ])
+}
+
+/// Prints the optimum and, with `--within`, how many cells are `within` it, as JSON or text.
+fn print_summary(args: &CorridorArgs, optimum: f64, within: Option<usize>, search_ms: f64) {
     if args.common.json {
         crate::output::outln!(
             "{}",
-            json!({"optimum": corridor.optimum, "within": args.within, "cells_within": mask.is_some().then_some(inside), "search_ms": search_ms})
+            json!({"optimum": optimum, "within": args.within, "cells_within": within, "search_ms": search_ms})
         );
     } else {
-        crate::output::outln!(
-            "corridor: optimum {:.3}, search {search_ms:.1} ms",
-            corridor.optimum
-        );
-        if let Some(p) = args.within {
+        crate::output::outln!("corridor: optimum {optimum:.3}, search {search_ms:.1} ms");
+        if let (Some(p), Some(inside)) = (args.within, within) {
             crate::output::outln!("  {inside} cells within {p} % of the optimum");
         }
     }
-    Ok(Exit::Ok)
 }
