@@ -7,6 +7,16 @@ use std::path::Path;
 
 use support::lstar;
 
+/// `lstar --quiet scen INPUT extra…`.
+fn run_scen(input: impl AsRef<std::ffi::OsStr>, extra: &[&str]) -> std::process::Output {
+    lstar()
+        .args(["--quiet", "scen"])
+        .arg(input)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
 /// A 4 × 4 map with a wall segment at (2, 0) and (2, 1).
 const MAP: &str = "type octile\nheight 4\nwidth 4\nmap\n..@.\n..@.\n....\n....\n";
 
@@ -44,11 +54,7 @@ fn blocked_problems_are_counted_invalid_and_the_others_checked() {
             "0\tw.map\t4\t4\t0\t0\t1\t0\t1",
         ],
     );
-    let out = lstar()
-        .args(["--quiet", "scen", "--json"])
-        .arg(&scen)
-        .output()
-        .unwrap();
+    let out = run_scen(&scen, &["--json"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert!(
@@ -66,11 +72,7 @@ fn blocked_problems_are_counted_invalid_and_the_others_checked() {
     assert_eq!(v["mismatches"], 0);
     assert_eq!(v["per_map"][0]["invalid"], 2);
 
-    let out = lstar()
-        .args(["--quiet", "scen"])
-        .arg(&scen)
-        .output()
-        .unwrap();
+    let out = run_scen(&scen, &[]);
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("2 invalid"), "{text}");
@@ -91,11 +93,7 @@ fn a_mismatch_beside_invalid_problems_still_fails() {
             "0\tw.map\t4\t4\t0\t0\t1\t0\t7",
         ],
     );
-    let out = lstar()
-        .args(["--quiet", "scen", "--json"])
-        .arg(&scen)
-        .output()
-        .unwrap();
+    let out = run_scen(&scen, &["--json"]);
     assert_eq!(out.status.code(), Some(3));
     let v = json(&out.stdout);
     assert_eq!(
@@ -110,11 +108,7 @@ fn version_1_0_is_noted_once() {
     let scen = write_set(dir.path(), "1.0", &["0\tw.map\t4\t4\t0\t0\t1\t0\t1"]);
     fs::copy(&scen, dir.path().join("copy.map.scen")).unwrap();
     fs::copy(dir.path().join("w.map"), dir.path().join("copy.map")).unwrap();
-    let out = lstar()
-        .args(["--quiet", "scen"])
-        .arg(dir.path())
-        .output()
-        .unwrap();
+    let out = run_scen(dir.path(), &[]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert_eq!(stderr.matches("version 1.0").count(), 1, "{stderr}");

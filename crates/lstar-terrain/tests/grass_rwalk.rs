@@ -68,15 +68,20 @@ fn read_grid(path: &Path) -> Grid {
 
 /// Runs one GRASS module in the location.
 fn grass(location: &Path, args: &[&str]) {
-    let out = Command::new("grass")
-        .arg(location.join("PERMANENT"))
-        .arg("--exec")
-        .args(args)
-        .output()
-        .expect("run grass");
+    succeed(
+        Command::new("grass")
+            .arg(location.join("PERMANENT"))
+            .arg("--exec")
+            .args(args),
+    );
+}
+
+/// Runs `cmd`, panicking with its stderr if it fails.
+fn succeed(cmd: &mut Command) {
+    let out = cmd.output().unwrap_or_else(|e| panic!("{cmd:?}: {e}"));
     assert!(
         out.status.success(),
-        "grass {args:?}: {}",
+        "{cmd:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
 }
@@ -84,18 +89,7 @@ fn grass(location: &Path, args: &[&str]) {
 /// r.walk's accumulated cost (and the DEM as GRASS read it) from the cell (`col`, `row`).
 fn run_rwalk(dir: &Path, dem: &Path, col: usize, row: usize) -> (Grid, Grid, Grid) {
     let loc = dir.join("loc");
-    let made = Command::new("grass")
-        .arg("-c")
-        .arg(dem)
-        .arg(&loc)
-        .arg("-e")
-        .output()
-        .expect("grass -c");
-    assert!(
-        made.status.success(),
-        "{}",
-        String::from_utf8_lossy(&made.stderr)
-    );
+    succeed(Command::new("grass").arg("-c").arg(dem).arg(&loc).arg("-e"));
     let dem_in = format!("input={}", dem.display());
     grass(&loc, &["r.in.gdal", &dem_in, "output=dem"]);
     grass(&loc, &["g.region", "raster=dem"]);
