@@ -30,6 +30,13 @@ fn run_scen(scen: &Path) -> robust_support::Run {
     run(["scen", scen.to_str().unwrap()])
 }
 
+/// Writes `text` as `dir/name`, runs `lstar scen` on it and asserts the error names it and
+/// every fragment.
+fn assert_scen_refused(dir: &Path, name: &str, text: impl AsRef<[u8]>, fragments: &[&str]) {
+    let scen = write(dir, name, text);
+    assert_error(&run_scen(&scen), &scen, fragments);
+}
+
 fn tempdir() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()
 }
@@ -100,13 +107,12 @@ fn truncated_file_of_each_format() {
         assert_error(&r, &file, fragments);
     }
     // A .scen cut in the middle of a line.
-    let scen = write(
+    assert_scen_refused(
         dir.path(),
         "cut.scen",
         "version 1\n0\tok.map\t4\t4\t0\t0\t3\t3\t4.24264069\n0\tok.map\t4\t4\t0\t",
+        &["line 3", "expected 9 fields"],
     );
-    let r = run_scen(&scen);
-    assert_error(&r, &scen, &["line 3", "expected 9 fields"]);
 }
 
 #[test]
@@ -414,9 +420,7 @@ fn scen_points_outside_the_map() {
         ),
     ];
     for (name, text, fragments) in cases {
-        let scen = write(dir.path(), name, text);
-        let r = run_scen(&scen);
-        assert_error(&r, &scen, fragments);
+        assert_scen_refused(dir.path(), name, text, fragments);
     }
     // A problem on a blocked cell is reported and counted invalid, not fatal (tests/scen.rs).
     let scen = write(
