@@ -1,6 +1,9 @@
 //! GDAL as the reference in tests: run its tools, read `gdalinfo -json`, dump a band.
 #![allow(dead_code)]
 
+#[path = "../../../../testing/external.rs"]
+pub mod external;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -18,11 +21,7 @@ pub fn gdal_or_skip() -> bool {
     if ok("gdal_translate") && ok("gdalinfo") && ok("ogrinfo") {
         return true;
     }
-    assert!(
-        std::env::var("CI").as_deref() != Ok("true"),
-        "GDAL tools missing on CI (apt-get install gdal-bin)"
-    );
-    println!("SKIP: gdalinfo/gdal_translate/ogrinfo not found (apt-get install gdal-bin)");
+    external::missing("gdalinfo/gdal_translate/ogrinfo not found (apt-get install gdal-bin)");
     false
 }
 
@@ -76,4 +75,28 @@ pub fn band_f64(path: &Path, scratch: &Path) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+/// `ogrinfo -ro -al -so FILE`: the summary of every layer, as text (GDAL 3.6 has no `-json`).
+pub fn ogrinfo_summary(file: &Path) -> String {
+    String::from_utf8(
+        run(Command::new("ogrinfo")
+            .args(["-ro", "-al", "-so"])
+            .arg(file))
+        .stdout,
+    )
+    .unwrap()
+}
+
+/// The value after `key` on the first line of an `ogrinfo` summary that starts with it.
+///
+/// # Panics
+/// If no line does.
+pub fn summary_field(summary: &str, key: &str) -> String {
+    summary
+        .lines()
+        .find_map(|l| l.strip_prefix(key))
+        .unwrap_or_else(|| panic!("no {key} in\n{summary}"))
+        .trim()
+        .to_owned()
 }
