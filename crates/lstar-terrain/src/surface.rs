@@ -320,7 +320,9 @@ impl CostSurface {
         }
         let mut numbers = core::mem::take(&mut self.field.source);
         // `NO_SOURCE` (u32::MAX) wraps to 0, "not reached".
-        numbers.iter_mut().for_each(|s| *s = s.wrapping_add(1));
+        for s in &mut numbers {
+            *s = s.wrapping_add(1);
+        }
         numbers
     }
 
