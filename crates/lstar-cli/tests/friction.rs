@@ -1,12 +1,10 @@
 //! `--friction`, `--friction-mode` and `--friction-lambda` from the command line.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").expect("the lstar binary is built")
-}
+use support::{assert_exit, lstar};
 
 /// An ESRI ASCII grid of `cols` × `rows` cells of `size` m, with `value(c, r)` in each.
 fn grid(path: &Path, cols: usize, rows: usize, size: u32, value: impl Fn(usize, usize) -> String) {
@@ -28,10 +26,8 @@ fn dem(dir: &Path) -> PathBuf {
 }
 
 fn plan(map: &Path, extra: &[&str]) -> std::process::Output {
-    lstar()
-        .arg("plan")
-        .arg(map)
-        .args(["--from", "0,0", "--to", "5,4", "--json"])
+    support::plan(map, "0,0", "5,4")
+        .arg("--json")
         .args(extra)
         .output()
         .unwrap()
@@ -216,12 +212,7 @@ fn geojson_barriers_block_and_combine_with_a_mask() {
     )
     .unwrap();
     let out = plan(&map, &["--barriers", wall.to_str().unwrap()]);
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 1);
     let info = |extra: &[&str]| -> serde_json::Value {
         let out = lstar()
             .arg("info")

@@ -147,6 +147,42 @@ pub fn check_memory(cells: usize, allocation: bool, budget_gib: f64) -> Result<(
     check_memory_per_cell(cells, bytes_per_cell(allocation), budget_gib)
 }
 
+/// How many cells fit `budget_gib` GiB at `per_cell` bytes each.
+#[must_use]
+pub fn cells_within(per_cell: f64, budget_gib: f64) -> u64 {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let cells = (budget_gib * f64::from(1u32 << 30) / per_cell) as u64;
+    cells
+}
+
+/// The reader's refusal of a raster larger than the cell budget `--max-memory` set, told as
+/// the memory error it is.
+fn memory_refusal(
+    err: anyhow::Error,
+    path: &Path,
+    per_cell: f64,
+    budget_gib: f64,
+) -> anyhow::Error {
+    let claimed =
+        err.chain().find_map(
+            |cause| match cause.downcast_ref::<lstar_io::IoError>()?.kind() {
+                lstar_io::IoErrorKind::TooLarge { width, height, .. } => {
+                    Some(width.saturating_mul(*height))
+                }
+                _ => None,
+            },
+        );
+    match claimed.and_then(|cells| usize::try_from(cells).ok()) {
+        Some(cells) => match check_memory_per_cell(cells, per_cell, budget_gib) {
+            Err(memory) => memory.context(path.display().to_string()),
+            Ok(()) => err,
+        },
+        None => err.context(format!(
+            "the cell budget is what --max-memory {budget_gib} GiB holds at {per_cell:.2} bytes per cell"
+        )),
+    }
+}
+
 /// Refuses `cells` cells at `per_cell` bytes each beyond `budget_gib` GiB.
 ///
 /// # Errors
@@ -207,12 +243,16 @@ fn settle<C: MoveCost>(
     search: CostField,
     quiet: bool,
 ) -> Result<(CostSurface, f64)> {
-    let free = (0..space.len())
-        .filter(|&n| space.is_free_node(NodeId::try_from(n).unwrap_or(NodeId::MAX)))
-        .count() as u64;
+    let bar = progress::bar(0, "settled", quiet);
+    if !bar.is_hidden() {
+        // The length is one pass over the raster: only paid for when the bar is shown.
+        let free = (0..space.len())
+            .filter(|&n| space.is_free_node(NodeId::try_from(n).unwrap_or(NodeId::MAX)))
+            .count() as u64;
+        bar.set_length(free);
+    }
     let counter = Arc::new(AtomicU64::new(0));
     let done = Arc::new(AtomicBool::new(false));
-    let bar = progress::bar(free, "settled", quiet);
     let ticker = {
         let (counter, done, bar) = (Arc::clone(&counter), Arc::clone(&done), bar.clone());
         std::thread::spawn(move || {
@@ -357,12 +397,7 @@ fn summary<C: MoveCost>(
     space: &TerrainSpace<'_, C>,
 ) -> Value {
     let field = surface.field();
-    let max_cost = surface
-        .cost()
-        .iter()
-        .copied()
-        .filter(|c| c.is_finite())
-        .fold(0.0, f64::max);
+    let max_cost = max_finite(surface.cost());
     #[allow(clippy::cast_precision_loss)]
     let rate = field.settled as f64 / (search_ms / 1e3).max(1e-9);
     let targets: Vec<Value> = targets
@@ -390,6 +425,28 @@ fn summary<C: MoveCost>(
     })
 }
 
+/// The largest finite value of `costs` (never negative, no NaN), 0 if none: eight lanes, so
+/// that the pass over a large surface is vectorised.
+fn max_finite(costs: &[f64]) -> f64 {
+    let keep = |m: f64, c: f64| {
+        let c = if c < f64::INFINITY { c } else { 0.0 };
+        if c > m {
+            c
+        } else {
+            m
+        }
+    };
+    let mut lanes = [0.0f64; 8];
+    let chunks = costs.chunks_exact(8);
+    let tail = chunks.remainder().iter().fold(0.0, |m, &c| keep(m, c));
+    for chunk in chunks {
+        for (lane, &c) in lanes.iter_mut().zip(chunk) {
+            *lane = keep(*lane, c);
+        }
+    }
+    lanes.iter().fold(tail, |m, &c| keep(m, c))
+}
+
 /// Runs `lstar cost`.
 ///
 /// # Errors
@@ -398,17 +455,25 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     // From here on Ctrl-C sets the flag (and exits 130) rather than killing the process.
     interrupt::flag();
     check_flags(args)?;
-    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
+    let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
+    let keeps_sources = args.allocation.is_some() || args.common.json;
+    // The reader refuses a header claiming more cells than the memory holds, before the
+    // heights are allocated.
+    let per_cell = bytes_per_cell(keeps_sources);
+    let fit = cells_within(per_cell, args.max_memory);
+    let capped = fit < model.read.max_cells;
+    model.read.max_cells = model.read.max_cells.min(fit);
     let t = Instant::now();
-    let raster = load(&args.dem, &model, cli.quiet)?;
+    let raster = load(&args.dem, &model, cli.quiet).map_err(|e| {
+        if capped {
+            memory_refusal(e, &args.dem, per_cell, args.max_memory)
+        } else {
+            e
+        }
+    })?;
     let read_ms = t.elapsed().as_secs_f64() * 1e3;
-    let allocation = args.allocation.is_some();
-    check_memory(
-        raster.len(),
-        allocation || args.common.json,
-        args.max_memory,
-    )
-    .with_context(|| args.dem.display().to_string())?;
+    check_memory(raster.len(), keeps_sources, args.max_memory)
+        .with_context(|| args.dem.display().to_string())?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
     let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
@@ -616,8 +681,8 @@ fn label_unit(collection: &mut Value, unit: &str) {
     }
 }
 
-/// Prepares every requested output in memory, giving up the search's parents once the
-/// backlinks are made.
+/// Prepares every requested output in memory, moving the search's arrays into them (the
+/// backlink codes and the costs are written as the search left them, not copied).
 fn outputs(
     args: &SurfaceArgs,
     dem: &Raster<f32>,
@@ -626,14 +691,14 @@ fn outputs(
 ) -> Result<Vec<Pending>> {
     let mut pending = Vec::new();
     if let Some(file) = &args.backlinks {
-        let codes = surface.backlinks();
+        let codes = surface.take_backlinks();
         pending.push(Pending::U8(file.clone(), aligned(dem, codes)?, None));
     }
     drop(surface.take_parents());
     if let Some(file) = &args.allocation {
         pending.push(Pending::U32(
             file.clone(),
-            aligned(dem, surface.allocation())?,
+            aligned(dem, surface.take_allocation())?,
             Some(0.0),
         ));
     }
