@@ -343,18 +343,7 @@ mod tests {
 
     /// A 1 × 2 `<f4` array holding 1.0 and 2.0.
     fn tiny() -> Vec<u8> {
-        let mut header = b"{'descr': '<f4', 'fortran_order': False, 'shape': (1, 2), }".to_vec();
-        while (10 + header.len() + 1) % 64 != 0 {
-            header.push(b' ');
-        }
-        header.push(b'\n');
-        let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
-        bytes.extend(u16::try_from(header.len()).unwrap().to_le_bytes());
-        bytes.extend(header);
-        for v in [1.0f32, 2.0] {
-            bytes.extend(v.to_le_bytes());
-        }
-        bytes
+        f4(&[1.0, 2.0], false)
     }
 
     /// An `f4` array of `values` in either byte order.

@@ -185,18 +185,55 @@ fn check(input: &RenderInput<'_>) -> Result<(), IoError> {
 }
 
 /// Where everything goes.
-struct Layout {
-    em: f32,
-    width: usize,
-    height: usize,
+pub(crate) struct Layout {
+    pub(crate) em: f32,
+    pub(crate) width: usize,
+    pub(crate) height: usize,
     /// The map, at whole pixels.
-    map: Rect,
+    pub(crate) map: Rect,
     /// Pixels per cell.
-    scale: f32,
+    pub(crate) scale: f32,
     /// Top-left of the side panel.
-    panel: (f32, f32),
-    panel_w: f32,
-    title_w: f32,
+    pub(crate) panel: (f32, f32),
+    pub(crate) panel_w: f32,
+    /// The space around the map and the panel.
+    pub(crate) margin: f32,
+}
+
+/// The picture's frame for a raster of `cells` (width, height) at `size` pixels on the long
+/// side: the map scaled into the room the title box (its height given by `title_h(size, em)`)
+/// and the side panel leave. Width and height are left for the caller, who knows the panel.
+#[allow(clippy::cast_precision_loss)]
+pub(crate) fn frame(
+    size: u32,
+    cells: (usize, usize),
+    title_h: impl FnOnce(f32, f32) -> f32,
+) -> Layout {
+    let size = size.clamp(240, 16_384) as f32;
+    let em = (size / 68.0).clamp(10.0, 22.0);
+    let margin = (em * 0.9).round();
+    let panel_w = (em * 15.0).round();
+    let title_h = title_h(size, em).ceil();
+    let (w, h) = (cells.0 as f32, cells.1 as f32);
+    let avail_w = (size - panel_w - 3.0 * margin).max(16.0);
+    let avail_h = (size - title_h - 2.0 * margin).max(16.0);
+    let scale = (avail_w / w).min(avail_h / h);
+    let map = Rect::new(
+        margin,
+        title_h + margin,
+        (w * scale).round().max(1.0),
+        (h * scale).round().max(1.0),
+    );
+    Layout {
+        em,
+        width: 0,
+        height: 0,
+        map,
+        scale,
+        panel: (map.right() + margin, map.y),
+        panel_w,
+        margin,
+    }
 }
 
 /// What the map shows, for the title and the legend.
@@ -378,46 +415,22 @@ fn draw_panel(
     clippy::cast_precision_loss
 )]
 fn layout(c: &Content<'_>, opts: &RenderOptions) -> Layout {
-    let size = opts.size.clamp(240, 16_384) as f32;
-    let em = (size / 68.0).clamp(10.0, 22.0);
-    let margin = (em * 0.9).round();
-    let panel_w = (em * 15.0).round();
-    let title_h = annotate::title_box(
-        &mut NullPainter,
-        Rect::new(0.0, 0.0, size, 0.0),
-        em,
-        title(c),
-        &title_lines(c),
-    )
-    .h
-    .ceil();
-    let (w, h) = (
-        c.input.raster.width() as f32,
-        c.input.raster.height() as f32,
-    );
-    let avail_w = (size - panel_w - 3.0 * margin).max(16.0);
-    let avail_h = (size - title_h - 2.0 * margin).max(16.0);
-    let scale = (avail_w / w).min(avail_h / h);
-    let map = Rect::new(
-        margin,
-        title_h + margin,
-        (w * scale).round().max(1.0),
-        (h * scale).round().max(1.0),
-    );
-    let panel = (map.right() + margin, map.y);
-    let panel_h = draw_panel(&mut NullPainter, c, panel, em, panel_w, scale) - map.y;
-    let width = panel.0 + panel_w + margin;
-    let height = map.y + map.h.max(panel_h) + margin;
-    Layout {
-        em,
-        width: width as usize,
-        height: height.ceil() as usize,
-        map,
-        scale,
-        panel,
-        panel_w,
-        title_w: width,
-    }
+    let raster = &c.input.raster;
+    let mut l = frame(opts.size, (raster.width(), raster.height()), |size, em| {
+        annotate::title_box(
+            &mut NullPainter,
+            Rect::new(0.0, 0.0, size, 0.0),
+            em,
+            title(c),
+            &title_lines(c),
+        )
+        .h
+    });
+    let panel_h = draw_panel(&mut NullPainter, c, l.panel, l.em, l.panel_w, l.scale) - l.map.y;
+    let width = l.panel.0 + l.panel_w + l.margin;
+    l.width = width as usize;
+    l.height = (l.map.y + l.map.h.max(panel_h) + l.margin).ceil() as usize;
+    l
 }
 
 /// Everything but the map's background: path, markers, labels, title box and panel.
@@ -458,7 +471,7 @@ fn draw_overlay(p: &mut dyn Painter, c: &Content<'_>, l: &Layout) {
     p.group("title");
     annotate::title_box(
         p,
-        Rect::new(0.0, 0.0, l.title_w, 0.0),
+        Rect::new(0.0, 0.0, l.width as f32, 0.0),
         l.em,
         title(c),
         &title_lines(c),

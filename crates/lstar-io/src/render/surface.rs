@@ -8,7 +8,7 @@ use lstar_terrain::{GeoTransform, Raster};
 
 use super::annotate::{self, Distance, LegendItem, Swatch};
 use super::paint::{mix, Canvas, NullPainter, Painter, Rect, Rgb, INK, WHITE};
-use super::{terrain, Image, RenderInput, PAPER};
+use super::{frame, terrain, Image, Layout, RenderInput, PAPER};
 use crate::IoError;
 
 /// The colour of source markers.
@@ -133,16 +133,6 @@ fn cell_colours(input: &SurfaceInput<'_>, max: f64) -> terrain::Cells {
     }
 }
 
-struct Layout {
-    em: f32,
-    width: usize,
-    height: usize,
-    map: Rect,
-    scale: f32,
-    panel: (f32, f32),
-    panel_w: f32,
-}
-
 /// Everything the overlay needs besides the layout.
 struct Scene<'a> {
     input: &'a SurfaceInput<'a>,
@@ -244,33 +234,13 @@ fn title_box(p: &mut dyn Painter, s: &Scene<'_>, width: f32, em: f32) -> Rect {
     clippy::cast_precision_loss
 )]
 fn layout(s: &Scene<'_>, size: u32) -> Layout {
-    let size = size.clamp(240, 16_384) as f32;
-    let em = (size / 68.0).clamp(10.0, 22.0);
-    let margin = (em * 0.9).round();
-    let panel_w = (em * 15.0).round();
-    let title_h = title_box(&mut NullPainter, s, size, em).h.ceil();
-    let (w, h) = (s.input.dem.width() as f32, s.input.dem.height() as f32);
-    let avail_w = (size - panel_w - 3.0 * margin).max(16.0);
-    let avail_h = (size - title_h - 2.0 * margin).max(16.0);
-    let scale = (avail_w / w).min(avail_h / h);
-    let map = Rect::new(
-        margin,
-        title_h + margin,
-        (w * scale).round().max(1.0),
-        (h * scale).round().max(1.0),
-    );
-    let mut l = Layout {
-        em,
-        width: 0,
-        height: 0,
-        map,
-        scale,
-        panel: (map.right() + margin, map.y),
-        panel_w,
-    };
+    let dem = s.input.dem;
+    let mut l = frame(size, (dem.width(), dem.height()), |size, em| {
+        title_box(&mut NullPainter, s, size, em).h
+    });
     let bottom = draw_panel(&mut NullPainter, s, &l).2;
-    l.width = (l.panel.0 + panel_w + margin) as usize;
-    l.height = (map.bottom().max(bottom) + margin).ceil() as usize;
+    l.width = (l.panel.0 + l.panel_w + l.margin) as usize;
+    l.height = (l.map.bottom().max(bottom) + l.margin).ceil() as usize;
     l
 }
 
