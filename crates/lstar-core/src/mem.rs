@@ -68,8 +68,11 @@ pub(crate) fn grow_to<T: Clone>(v: &mut Vec<T>, len: usize, value: T) {
 }
 
 /// Hints the processor to fetch the cache line holding `data[index]` into all cache levels, so
-/// that a later read does not wait for memory. Does nothing when `index` is out of range, or on
-/// targets other than x86-64 (where no prefetch instruction is used). Never changes a value.
+/// that a later read does not wait for memory. `index` may lie beyond `data` (a neighbour off the
+/// map's edge, say): the address is computed with wrapping arithmetic and never read, so the
+/// hint is then merely wasted. No bounds test, since the searches issue about a dozen of these
+/// per expansion (BENCHMARKS.md, "Close to the machine"). Does nothing on targets other than
+/// x86-64 (where no prefetch instruction is used). Never changes a value.
 ///
 /// The searches call it on the next node to be expanded, one expansion ahead (see
 /// [`Space::prefetch_successors`](crate::Space::prefetch_successors)).
@@ -78,20 +81,27 @@ pub(crate) fn grow_to<T: Clone>(v: &mut Vec<T>, len: usize, value: T) {
 /// ```
 /// let heights = vec![0.0f32; 1000];
 /// lstar_core::mem::prefetch(&heights, 640);
-/// lstar_core::mem::prefetch(&heights, 5000); // out of range: nothing happens
+/// lstar_core::mem::prefetch(&heights, 5000); // out of range: a wasted hint, nothing else
+/// lstar_core::mem::prefetch(&heights, usize::MAX); // the address wraps: the same
 /// ```
 #[inline(always)]
 #[allow(clippy::inline_always)] // one instruction, in the innermost loops
 pub fn prefetch<T>(data: &[T], index: usize) {
-    if index < data.len() {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: a prefetch never faults and has no architectural effect; the address is
-        // inside `data` anyway. (`_mm_prefetch` is a safe function on recent compilers, hence
-        // the allowance.)
+    #[cfg(target_arch = "x86_64")]
+    {
+        // `wrapping_add` makes any index a valid pointer computation; the pointer is only
+        // handed to the prefetch instruction, which never faults and reads nothing the
+        // program sees.
+        let at = data.as_ptr().wrapping_add(index).cast::<i8>();
+        // SAFETY: a prefetch has no architectural effect and never faults, whatever the
+        // address (Intel SDM, PREFETCHh), so no bound on `at` is needed. (`_mm_prefetch` is a
+        // safe function on recent compilers, hence the allowance.)
         #[allow(unused_unsafe)]
         unsafe {
             use core::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-            _mm_prefetch::<_MM_HINT_T0>(data.as_ptr().add(index).cast::<i8>());
+            _mm_prefetch::<_MM_HINT_T0>(at);
         }
     }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (data, index);
 }
