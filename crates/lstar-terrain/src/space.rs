@@ -580,11 +580,14 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
     #[inline]
     fn planar_from(&self, node: NodeId, c2: u32, r2: u32) -> f64 {
         let (c1, r1) = self.div.divmod(node);
-        let dc = f64::from(c1.abs_diff(c2));
-        let dr = f64::from(r1.abs_diff(r2));
+        let (dc, dr) = (c1.abs_diff(c2), r1.abs_diff(r2));
+        // The minimum taken on the integers: the same value as `f64::min` of the two
+        // (exactly converted) distances, without its NaN handling.
+        let m = f64::from(dc.min(dr));
+        let (dc, dr) = (f64::from(dc), f64::from(dr));
         match self.heuristic {
             Heuristic::Manhattan { a, b } => a * dc + b * dr,
-            Heuristic::Octile { a, b, e } => a * dc + b * dr + e * dc.min(dr),
+            Heuristic::Octile { a, b, e } => a * dc + b * dr + e * m,
             Heuristic::Euclid { a, b, c } => {
                 let (x, y) = (a * dc, b * dr);
                 c * (x * x + y * y).sqrt()
@@ -606,11 +609,11 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
     /// stored; NaN for an obstacle goal), one formula for [`Space::heuristic`] and
     /// [`Space::heuristic_to`] so that both give the same bits.
     #[inline]
-    fn heuristic_from(&self, node: NodeId, c2: u32, r2: u32, zg: f64) -> f64 {
+    fn heuristic_from(&self, z: &[f32], node: NodeId, c2: u32, r2: u32, zg: f64) -> f64 {
         let planar = self.planar_from(node, c2, r2);
         if self.climb_in_heuristic {
             // NaN for a nodata start or goal: lower_bound ignores it.
-            let dz = self.vs * (zg - f64::from(self.raster.data()[node as usize]));
+            let dz = self.vs * (zg - f64::from(z[node as usize]));
             self.cost.lower_bound(planar, dz, self.limit) * self.fric_min
         } else {
             planar
@@ -641,7 +644,9 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         let vs = self.vs;
         let cost_fn = &self.cost;
         // Tested per move rather than by one loop per variant: `visit` (the search's successor
-        // test) then has a single call site and is inlined; the branches always go the same way.
+        // test) then has a single call site and is inlined (two loops, one without the tests,
+        // left it out of line: 1,013 Ir per expansion instead of 835, BENCHMARKS.md); the
+        // branches always go the same way.
         let rough = !self.rough.is_empty();
         let fric = self.fric.is_on();
         while bits != 0 {
@@ -1223,20 +1228,18 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
         } else {
             0.0
         };
-        self.heuristic_from(node, c2, r2, zg)
+        self.heuristic_from(self.raster.data(), node, c2, r2, zg)
     }
 
-    /// The goal's column, row and height are looked up once per search.
+    /// The goal's column, row and height, and the heights themselves, are looked up once per
+    /// search.
     #[inline]
     fn heuristic_to(&self, goal: NodeId) -> impl Fn(NodeId) -> f64 + '_ {
         let (c2, r2) = self.div.divmod(goal);
+        let z = self.raster.data();
         // An out-of-range goal gets NaN, which the climb term ignores (f64::max).
-        let zg = self
-            .raster
-            .data()
-            .get(goal as usize)
-            .map_or(f64::NAN, |&z| f64::from(z));
-        move |node| self.heuristic_from(node, c2, r2, zg)
+        let zg = z.get(goal as usize).map_or(f64::NAN, |&z| f64::from(z));
+        move |node| self.heuristic_from(z, node, c2, r2, zg)
     }
 
     /// Fetches the move mask and the heights the expansion of `node` reads, and lets the search
