@@ -414,6 +414,357 @@ impl OpenList for BucketQueue {
     }
 }
 
+/// The L\* open list of the search engine: the ring of [`BucketQueue`] with lazy deletion, so
+/// that it keeps no per-node array.
+///
+/// A bucket is a singly linked list of entries in a shared pool (`[node, next]`, recycled
+/// through a free list), pushed and popped at its head (LIFO). A node whose `g` improves is not
+/// unlinked: it is pushed again, and the engine skips the older entry when it pops a closed node
+/// (counted in [`Stats::stale_pops`]). The memory is 8 bytes per entry held, which scales with
+/// the open list, instead of [`BucketQueue`]'s 8 bytes per node of the space (BENCHMARKS.md,
+/// "Close to the machine").
+///
+/// Exactness is that of [`BucketQueue`]: an entry goes into the bucket of its key (not below
+/// the one after the current bucket in exact mode), and an older entry of a node, which lies in
+/// the same or a later bucket unless the rounding guard moved the newer one up, at worst expands
+/// the node with its current `g` in the current bucket, where its key already lies.
+#[derive(Clone, Debug)]
+pub struct LazyBucketQueue {
+    inv_df: f64,
+    f0: f64,
+    exact: bool,
+    /// Pool index of each bucket's first entry, or `NIL`.
+    heads: Vec<u32>,
+    occupied: Vec<u64>,
+    mask: u64,
+    /// Absolute index of the bucket being emptied.
+    cur: u64,
+    /// Lowest absolute bucket a push may use.
+    floor: u64,
+    /// Entries held, stale ones included.
+    len: usize,
+    /// Buckets a key needed beyond [`MAX_RING_BUCKETS`] (0 if none).
+    overflow: u64,
+    /// `[node, next entry]`.
+    pool: Vec<[u32; 2]>,
+    /// First free pool entry, or `NIL`.
+    free: u32,
+}
+
+impl LazyBucketQueue {
+    /// A queue of bucket width `df`, with a ring sized for keys spanning `span` above the current
+    /// bucket (it grows if needed). `exact` enables the rounding guard.
+    #[must_use]
+    pub fn new(df: f64, span: f64, exact: bool) -> Self {
+        let mut queue = Self {
+            inv_df: 1.0,
+            f0: 0.0,
+            exact,
+            heads: Vec::new(),
+            occupied: Vec::new(),
+            mask: 0,
+            cur: 0,
+            floor: 0,
+            len: 0,
+            overflow: 0,
+            pool: Vec::new(),
+            free: NIL,
+        };
+        queue.configure(df, span, exact);
+        queue
+    }
+
+    /// Changes the bucket width and ring span; the queue must be reset before use.
+    pub fn configure(&mut self, df: f64, span: f64, exact: bool) {
+        self.inv_df = 1.0 / df;
+        self.exact = exact;
+        let len = ring_len_for(span * self.inv_df);
+        if len != self.heads.len() {
+            self.heads = alloc::vec![NIL; len];
+            self.occupied = alloc::vec![0; len / 64];
+            self.len = 0;
+        }
+        self.mask = len as u64 - 1;
+    }
+
+    /// Number of buckets in the ring.
+    #[must_use]
+    pub fn ring_len(&self) -> usize {
+        self.heads.len()
+    }
+
+    /// Absolute index of the bucket being emptied.
+    #[must_use]
+    pub fn current_bucket(&self) -> u64 {
+        self.cur
+    }
+
+    /// Buckets a key needed when the ring would have outgrown [`MAX_RING_BUCKETS`], if it did in
+    /// the last search (see [`BucketQueue::overflow`]).
+    #[must_use]
+    pub fn overflow(&self) -> Option<u64> {
+        (self.overflow != 0).then_some(self.overflow)
+    }
+
+    /// The node of every entry held, with its absolute bucket, for tests.
+    #[must_use]
+    pub fn entries(&self) -> Vec<(NodeId, u64)> {
+        let cur_slot = self.cur & self.mask;
+        let mut out = Vec::new();
+        for (slot, &head) in self.heads.iter().enumerate() {
+            let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & self.mask);
+            let mut e = head;
+            while e != NIL {
+                let [node, next] = self.pool[e as usize];
+                out.push((node, bucket));
+                e = next;
+            }
+        }
+        out
+    }
+
+    /// Checks the ring's invariants (bitmap against heads, entries against the count); for
+    /// tests.
+    ///
+    /// # Errors
+    /// A message naming the broken invariant.
+    pub fn check_invariants(&self) -> Result<(), alloc::string::String> {
+        for (slot, &head) in self.heads.iter().enumerate() {
+            let bit = self.occupied[slot >> 6] >> (slot & 63) & 1 == 1;
+            if bit != (head != NIL) {
+                return Err(alloc::format!("slot {slot}: bitmap says {bit}, head is {head}"));
+            }
+        }
+        let held = self.entries().len();
+        if held == self.len {
+            Ok(())
+        } else {
+            Err(alloc::format!("{held} entries linked, {} counted", self.len))
+        }
+    }
+
+    #[inline]
+    fn slot(&self, bucket: u64) -> usize {
+        #[allow(clippy::cast_possible_truncation)]
+        let s = (bucket & self.mask) as usize;
+        s
+    }
+
+    #[inline]
+    fn fast_bucket(&self, f: f64) -> u64 {
+        fast_bucket(f, self.f0, self.inv_df)
+    }
+
+    /// Links a pool entry for `node` at the head of `bucket`'s slot.
+    #[allow(clippy::inline_always)] // the push of every improved successor
+    #[inline(always)]
+    fn link(&mut self, node: NodeId, bucket: u64) {
+        let slot = self.slot(bucket);
+        let head = self.heads[slot];
+        let e = if self.free == NIL {
+            // Only when the pool grows, so off the common path.
+            assert!(self.pool.len() < NIL as usize, "more than 2^32 - 1 open entries");
+            #[allow(clippy::cast_possible_truncation)]
+            let e = self.pool.len() as u32;
+            self.pool.push([node, head]);
+            e
+        } else {
+            let e = self.free;
+            self.free = self.pool[e as usize][1];
+            self.pool[e as usize] = [node, head];
+            e
+        };
+        if head == NIL {
+            self.occupied[slot >> 6] |= 1 << (slot & 63);
+        }
+        self.heads[slot] = e;
+    }
+
+    #[allow(clippy::inline_always)] // the push of every improved successor
+    #[inline(always)]
+    fn place(&mut self, node: NodeId, f: f64, stats: &mut Stats) {
+        let bucket = self.fast_bucket(f).max(self.floor);
+        if bucket - self.cur > self.mask {
+            self.grow(bucket - self.cur, stats);
+        }
+        self.link(node, bucket);
+        self.len += 1;
+    }
+
+    /// Resizes the ring so that `distance` buckets past the current one fit, moving every entry
+    /// into its slot of the larger ring (in order); beyond [`MAX_RING_BUCKETS`] it records the
+    /// overflow instead.
+    #[cold]
+    #[inline(never)]
+    fn grow(&mut self, distance: u64, stats: &mut Stats) {
+        let old_len = self.heads.len();
+        let needed = distance.saturating_add(1);
+        let new_len = needed
+            .checked_next_power_of_two()
+            .unwrap_or(u64::MAX)
+            .max(old_len as u64 * 2);
+        if new_len > MAX_RING_BUCKETS {
+            self.overflow = self.overflow.max(needed);
+            return;
+        }
+        stats.ring_growths += 1;
+        let old_heads = core::mem::take(&mut self.heads);
+        let old_mask = self.mask;
+        #[allow(clippy::cast_possible_truncation)] // at most MAX_RING_BUCKETS
+        let new_len = new_len as usize;
+        self.heads = alloc::vec![NIL; new_len];
+        self.occupied = alloc::vec![0; new_len / 64];
+        self.mask = new_len as u64 - 1;
+        let cur_slot = self.cur & old_mask;
+        for (slot, &head) in old_heads.iter().enumerate() {
+            if head == NIL {
+                continue;
+            }
+            // The whole list moves: its entries keep their order.
+            let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & old_mask);
+            let new_slot = self.slot(bucket);
+            self.heads[new_slot] = head;
+            self.occupied[new_slot >> 6] |= 1 << (new_slot & 63);
+        }
+    }
+
+    /// Offset from `from` to the next occupied slot, wrapping around the ring.
+    #[inline]
+    fn next_occupied(&self, from: usize) -> usize {
+        next_occupied(&self.occupied, from, self.heads.len())
+    }
+}
+
+impl OpenList for LazyBucketQueue {
+    fn reset(&mut self, _nodes: usize, f0: f64) {
+        if self.len > 0 {
+            for word in 0..self.occupied.len() {
+                let mut bits = self.occupied[word];
+                while bits != 0 {
+                    let slot = (word << 6) | bits.trailing_zeros() as usize;
+                    self.heads[slot] = NIL;
+                    bits &= bits - 1;
+                }
+                self.occupied[word] = 0;
+            }
+        }
+        // The pool keeps its capacity for the next search.
+        self.pool.clear();
+        self.free = NIL;
+        self.len = 0;
+        self.overflow = 0;
+        self.f0 = f0;
+        self.cur = 0;
+        self.floor = 0;
+    }
+
+    #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
+    #[inline(always)]
+    fn push(&mut self, node: NodeId, f: f64, _g: f64, stats: &mut Stats) {
+        stats.inserts += 1;
+        self.place(node, f, stats);
+    }
+
+    /// Pushes the node again; its older entry is skipped when popped.
+    #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
+    #[inline(always)]
+    fn decrease(&mut self, node: NodeId, f: f64, _g: f64, stats: &mut Stats) {
+        stats.relinks += 1;
+        self.place(node, f, stats);
+    }
+
+    #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
+    #[inline(always)]
+    fn pop(&mut self, stats: &mut Stats) -> Option<NodeId> {
+        if self.len == 0 {
+            return None;
+        }
+        let mut slot = self.slot(self.cur);
+        if self.heads[slot] == NIL {
+            let skip = self.next_occupied(slot);
+            stats.buckets_visited += skip as u64;
+            self.cur += skip as u64;
+            slot = self.slot(self.cur);
+        }
+        self.floor = self.cur + u64::from(self.exact);
+        let e = self.heads[slot];
+        let [node, next] = self.pool[e as usize];
+        self.heads[slot] = next;
+        if next == NIL {
+            self.occupied[slot >> 6] &= !(1 << (slot & 63));
+        }
+        self.pool[e as usize][1] = self.free;
+        self.free = e;
+        self.len -= 1;
+        stats.pops += 1;
+        Some(node)
+    }
+
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    fn peek(&self) -> Option<NodeId> {
+        let head = self.heads[self.slot(self.cur)];
+        (head != NIL).then(|| self.pool[head as usize][0])
+    }
+
+    fn bytes_per_node(&self) -> usize {
+        0
+    }
+
+    fn overflowed(&self) -> bool {
+        self.overflow != 0
+    }
+}
+
+/// Ring length for keys spanning `buckets` buckets: a power of two, at least 64.
+fn ring_len_for(buckets: f64) -> usize {
+    let wanted = if buckets.is_finite() && buckets < f64::from(1u32 << 22) {
+        // Finite, non-negative and bounded, so truncation is the intended floor.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let b = buckets as usize;
+        b + 3
+    } else {
+        1 << 10
+    };
+    wanted.next_power_of_two().max(64)
+}
+
+/// The bucket of key `f` (see [`BucketQueue::fast_bucket`]).
+#[inline]
+fn fast_bucket(f: f64, f0: f64, inv_df: f64) -> u64 {
+    /// The largest `f64` below 2⁶³.
+    const LIMIT: f64 = 9_223_372_036_854_774_784.0;
+    let k = (f - f0) * inv_df;
+    // `>` and `<` are false for NaN, so NaN maps to 0 as in `bucket_of`.
+    let k = if k > 0.0 { k } else { 0.0 };
+    let k = if k < LIMIT { k } else { LIMIT };
+    debug_assert!((0.0..LIMIT + 1.0).contains(&k));
+    // SAFETY: `k` is finite and in [0, 2⁶³), so it is representable as an i64 after
+    // truncation, as `to_int_unchecked` requires.
+    let b = unsafe { k.to_int_unchecked::<i64>() };
+    b.unsigned_abs()
+}
+
+/// Offset from `from` to the next set bit of `occupied` (a ring of `ring` slots), wrapping.
+#[inline]
+fn next_occupied(occupied: &[u64], from: usize, ring: usize) -> usize {
+    let words = occupied.len();
+    let mut word = from >> 6;
+    let mut bits = occupied[word] & (u64::MAX << (from & 63));
+    // The ring holds at least one entry, so at most `words + 1` words are read.
+    for _ in 0..=words {
+        if bits != 0 {
+            let slot = (word << 6) | bits.trailing_zeros() as usize;
+            return (slot.wrapping_sub(from)) & (ring - 1);
+        }
+        word = (word + 1) % words;
+        bits = occupied[word];
+    }
+    unreachable!("an open entry is always linked")
+}
+
 #[derive(Clone, Copy, Debug)]
 struct Entry {
     f: f64,

@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 use core::fmt;
 use core::sync::atomic::{AtomicBool, Ordering};
 
-use crate::queue::{BucketQueue, DecreaseKeyHeap, LazyHeap, OpenList, MAX_RING_BUCKETS};
+use crate::queue::{DecreaseKeyHeap, LazyBucketQueue, LazyHeap, OpenList, MAX_RING_BUCKETS};
 use crate::readable::Readable;
 use crate::space::{NodeId, Space};
 use crate::stats::Stats;
@@ -263,7 +263,7 @@ impl NodeTable {
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
     nodes: NodeTable,
-    buckets: Option<BucketQueue>,
+    buckets: Option<LazyBucketQueue>,
     heap: DecreaseKeyHeap,
     lazy: LazyHeap,
 }
@@ -276,16 +276,16 @@ impl Scratch {
     }
 
     /// Bytes of per-node search state for an algorithm: `g` (8), parent (4) and stamp (4) in one
-    /// 16-byte slot, plus the open list's own per-node arrays (L\*: 8 for the `prev`/`next` bucket
-    /// links; A\* decrease-key: 4 for the heap position; lazy: 0). Heap entries
-    /// (24 bytes per open node) and the L\* ring come on top and scale with the open list, not
-    /// with the map.
+    /// 16-byte slot, plus the open list's own per-node arrays (L\*: none, its bucket entries are
+    /// pooled; A\* decrease-key: 4 for the heap position; lazy: 0). Heap entries (24 bytes per
+    /// open node), L\* bucket entries (8 per entry held) and the L\* ring come on top and scale
+    /// with the open list, not with the map.
     #[must_use]
     pub fn bytes_per_node(algorithm: &Algorithm) -> usize {
         let base = core::mem::size_of::<f64>() + 2 * core::mem::size_of::<u32>();
         base + match algorithm {
-            Algorithm::LStar(_) => 2 * core::mem::size_of::<u32>(),
-            Algorithm::AStar(AStar {
+            Algorithm::LStar(_)
+            | Algorithm::AStar(AStar {
                 heap: HeapKind::Lazy,
             }) => 0,
             Algorithm::AStar(_) | Algorithm::Dijkstra(_) => core::mem::size_of::<u32>(),
@@ -344,7 +344,7 @@ impl Scratch {
 
     /// The L\* bucket queue of the last L\* search, for inspection in tests.
     #[must_use]
-    pub fn bucket_queue(&self) -> Option<&BucketQueue> {
+    pub fn bucket_queue(&self) -> Option<&LazyBucketQueue> {
         self.buckets.as_ref()
     }
 }
@@ -430,13 +430,7 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
         let Some(node) = open.pop(&mut stats) else {
             break Outcome::Unreachable;
         };
-        // Start fetching what the next expansion will read while this one runs: on large maps
-        // the frontier is far larger than the caches, and memory latency dominates.
-        if let Some(ahead) = open.peek() {
-            crate::mem::prefetch(slots, ahead as usize);
-            space.prefetch_successors(ahead, |id| crate::mem::prefetch(slots, id as usize));
-        }
-        let slot = &mut slots[node as usize];
+        let slot = &slots[node as usize];
         let popped_state = if slot.stamp & !STATE_MASK == live {
             slot.stamp & STATE_MASK
         } else {
@@ -446,6 +440,14 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
             stats.stale_pops += 1;
             continue;
         }
+        // Start fetching what the next expansion will read while this one runs: on large maps
+        // the frontier is far larger than the caches, and memory latency dominates. (After the
+        // stale test, so that a stale pop costs no prefetch.)
+        if let Some(ahead) = open.peek() {
+            crate::mem::prefetch(slots, ahead as usize);
+            space.prefetch_successors(ahead, |id| crate::mem::prefetch(slots, id as usize));
+        }
+        let slot = &mut slots[node as usize];
         slot.stamp = live | CLOSED;
         let g_node = slot.g;
         if node == goal {
@@ -558,10 +560,10 @@ fn run_approximate<S: Space>(
     goal: NodeId,
     w: f64,
     table: &mut NodeTable,
-    open: &mut BucketQueue,
+    open: &mut LazyBucketQueue,
     limits: &Limits,
 ) -> SearchResult {
-    run::<S, BucketQueue, false>(space, start, goal, w, table, open, limits)
+    run::<S, LazyBucketQueue, false>(space, start, goal, w, table, open, limits)
 }
 
 /// How L\* chooses its bucket width `df`.
@@ -600,7 +602,9 @@ pub enum BucketWidth {
 ///
 /// # Complexity
 /// O(1) per open-list operation; each empty bucket the scan passes costs O(1/64) thanks to a
-/// bitmap. Memory: 24 bytes per node (see [`Scratch::bytes_per_node`]), plus the bucket ring:
+/// bitmap. Memory: 16 bytes per node (see [`Scratch::bytes_per_node`]), 8 bytes per bucket entry
+/// held (a node whose `g` improves while open is pushed again, [`LazyBucketQueue`]), plus the
+/// bucket ring:
 /// about 4.1 bytes × `(1 + w)/(1 − w) · dg_max/dg_min` buckets, since open keys span at most
 /// `(1 + w)·dg_max` and buckets are `(1 − w)·dg_min` wide. On terrain and grids that ratio is
 /// small (≈ 282 buckets for Moving AI maps at the default `w`), but on a graph whose edge costs
@@ -757,12 +761,12 @@ impl Search for LStar {
         }
         let queue = scratch
             .buckets
-            .get_or_insert_with(|| BucketQueue::new(df, span, exact));
+            .get_or_insert_with(|| LazyBucketQueue::new(df, span, exact));
         queue.configure(df, span, exact);
         let nodes = &mut scratch.nodes;
         // Approximate mode never reopens a closed node: see `BucketWidth::Approximate`.
         let result = if exact {
-            run::<S, BucketQueue, true>(space, start, goal, self.w, nodes, queue, limits)
+            run::<S, LazyBucketQueue, true>(space, start, goal, self.w, nodes, queue, limits)
         } else {
             run_approximate(space, start, goal, self.w, nodes, queue, limits)
         };

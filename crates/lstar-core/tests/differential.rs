@@ -44,8 +44,10 @@ fn check_all<S: Space>(
                 fresh.stats.reexpansions
             ));
         }
-        if fresh.stats.stale_pops != 0 {
-            return Err(format!("L* w={w}: stale pops"));
+        // Stale pops are the older entries of nodes pushed again (lazy deletion): at most one
+        // per relink.
+        if fresh.stats.stale_pops > fresh.stats.relinks {
+            return Err(format!("L* w={w}: more stale pops than relinks"));
         }
         results.push((format!("L* w={w}"), fresh));
     }

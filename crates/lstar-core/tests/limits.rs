@@ -432,7 +432,7 @@ fn scratch_follows_a_larger_space() {
 fn bytes_per_node() {
     assert_eq!(
         Scratch::bytes_per_node(&Algorithm::LStar(LStar::default())),
-        24
+        16
     );
     assert!(Scratch::bytes_per_node(&Algorithm::AStar(AStar::default())) <= 24);
     assert_eq!(
