@@ -1,6 +1,6 @@
 //! Memory for per-node arrays: huge pages on Linux (with the `huge-pages` feature), prefetching.
 //!
-//! A search over a large map touches its per-node arrays (the node slots, the bucket links, and
+//! A search over a large map touches its per-node arrays (the node slots, the heap positions, and
 //! a terrain's heights and move masks) along a frontier that crosses many rows: with 4 KiB pages,
 //! each expansion lands on pages of its own, and the TLB misses cost more than the search's
 //! instructions (BENCHMARKS.md, "Terrain hot loop"). Transparent huge pages (2 MiB) remove most of

@@ -506,6 +506,12 @@ impl LazyBucketQueue {
         (self.overflow != 0).then_some(self.overflow)
     }
 
+    /// The absolute bucket a key maps to, before the rounding guard.
+    #[must_use]
+    pub fn bucket_of(&self, f: f64) -> u64 {
+        self.fast_bucket(f)
+    }
+
     /// The node of every entry held, with its absolute bucket, for tests.
     #[must_use]
     pub fn entries(&self) -> Vec<(NodeId, u64)> {
@@ -532,14 +538,19 @@ impl LazyBucketQueue {
         for (slot, &head) in self.heads.iter().enumerate() {
             let bit = self.occupied[slot >> 6] >> (slot & 63) & 1 == 1;
             if bit != (head != NIL) {
-                return Err(alloc::format!("slot {slot}: bitmap says {bit}, head is {head}"));
+                return Err(alloc::format!(
+                    "slot {slot}: bitmap says {bit}, head is {head}"
+                ));
             }
         }
         let held = self.entries().len();
         if held == self.len {
             Ok(())
         } else {
-            Err(alloc::format!("{held} entries linked, {} counted", self.len))
+            Err(alloc::format!(
+                "{held} entries linked, {} counted",
+                self.len
+            ))
         }
     }
 
@@ -563,7 +574,10 @@ impl LazyBucketQueue {
         let head = self.heads[slot];
         let e = if self.free == NIL {
             // Only when the pool grows, so off the common path.
-            assert!(self.pool.len() < NIL as usize, "more than 2^32 - 1 open entries");
+            assert!(
+                self.pool.len() < NIL as usize,
+                "more than 2^32 - 1 open entries"
+            );
             #[allow(clippy::cast_possible_truncation)]
             let e = self.pool.len() as u32;
             self.pool.push([node, head]);

@@ -2,7 +2,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use lstar_core::queue::{BinaryHeapQueue, BucketQueue, OpenList};
+use lstar_core::queue::{BinaryHeapQueue, BucketQueue, LazyBucketQueue, OpenList};
 use lstar_core::Stats;
 use proptest::prelude::*;
 
@@ -297,6 +297,71 @@ proptest! {
             prop_assert_eq!(linked, expected);
             let cur = q.current_bucket();
             prop_assert!(q.linked_buckets().iter().all(|&(_, b)| b >= cur));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// The lazy ring against a model of its entries: bucket → nodes, duplicates included (a
+    /// decrease adds an entry and leaves the old one, as the engine expects).
+    #[test]
+    fn lazy_bucket_queue_matches_model(exact: bool, span in 0.0f64..20.0, ops in prop::collection::vec(op(), 1..300)) {
+        let mut q = LazyBucketQueue::new(DF, span, exact);
+        let mut stats = Stats::default();
+        q.reset(NODES as usize, F0);
+        let mut model: BTreeMap<u64, Vec<u32>> = BTreeMap::new();
+        // Nodes the engine would call open, with their latest key.
+        let mut open: BTreeMap<u32, f64> = BTreeMap::new();
+        let mut floor = 0u64;
+        for op in ops {
+            match op {
+                Op::Push { pick, offset, frac } => {
+                    let free: Vec<u32> = (0..NODES).filter(|n| !open.contains_key(n)).collect();
+                    if free.is_empty() { continue; }
+                    let node = free[pick as usize % free.len()];
+                    let f = key(q.current_bucket() + offset, frac);
+                    let b = q.bucket_of(f).max(floor);
+                    q.push(node, f, 0.0, &mut stats);
+                    model.entry(b).or_default().push(node);
+                    open.insert(node, f);
+                }
+                Op::Decrease { pick, frac } => {
+                    if open.is_empty() { continue; }
+                    let (&node, &old_f) = open.iter().nth(pick as usize % open.len()).unwrap();
+                    let lowest = key(q.current_bucket(), 0.0);
+                    let f = lowest + (old_f - lowest).max(0.0) * frac;
+                    let b = q.bucket_of(f).max(floor);
+                    q.decrease(node, f, 0.0, &mut stats);
+                    model.entry(b).or_default().push(node);
+                    open.insert(node, f);
+                }
+                Op::Pop => {
+                    let got = q.pop(&mut stats);
+                    match model.first_entry() {
+                        None => prop_assert_eq!(got, None),
+                        Some(mut entry) => {
+                            let b = *entry.key();
+                            let node = got.expect("model has entries");
+                            let at = entry.get().iter().position(|&n| n == node);
+                            prop_assert!(at.is_some(), "popped {} not in lowest bucket {}", node, b);
+                            entry.get_mut().swap_remove(at.unwrap());
+                            if entry.get().is_empty() { entry.remove(); }
+                            prop_assert_eq!(q.current_bucket(), b);
+                            open.remove(&node);
+                            floor = b + u64::from(exact);
+                        }
+                    }
+                }
+            }
+            q.check_invariants().map_err(TestCaseError::fail)?;
+            let mut held = q.entries();
+            held.sort_unstable();
+            let mut expected: Vec<(u32, u64)> = model.iter().flat_map(|(&b, nodes)| nodes.iter().map(move |&n| (n, b))).collect();
+            expected.sort_unstable();
+            prop_assert_eq!(q.len(), expected.len());
+            prop_assert_eq!(held, expected);
         }
     }
 }
