@@ -3,24 +3,26 @@
 //! and L* searches, read back by our reader and by GDAL; every bad input exits 2 and writes
 //! nothing.
 
+mod support;
+
+#[path = "../../lstar-io/tests/gdal_support/mod.rs"]
+mod gdal_support;
+
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command as Process;
 
-use assert_cmd::Command;
+use gdal_support::{band_f64 as gdal_band, gdal_or_skip, gdalinfo};
 use lstar_core::LStar;
 use lstar_io::ReadOptions;
 use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
 use serde_json::Value;
+use support::{assert_exit, lstar, lstar_on};
 
 const W: usize = 40;
 const H: usize = 30;
 /// Flags of a direction-dependent model: climbing weighs 2, descending 0.5.
 const MODEL: [&str; 4] = ["--uphill-weight", "2", "--downhill-weight", "0.5"];
-
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").expect("the lstar binary is built")
-}
 
 fn height(c: usize, r: usize) -> Option<f64> {
     #[allow(clippy::cast_precision_loss)]
@@ -68,57 +70,37 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1.0)
 }
 
-/// `gdalinfo -json` of `file`, with `extra` options.
-fn gdalinfo(file: &Path, extra: &[&str]) -> Value {
-    let out = Process::new("gdalinfo")
-        .arg("-json")
-        .args(extra)
-        .arg(file)
+/// `lstar path BACKLINKS --dem DEM`, to add more flags to.
+fn walk_back(backlinks: impl AsRef<std::ffi::OsStr>, dem: &Path) -> assert_cmd::Command {
+    let mut cmd = lstar_on("path", backlinks);
+    cmd.arg("--dem").arg(dem);
+    cmd
+}
+
+/// `lstar path` from `from` over the backlinks [`run_cost`] wrote in `dir`, under [`MODEL`],
+/// writing `geojson`: its JSON report (asserting exit 0).
+fn walk_to_geojson(dir: &Path, dem: &Path, from: &str, geojson: &Path) -> Value {
+    let out = walk_back(dir.join("back.tif"), dem)
+        .args(["--from", from])
+        .args(MODEL)
+        .arg("--geojson")
+        .arg(geojson)
+        .arg("--json")
         .output()
         .unwrap();
+    assert_exit(&out, 0);
     json(&out.stdout)
 }
 
-fn gdal_or_skip() -> bool {
-    let ok = |tool: &str| {
-        Process::new(tool)
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    if ok("gdalinfo") && ok("gdal_translate") {
-        return true;
+/// A folder where [`run_cost`] has run, if GDAL is there to check its outputs (else the test
+/// skips, or fails under `CI=true`).
+fn costed_for_gdal() -> Option<tempfile::TempDir> {
+    if !gdal_or_skip() {
+        return None;
     }
-    assert!(
-        std::env::var("CI").as_deref() != Ok("true"),
-        "GDAL tools missing on CI (apt-get install gdal-bin)"
-    );
-    println!("SKIP: gdalinfo/gdal_translate not found (apt-get install gdal-bin)");
-    false
-}
-
-/// Band 1 as GDAL reads it, as f64 (exact for every type written).
-fn gdal_band(path: &Path, dir: &Path) -> Vec<f64> {
-    let raw = dir.join(format!(
-        "{}.bin",
-        path.file_name().unwrap().to_string_lossy()
-    ));
-    let out = Process::new("gdal_translate")
-        .args(["-q", "-of", "ENVI", "-ot", "Float64"])
-        .arg(path)
-        .arg(&raw)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    std::fs::read(&raw)
-        .unwrap()
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-        .collect()
+    let dir = tempfile::tempdir().unwrap();
+    run_cost(dir.path(), &[]);
+    Some(dir)
 }
 
 const SOURCES: [(usize, usize); 3] = [(1, 1), (37, 2), (20, 27)];
@@ -126,9 +108,7 @@ const SOURCES: [(usize, usize); 3] = [(1, 1), (37, 2), (20, 27)];
 /// Runs `cost` from the three sources with every raster output.
 fn run_cost(dir: &Path, extra: &[&str]) -> Value {
     let dem = dem(dir);
-    let out = lstar()
-        .arg("cost")
-        .arg(&dem)
+    let out = lstar_on("cost", &dem)
         .args(["--from", "1,1", "--from", "37,2", "--from", "20,27"])
         .args(MODEL)
         .arg("--out")
@@ -141,12 +121,7 @@ fn run_cost(dir: &Path, extra: &[&str]) -> Value {
         .args(extra)
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     json(&out.stdout)
 }
 
@@ -218,13 +193,11 @@ fn surface_and_allocation_equal_single_pair_searches() {
 
 #[test]
 fn gdal_reads_the_same_values_and_georeferencing() {
-    if !gdal_or_skip() {
+    let Some(dir) = costed_for_gdal() else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    run_cost(dir.path(), &[]);
+    };
     let cost_tif = dir.path().join("cost.tif");
-    let info: Value = gdalinfo(&cost_tif, &["-stats"]);
+    let info: Value = gdalinfo(&cost_tif, true);
     assert_eq!(info["size"], serde_json::json!([W, H]));
     assert_eq!(
         info["geoTransform"],
@@ -266,9 +239,9 @@ fn gdal_reads_the_same_values_and_georeferencing() {
         "GDAL's maximum {stat_max}, ours {max}"
     );
     // Backlinks: u8 with 0 at the sources; allocation: u32.
-    let links = gdalinfo(&dir.path().join("back.tif"), &[]);
+    let links = gdalinfo(&dir.path().join("back.tif"), false);
     assert_eq!(links["bands"][0]["type"], "Byte");
-    let alloc = gdalinfo(&dir.path().join("alloc.tif"), &[]);
+    let alloc = gdalinfo(&dir.path().join("alloc.tif"), false);
     assert_eq!(alloc["bands"][0]["type"], "UInt32");
     assert_eq!(alloc["bands"][0]["noDataValue"], 0.0);
 }
@@ -281,25 +254,7 @@ fn path_from_backlinks_costs_the_surface_value() {
     let cost = read(&dir.path().join("cost.tif"));
     for (c, r) in [(10, 10), (35, 25), (0, 29)] {
         let geojson = dir.path().join(format!("p{c}_{r}.geojson"));
-        let out = lstar()
-            .arg("path")
-            .arg(dir.path().join("back.tif"))
-            .arg("--dem")
-            .arg(&dem)
-            .args(["--from", &format!("{c},{r}")])
-            .args(MODEL)
-            .arg("--geojson")
-            .arg(&geojson)
-            .arg("--json")
-            .output()
-            .unwrap();
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let report = json(&out.stdout);
+        let report = walk_to_geojson(dir.path(), &dem, &format!("{c},{r}"), &geojson);
         let surface = f64::from(*cost.get(c, r).unwrap());
         let walked = report["cost"].as_f64().unwrap();
         assert!(
@@ -330,9 +285,7 @@ fn path_from_backlinks_costs_the_surface_value() {
         assert!(rel(feature["properties"]["cost"].as_f64().unwrap(), walked) < 1e-12);
         assert_eq!(feature["properties"]["cost_unit"], "cost");
         // And `plan` between the same cells finds the same cost.
-        let plan = lstar()
-            .arg("plan")
-            .arg(&dem)
+        let plan = lstar_on("plan", &dem)
             .args([
                 "--from",
                 &format!("{},{}", source.0, source.1),
@@ -384,9 +337,7 @@ fn isochrones_and_sources_file() {
     // Map coordinates of the centres of (1, 1) and (37, 2).
     std::fs::write(&csv, "x,y\n500045,4000855\n# a comment\n\n501125,4000825\n").unwrap();
     let iso = dir.path().join("iso.geojson");
-    let out = lstar()
-        .arg("cost")
-        .arg(dem(dir.path()))
+    let out = lstar_on("cost", dem(dir.path()))
         .arg("--sources")
         .arg(&csv)
         .args(["--from", "20,27"])
@@ -398,12 +349,7 @@ fn isochrones_and_sources_file() {
         .args(["--levels", "300,600,1200", "--json"])
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     // Same sources as run_cost (the --from source comes first here).
     let per = json(&out.stdout)["per_source"].clone();
     let reference = run_cost(dir.path(), &[])["per_source"].clone();
@@ -434,9 +380,7 @@ fn isochrones_and_sources_file() {
 fn corridor_equals_two_single_pair_plans() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
-    let out = lstar()
-        .arg("corridor")
-        .arg(&dem)
+    let out = lstar_on("corridor", &dem)
         .args(["--from", "1,1", "--to", "38,27"])
         .args(MODEL)
         .arg("--out")
@@ -444,12 +388,7 @@ fn corridor_equals_two_single_pair_plans() {
         .arg("--json")
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     let optimum = json(&out.stdout)["optimum"].as_f64().unwrap();
     let raster = read(&dem);
     let space = space_of(&raster);
@@ -479,9 +418,7 @@ fn corridor_equals_two_single_pair_plans() {
         }
     }
     // --within keeps the cells near the optimum, and the mask marks the same ones.
-    let out = lstar()
-        .arg("corridor")
-        .arg(&dem)
+    let out = lstar_on("corridor", &dem)
         .args(["--from", "1,1", "--to", "38,27", "--within", "5"])
         .args(MODEL)
         .arg("--out")
@@ -490,12 +427,7 @@ fn corridor_equals_two_single_pair_plans() {
         .arg(dir.path().join("mask.tif"))
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     let near = read(&dir.path().join("near.tif"));
     let mask = read(&dir.path().join("mask.tif"));
     for ((n, m), e) in near.data().iter().zip(mask.data()).zip(excess.data()) {
@@ -652,9 +584,7 @@ fn unreachable_cell_and_no_corridor() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
     // A cost limit leaves far cells unreached: walking from one is an error naming it.
-    let out = lstar()
-        .arg("cost")
-        .arg(&dem)
+    let out = lstar_on("cost", &dem)
         .args(["--from", "1,1", "--max-cost", "100"])
         .arg("--out")
         .arg(dir.path().join("c.tif"))
@@ -663,11 +593,7 @@ fn unreachable_cell_and_no_corridor() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
-    let out = lstar()
-        .arg("path")
-        .arg(dir.path().join("b.tif"))
-        .arg("--dem")
-        .arg(&dem)
+    let out = walk_back(dir.path().join("b.tif"), &dem)
         .args(["--from", "39,29"])
         .output()
         .unwrap();
@@ -680,19 +606,12 @@ fn cost_function_flag_gives_times_in_seconds() {
     // Tobler's walking time is direction-dependent; the corridor's reverse search must honour it.
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
-    let out = lstar()
-        .arg("cost")
-        .arg(&dem)
+    let out = lstar_on("cost", &dem)
         .args(["--from", "1,1", "--cost", "tobler", "--json", "--out"])
         .arg(dir.path().join("t.tif"))
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     assert_eq!(json(&out.stdout)["cost_unit"], "s");
     let raster = read(&dem);
     let space = TerrainSpace::with_cost(
@@ -711,21 +630,14 @@ fn cost_function_flag_gives_times_in_seconds() {
         .cost()
         .unwrap();
     assert!(rel(f64::from(*cost.get(30, 20).unwrap()), single) < 1e-6);
-    let out = lstar()
-        .arg("corridor")
-        .arg(&dem)
+    let out = lstar_on("corridor", &dem)
         .args([
             "--from", "1,1", "--to", "30,20", "--cost", "tobler", "--json", "--out",
         ])
         .arg(dir.path().join("c.tif"))
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     assert!(rel(json(&out.stdout)["optimum"].as_f64().unwrap(), single) < 1e-9);
     let u = space.node(10, 12).unwrap();
     let via = LStar::default()
@@ -770,9 +682,7 @@ fn cost_and_corridor_write_their_pictures() {
     assert!(distinct.len() > 200, "a coloured map, not a blank page");
     let dem = dem(dir.path());
     let cor = dir.path().join("cor.png");
-    let out = lstar()
-        .arg("corridor")
-        .arg(&dem)
+    let out = lstar_on("corridor", &dem)
         .args(["--from", "1,1", "--to", "38,27", "--within", "20"])
         .arg("--out")
         .arg(dir.path().join("cor.tif"))
@@ -785,9 +695,7 @@ fn cost_and_corridor_write_their_pictures() {
     assert_eq!(w.max(h), 1200);
     // Bad levels: exit 2, no picture.
     let bad = dir.path().join("bad.png");
-    let out = lstar()
-        .arg("cost")
-        .arg(&dem)
+    let out = lstar_on("cost", &dem)
         .args(["--from", "1,1", "--levels", "5,2", "--png"])
         .arg(&bad)
         .arg("--out")
@@ -802,33 +710,14 @@ fn cost_and_corridor_write_their_pictures() {
 /// 3D line string with one vertex per path cell, in WGS 84 (RFC 7946; EPSG:4979 with heights).
 #[test]
 fn gdal_opens_the_path_geojson() {
-    if !gdal_or_skip() {
+    let Some(dir) = costed_for_gdal() else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    run_cost(dir.path(), &[]);
+    };
     let dem = dem(dir.path());
     let prj = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lstar-io/tests/fixtures/tiny.prj");
     std::fs::copy(prj, dir.path().join("dem.prj")).unwrap();
     let geojson = dir.path().join("path.geojson");
-    let out = lstar()
-        .arg("path")
-        .arg(dir.path().join("back.tif"))
-        .arg("--dem")
-        .arg(&dem)
-        .args(["--from", "35,25"])
-        .args(MODEL)
-        .arg("--geojson")
-        .arg(&geojson)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    walk_to_geojson(dir.path(), &dem, "35,25", &geojson);
     let cells = json(&std::fs::read(&geojson).unwrap())["geometry"]["coordinates"]
         .as_array()
         .unwrap()
@@ -948,9 +837,7 @@ fn one_source_without_backlinks_gives_the_same_products() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
     let run = |name: &str, extra: &[&str]| {
-        let out = lstar()
-            .arg("cost")
-            .arg(&dem)
+        let out = lstar_on("cost", &dem)
             .args(["--from", "20,27", "--json"])
             .args(MODEL)
             .arg("--out")

@@ -1,17 +1,10 @@
 //! `--png-size` on `lstar plan` and `lstar demo`, and the figures written on the picture.
 
+mod support;
+
 use std::fs;
-use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
-fn lstar() -> Command {
-    Command::cargo_bin("lstar").expect("the lstar binary is built")
-}
-
-fn asset() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/jacksboro_fault_dem.asc")
-}
+use support::{assert_exit, file_flags, lstar, plan_on_asset};
 
 /// Width and height from a PNG's IHDR chunk.
 fn png_size(bytes: &[u8]) -> (u32, u32) {
@@ -24,30 +17,15 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
 fn plan_png_size_sets_the_long_side_and_svg_carries_the_figures() {
     let dir = tempfile::tempdir().unwrap();
     let (png, svg) = (dir.path().join("p.png"), dir.path().join("p.svg"));
-    let out = lstar()
-        .arg("plan")
-        .arg(asset())
-        .args([
-            "--from",
-            "100,100",
-            "--to",
-            "300,200",
-            "--json",
-            "--png-size",
-            "700",
-        ])
-        .arg("--png")
-        .arg(&png)
-        .arg("--svg")
-        .arg(&svg)
+    let out = plan_on_asset()
+        .args(["--png-size", "700"])
+        .args(file_flags(&[
+            ("--png", png.as_path()),
+            ("--svg", svg.as_path()),
+        ]))
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(&out, 0);
     let (w, h) = png_size(&fs::read(&png).unwrap());
     assert_eq!(w.max(h), 700, "{w} x {h}");
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

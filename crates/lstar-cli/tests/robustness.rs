@@ -25,6 +25,18 @@ use serde_json::Value;
 #[path = "../../../fuzz/plan_check.rs"]
 mod plan_check;
 
+/// `lstar scen SCEN`.
+fn run_scen(scen: &Path) -> robust_support::Run {
+    run(["scen", scen.to_str().unwrap()])
+}
+
+/// Writes `text` as `dir/name`, runs `lstar scen` on it and asserts the error names it and
+/// every fragment.
+fn assert_scen_refused(dir: &Path, name: &str, text: impl AsRef<[u8]>, fragments: &[&str]) {
+    let scen = write(dir, name, text);
+    assert_error(&run_scen(&scen), &scen, fragments);
+}
+
 fn tempdir() -> tempfile::TempDir {
     tempfile::tempdir().unwrap()
 }
@@ -58,7 +70,7 @@ fn empty_file_of_each_format() {
     }
     // An empty .scen has no problems; it still needs its map, and the message names both.
     let scen = write(dir.path(), "empty.scen", b"");
-    let r = run(["scen", scen.to_str().unwrap()]);
+    let r = run_scen(&scen);
     assert_error(&r, &scen, &["no map named empty found; searched"]);
     // With the map present, an empty scenario file is zero queries: valid, exit 0.
     write(dir.path(), "empty", map(&["...."]));
@@ -95,13 +107,12 @@ fn truncated_file_of_each_format() {
         assert_error(&r, &file, fragments);
     }
     // A .scen cut in the middle of a line.
-    let scen = write(
+    assert_scen_refused(
         dir.path(),
         "cut.scen",
         "version 1\n0\tok.map\t4\t4\t0\t0\t3\t3\t4.24264069\n0\tok.map\t4\t4\t0\t",
+        &["line 3", "expected 9 fields"],
     );
-    let r = run(["scen", scen.to_str().unwrap()]);
-    assert_error(&r, &scen, &["line 3", "expected 9 fields"]);
 }
 
 #[test]
@@ -114,7 +125,7 @@ fn random_bytes_under_each_extension() {
             assert_error(&plan(&file, &[]), &file, &[]);
         }
         let scen = write(dir.path(), "r.scen", &bytes);
-        assert_error(&run(["scen", scen.to_str().unwrap()]), &scen, &["line"]);
+        assert_error(&run_scen(&scen), &scen, &["line"]);
     }
     // Random bytes after a valid magic get past the first check.
     for seed in 1..=8u64 {
@@ -363,7 +374,7 @@ fn scen_naming_a_missing_map() {
         "lost.map.scen",
         "version 1\n0\tlost.map\t4\t4\t0\t0\t3\t3\t4.24264069\n",
     );
-    let r = run(["scen", scen.to_str().unwrap()]);
+    let r = run_scen(&scen);
     assert_error(&r, &scen, &["no map named lost.map found; searched"]);
     let searched = r.stderr.split("searched ").nth(1).unwrap().trim();
     let list: Vec<&str> = searched.split(", ").collect();
@@ -409,9 +420,7 @@ fn scen_points_outside_the_map() {
         ),
     ];
     for (name, text, fragments) in cases {
-        let scen = write(dir.path(), name, text);
-        let r = run(["scen", scen.to_str().unwrap()]);
-        assert_error(&r, &scen, fragments);
+        assert_scen_refused(dir.path(), name, text, fragments);
     }
     // A problem on a blocked cell is reported and counted invalid, not fatal (tests/scen.rs).
     let scen = write(
@@ -419,7 +428,7 @@ fn scen_points_outside_the_map() {
         "b.map.scen",
         "version 1\n0\tb.map\t4\t4\t2\t0\t3\t3\t4.2\n",
     );
-    let r = run(["scen", scen.to_str().unwrap()]);
+    let r = run_scen(&scen);
     assert_eq!(r.code, 0, "{}", r.stderr);
     for fragment in [
         "line 2",
@@ -443,41 +452,65 @@ fn wall_map(dir: &Path) -> std::path::PathBuf {
 fn start_or_goal_out_of_bounds() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    let p = f.to_str().unwrap();
-    // The start/goal messages name the map file; the flag errors name the flag.
-    let r = run(["plan", p, "--from", "5,0", "--to", "0,0"]);
-    assert_error(
-        &r,
-        &f,
-        &[
-            "start cell (5, 0) is outside the 5 x 4 raster",
-            "columns 0..5, rows 0..4",
-        ],
-    );
-    let r = run(["plan", p, "--from", "0,0", "--to", "0,4"]);
-    assert_error(&r, &f, &["goal cell (0, 4) is outside the 5 x 4 raster"]);
-    let r = run(["plan", p, "--from=-1,0", "--to", "0,0"]);
-    assert_error_unnamed(&r, &["--from \"-1,0\": expected two numbers"]);
-    let r = run(["plan", p, "--from", "99999999999999999999,0", "--to", "0,0"]);
-    assert_error_unnamed(&r, &["--from"]);
-    let r = run(["plan", p, "--from-xy", "100,100", "--to", "0,0"]);
-    assert_error_unnamed(&r, &["--from-xy 100,100: the point is outside the raster"]);
-    let r = run(["plan", p, "--from-xy", "NaN,0", "--to", "0,0"]);
-    assert_error_unnamed(&r, &["--from-xy NaN,0"]);
+    // The start/goal messages name the map file (`true`); the flag errors name the flag.
+    let cases: [(&[&str], bool, &[&str]); 6] = [
+        (
+            &["--from", "5,0", "--to", "0,0"],
+            true,
+            &[
+                "start cell (5, 0) is outside the 5 x 4 raster",
+                "columns 0..5, rows 0..4",
+            ],
+        ),
+        (
+            &["--from", "0,0", "--to", "0,4"],
+            true,
+            &["goal cell (0, 4) is outside the 5 x 4 raster"],
+        ),
+        (
+            &["--from=-1,0", "--to", "0,0"],
+            false,
+            &["--from \"-1,0\": expected two numbers"],
+        ),
+        (
+            &["--from", "99999999999999999999,0", "--to", "0,0"],
+            false,
+            &["--from"],
+        ),
+        (
+            &["--from-xy", "100,100", "--to", "0,0"],
+            false,
+            &["--from-xy 100,100: the point is outside the raster"],
+        ),
+        (
+            &["--from-xy", "NaN,0", "--to", "0,0"],
+            false,
+            &["--from-xy NaN,0"],
+        ),
+    ];
+    for (flags, names_the_file, fragments) in cases {
+        let mut args = vec!["plan", f.to_str().unwrap()];
+        args.extend_from_slice(flags);
+        let r = run(args);
+        if names_the_file {
+            assert_error(&r, &f, fragments);
+        } else {
+            assert_error_unnamed(&r, fragments);
+        }
+    }
 }
 
 #[test]
 fn start_or_goal_on_an_obstacle() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    let p = f.to_str().unwrap();
-    let r = run(["plan", p, "--from", "2,1", "--to", "0,0"]);
+    let r = plan_between(&f, "2,1", "0,0", &[]);
     assert_error(
         &r,
         &f,
         &["start cell (2, 1) is an obstacle", "choose a free cell"],
     );
-    let r = run(["plan", p, "--from", "0,0", "--to", "2,3"]);
+    let r = plan_between(&f, "0,0", "2,3", &[]);
     assert_error(&r, &f, &["goal cell (2, 3) is an obstacle"]);
 }
 
@@ -698,48 +731,35 @@ fn refused_naming(args: &[&str], fragments: &[&str]) -> robust_support::Run {
 // ---------------------------------------------------------------------------------------------
 // Cell budget and memory
 
+/// `lstar --max-cells BUDGET plan FILE --from 0,0 --to TO`.
+fn plan_within(budget: &str, file: &str, to: &str) -> robust_support::Run {
+    run([
+        "--max-cells",
+        budget,
+        "plan",
+        file,
+        "--from",
+        "0,0",
+        "--to",
+        to,
+    ])
+}
+
 #[test]
 fn map_larger_than_max_cells_is_refused() {
     let dir = tempdir();
     let z = vec![0.0f32; 100 * 100];
     let f = write(dir.path(), "hundred.npy", npy(100, 100, &z));
-    let r = run([
-        "--max-cells",
-        "9999",
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-    ]);
+    let r = plan_within("9999", f.to_str().unwrap(), "1,1");
     assert_error(
         &r,
         &f,
         &["100 x 100 cells exceeds the cell budget of 9999 cells"],
     );
-    let r = run([
-        "--max-cells",
-        "10000",
-        "plan",
-        f.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-    ]);
+    let r = plan_within("10000", f.to_str().unwrap(), "1,1");
     assert_eq!(r.code, 0, "{}", r.stderr);
     let m = write(dir.path(), "wide.map", map(&[&".".repeat(200)]));
-    let r = run([
-        "--max-cells",
-        "100",
-        "plan",
-        m.to_str().unwrap(),
-        "--from",
-        "0,0",
-        "--to",
-        "1,0",
-    ]);
+    let r = plan_within("100", m.to_str().unwrap(), "1,0");
     assert_error(
         &r,
         &m,
@@ -787,16 +807,7 @@ fn map_above_max_cells_is_refused_before_allocation() {
         "peak RSS {} MiB: the file was loaded",
         rss >> 20
     );
-    let r = run([
-        "--max-cells",
-        "1000000",
-        "plan",
-        p,
-        "--from",
-        "0,0",
-        "--to",
-        "1,1",
-    ]);
+    let r = plan_within("1000000", p, "1,1");
     assert_error(
         &r,
         &path,
@@ -1315,84 +1326,87 @@ fn plan_corner_to_corner(file: &std::path::Path, flags: &[&str]) -> robust_suppo
     run(&args)
 }
 
+/// Extreme flags for `plan` corner to corner on the ramp: the ramp file's extension, the flags
+/// (split at spaces), the exit code, fragments of stdout + stderr.
+const EXTREME_CASES: [(&str, &str, i32, &[&str]); 13] = [
+    (
+        "asc",
+        "--roughness 1e308",
+        2,
+        &["roughness k", "(set by --roughness)", "use roughness k <="],
+    ),
+    (
+        "asc",
+        "--surface --roughness 1e200 --uphill-weight 1e200",
+        2,
+        &["roughness k = 1e200", "(set by --roughness)"],
+    ),
+    (
+        "asc",
+        "--roughness 1e300 --algorithm astar",
+        0,
+        &["  cost ", "e30"],
+    ),
+    ("asc", "--roughness 1e300", 0, &["  cost ", "e30"]),
+    (
+        "asc",
+        "--vertical-scale 1e308",
+        2,
+        &[
+            "vertical_scale = 1e308",
+            "(set by --vertical-scale)",
+            "use vertical_scale <=",
+        ],
+    ),
+    (
+        "asc",
+        "--uphill-weight 1e308",
+        2,
+        &[
+            "up_weight = 1e308",
+            "(set by --uphill-weight)",
+            "use up_weight <=",
+        ],
+    ),
+    (
+        "asc",
+        "--downhill-weight 1e308",
+        2,
+        &["down_weight = 1e308", "(set by --downhill-weight)"],
+    ),
+    (
+        "asc",
+        "--uphill-weight 1e308 --algorithm astar",
+        2,
+        &["up_weight"],
+    ),
+    (
+        "asc",
+        "--cell-size 2",
+        2,
+        &[
+            "--cell-size 2",
+            "ramp.asc",
+            "carries its own georeferencing",
+        ],
+    ),
+    ("asc", "--cell-size 1", 0, &["  cost "]),
+    ("npy", "--cell-size 2", 0, &["length 17"]),
+    (
+        "asc",
+        "--approximate --df 100",
+        2,
+        &["unexpected argument '--approximate'"],
+    ),
+    ("asc", "--vertical-scale 5e-324", 0, &["ascent 0.0 m"]),
+];
+
 #[test]
 fn extreme_parameters_give_an_answer_or_name_the_flag() {
     let dir = tempdir();
     let (asc, npy) = ramp(dir.path());
-    // (file, flags split at spaces, exit code, fragments of stdout + stderr)
-    let cases: [(&std::path::Path, &str, i32, &[&str]); 13] = [
-        (
-            &asc,
-            "--roughness 1e308",
-            2,
-            &["roughness k", "(set by --roughness)", "use roughness k <="],
-        ),
-        (
-            &asc,
-            "--surface --roughness 1e200 --uphill-weight 1e200",
-            2,
-            &["roughness k = 1e200", "(set by --roughness)"],
-        ),
-        (
-            &asc,
-            "--roughness 1e300 --algorithm astar",
-            0,
-            &["  cost ", "e30"],
-        ),
-        (&asc, "--roughness 1e300", 0, &["  cost ", "e30"]),
-        (
-            &asc,
-            "--vertical-scale 1e308",
-            2,
-            &[
-                "vertical_scale = 1e308",
-                "(set by --vertical-scale)",
-                "use vertical_scale <=",
-            ],
-        ),
-        (
-            &asc,
-            "--uphill-weight 1e308",
-            2,
-            &[
-                "up_weight = 1e308",
-                "(set by --uphill-weight)",
-                "use up_weight <=",
-            ],
-        ),
-        (
-            &asc,
-            "--downhill-weight 1e308",
-            2,
-            &["down_weight = 1e308", "(set by --downhill-weight)"],
-        ),
-        (
-            &asc,
-            "--uphill-weight 1e308 --algorithm astar",
-            2,
-            &["up_weight"],
-        ),
-        (
-            &asc,
-            "--cell-size 2",
-            2,
-            &[
-                "--cell-size 2",
-                "ramp.asc",
-                "carries its own georeferencing",
-            ],
-        ),
-        (&asc, "--cell-size 1", 0, &["  cost "]),
-        (&npy, "--cell-size 2", 0, &["length 17"]),
-        (
-            &asc,
-            "--approximate --df 100",
-            2,
-            &["unexpected argument '--approximate'"],
-        ),
-        (&asc, "--vertical-scale 5e-324", 0, &["ascent 0.0 m"]),
-    ];
-    for (file, flags, code, fragments) in cases {
+    for (ext, flags, code, fragments) in EXTREME_CASES {
+        let file = if ext == "npy" { &npy } else { &asc };
         let flags: Vec<&str> = flags.split(' ').collect();
         let r = plan_corner_to_corner(file, &flags);
         let text = format!("{}{}", r.stdout, r.stderr);

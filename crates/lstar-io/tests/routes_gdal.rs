@@ -11,7 +11,7 @@ mod gdal_support;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use gdal_support::{gdal_or_skip, run};
+use gdal_support::{gdal_or_skip, ogrinfo_summary, run};
 use lstar_core::LStar;
 use lstar_io::{
     read_raster, write_geojson_path, GeoJsonCrs, GeoJsonOptions, ReadOptions, SearchLabel,
@@ -27,17 +27,8 @@ fn fixture(name: &str) -> PathBuf {
 /// The DEMs of `$LSTAR_DATA` this test needs; `None` (skip) on a developer machine without it,
 /// a failure on CI.
 fn data() -> Option<PathBuf> {
-    match std::env::var_os("LSTAR_DATA").map(PathBuf::from) {
-        Some(d) if d.join("dem/lidar_dem_1m.tif").exists() => Some(d),
-        _ => {
-            assert!(
-                std::env::var("CI").as_deref() != Ok("true"),
-                "LSTAR_DATA with dem/lidar_dem_1m.tif and dem/N44W072.hgt is needed on CI"
-            );
-            println!("SKIP: LSTAR_DATA not set");
-            None
-        }
-    }
+    let dem = gdal_support::external::lstar_data("dem/lidar_dem_1m.tif")?;
+    Some(dem.parent()?.parent()?.to_path_buf())
 }
 
 /// One case: label, raster file, start and goal cells, the EPSG code of the raster's CRS.
@@ -107,13 +98,7 @@ struct OgrInfo {
 }
 
 fn ogrinfo(file: &Path) -> OgrInfo {
-    let summary = String::from_utf8(
-        run(Command::new("ogrinfo")
-            .args(["-ro", "-al", "-so"])
-            .arg(file))
-        .stdout,
-    )
-    .unwrap();
+    let summary = ogrinfo_summary(file);
     let field = |key: &str| {
         summary
             .lines()

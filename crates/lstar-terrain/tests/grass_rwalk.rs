@@ -16,16 +16,12 @@ mod dijkstra;
 mod external;
 
 use std::borrow::Cow;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use dijkstra::dijkstra_all;
 use lstar_terrain::functions::Rwalk;
 use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainOptions, TerrainSpace};
-
-fn skip_or_fail(why: &str) {
-    external::missing(why);
-}
 
 /// A GRASS ASCII grid (`r.out.ascii`): header `north: … cols:` then rows of values, `*` null.
 struct Grid {
@@ -72,15 +68,20 @@ fn read_grid(path: &Path) -> Grid {
 
 /// Runs one GRASS module in the location.
 fn grass(location: &Path, args: &[&str]) {
-    let out = Command::new("grass")
-        .arg(location.join("PERMANENT"))
-        .arg("--exec")
-        .args(args)
-        .output()
-        .expect("run grass");
+    succeed(
+        Command::new("grass")
+            .arg(location.join("PERMANENT"))
+            .arg("--exec")
+            .args(args),
+    );
+}
+
+/// Runs `cmd`, panicking with its stderr if it fails.
+fn succeed(cmd: &mut Command) {
+    let out = cmd.output().unwrap_or_else(|e| panic!("{cmd:?}: {e}"));
     assert!(
         out.status.success(),
-        "grass {args:?}: {}",
+        "{cmd:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
 }
@@ -88,18 +89,7 @@ fn grass(location: &Path, args: &[&str]) {
 /// r.walk's accumulated cost (and the DEM as GRASS read it) from the cell (`col`, `row`).
 fn run_rwalk(dir: &Path, dem: &Path, col: usize, row: usize) -> (Grid, Grid, Grid) {
     let loc = dir.join("loc");
-    let made = Command::new("grass")
-        .arg("-c")
-        .arg(dem)
-        .arg(&loc)
-        .arg("-e")
-        .output()
-        .expect("grass -c");
-    assert!(
-        made.status.success(),
-        "{}",
-        String::from_utf8_lossy(&made.stderr)
-    );
+    succeed(Command::new("grass").arg("-c").arg(dem).arg(&loc).arg("-e"));
     let dem_in = format!("input={}", dem.display());
     grass(&loc, &["r.in.gdal", &dem_in, "output=dem"]);
     grass(&loc, &["g.region", "raster=dem"]);
@@ -189,15 +179,11 @@ fn max_rel_diff(ours: &[f64], theirs: &[f64]) -> f64 {
 
 #[test]
 fn rwalk_matches_grass_r_walk() {
-    let Ok(data) = std::env::var("LSTAR_DATA") else {
-        return skip_or_fail("LSTAR_DATA is not set");
+    let Some(dem) = external::lstar_data("dem/lidar_dem_1m.tif") else {
+        return;
     };
-    let dem = PathBuf::from(data).join("dem/lidar_dem_1m.tif");
-    if !dem.exists() {
-        return skip_or_fail(&format!("{} is missing", dem.display()));
-    }
     if Command::new("grass").arg("--version").output().is_err() {
-        return skip_or_fail("GRASS GIS (`grass`) is not installed");
+        return external::missing("GRASS GIS (`grass`) is not installed");
     }
     let dir = std::env::temp_dir().join(format!("lstar-rwalk-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
