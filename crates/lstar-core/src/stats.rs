@@ -16,12 +16,13 @@ pub struct Stats {
     pub generated: u64,
     /// Nodes put into the open list for the first time, or again after being closed.
     pub inserts: u64,
-    /// Nodes already open whose `g` improved: a decrease-key (binary heap), an unlink and re-link
-    /// (L\* buckets) or a duplicate push (lazy-deletion heap).
+    /// Nodes already open whose `g` improved: a decrease-key (binary heap) or a duplicate push
+    /// (L\* buckets, lazy-deletion heap; D\* Lite's bucket seed: an unlink and re-link).
     pub relinks: u64,
-    /// Removals of the minimum from the open list, including stale ones a lazy heap discards.
+    /// Removals of the minimum from the open list, including the stale ones discarded.
     pub pops: u64,
-    /// Pops that returned a stale duplicate (lazy-deletion heap only).
+    /// Pops that returned a stale duplicate (L\* and the lazy-deletion heap: the older entry of a
+    /// node pushed again); at most one per relink.
     pub stale_pops: u64,
     /// Levels a heap entry moved while sifting up or down (A\*, Dijkstra).
     pub sift_steps: u64,
