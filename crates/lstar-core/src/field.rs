@@ -3,9 +3,8 @@
 //!
 //! The field keeps 8 bytes per node (`g`; 12 with the parents, 16 with the sources too; the
 //! parents can be kept in one byte instead, as the code of the move into each node, see
-//! [`MoveCodes`]), against 24 for the single-pair engine's slots and bucket links: a cost
-//! surface of a large raster is the product itself, so the state is the output and nothing is
-//! copied. A settled
+//! [`MoveCodes`]), against 16 for the single-pair engine's slots: a cost surface of a large
+//! raster is the product itself, so the state is the output and nothing is copied. A settled
 //! node is marked by the sign of its `g` (costs are never negative), which also makes the
 //! successor test a single comparison; the signs are cleared when the search ends. The
 //! open list holds bare node ids (4 bytes per entry) and discards stale entries when popped.
