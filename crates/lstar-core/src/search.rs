@@ -61,26 +61,40 @@ pub struct SearchResult {
     pub stats: Stats,
 }
 
-impl SearchResult {
-    /// The path cost, if a path was found.
-    #[must_use]
-    pub fn cost(&self) -> Option<f64> {
-        self.path().map(|p| p.cost)
-    }
-
+impl Outcome {
     /// The path, if one was found.
     #[must_use]
     pub fn path(&self) -> Option<&Path> {
-        match &self.outcome {
+        match self {
             Outcome::Found(path) => Some(path),
             _ => None,
         }
     }
 
+    /// The path cost, if a path was found.
+    #[must_use]
+    pub fn cost(&self) -> Option<f64> {
+        self.path().map(|p| p.cost)
+    }
+}
+
+impl SearchResult {
+    /// The path cost, if a path was found.
+    #[must_use]
+    pub fn cost(&self) -> Option<f64> {
+        self.outcome.cost()
+    }
+
+    /// The path, if one was found.
+    #[must_use]
+    pub fn path(&self) -> Option<&Path> {
+        self.outcome.path()
+    }
+
     /// Whether a path was found.
     #[must_use]
     pub fn is_found(&self) -> bool {
-        matches!(self.outcome, Outcome::Found(_))
+        self.path().is_some()
     }
 }
 
@@ -202,6 +216,19 @@ struct Slot {
     stamp: u32,
 }
 
+impl Slot {
+    /// The slot's state in the generation whose stamps are `live | state`: `UNSEEN` for a
+    /// stamp of any other generation.
+    #[inline]
+    fn state(&self, live: u32) -> u32 {
+        if self.stamp & !STATE_MASK == live {
+            self.stamp & STATE_MASK
+        } else {
+            UNSEEN
+        }
+    }
+}
+
 const FRESH: Slot = Slot {
     g: f64::INFINITY,
     parent: NO_PARENT,
@@ -227,6 +254,19 @@ impl NodeTable {
             self.clear_stamps();
             self.generation = 1;
         }
+    }
+
+    /// Starts a generation for `nodes` nodes with `start` open at `g = 0`. Returns `live`: the
+    /// stamps of this generation are `live | state`, and any other stamp means unseen.
+    fn begin_at(&mut self, nodes: usize, start: NodeId) -> u32 {
+        self.begin(nodes);
+        let live = self.generation << STATE_BITS;
+        self.slots[start as usize] = Slot {
+            g: 0.0,
+            parent: NO_PARENT,
+            stamp: live | OPEN,
+        };
+        live
     }
 
     fn clear_stamps(&mut self) {
@@ -409,18 +449,11 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
 ) -> SearchResult {
     let mut stats = Stats::default();
     let n = space.len();
-    table.begin(n);
+    let live = table.begin_at(n, start);
     let heuristic = space.heuristic_to(goal);
     let f0 = w * heuristic(start);
     open.reset(n, f0);
-    // Stamps of this generation are `live | state`; any other stamp means unseen.
-    let live = table.generation << STATE_BITS;
     let slots = &mut table.slots[..n];
-    slots[start as usize] = Slot {
-        g: 0.0,
-        parent: NO_PARENT,
-        stamp: live | OPEN,
-    };
     open.push(start, f0, 0.0, &mut stats);
     let mut peak = 1usize;
     let mut gate = Checkpoint::new(limits);
@@ -430,12 +463,7 @@ fn run<S: Space, Q: OpenList, const REOPEN: bool>(
         let Some(node) = open.pop(&mut stats) else {
             break Outcome::Unreachable;
         };
-        let slot = &slots[node as usize];
-        let popped_state = if slot.stamp & !STATE_MASK == live {
-            slot.stamp & STATE_MASK
-        } else {
-            UNSEEN
-        };
+        let popped_state = slots[node as usize].state(live);
         if popped_state == CLOSED {
             stats.stale_pops += 1;
             continue;

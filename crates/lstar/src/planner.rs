@@ -291,22 +291,19 @@ impl Plan {
     /// Whether a path was found.
     #[must_use]
     pub fn is_found(&self) -> bool {
-        matches!(self.outcome, Outcome::Found(_))
+        self.path().is_some()
     }
 
     /// The path (node ids and cost), if found.
     #[must_use]
     pub fn path(&self) -> Option<&Path> {
-        match &self.outcome {
-            Outcome::Found(path) => Some(path),
-            _ => None,
-        }
+        self.outcome.path()
     }
 
     /// The path's cost, if found.
     #[must_use]
     pub fn cost(&self) -> Option<f64> {
-        self.path().map(|p| p.cost)
+        self.outcome.cost()
     }
 }
 
