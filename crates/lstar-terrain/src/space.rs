@@ -115,9 +115,9 @@ pub(crate) struct MoveCounts {
 ///   accepted by the slope rule. Everything but the cost is decided once when the space is
 ///   built and kept as one 16-bit mask per cell, so that
 ///   [`for_each_successor`](Space::for_each_successor) only computes costs.
-/// - **Lengths**: `ds` per direction from [`DsUnits`]. On a geographic raster the cell size is
-///   evaluated at the mid-latitude of the two cell centres, so a move and its reverse have the
-///   same length.
+/// - **Lengths**: `ds` per direction from [`DsUnits`](crate::DsUnits). On a geographic raster
+///   the cell size is evaluated at the mid-latitude of the two cell centres, so a move and its
+///   reverse have the same length.
 /// - **Heuristic**: the grid distance with the *smallest* orthogonal and diagonal lengths over
 ///   all rows (Manhattan for 4 neighbours, octile for 8, Euclidean scaled so that no move is
 ///   shorter than it for 16), turned into a cost by [`MoveCost::lower_bound`] with the height
