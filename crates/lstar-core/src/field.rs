@@ -18,6 +18,7 @@ use alloc::collections::BinaryHeap;
 use alloc::sync::Arc;
 use alloc::vec;
 use alloc::vec::Vec;
+use core::cell::Cell;
 use core::cmp::Ordering as CmpOrdering;
 use core::fmt;
 use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -589,13 +590,20 @@ impl CostField {
                 return FieldOutcome::Cancelled;
             }
             let src = if SOURCES { source[i] } else { NO_SOURCE };
-            space.for_each_successor(node, |next, cost| {
+            // Shared by the two closures below: the test reads it, the update writes it.
+            let cells = Cell::from_mut(&mut g[..]).as_slice_of_cells();
+            // A move costs `≥ 0`, so only a successor above `g_node` can be improved; settled
+            // ones hold `-g ≤ 0` and fail too. Their costs are then never computed (about half
+            // of all moves lead to a node settled before).
+            let open_above = |next: NodeId| {
                 counts.generated += 1;
+                cells.get(next as usize).is_some_and(|g| g_node < g.get())
+            };
+            space.for_each_successor_if(node, open_above, |next, cost| {
                 let g_next = g_node + cost;
                 let j = next as usize;
-                // Settled nodes hold `-g ≤ 0` here and fail the first test.
-                if g_next < g[j] && g_next <= limit {
-                    g[j] = g_next;
+                if g_next < cells[j].get() && g_next <= limit {
+                    cells[j].set(g_next);
                     if LINKS == LINKS_IDS {
                         parent[j] = node;
                     }

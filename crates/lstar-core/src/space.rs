@@ -51,6 +51,33 @@ pub trait Space {
     /// Push-style, so that an implementation allocates nothing per expansion.
     fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F);
 
+    /// Calls `visit(successor, edge_cost)` for the edges leaving `node` whose successor
+    /// `wanted` accepts, with the costs [`for_each_successor`](Space::for_each_successor)
+    /// reports. `wanted` is asked first, so a search that turns most successors down (the
+    /// settled ones) can be spared their costs; the default computes every cost, then asks.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{CsrGraph, Space};
+    ///
+    /// let graph = CsrGraph::from_edges(3, &[(0, 1, 1.0), (0, 2, 2.0)]).unwrap();
+    /// let mut seen = Vec::new();
+    /// graph.for_each_successor_if(0, |next| next != 1, |next, cost| seen.push((next, cost)));
+    /// assert_eq!(seen, vec![(2, 2.0)]);
+    /// ```
+    #[inline]
+    fn for_each_successor_if<W, F>(&self, node: NodeId, mut wanted: W, mut visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        self.for_each_successor(node, |next, cost| {
+            if wanted(next) {
+                visit(next, cost);
+            }
+        });
+    }
+
     /// An admissible, consistent estimate of the cost from `node` to `goal`. Zero is always valid.
     fn heuristic(&self, node: NodeId, goal: NodeId) -> f64;
 
@@ -146,6 +173,13 @@ impl<S: Space + ?Sized> Space for &S {
     }
     fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
         (**self).for_each_successor(node, visit);
+    }
+    fn for_each_successor_if<W, F>(&self, node: NodeId, wanted: W, visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        (**self).for_each_successor_if(node, wanted, visit);
     }
     fn heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
         (**self).heuristic(node, goal)

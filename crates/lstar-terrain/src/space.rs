@@ -572,7 +572,11 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
 
     #[allow(clippy::inline_always)] // the hot loop of every search
     #[inline(always)]
-    fn expand<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
+    fn expand<W, F>(&self, node: NodeId, mut wanted: W, mut visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
         let i = node as usize;
         let mut bits = self.moves[i];
         if bits == 0 {
@@ -604,6 +608,11 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             bits &= bits - 1;
             let j = i.wrapping_add_signed(self.offsets[d]);
             debug_assert!(j < z.len(), "move {d} of cell {i} leaves the raster");
+            // j < len() < u32::MAX.
+            #[allow(clippy::cast_possible_truncation)]
+            if !wanted(j as NodeId) {
+                continue;
+            }
             // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
             // inside the raster, and `j` is that cell's index, so `j < z.len()`; `rough`, when
             // not empty, has one entry per cell too (checked aligned, or computed from `z`).
@@ -669,7 +678,17 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
 
     #[inline]
     fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
-        self.expand(node, visit);
+        self.expand(node, |_| true, visit);
+    }
+
+    /// The cost of a move is computed only if `wanted` accepts its cell.
+    #[inline]
+    fn for_each_successor_if<W, F>(&self, node: NodeId, wanted: W, visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        self.expand(node, wanted, visit);
     }
 
     #[inline]

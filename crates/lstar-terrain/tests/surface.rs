@@ -156,6 +156,67 @@ proptest! {
     }
 
     #[test]
+    fn successors_if_are_the_filtered_successors(seed in any::<u64>(), nb in 0usize..3) {
+        let mut rng = Rng(seed);
+        let (w, h) = (2 + rng.below(16), 2 + rng.below(16));
+        let dem = dem(&mut rng, w, h);
+        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let keep: Vec<bool> = (0..space.len()).map(|_| rng.below(2) == 0).collect();
+        for node in 0..space.len() {
+            let node = NodeId::try_from(node).unwrap();
+            let mut all = Vec::new();
+            space.for_each_successor(node, |next, cost| {
+                if keep[next as usize] {
+                    all.push((next, cost.to_bits()));
+                }
+            });
+            let mut asked = Vec::new();
+            let mut filtered = Vec::new();
+            space.for_each_successor_if(
+                node,
+                |next| {
+                    asked.push(next);
+                    keep[next as usize]
+                },
+                |next, cost| filtered.push((next, cost.to_bits())),
+            );
+            prop_assert_eq!(&filtered, &all, "node {}", node);
+            let mut every = Vec::new();
+            space.for_each_successor(node, |next, _| every.push(next));
+            prop_assert_eq!(asked, every, "node {} asks about each successor once", node);
+        }
+    }
+
+    /// Each set of outputs has its own loop: every one gives the reference costs, and the same
+    /// bits as the others.
+    #[test]
+    fn every_output_set_equals_dijkstra(seed in any::<u64>(), nb in 0usize..3, k in 1usize..5) {
+        let mut rng = Rng(seed);
+        let (w, h) = (2 + rng.below(24), 2 + rng.below(24));
+        let dem = dem(&mut rng, w, h);
+        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let cells = free_cells(&space, &mut rng, k);
+        prop_assume!(!cells.is_empty());
+        let nodes: Vec<NodeId> = cells.iter().map(|&c| node_of(&space, c)).collect();
+        let per: Vec<Vec<f64>> = nodes.iter().map(|&s| dijkstra_all(&space, s)).collect();
+        let full = CostField::new().run(&space, &nodes).unwrap();
+        for (sources, parents) in [(false, false), (true, false), (false, true)] {
+            let lean = CostField::new().with_sources(sources).with_parents(parents);
+            let field = lean.run(&space, &nodes).unwrap();
+            prop_assert_eq!(&field.g, &full.g);
+            prop_assert_eq!(field.settled, full.settled);
+            prop_assert_eq!(field.generated, full.generated);
+        }
+        let coded = CostSurface::compute(&space, &cells, &CostField::new().with_sources(false)).unwrap();
+        prop_assert_eq!(coded.cost(), &full.g[..]);
+        for v in 0..space.len() {
+            let want = per.iter().map(|d| d[v]).fold(f64::INFINITY, f64::min);
+            let got = full.g[v];
+            prop_assert!((got.is_infinite() && want.is_infinite()) || rel(got, want) <= TOL, "cell {}: {} vs {}", v, got, want);
+        }
+    }
+
+    #[test]
     fn cost_to_b_equals_single_pair_searches(seed in any::<u64>(), nb in 0usize..3) {
         let mut rng = Rng(seed);
         let (w, h) = (2 + rng.below(24), 2 + rng.below(24));
