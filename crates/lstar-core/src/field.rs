@@ -717,15 +717,20 @@ trait Frontier {
     fn peek(&self) -> Option<NodeId>;
 }
 
-/// Dial's queue: a ring of unsorted buckets of width `df` over `g`.
+/// Dial's queue: a ring of unsorted buckets of width `df` over `g`. The bucket being emptied is
+/// kept apart from the ring, so that a pop is a bare `Vec::pop` and a peek a bare `last`.
 struct Buckets {
     /// `1 / df`: bucket numbers by a multiplication (monotone in `g`, like the division).
     per_df: f64,
-    /// A power of two of buckets, so that slots are found with a mask.
+    /// The bucket being emptied, number `base`.
+    cur: Vec<NodeId>,
+    /// The later buckets: a power of two of them, so that slots are found with a mask. The
+    /// slot of `base` is always empty (its entries are in `cur`).
     ring: Vec<Vec<NodeId>>,
     /// Absolute index of the bucket being emptied.
     base: u64,
-    len: usize,
+    /// Entries in `ring`, not counting `cur`.
+    pending: usize,
 }
 
 impl Buckets {
@@ -735,16 +740,19 @@ impl Buckets {
         let size = (((span / df).ceil() as usize).clamp(1, 1 << 24) + 2).next_power_of_two();
         Self {
             per_df: 1.0 / df,
+            cur: Vec::new(),
             ring: (0..size).map(|_| Vec::new()).collect(),
             base: 0,
-            len: 0,
+            pending: 0,
         }
     }
 
+    /// The bucket of a key `g ≥ 0`: through `i64`, whose conversion is shorter than `u64`'s
+    /// (the same value for every key below 2⁶³ buckets; larger ones saturate either way).
     #[inline]
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     fn bucket(&self, g: f64) -> u64 {
-        (g * self.per_df) as u64
+        (g * self.per_df) as i64 as u64
     }
 
     #[inline]
@@ -752,40 +760,59 @@ impl Buckets {
     fn slot(&self, bucket: u64) -> usize {
         (bucket & (self.ring.len() as u64 - 1)) as usize
     }
+
+    /// Moves on to the next bucket that holds entries; false if there is none.
+    #[inline(never)]
+    fn advance(&mut self) -> bool {
+        if self.pending == 0 {
+            return false;
+        }
+        loop {
+            self.base += 1;
+            let slot = self.slot(self.base);
+            if !self.ring[slot].is_empty() {
+                // `cur` is empty: it becomes the ring's empty slot, keeping its capacity.
+                core::mem::swap(&mut self.cur, &mut self.ring[slot]);
+                self.pending -= self.cur.len();
+                return true;
+            }
+        }
+    }
 }
 
 impl Frontier for Buckets {
     #[inline]
     fn push(&mut self, node: NodeId, g: f64) {
+        let b = self.bucket(g);
         // A rounding step can land a successor in the current bucket, never before it.
-        let b = self.bucket(g).max(self.base);
+        if b <= self.base {
+            self.cur.push(node);
+            return;
+        }
         if b - self.base >= self.ring.len() as u64 {
             self.grow_for(node, b);
             return;
         }
         let slot = self.slot(b);
         self.ring[slot].push(node);
-        self.len += 1;
+        self.pending += 1;
     }
 
     #[inline]
     fn pop(&mut self) -> Option<NodeId> {
-        if self.len == 0 {
-            return None;
-        }
         loop {
-            let slot = self.slot(self.base);
-            if let Some(node) = self.ring[slot].pop() {
-                self.len -= 1;
+            if let Some(node) = self.cur.pop() {
                 return Some(node);
             }
-            self.base += 1;
+            if !self.advance() {
+                return None;
+            }
         }
     }
 
     #[inline]
     fn peek(&self) -> Option<NodeId> {
-        self.ring[self.slot(self.base)].last().copied()
+        self.cur.last().copied()
     }
 }
 
@@ -801,7 +828,8 @@ impl Buckets {
         }
         let old = core::mem::replace(&mut self.ring, (0..new_size).map(|_| Vec::new()).collect());
         for (slot, entries) in old.into_iter().enumerate() {
-            // The absolute bucket of this slot: the first at or after `base` with this residue.
+            // The absolute bucket of this slot: the first at or after `base` with this residue
+            // (the slot of `base` itself is empty).
             let slot = slot as u64;
             let offset = (slot + size - self.base % size) % size;
             let abs = self.base + offset;
@@ -810,7 +838,7 @@ impl Buckets {
         }
         let to = self.slot(b);
         self.ring[to].push(node);
-        self.len += 1;
+        self.pending += 1;
     }
 }
 
