@@ -33,6 +33,8 @@ pub const NO_SOURCE: u32 = u32::MAX;
 pub const CODE_SOURCE: u8 = 0;
 /// The move code of a node that was not settled (see [`MoveCodes`]).
 pub const CODE_NONE: u8 = 255;
+/// How many pops ahead of the bucket's end [`Buckets::peek`] looks.
+const AHEAD: usize = 2;
 /// Settlements between two reads of the cancel flag and two progress updates.
 const POLL: u64 = 4096;
 /// What the loop keeps of each node's predecessor: nothing, its id, or the code of the move.
@@ -713,7 +715,8 @@ trait Frontier {
     fn push(&mut self, node: NodeId, g: f64);
     /// The next node to settle (possibly a stale entry of a settled node).
     fn pop(&mut self) -> Option<NodeId>;
-    /// The entry [`Frontier::pop`] would return next, if it is known cheaply (a hint).
+    /// An entry [`Frontier::pop`] will return soon, if one is known cheaply: a hint for
+    /// prefetching.
     fn peek(&self) -> Option<NodeId>;
 }
 
@@ -810,9 +813,15 @@ impl Frontier for Buckets {
         }
     }
 
+    /// The entry after next (the next one was hinted at the previous pop): the loop is short
+    /// enough that one settlement does not hide the fetch.
     #[inline]
     fn peek(&self) -> Option<NodeId> {
-        self.cur.last().copied()
+        let n = self.cur.len();
+        self.cur
+            .get(n.wrapping_sub(AHEAD))
+            .or(self.cur.last())
+            .copied()
     }
 }
 
