@@ -725,7 +725,7 @@ trait Frontier {
 }
 
 /// Dial's queue: a ring of unsorted buckets of width `df` over `g`. The bucket being emptied is
-/// kept apart from the ring, so that a pop is a bare `Vec::pop` and a peek a bare `last`.
+/// kept apart from the ring, so that a pop is a bare `Vec::pop` and a peek a bare index.
 struct Buckets {
     /// `1 / df`: bucket numbers by a multiplication (monotone in `g`, like the division).
     per_df: f64,
