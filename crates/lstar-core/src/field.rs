@@ -15,8 +15,16 @@
 //!
 //! The default queue is Dial's bucket queue over `g` with buckets `dg_min` wide: every successor
 //! lands in a later bucket than its parent, so each bucket is emptied in any order and every
-//! settled cost is exact (L\* with `w = 0`). [`FieldQueue::Heap`] is the textbook binary heap,
-//! kept for comparison.
+//! settled cost is exact (L\* with `w = 0`). A large bucket is put roughly in id order before it
+//! is emptied (by the top bits of the ids, a counting pass): on a raster the frontier is then
+//! visited in row sweeps whose cells share cache lines, rather than in the order it was reached.
+//! [`FieldQueue::Heap`] is the textbook binary heap, kept for comparison.
+//!
+//! Ties: a node's parent is the first settled of the nodes that give it its least cost, and
+//! costs are compared exactly, so on equal costs (flat terrain has many) the parent depends on
+//! the queue and the order within buckets. Each queue is deterministic (the same input gives
+//! the same parents), and every parent is on a least-cost path; the queues may pick different
+//! ones. The costs themselves do not depend on the order.
 
 use alloc::collections::BinaryHeap;
 use alloc::sync::Arc;
@@ -39,6 +47,8 @@ pub const CODE_SOURCE: u8 = 0;
 pub const CODE_NONE: u8 = 255;
 /// How many pops ahead of the bucket's end [`Buckets::peek`] looks.
 const AHEAD: usize = 2;
+/// Buckets with fewer entries are settled in the order they were filled.
+const SORT_MIN: usize = 64;
 /// Settlements between two reads of the cancel flag and two progress updates.
 const POLL: u64 = 4096;
 /// What the loop keeps of each node's predecessor: nothing, its id, or the code of the move.
@@ -569,6 +579,8 @@ impl CostField {
             code,
         } = state;
         let codes = self.codes.as_deref();
+        // Why a bucket's entries may be settled in any order (checked in debug builds).
+        let dg_min = space.dg_min();
         loop {
             let Some(node) = open.pop() else {
                 return FieldOutcome::Exhausted;
@@ -606,6 +618,10 @@ impl CostField {
                 cells.get(next as usize).is_some_and(|g| g_node < g.get())
             };
             space.for_each_successor_if(node, open_above, |next, cost| {
+                debug_assert!(
+                    cost >= dg_min || dg_min.is_nan(),
+                    "move {node} -> {next} costs {cost} < dg_min"
+                );
                 let g_next = g_node + cost;
                 let j = next as usize;
                 if g_next < cells[j].get() && g_next <= limit {
@@ -738,6 +754,41 @@ struct Buckets {
     base: u64,
     /// Entries in `ring`, not counting `cur`.
     pending: usize,
+    /// Scratch space of [`bin_order`].
+    spare: Vec<NodeId>,
+    counts: Vec<u32>,
+}
+
+/// Bins of [`bin_order`].
+const BINS: usize = 256;
+
+/// Orders `ids` by their top bits over the range they span (a one-pass counting sort into
+/// [`BINS`] bins, each keeping the order it had): close to sorted, for a fraction of a sort's work.
+fn bin_order(ids: &mut Vec<NodeId>, spare: &mut Vec<NodeId>, counts: &mut Vec<u32>) {
+    let (mut lo, mut hi) = (NodeId::MAX, 0);
+    for &id in ids.iter() {
+        lo = lo.min(id);
+        hi = hi.max(id);
+    }
+    let span = hi - lo;
+    let bits = 32 - span.leading_zeros();
+    let shift = bits.saturating_sub(BINS.trailing_zeros());
+    counts.clear();
+    counts.resize(BINS + 1, 0);
+    for &id in ids.iter() {
+        counts[((id - lo) >> shift) as usize + 1] += 1;
+    }
+    for b in 1..=BINS {
+        counts[b] += counts[b - 1];
+    }
+    spare.clear();
+    spare.resize(ids.len(), 0);
+    for &id in ids.iter() {
+        let at = &mut counts[((id - lo) >> shift) as usize];
+        spare[*at as usize] = id;
+        *at += 1;
+    }
+    core::mem::swap(ids, spare);
 }
 
 impl Buckets {
@@ -751,6 +802,8 @@ impl Buckets {
             ring: (0..size).map(|_| Vec::new()).collect(),
             base: 0,
             pending: 0,
+            spare: Vec::new(),
+            counts: Vec::new(),
         }
     }
 
@@ -781,6 +834,12 @@ impl Buckets {
                 // `cur` is empty: it becomes the ring's empty slot, keeping its capacity.
                 core::mem::swap(&mut self.cur, &mut self.ring[slot]);
                 self.pending -= self.cur.len();
+                if self.cur.len() >= SORT_MIN {
+                    // No entry of a bucket improves another of it (moves cost ≥ `df`), so
+                    // the order is free: by id, the frontier's cells are visited in row
+                    // sweeps that share cache lines, not scattered.
+                    bin_order(&mut self.cur, &mut self.spare, &mut self.counts);
+                }
                 return true;
             }
         }

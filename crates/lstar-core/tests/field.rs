@@ -212,6 +212,33 @@ proptest! {
         }
     }
 
+    /// Large grids of equal weights: every straight move costs exactly `dg_min`, the buckets'
+    /// width, and buckets hold hundreds of entries (so they are reordered before being
+    /// emptied). The costs equal the heap's to the bit (a different order altogether) and
+    /// Dijkstra's; the parents, which may differ on ties, each lie on a least-cost path.
+    #[test]
+    fn reordered_buckets_change_no_cost(seed in any::<u64>(), conn in 0usize..3, k in 1usize..4) {
+        let mut rng = Rng::new(seed);
+        let conn = [Conn::Four, Conn::Eight, Conn::Sixteen][conn];
+        let (w, h) = (40 + rng.below(120), 40 + rng.below(120));
+        let blocked = 0.1 * rng.unit();
+        let grid = random_grid(&mut rng, w, h, conn, blocked, 1.0, 1.0);
+        prop_assert_eq!(grid.dg_min(), 1.0);
+        let sources = distinct_sources(&mut rng, w * h, k);
+        let per: Vec<Vec<f64>> = sources.iter().map(|&s| dijkstra_all(&grid, s)).collect();
+        let reference: Vec<f64> = (0..grid.len())
+            .map(|v| per.iter().map(|d| d[v]).fold(f64::INFINITY, f64::min))
+            .collect();
+        let buckets = CostField::new().run(&grid, &sources).unwrap();
+        let heap = CostField::new().with_queue(FieldQueue::Heap).run(&grid, &sources).unwrap();
+        prop_assert!(buckets.g.iter().zip(&heap.g).all(|(a, b)| a.to_bits() == b.to_bits()));
+        check_field(&grid, &buckets, &sources, &reference, Some(&per))
+            .map_err(|e| TestCaseError::fail(format!("buckets: {e}")))?;
+        // The same input gives the same parents.
+        let again = CostField::new().run(&grid, &sources).unwrap();
+        prop_assert_eq!(&again.parent, &buckets.parent);
+    }
+
     #[test]
     fn graphs_equal_bellman_ford(seed in any::<u64>(), k in 1usize..8, ties in any::<bool>()) {
         let mut rng = Rng::new(seed);

@@ -9,7 +9,7 @@
 mod dijkstra;
 
 use dijkstra::dijkstra_all;
-use lstar_core::{CostField, LStar, NodeId, Space};
+use lstar_core::{CostField, FieldQueue, LStar, NodeId, Space};
 use lstar_terrain::{
     walk_backlinks, Corridor, CostModel, CostSurface, Neighbourhood, Raster, SurfaceError,
     TerrainSpace, BACKLINK_NONE,
@@ -213,6 +213,52 @@ proptest! {
             let want = per.iter().map(|d| d[v]).fold(f64::INFINITY, f64::min);
             let got = full.g[v];
             prop_assert!((got.is_infinite() && want.is_infinite()) || rel(got, want) <= TOL, "cell {}: {} vs {}", v, got, want);
+        }
+    }
+
+    /// Large DEMs, mostly flat (unit cells): the straight moves cost exactly `dg_min`, the
+    /// buckets' width, and the buckets are large enough to be reordered before being emptied.
+    /// The costs equal the heap's to the bit and Dijkstra's; every backlink path sums to the
+    /// cost of its cell (the parents themselves may differ from the heap's on ties).
+    #[test]
+    fn flat_terrain_in_large_buckets_equals_dijkstra(seed in any::<u64>(), nb in 0usize..3) {
+        let mut rng = Rng(seed);
+        let (w, h) = (40 + rng.below(100), 40 + rng.below(100));
+        let z: Vec<f32> = (0..w * h)
+            .map(|_| match rng.below(40) {
+                0 => f32::NAN,
+                1 => 0.5,
+                _ => 0.0,
+            })
+            .collect();
+        let dem = Raster::new(w, h, z).unwrap();
+        let space = TerrainSpace::new(&dem, neighbourhood(nb), CostModel::slope_rule()).unwrap();
+        let k = 1 + rng.below(3);
+        let cells = free_cells(&space, &mut rng, k);
+        prop_assume!(!cells.is_empty());
+        prop_assert_eq!(space.dg_min(), 1.0);
+        let nodes: Vec<NodeId> = cells.iter().map(|&c| node_of(&space, c)).collect();
+        let surface = CostSurface::compute(&space, &cells, &CostField::new()).unwrap();
+        let heap = CostField::new().with_queue(FieldQueue::Heap).run(&space, &nodes).unwrap();
+        prop_assert!(surface.cost().iter().zip(&heap.g).all(|(a, b)| a.to_bits() == b.to_bits()));
+        let per: Vec<Vec<f64>> = nodes.iter().map(|&s| dijkstra_all(&space, s)).collect();
+        let backlinks = surface.backlinks();
+        for v in 0..space.len() {
+            let want = per.iter().map(|d| d[v]).fold(f64::INFINITY, f64::min);
+            let got = surface.cost()[v];
+            prop_assert!((got.is_infinite() && want.is_infinite()) || rel(got, want) <= TOL, "cell {}: {} vs {}", v, got, want);
+            if got.is_infinite() {
+                continue;
+            }
+            let (c, r) = space.cell(NodeId::try_from(v).unwrap());
+            let path = walk_backlinks(&backlinks, w, h, c, r).unwrap();
+            let mut sum = 0.0;
+            for pair in path.windows(2) {
+                let a = space.node(pair[0].0, pair[0].1).unwrap();
+                let b = space.node(pair[1].0, pair[1].1).unwrap();
+                sum += space.move_cost(a, b).expect("an accepted move");
+            }
+            prop_assert!(rel(sum, got) <= TOL, "path to {} sums to {} not {}", v, sum, got);
         }
     }
 
