@@ -47,8 +47,11 @@ pub const CODE_SOURCE: u8 = 0;
 pub const CODE_NONE: u8 = 255;
 /// How many pops ahead of the bucket's end [`Buckets::peek`] looks.
 const AHEAD: usize = 2;
-/// Buckets with fewer entries are settled in the order they were filled.
-const SORT_MIN: usize = 64;
+/// Open entries from which a bucket is put in id order before it is emptied: about where the
+/// frontier's cache lines (cost, heights, move masks: ~3 per entry) outgrow a 2 MB L2; below,
+/// the ordering costs more than it saves (BENCHMARKS.md, "Cost surfaces: each bucket in cell
+/// order").
+const ORDER_MIN: usize = 8192;
 /// Settlements between two reads of the cancel flag and two progress updates.
 const POLL: u64 = 4096;
 /// What the loop keeps of each node's predecessor: nothing, its id, or the code of the move.
@@ -248,6 +251,8 @@ pub struct CostField {
     codes: Option<Arc<MoveCodes>>,
     cancel: Option<Arc<AtomicBool>>,
     progress: Option<Arc<AtomicU64>>,
+    /// Open entries from which a bucket is put in id order ([`ORDER_MIN`]).
+    order_min: usize,
 }
 
 /// A settled cost field.
@@ -346,6 +351,7 @@ impl CostField {
             codes: None,
             cancel: None,
             progress: None,
+            order_min: ORDER_MIN,
         }
     }
 
@@ -443,6 +449,15 @@ impl CostField {
         Self { targets, ..self }
     }
 
+    /// From how many open entries a bucket is put in id order before it is emptied (the
+    /// default is tuned for rasters; `0` always, `usize::MAX` never). The costs do not depend
+    /// on it; for tests and measurements.
+    #[doc(hidden)]
+    #[must_use]
+    pub fn with_bucket_order_from(self, order_min: usize) -> Self {
+        Self { order_min, ..self }
+    }
+
     /// Stops with [`FieldOutcome::Cancelled`] soon after `flag` is set (read every 4,096
     /// settlements).
     #[must_use]
@@ -492,7 +507,7 @@ impl CostField {
                     return Err(FieldError::InvalidDgMin(df));
                 }
                 let span = space.dg_max().unwrap_or(df * 64.0);
-                Ok(self.settle(space, sources, &mut Buckets::new(df, span)))
+                Ok(self.settle(space, sources, &mut Buckets::new(df, span, self.order_min)))
             }
             FieldQueue::Heap => Ok(self.settle(space, sources, &mut Heap::default())),
         }
@@ -757,6 +772,8 @@ struct Buckets {
     /// Scratch space of [`bin_order`].
     spare: Vec<NodeId>,
     counts: Vec<u32>,
+    /// See [`CostField::with_bucket_order_from`].
+    order_min: usize,
 }
 
 /// Bins of [`bin_order`].
@@ -792,7 +809,7 @@ fn bin_order(ids: &mut Vec<NodeId>, spare: &mut Vec<NodeId>, counts: &mut Vec<u3
 }
 
 impl Buckets {
-    fn new(df: f64, span: f64) -> Self {
+    fn new(df: f64, span: f64, order_min: usize) -> Self {
         // Keys of open nodes lie within `dg_max` of the current bucket's start.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let size = (((span / df).ceil() as usize).clamp(1, 1 << 24) + 2).next_power_of_two();
@@ -804,6 +821,7 @@ impl Buckets {
             pending: 0,
             spare: Vec::new(),
             counts: Vec::new(),
+            order_min,
         }
     }
 
@@ -834,7 +852,7 @@ impl Buckets {
                 // `cur` is empty: it becomes the ring's empty slot, keeping its capacity.
                 core::mem::swap(&mut self.cur, &mut self.ring[slot]);
                 self.pending -= self.cur.len();
-                if self.cur.len() >= SORT_MIN {
+                if self.cur.len() + self.pending >= self.order_min {
                     // No entry of a bucket improves another of it (moves cost ≥ `df`), so
                     // the order is free: by id, the frontier's cells are visited in row
                     // sweeps that share cache lines, not scattered.

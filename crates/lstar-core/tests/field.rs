@@ -213,9 +213,10 @@ proptest! {
     }
 
     /// Large grids of equal weights: every straight move costs exactly `dg_min`, the buckets'
-    /// width, and buckets hold hundreds of entries (so they are reordered before being
-    /// emptied). The costs equal the heap's to the bit (a different order altogether) and
-    /// Dijkstra's; the parents, which may differ on ties, each lie on a least-cost path.
+    /// width, and buckets hold hundreds of entries. Each bucket put in id order or left in the
+    /// order it was filled, the costs are the same to the bit, equal the heap's (a different
+    /// order altogether) to the bit and Dijkstra's; the parents, which may differ on ties, each
+    /// lie on a least-cost path.
     #[test]
     fn reordered_buckets_change_no_cost(seed in any::<u64>(), conn in 0usize..3, k in 1usize..4) {
         let mut rng = Rng::new(seed);
@@ -229,13 +230,16 @@ proptest! {
         let reference: Vec<f64> = (0..grid.len())
             .map(|v| per.iter().map(|d| d[v]).fold(f64::INFINITY, f64::min))
             .collect();
-        let buckets = CostField::new().run(&grid, &sources).unwrap();
+        let buckets = CostField::new().with_bucket_order_from(0).run(&grid, &sources).unwrap();
+        let unordered = CostField::new().with_bucket_order_from(usize::MAX).run(&grid, &sources).unwrap();
         let heap = CostField::new().with_queue(FieldQueue::Heap).run(&grid, &sources).unwrap();
-        prop_assert!(buckets.g.iter().zip(&heap.g).all(|(a, b)| a.to_bits() == b.to_bits()));
+        let same = |a: &Field, b: &Field| a.g.iter().zip(&b.g).all(|(x, y)| x.to_bits() == y.to_bits());
+        prop_assert!(same(&buckets, &unordered) && same(&buckets, &heap));
+        prop_assert_eq!(buckets.settled, unordered.settled);
         check_field(&grid, &buckets, &sources, &reference, Some(&per))
             .map_err(|e| TestCaseError::fail(format!("buckets: {e}")))?;
         // The same input gives the same parents.
-        let again = CostField::new().run(&grid, &sources).unwrap();
+        let again = CostField::new().with_bucket_order_from(0).run(&grid, &sources).unwrap();
         prop_assert_eq!(&again.parent, &buckets.parent);
     }
 

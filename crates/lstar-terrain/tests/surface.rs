@@ -217,8 +217,8 @@ proptest! {
     }
 
     /// Large DEMs, mostly flat (unit cells): the straight moves cost exactly `dg_min`, the
-    /// buckets' width, and the buckets are large enough to be reordered before being emptied.
-    /// The costs equal the heap's to the bit and Dijkstra's; every backlink path sums to the
+    /// buckets' width. Each bucket put in id order or not, the costs are the same to the bit,
+    /// equal the heap's to the bit and Dijkstra's; every backlink path sums to the
     /// cost of its cell (the parents themselves may differ from the heap's on ties).
     #[test]
     fn flat_terrain_in_large_buckets_equals_dijkstra(seed in any::<u64>(), nb in 0usize..3) {
@@ -238,7 +238,10 @@ proptest! {
         prop_assume!(!cells.is_empty());
         prop_assert_eq!(space.dg_min(), 1.0);
         let nodes: Vec<NodeId> = cells.iter().map(|&c| node_of(&space, c)).collect();
-        let surface = CostSurface::compute(&space, &cells, &CostField::new()).unwrap();
+        let ordered = CostField::new().with_bucket_order_from(0);
+        let surface = CostSurface::compute(&space, &cells, &ordered).unwrap();
+        let unordered = CostField::new().with_bucket_order_from(usize::MAX).run(&space, &nodes).unwrap();
+        prop_assert!(surface.cost().iter().zip(&unordered.g).all(|(a, b)| a.to_bits() == b.to_bits()));
         let heap = CostField::new().with_queue(FieldQueue::Heap).run(&space, &nodes).unwrap();
         prop_assert!(surface.cost().iter().zip(&heap.g).all(|(a, b)| a.to_bits() == b.to_bits()));
         let per: Vec<Vec<f64>> = nodes.iter().map(|&s| dijkstra_all(&space, s)).collect();
