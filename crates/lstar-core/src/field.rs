@@ -15,9 +15,10 @@
 //!
 //! The default queue is Dial's bucket queue over `g` with buckets `dg_min` wide: every successor
 //! lands in a later bucket than its parent, so each bucket is emptied in any order and every
-//! settled cost is exact (L\* with `w = 0`). A large bucket is put roughly in id order before it
-//! is emptied (by the top bits of the ids, a counting pass): on a raster the frontier is then
-//! visited in row sweeps whose cells share cache lines, rather than in the order it was reached.
+//! settled cost is exact (L\* with `w = 0`). Once the frontier is large (8192 open entries), each
+//! bucket is put roughly in id order before it is emptied (a counting pass on the top bits of
+//! the ids, with scratch space the size of the bucket): on a raster the frontier is then visited
+//! in row sweeps whose cells share cache lines, rather than in the order it was reached.
 //! [`FieldQueue::Heap`] is the textbook binary heap, kept for comparison.
 //!
 //! Ties: a node's parent is the first settled of the nodes that give it its least cost, and
