@@ -52,6 +52,311 @@ pub trait OpenList {
     }
 }
 
+/// The ring both bucket queues stand on: the key → bucket arithmetic, one list head per slot with
+/// a bitmap of the non-empty slots, the bucket being emptied, the rounding guard's floor, and the
+/// growth up to [`MAX_RING_BUCKETS`]. What a head points to (a node, a pool entry) is the
+/// queue's business.
+#[derive(Clone, Debug)]
+struct Ring {
+    inv_df: f64,
+    f0: f64,
+    exact: bool,
+    /// First item of each slot's list, or `NIL`.
+    heads: Vec<u32>,
+    /// One bit per slot, set when its list is not empty.
+    occupied: Vec<u64>,
+    mask: u64,
+    /// Absolute index of the bucket being emptied.
+    cur: u64,
+    /// Lowest absolute bucket a push may use.
+    floor: u64,
+    /// Buckets a key needed beyond [`MAX_RING_BUCKETS`] (0 if none).
+    overflow: u64,
+}
+
+impl Ring {
+    fn new(df: f64, span: f64, exact: bool) -> Self {
+        let mut ring = Self {
+            inv_df: 1.0,
+            f0: 0.0,
+            exact,
+            heads: Vec::new(),
+            occupied: Vec::new(),
+            mask: 0,
+            cur: 0,
+            floor: 0,
+            overflow: 0,
+        };
+        ring.configure(df, span, exact);
+        ring
+    }
+
+    /// Sets the bucket width and span; returns whether the ring was reallocated (and so emptied).
+    fn configure(&mut self, df: f64, span: f64, exact: bool) -> bool {
+        self.inv_df = 1.0 / df;
+        self.exact = exact;
+        let len = ring_len_for(span * self.inv_df);
+        let reallocated = len != self.heads.len();
+        if reallocated {
+            self.heads = alloc::vec![NIL; len];
+            self.occupied = alloc::vec![0; len / 64];
+        }
+        self.mask = len as u64 - 1;
+        reallocated
+    }
+
+    /// Empties the ring (only its occupied slots are visited, and only when it `holds` any) and
+    /// starts a search whose first key is `f0`.
+    fn reset(&mut self, f0: f64, holds: bool) {
+        if holds {
+            for word in 0..self.occupied.len() {
+                let mut bits = self.occupied[word];
+                while bits != 0 {
+                    let slot = (word << 6) | bits.trailing_zeros() as usize;
+                    self.heads[slot] = NIL;
+                    bits &= bits - 1;
+                }
+                self.occupied[word] = 0;
+            }
+        }
+        self.overflow = 0;
+        self.f0 = f0;
+        self.cur = 0;
+        self.floor = 0;
+    }
+
+    /// The bucket of key `f`, before the rounding guard: the one of `bucket_of` below 2⁶³
+    /// buckets (beyond, it saturates at 2⁶³ instead of `u64::MAX`; either is far beyond any
+    /// ring, so both end in [`grow`](Self::grow) alike). Three instructions instead of the dozen
+    /// a saturating `f64 → u64` conversion takes on x86-64.
+    #[inline]
+    fn bucket_of(&self, f: f64) -> u64 {
+        /// The largest `f64` below 2⁶³.
+        const LIMIT: f64 = 9_223_372_036_854_774_784.0;
+        let k = (f - self.f0) * self.inv_df;
+        // `>` and `<` are false for NaN, so NaN maps to 0.
+        let k = if k > 0.0 { k } else { 0.0 };
+        let k = if k < LIMIT { k } else { LIMIT };
+        debug_assert!((0.0..LIMIT + 1.0).contains(&k));
+        // SAFETY: `k` is finite and in [0, 2⁶³), so it is representable as an i64 after
+        // truncation, as `to_int_unchecked` requires.
+        let b = unsafe { k.to_int_unchecked::<i64>() };
+        b.unsigned_abs()
+    }
+
+    /// The bucket a push of key `f` goes to: its own, raised to the floor (the rounding guard).
+    #[allow(clippy::inline_always)] // the push of every improved successor
+    #[inline(always)]
+    fn target(&self, f: f64) -> u64 {
+        self.bucket_of(f).max(self.floor)
+    }
+
+    /// Whether `bucket` lies beyond the ring, so that [`grow`](Self::grow) must make room first.
+    #[allow(clippy::inline_always)] // the push of every improved successor
+    #[inline(always)]
+    fn beyond(&self, bucket: u64) -> bool {
+        bucket - self.cur > self.mask
+    }
+
+    #[inline]
+    fn slot(&self, bucket: u64) -> usize {
+        #[allow(clippy::cast_possible_truncation)]
+        let s = (bucket & self.mask) as usize;
+        s
+    }
+
+    /// Makes `item` the head of `slot`, whose head was `old` (marking the slot occupied if it was
+    /// empty).
+    #[allow(clippy::inline_always)] // the push of every improved successor
+    #[inline(always)]
+    fn set_head(&mut self, slot: usize, item: u32, old: u32) {
+        if old == NIL {
+            self.occupied[slot >> 6] |= 1 << (slot & 63);
+        }
+        self.heads[slot] = item;
+    }
+
+    /// Makes `next` the head of `slot` after its head left (marking the slot empty if `next` is
+    /// `NIL`).
+    #[allow(clippy::inline_always)] // every pop
+    #[inline(always)]
+    fn drop_head(&mut self, slot: usize, next: u32) {
+        self.heads[slot] = next;
+        if next == NIL {
+            self.occupied[slot >> 6] &= !(1 << (slot & 63));
+        }
+    }
+
+    /// The head of the bucket being emptied, `NIL` if it is empty.
+    #[inline]
+    fn current_head(&self) -> u32 {
+        self.heads[self.slot(self.cur)]
+    }
+
+    /// Moves to the first non-empty bucket (the ring must hold an item) and returns its slot.
+    /// From then on a push goes no lower than this bucket, or the next one in exact mode.
+    #[allow(clippy::inline_always)] // every pop
+    #[inline(always)]
+    fn advance(&mut self, stats: &mut Stats) -> usize {
+        let mut slot = self.slot(self.cur);
+        if self.heads[slot] == NIL {
+            let skip = next_occupied(&self.occupied, slot, self.heads.len());
+            stats.buckets_visited += skip as u64;
+            self.cur += skip as u64;
+            slot = self.slot(self.cur);
+        }
+        self.floor = self.cur + u64::from(self.exact);
+        slot
+    }
+
+    /// Replaces the ring by an empty one large enough for `bucket` (twice as large at least),
+    /// and returns the old heads with their mask, for the queue to move its lists with
+    /// [`lists`]. Past [`MAX_RING_BUCKETS`] it records the overflow instead and returns `None`.
+    #[cold]
+    #[inline(never)]
+    fn grow(&mut self, bucket: u64, stats: &mut Stats) -> Option<(Vec<u32>, u64)> {
+        let old_len = self.heads.len();
+        let needed = (bucket - self.cur).saturating_add(1);
+        let new_len = needed
+            .checked_next_power_of_two()
+            .unwrap_or(u64::MAX)
+            .max(old_len as u64 * 2);
+        if new_len > MAX_RING_BUCKETS {
+            self.overflow = self.overflow.max(needed);
+            return None;
+        }
+        stats.ring_growths += 1;
+        let old_mask = self.mask;
+        #[allow(clippy::cast_possible_truncation)] // at most MAX_RING_BUCKETS
+        let new_len = new_len as usize;
+        let old_heads = core::mem::replace(&mut self.heads, alloc::vec![NIL; new_len]);
+        self.occupied = alloc::vec![0; new_len / 64];
+        self.mask = new_len as u64 - 1;
+        Some((old_heads, old_mask))
+    }
+
+    /// [`grow`](Self::grow), moving every list whole into its slot of the larger ring (its
+    /// items keep their order): for a queue whose lists hold no slot of their own.
+    #[cold]
+    #[inline(never)]
+    fn grow_moving_lists(&mut self, bucket: u64, stats: &mut Stats) {
+        let Some((old_heads, old_mask)) = self.grow(bucket, stats) else {
+            return;
+        };
+        for (bucket, head) in lists(&old_heads, self.cur, old_mask) {
+            let slot = self.slot(bucket);
+            self.set_head(slot, head, NIL);
+        }
+    }
+
+    /// `(absolute bucket, head)` of every non-empty slot.
+    fn lists(&self) -> impl Iterator<Item = (u64, u32)> + '_ {
+        lists(&self.heads, self.cur, self.mask)
+    }
+
+    /// Checks the bitmap against the heads; for tests.
+    fn check_bitmap(&self) -> Result<(), alloc::string::String> {
+        for (slot, &head) in self.heads.iter().enumerate() {
+            let bit = self.occupied[slot >> 6] >> (slot & 63) & 1 == 1;
+            if bit != (head != NIL) {
+                return Err(alloc::format!(
+                    "slot {slot}: bitmap says {bit}, head is {head}"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn overflow(&self) -> Option<u64> {
+        (self.overflow != 0).then_some(self.overflow)
+    }
+}
+
+/// `(absolute bucket, head)` of every non-empty slot of `heads`, a ring of mask `mask` whose
+/// current bucket is `cur`.
+fn lists(heads: &[u32], cur: u64, mask: u64) -> impl Iterator<Item = (u64, u32)> + '_ {
+    let cur_slot = cur & mask;
+    heads
+        .iter()
+        .enumerate()
+        .filter(|&(_, &head)| head != NIL)
+        .map(move |(slot, &head)| (cur + ((slot as u64).wrapping_sub(cur_slot) & mask), head))
+}
+
+/// Offset from `from` to the next set bit of `occupied` (a ring of `ring` slots), wrapping.
+///
+/// A function of the bitmap rather than a method of [`Ring`]: should a call stay out of line, a
+/// reference to the ring would let the queue escape, and the engine's loop would reload the
+/// queue's fields at every pop (measured: 888 → 914 Ir per expansion on the 1024² plan).
+#[inline]
+fn next_occupied(occupied: &[u64], from: usize, ring: usize) -> usize {
+    let words = occupied.len();
+    let mut word = from >> 6;
+    let mut bits = occupied[word] & (u64::MAX << (from & 63));
+    // The ring holds at least one item, so at most `words + 1` words are read.
+    for _ in 0..=words {
+        if bits != 0 {
+            let slot = (word << 6) | bits.trailing_zeros() as usize;
+            return (slot.wrapping_sub(from)) & (ring - 1);
+        }
+        word = (word + 1) % words;
+        bits = occupied[word];
+    }
+    unreachable!("an open item is always linked")
+}
+
+/// Ring length for keys spanning `buckets` buckets: a power of two, at least 64.
+fn ring_len_for(buckets: f64) -> usize {
+    let wanted = if buckets.is_finite() && buckets < f64::from(1u32 << 22) {
+        // Finite, non-negative and bounded, so truncation is the intended floor.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let b = buckets as usize;
+        b + 3
+    } else {
+        1 << 10
+    };
+    wanted.next_power_of_two().max(64)
+}
+
+/// The methods both bucket queues answer from their ring alike; `$held` is the queue's count of
+/// what it holds, which a reallocated ring empties.
+macro_rules! ring_methods {
+    ($queue:ty, $held:ident) => {
+        impl $queue {
+            /// Changes the bucket width and ring span; the queue must be reset before use.
+            pub fn configure(&mut self, df: f64, span: f64, exact: bool) {
+                if self.ring.configure(df, span, exact) {
+                    self.$held = 0;
+                }
+            }
+
+            /// Number of buckets in the ring.
+            #[must_use]
+            pub fn ring_len(&self) -> usize {
+                self.ring.heads.len()
+            }
+
+            /// Absolute index of the bucket being emptied.
+            #[must_use]
+            pub fn current_bucket(&self) -> u64 {
+                self.ring.cur
+            }
+
+            /// Buckets a key needed when the ring would have outgrown [`MAX_RING_BUCKETS`], if it
+            /// did in the last search. Keys beyond the ring are then linked into wrapped slots
+            /// (the lists stay consistent, the order does not), the search stops at its next
+            /// checkpoint, and its result must not be trusted.
+            #[must_use]
+            pub fn overflow(&self) -> Option<u64> {
+                self.ring.overflow()
+            }
+        }
+    };
+}
+
+ring_methods!(BucketQueue, open);
+ring_methods!(LazyBucketQueue, len);
+
 /// The L\* open list: a ring of buckets ("sub-lists") of width `df` over `f`.
 ///
 /// Each bucket is a doubly linked list threaded through two `u32` arrays indexed by node, so
@@ -65,19 +370,8 @@ pub trait OpenList {
 /// later bucket, so the guard only mends rounding.
 #[derive(Clone, Debug)]
 pub struct BucketQueue {
-    inv_df: f64,
-    f0: f64,
-    exact: bool,
-    heads: Vec<u32>,
-    occupied: Vec<u64>,
-    mask: u64,
-    /// Absolute index of the bucket being emptied.
-    cur: u64,
-    /// Lowest absolute bucket a push may use.
-    floor: u64,
+    ring: Ring,
     open: usize,
-    /// Buckets a key needed beyond [`MAX_RING_BUCKETS`] (0 if none).
-    overflow: u64,
     /// `[prev, next]` per node, side by side so that a relink touches one cache line.
     links: Vec<[u32; 2]>,
 }
@@ -87,55 +381,11 @@ impl BucketQueue {
     /// bucket (it grows if needed). `exact` enables the rounding guard.
     #[must_use]
     pub fn new(df: f64, span: f64, exact: bool) -> Self {
-        let mut queue = Self {
-            inv_df: 1.0,
-            f0: 0.0,
-            exact,
-            heads: Vec::new(),
-            occupied: Vec::new(),
-            mask: 0,
-            cur: 0,
-            floor: 0,
+        Self {
+            ring: Ring::new(df, span, exact),
             open: 0,
-            overflow: 0,
             links: Vec::new(),
-        };
-        queue.configure(df, span, exact);
-        queue
-    }
-
-    /// Changes the bucket width and ring span; the queue must be reset before use.
-    pub fn configure(&mut self, df: f64, span: f64, exact: bool) {
-        self.inv_df = 1.0 / df;
-        self.exact = exact;
-        let buckets = span * self.inv_df;
-        let wanted = if buckets.is_finite() && buckets < f64::from(1u32 << 22) {
-            // Finite, non-negative and bounded, so truncation is the intended floor.
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            let b = buckets as usize;
-            b + 3
-        } else {
-            1 << 10
-        };
-        let len = wanted.next_power_of_two().max(64);
-        if len != self.heads.len() {
-            self.heads = alloc::vec![NIL; len];
-            self.occupied = alloc::vec![0; len / 64];
-            self.open = 0;
         }
-        self.mask = len as u64 - 1;
-    }
-
-    /// Number of buckets in the ring.
-    #[must_use]
-    pub fn ring_len(&self) -> usize {
-        self.heads.len()
-    }
-
-    /// Absolute index of the bucket being emptied.
-    #[must_use]
-    pub fn current_bucket(&self) -> u64 {
-        self.cur
     }
 
     /// The absolute bucket a key maps to, before the rounding guard.
@@ -143,59 +393,29 @@ impl BucketQueue {
     pub fn bucket_of(&self, f: f64) -> u64 {
         // `as` saturates: negative keys and NaN map to 0, huge keys to u64::MAX.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let b = ((f - self.f0) * self.inv_df) as u64;
+        let b = ((f - self.ring.f0) * self.ring.inv_df) as u64;
         b
-    }
-
-    /// [`bucket_of`](Self::bucket_of) for the hot path: the same bucket for every key below
-    /// 2⁶³ buckets (beyond, it saturates at 2⁶³ instead of `u64::MAX`; either is far beyond any
-    /// ring, so both end in [`grow`](Self::grow) alike). Three instructions instead of the dozen
-    /// a saturating `f64 → u64` conversion takes on x86-64.
-    #[inline]
-    fn fast_bucket(&self, f: f64) -> u64 {
-        /// The largest `f64` below 2⁶³.
-        const LIMIT: f64 = 9_223_372_036_854_774_784.0;
-        let k = (f - self.f0) * self.inv_df;
-        // `>` and `<` are false for NaN, so NaN maps to 0 as in `bucket_of`.
-        let k = if k > 0.0 { k } else { 0.0 };
-        let k = if k < LIMIT { k } else { LIMIT };
-        // SAFETY: `k` is finite and in [0, 2⁶³), so it is representable as an i64 after
-        // truncation, as `to_int_unchecked` requires.
-        let b = unsafe { k.to_int_unchecked::<i64>() };
-        b.unsigned_abs()
-    }
-
-    #[inline]
-    fn slot(&self, bucket: u64) -> usize {
-        #[allow(clippy::cast_possible_truncation)]
-        let s = (bucket & self.mask) as usize;
-        s
     }
 
     #[inline]
     fn link(&mut self, node: NodeId, bucket: u64) {
-        let slot = self.slot(bucket);
-        let head = self.heads[slot];
+        let slot = self.ring.slot(bucket);
+        let head = self.ring.heads[slot];
         #[allow(clippy::cast_possible_truncation)]
         let tag = HEAD | slot as u32;
         self.links[node as usize] = [tag, head];
-        if head == NIL {
-            self.occupied[slot >> 6] |= 1 << (slot & 63);
-        } else {
+        if head != NIL {
             self.links[head as usize][0] = node;
         }
-        self.heads[slot] = node;
+        self.ring.set_head(slot, node, head);
     }
 
     #[inline]
     fn unlink(&mut self, node: NodeId) {
         let [prev, next] = self.links[node as usize];
         if prev & HEAD != 0 {
-            let slot = (prev & !HEAD) as usize;
-            self.heads[slot] = next;
-            if next == NIL {
-                self.occupied[slot >> 6] &= !(1 << (slot & 63));
-            } else {
+            self.ring.drop_head((prev & !HEAD) as usize, next);
+            if next != NIL {
                 self.links[next as usize][0] = prev;
             }
         } else {
@@ -209,49 +429,23 @@ impl BucketQueue {
     #[allow(clippy::inline_always)] // measured: 1.427 → 1.410 G Ir on the bench (BENCHMARKS.md)
     #[inline(always)]
     fn place(&mut self, node: NodeId, f: f64, stats: &mut Stats) {
-        let bucket = self.fast_bucket(f).max(self.floor);
-        if bucket - self.cur > self.mask {
-            self.grow(bucket - self.cur, stats);
+        let bucket = self.ring.target(f);
+        if self.ring.beyond(bucket) {
+            self.grow(bucket, stats);
         }
         self.link(node, bucket);
     }
 
-    /// Buckets a key needed when the ring would have outgrown [`MAX_RING_BUCKETS`], if it did in
-    /// the last search. Keys beyond the ring are then linked into wrapped slots (the lists stay
-    /// consistent, the order does not), the search stops at its next checkpoint, and its result
-    /// must not be trusted.
-    #[must_use]
-    pub fn overflow(&self) -> Option<u64> {
-        (self.overflow != 0).then_some(self.overflow)
-    }
-
-    /// Resizes the ring so that `distance` buckets past the current one fit, re-linking every open
-    /// node into its slot of the larger ring. Beyond [`MAX_RING_BUCKETS`] it records the overflow
-    /// instead, and the node is linked into its wrapped slot so that the lists stay consistent.
+    /// Resizes the ring so that `bucket` fits, re-linking every open node into its slot of the
+    /// larger ring. Beyond [`MAX_RING_BUCKETS`] the ring records the overflow instead, and the
+    /// node is linked into its wrapped slot so that the lists stay consistent.
     #[cold]
     #[inline(never)]
-    fn grow(&mut self, distance: u64, stats: &mut Stats) {
-        let old_len = self.heads.len();
-        let needed = distance.saturating_add(1);
-        let new_len = needed
-            .checked_next_power_of_two()
-            .unwrap_or(u64::MAX)
-            .max(old_len as u64 * 2);
-        if new_len > MAX_RING_BUCKETS {
-            self.overflow = self.overflow.max(needed);
+    fn grow(&mut self, bucket: u64, stats: &mut Stats) {
+        let Some((old_heads, old_mask)) = self.ring.grow(bucket, stats) else {
             return;
-        }
-        stats.ring_growths += 1;
-        let old_heads = core::mem::take(&mut self.heads);
-        let old_mask = self.mask;
-        #[allow(clippy::cast_possible_truncation)] // at most MAX_RING_BUCKETS
-        let new_len = new_len as usize;
-        self.heads = alloc::vec![NIL; new_len];
-        self.occupied = alloc::vec![0; new_len / 64];
-        self.mask = new_len as u64 - 1;
-        let cur_slot = self.cur & old_mask;
-        for (slot, &head) in old_heads.iter().enumerate() {
-            let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & old_mask);
+        };
+        for (bucket, head) in lists(&old_heads, self.ring.cur, old_mask) {
             let mut node = head;
             while node != NIL {
                 let following = self.links[node as usize][1];
@@ -267,12 +461,9 @@ impl BucketQueue {
     /// A message naming the broken invariant.
     pub fn check_invariants(&self) -> Result<(), alloc::string::String> {
         use alloc::format;
+        self.ring.check_bitmap()?;
         let mut count = 0;
-        for (slot, &head) in self.heads.iter().enumerate() {
-            let bit = self.occupied[slot >> 6] >> (slot & 63) & 1 == 1;
-            if bit != (head != NIL) {
-                return Err(format!("slot {slot}: bitmap says {bit}, head is {head}"));
-            }
+        for (slot, &head) in self.ring.heads.iter().enumerate() {
             let mut prev = HEAD | u32::try_from(slot).unwrap_or(0);
             let mut node = head;
             while node != NIL {
@@ -297,10 +488,8 @@ impl BucketQueue {
     /// The absolute buckets of every linked node, for tests of the no-key-below-current rule.
     #[must_use]
     pub fn linked_buckets(&self) -> Vec<(NodeId, u64)> {
-        let cur_slot = self.cur & self.mask;
         let mut out = Vec::new();
-        for (slot, &head) in self.heads.iter().enumerate() {
-            let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & self.mask);
+        for (bucket, head) in self.ring.lists() {
             let mut node = head;
             while node != NIL {
                 out.push((node, bucket));
@@ -309,45 +498,13 @@ impl BucketQueue {
         }
         out
     }
-
-    /// Offset from `from` to the next occupied slot, wrapping around the ring.
-    #[inline]
-    fn next_occupied(&self, from: usize) -> usize {
-        let words = self.occupied.len();
-        let mut word = from >> 6;
-        let mut bits = self.occupied[word] & (u64::MAX << (from & 63));
-        // The ring holds at least one node, so at most `words + 1` words are read.
-        for _ in 0..=words {
-            if bits != 0 {
-                let slot = (word << 6) | bits.trailing_zeros() as usize;
-                return (slot.wrapping_sub(from)) & (self.heads.len() - 1);
-            }
-            word = (word + 1) % words;
-            bits = self.occupied[word];
-        }
-        unreachable!("an open node is always linked")
-    }
 }
 
 impl OpenList for BucketQueue {
     fn reset(&mut self, nodes: usize, f0: f64) {
-        if self.open > 0 {
-            for word in 0..self.occupied.len() {
-                let mut bits = self.occupied[word];
-                while bits != 0 {
-                    let slot = (word << 6) | bits.trailing_zeros() as usize;
-                    self.heads[slot] = NIL;
-                    bits &= bits - 1;
-                }
-                self.occupied[word] = 0;
-            }
-        }
+        self.ring.reset(f0, self.open > 0);
         crate::mem::grow_to(&mut self.links, nodes, [NIL, NIL]);
         self.open = 0;
-        self.overflow = 0;
-        self.f0 = f0;
-        self.cur = 0;
-        self.floor = 0;
     }
 
     #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
@@ -372,20 +529,11 @@ impl OpenList for BucketQueue {
         if self.open == 0 {
             return None;
         }
-        let mut slot = self.slot(self.cur);
-        if self.heads[slot] == NIL {
-            let skip = self.next_occupied(slot);
-            stats.buckets_visited += skip as u64;
-            self.cur += skip as u64;
-            slot = self.slot(self.cur);
-        }
-        self.floor = self.cur + u64::from(self.exact);
-        let node = self.heads[slot];
+        let slot = self.ring.advance(stats);
+        let node = self.ring.heads[slot];
         let next = self.links[node as usize][1];
-        self.heads[slot] = next;
-        if next == NIL {
-            self.occupied[slot >> 6] &= !(1 << (slot & 63));
-        } else {
+        self.ring.drop_head(slot, next);
+        if next != NIL {
             self.links[next as usize][0] = self.links[node as usize][0];
         }
         self.open -= 1;
@@ -401,7 +549,7 @@ impl OpenList for BucketQueue {
     fn peek(&self) -> Option<NodeId> {
         // The current bucket only: successors never land in it (exact mode), so its head is
         // the next pop unless it is empty.
-        let head = self.heads[self.slot(self.cur)];
+        let head = self.ring.current_head();
         (head != NIL).then_some(head)
     }
 
@@ -410,7 +558,7 @@ impl OpenList for BucketQueue {
     }
 
     fn overflowed(&self) -> bool {
-        self.overflow != 0
+        self.ring.overflow != 0
     }
 }
 
@@ -430,21 +578,10 @@ impl OpenList for BucketQueue {
 /// the node with its current `g` in the current bucket, where its key already lies.
 #[derive(Clone, Debug)]
 pub struct LazyBucketQueue {
-    inv_df: f64,
-    f0: f64,
-    exact: bool,
-    /// Pool index of each bucket's first entry, or `NIL`.
-    heads: Vec<u32>,
-    occupied: Vec<u64>,
-    mask: u64,
-    /// Absolute index of the bucket being emptied.
-    cur: u64,
-    /// Lowest absolute bucket a push may use.
-    floor: u64,
+    /// Heads are pool indices.
+    ring: Ring,
     /// Entries held, stale ones included.
     len: usize,
-    /// Buckets a key needed beyond [`MAX_RING_BUCKETS`] (0 if none).
-    overflow: u64,
     /// `[node, next entry]`.
     pool: Vec<[u32; 2]>,
     /// First free pool entry, or `NIL`.
@@ -456,69 +593,25 @@ impl LazyBucketQueue {
     /// bucket (it grows if needed). `exact` enables the rounding guard.
     #[must_use]
     pub fn new(df: f64, span: f64, exact: bool) -> Self {
-        let mut queue = Self {
-            inv_df: 1.0,
-            f0: 0.0,
-            exact,
-            heads: Vec::new(),
-            occupied: Vec::new(),
-            mask: 0,
-            cur: 0,
-            floor: 0,
+        Self {
+            ring: Ring::new(df, span, exact),
             len: 0,
-            overflow: 0,
             pool: Vec::new(),
             free: NIL,
-        };
-        queue.configure(df, span, exact);
-        queue
-    }
-
-    /// Changes the bucket width and ring span; the queue must be reset before use.
-    pub fn configure(&mut self, df: f64, span: f64, exact: bool) {
-        self.inv_df = 1.0 / df;
-        self.exact = exact;
-        let len = ring_len_for(span * self.inv_df);
-        if len != self.heads.len() {
-            self.heads = alloc::vec![NIL; len];
-            self.occupied = alloc::vec![0; len / 64];
-            self.len = 0;
         }
-        self.mask = len as u64 - 1;
-    }
-
-    /// Number of buckets in the ring.
-    #[must_use]
-    pub fn ring_len(&self) -> usize {
-        self.heads.len()
-    }
-
-    /// Absolute index of the bucket being emptied.
-    #[must_use]
-    pub fn current_bucket(&self) -> u64 {
-        self.cur
-    }
-
-    /// Buckets a key needed when the ring would have outgrown [`MAX_RING_BUCKETS`], if it did in
-    /// the last search (see [`BucketQueue::overflow`]).
-    #[must_use]
-    pub fn overflow(&self) -> Option<u64> {
-        (self.overflow != 0).then_some(self.overflow)
     }
 
     /// The absolute bucket a key maps to, before the rounding guard.
     #[must_use]
     pub fn bucket_of(&self, f: f64) -> u64 {
-        self.fast_bucket(f)
+        self.ring.bucket_of(f)
     }
 
     /// The node of every entry held, with its absolute bucket, for tests.
     #[must_use]
     pub fn entries(&self) -> Vec<(NodeId, u64)> {
-        let cur_slot = self.cur & self.mask;
         let mut out = Vec::new();
-        for (slot, &head) in self.heads.iter().enumerate() {
-            let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & self.mask);
+        for (bucket, head) in self.ring.lists() {
             let mut e = head;
             while e != NIL {
                 let [node, next] = self.pool[e as usize];
@@ -535,14 +628,7 @@ impl LazyBucketQueue {
     /// # Errors
     /// A message naming the broken invariant.
     pub fn check_invariants(&self) -> Result<(), alloc::string::String> {
-        for (slot, &head) in self.heads.iter().enumerate() {
-            let bit = self.occupied[slot >> 6] >> (slot & 63) & 1 == 1;
-            if bit != (head != NIL) {
-                return Err(alloc::format!(
-                    "slot {slot}: bitmap says {bit}, head is {head}"
-                ));
-            }
-        }
+        self.ring.check_bitmap()?;
         let held = self.entries().len();
         if held == self.len {
             Ok(())
@@ -554,24 +640,12 @@ impl LazyBucketQueue {
         }
     }
 
-    #[inline]
-    fn slot(&self, bucket: u64) -> usize {
-        #[allow(clippy::cast_possible_truncation)]
-        let s = (bucket & self.mask) as usize;
-        s
-    }
-
-    #[inline]
-    fn fast_bucket(&self, f: f64) -> u64 {
-        fast_bucket(f, self.f0, self.inv_df)
-    }
-
     /// Links a pool entry for `node` at the head of `bucket`'s slot.
     #[allow(clippy::inline_always)] // the push of every improved successor
     #[inline(always)]
     fn link(&mut self, node: NodeId, bucket: u64) {
-        let slot = self.slot(bucket);
-        let head = self.heads[slot];
+        let slot = self.ring.slot(bucket);
+        let head = self.ring.heads[slot];
         let e = if self.free == NIL {
             // Only when the pool grows, so off the common path.
             assert!(
@@ -588,88 +662,28 @@ impl LazyBucketQueue {
             self.pool[e as usize] = [node, head];
             e
         };
-        if head == NIL {
-            self.occupied[slot >> 6] |= 1 << (slot & 63);
-        }
-        self.heads[slot] = e;
+        self.ring.set_head(slot, e, head);
     }
 
     #[allow(clippy::inline_always)] // the push of every improved successor
     #[inline(always)]
     fn place(&mut self, node: NodeId, f: f64, stats: &mut Stats) {
-        let bucket = self.fast_bucket(f).max(self.floor);
-        if bucket - self.cur > self.mask {
-            self.grow(bucket - self.cur, stats);
+        let bucket = self.ring.target(f);
+        if self.ring.beyond(bucket) {
+            self.ring.grow_moving_lists(bucket, stats);
         }
         self.link(node, bucket);
         self.len += 1;
-    }
-
-    /// Resizes the ring so that `distance` buckets past the current one fit, moving every entry
-    /// into its slot of the larger ring (in order); beyond [`MAX_RING_BUCKETS`] it records the
-    /// overflow instead.
-    #[cold]
-    #[inline(never)]
-    fn grow(&mut self, distance: u64, stats: &mut Stats) {
-        let old_len = self.heads.len();
-        let needed = distance.saturating_add(1);
-        let new_len = needed
-            .checked_next_power_of_two()
-            .unwrap_or(u64::MAX)
-            .max(old_len as u64 * 2);
-        if new_len > MAX_RING_BUCKETS {
-            self.overflow = self.overflow.max(needed);
-            return;
-        }
-        stats.ring_growths += 1;
-        let old_heads = core::mem::take(&mut self.heads);
-        let old_mask = self.mask;
-        #[allow(clippy::cast_possible_truncation)] // at most MAX_RING_BUCKETS
-        let new_len = new_len as usize;
-        self.heads = alloc::vec![NIL; new_len];
-        self.occupied = alloc::vec![0; new_len / 64];
-        self.mask = new_len as u64 - 1;
-        let cur_slot = self.cur & old_mask;
-        for (slot, &head) in old_heads.iter().enumerate() {
-            if head == NIL {
-                continue;
-            }
-            // The whole list moves: its entries keep their order.
-            let bucket = self.cur + ((slot as u64).wrapping_sub(cur_slot) & old_mask);
-            let new_slot = self.slot(bucket);
-            self.heads[new_slot] = head;
-            self.occupied[new_slot >> 6] |= 1 << (new_slot & 63);
-        }
-    }
-
-    /// Offset from `from` to the next occupied slot, wrapping around the ring.
-    #[inline]
-    fn next_occupied(&self, from: usize) -> usize {
-        next_occupied(&self.occupied, from, self.heads.len())
     }
 }
 
 impl OpenList for LazyBucketQueue {
     fn reset(&mut self, _nodes: usize, f0: f64) {
-        if self.len > 0 {
-            for word in 0..self.occupied.len() {
-                let mut bits = self.occupied[word];
-                while bits != 0 {
-                    let slot = (word << 6) | bits.trailing_zeros() as usize;
-                    self.heads[slot] = NIL;
-                    bits &= bits - 1;
-                }
-                self.occupied[word] = 0;
-            }
-        }
+        self.ring.reset(f0, self.len > 0);
         // The pool keeps its capacity for the next search.
         self.pool.clear();
         self.free = NIL;
         self.len = 0;
-        self.overflow = 0;
-        self.f0 = f0;
-        self.cur = 0;
-        self.floor = 0;
     }
 
     #[allow(clippy::inline_always)] // kept inline in both engines (exact, approximate)
@@ -693,20 +707,10 @@ impl OpenList for LazyBucketQueue {
         if self.len == 0 {
             return None;
         }
-        let mut slot = self.slot(self.cur);
-        if self.heads[slot] == NIL {
-            let skip = self.next_occupied(slot);
-            stats.buckets_visited += skip as u64;
-            self.cur += skip as u64;
-            slot = self.slot(self.cur);
-        }
-        self.floor = self.cur + u64::from(self.exact);
-        let e = self.heads[slot];
+        let slot = self.ring.advance(stats);
+        let e = self.ring.heads[slot];
         let [node, next] = self.pool[e as usize];
-        self.heads[slot] = next;
-        if next == NIL {
-            self.occupied[slot >> 6] &= !(1 << (slot & 63));
-        }
+        self.ring.drop_head(slot, next);
         self.pool[e as usize][1] = self.free;
         self.free = e;
         self.len -= 1;
@@ -719,7 +723,7 @@ impl OpenList for LazyBucketQueue {
     }
 
     fn peek(&self) -> Option<NodeId> {
-        let head = self.heads[self.slot(self.cur)];
+        let head = self.ring.current_head();
         (head != NIL).then(|| self.pool[head as usize][0])
     }
 
@@ -728,55 +732,8 @@ impl OpenList for LazyBucketQueue {
     }
 
     fn overflowed(&self) -> bool {
-        self.overflow != 0
+        self.ring.overflow != 0
     }
-}
-
-/// Ring length for keys spanning `buckets` buckets: a power of two, at least 64.
-fn ring_len_for(buckets: f64) -> usize {
-    let wanted = if buckets.is_finite() && buckets < f64::from(1u32 << 22) {
-        // Finite, non-negative and bounded, so truncation is the intended floor.
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let b = buckets as usize;
-        b + 3
-    } else {
-        1 << 10
-    };
-    wanted.next_power_of_two().max(64)
-}
-
-/// The bucket of key `f` (see [`BucketQueue::fast_bucket`]).
-#[inline]
-fn fast_bucket(f: f64, f0: f64, inv_df: f64) -> u64 {
-    /// The largest `f64` below 2⁶³.
-    const LIMIT: f64 = 9_223_372_036_854_774_784.0;
-    let k = (f - f0) * inv_df;
-    // `>` and `<` are false for NaN, so NaN maps to 0 as in `bucket_of`.
-    let k = if k > 0.0 { k } else { 0.0 };
-    let k = if k < LIMIT { k } else { LIMIT };
-    debug_assert!((0.0..LIMIT + 1.0).contains(&k));
-    // SAFETY: `k` is finite and in [0, 2⁶³), so it is representable as an i64 after
-    // truncation, as `to_int_unchecked` requires.
-    let b = unsafe { k.to_int_unchecked::<i64>() };
-    b.unsigned_abs()
-}
-
-/// Offset from `from` to the next set bit of `occupied` (a ring of `ring` slots), wrapping.
-#[inline]
-fn next_occupied(occupied: &[u64], from: usize, ring: usize) -> usize {
-    let words = occupied.len();
-    let mut word = from >> 6;
-    let mut bits = occupied[word] & (u64::MAX << (from & 63));
-    // The ring holds at least one entry, so at most `words + 1` words are read.
-    for _ in 0..=words {
-        if bits != 0 {
-            let slot = (word << 6) | bits.trailing_zeros() as usize;
-            return (slot.wrapping_sub(from)) & (ring - 1);
-        }
-        word = (word + 1) % words;
-        bits = occupied[word];
-    }
-    unreachable!("an open entry is always linked")
 }
 
 #[derive(Clone, Copy, Debug)]
