@@ -236,133 +236,185 @@ fn op() -> impl Strategy<Value = Op> {
 
 const NODES: u32 = 48;
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 400, failure_persistence: None, ..ProptestConfig::default() })]
+/// What the model test asks of a bucket queue beyond [`OpenList`].
+trait RingQueue: OpenList {
+    /// Whether a decrease leaves the node's older entry in place (lazy deletion).
+    const LAZY: bool;
+    fn build(df: f64, span: f64, exact: bool) -> Self;
+    fn current(&self) -> u64;
+    fn bucket(&self, f: f64) -> u64;
+    fn check(&self) -> Result<(), String>;
+    /// Every entry held, as `(node, absolute bucket)`.
+    fn held(&self) -> Vec<(u32, u64)>;
+}
 
-    /// The ring against a model: bucket → set of nodes.
-    #[test]
-    fn bucket_queue_matches_model(exact: bool, span in 0.0f64..20.0, ops in prop::collection::vec(op(), 1..300)) {
-        let mut q = BucketQueue::new(DF, span, exact);
-        let mut stats = Stats::default();
-        q.reset(NODES as usize, F0);
-        let mut model: BTreeMap<u64, BTreeSet<u32>> = BTreeMap::new();
-        let mut where_is: BTreeMap<u32, (u64, f64)> = BTreeMap::new();
-        // Lowest bucket a key may be linked to: the current one, or the next once popping began
-        // with the guard on.
-        let mut floor = 0u64;
-        for op in ops {
-            match op {
-                Op::Push { pick, offset, frac } => {
-                    let free: Vec<u32> = (0..NODES).filter(|n| !where_is.contains_key(n)).collect();
-                    if free.is_empty() { continue; }
-                    let node = free[pick as usize % free.len()];
-                    let f = key(q.current_bucket() + offset, frac);
-                    let b = q.bucket_of(f).max(floor);
-                    q.push(node, f, 0.0, &mut stats);
-                    model.entry(b).or_default().insert(node);
-                    where_is.insert(node, (b, f));
-                }
-                Op::Decrease { pick, frac } => {
-                    if where_is.is_empty() { continue; }
-                    let (&node, &(old_b, old_f)) = where_is.iter().nth(pick as usize % where_is.len()).unwrap();
-                    let lowest = key(q.current_bucket(), 0.0);
-                    let f = lowest + (old_f - lowest).max(0.0) * frac;
-                    let b = q.bucket_of(f).max(floor);
-                    q.decrease(node, f, 0.0, &mut stats);
-                    model.get_mut(&old_b).unwrap().remove(&node);
-                    if model[&old_b].is_empty() { model.remove(&old_b); }
-                    model.entry(b).or_default().insert(node);
-                    where_is.insert(node, (b, f));
-                }
-                Op::Pop => {
-                    let got = q.pop(&mut stats);
-                    match model.first_entry() {
-                        None => prop_assert_eq!(got, None),
-                        Some(mut entry) => {
-                            let b = *entry.key();
-                            let node = got.expect("model has nodes");
-                            prop_assert!(entry.get_mut().remove(&node), "popped {} not in lowest bucket {}", node, b);
-                            if entry.get().is_empty() { entry.remove(); }
-                            prop_assert_eq!(q.current_bucket(), b);
-                            where_is.remove(&node);
-                            floor = b + u64::from(exact);
-                        }
-                    }
-                }
+/// Both queues answer [`RingQueue`] with inherent methods of the same names; `$held` lists
+/// their entries.
+macro_rules! ring_queue {
+    ($queue:ty, $lazy:literal, $held:ident) => {
+        impl RingQueue for $queue {
+            const LAZY: bool = $lazy;
+            fn build(df: f64, span: f64, exact: bool) -> Self {
+                Self::new(df, span, exact)
             }
-            q.check_invariants().map_err(TestCaseError::fail)?;
-            prop_assert_eq!(q.len(), where_is.len());
-            let linked: BTreeMap<u32, u64> = q.linked_buckets().into_iter().collect();
-            let expected: BTreeMap<u32, u64> = where_is.iter().map(|(&n, &(b, _))| (n, b)).collect();
-            prop_assert_eq!(linked, expected);
-            let cur = q.current_bucket();
-            prop_assert!(q.linked_buckets().iter().all(|&(_, b)| b >= cur));
+            fn current(&self) -> u64 {
+                self.current_bucket()
+            }
+            fn bucket(&self, f: f64) -> u64 {
+                self.bucket_of(f)
+            }
+            fn check(&self) -> Result<(), String> {
+                self.check_invariants()
+            }
+            fn held(&self) -> Vec<(u32, u64)> {
+                self.$held()
+            }
         }
+    };
+}
+
+ring_queue!(BucketQueue, false, linked_buckets);
+ring_queue!(LazyBucketQueue, true, entries);
+
+/// A bucket queue as it should be: bucket → entries (a node more than once in a lazy queue,
+/// whose decrease adds an entry and leaves the old one, as the engine expects).
+#[derive(Default)]
+struct RingModel {
+    entries: BTreeMap<u64, Vec<u32>>,
+    /// Nodes the engine would call open, with the bucket and key of their latest entry.
+    open: BTreeMap<u32, (u64, f64)>,
+    /// Lowest bucket a key may be linked to: the current one, or the next once popping began
+    /// with the guard on.
+    floor: u64,
+}
+
+impl RingModel {
+    fn remove(&mut self, bucket: u64, node: u32) -> bool {
+        let Some(nodes) = self.entries.get_mut(&bucket) else {
+            return false;
+        };
+        let Some(at) = nodes.iter().position(|&n| n == node) else {
+            return false;
+        };
+        nodes.swap_remove(at);
+        if nodes.is_empty() {
+            self.entries.remove(&bucket);
+        }
+        true
     }
+
+    /// Applies `op` to the queue and to the model, checking what a pop returns.
+    fn apply<Q: RingQueue>(
+        &mut self,
+        q: &mut Q,
+        op: &Op,
+        exact: bool,
+        stats: &mut Stats,
+    ) -> Result<(), TestCaseError> {
+        match *op {
+            Op::Push { pick, offset, frac } => {
+                let free: Vec<u32> = (0..NODES).filter(|n| !self.open.contains_key(n)).collect();
+                if free.is_empty() {
+                    return Ok(());
+                }
+                let node = free[pick as usize % free.len()];
+                let f = key(q.current() + offset, frac);
+                let b = q.bucket(f).max(self.floor);
+                q.push(node, f, 0.0, stats);
+                self.entries.entry(b).or_default().push(node);
+                self.open.insert(node, (b, f));
+            }
+            Op::Decrease { pick, frac } => {
+                if self.open.is_empty() {
+                    return Ok(());
+                }
+                let (&node, &(old_b, old_f)) = self
+                    .open
+                    .iter()
+                    .nth(pick as usize % self.open.len())
+                    .unwrap();
+                let lowest = key(q.current(), 0.0);
+                let f = lowest + (old_f - lowest).max(0.0) * frac;
+                let b = q.bucket(f).max(self.floor);
+                q.decrease(node, f, 0.0, stats);
+                if !Q::LAZY {
+                    prop_assert!(self.remove(old_b, node));
+                }
+                self.entries.entry(b).or_default().push(node);
+                self.open.insert(node, (b, f));
+            }
+            Op::Pop => {
+                let got = q.pop(stats);
+                let Some(&b) = self.entries.keys().next() else {
+                    prop_assert_eq!(got, None);
+                    return Ok(());
+                };
+                let node = got.expect("model has entries");
+                prop_assert!(
+                    self.remove(b, node),
+                    "popped {} not in lowest bucket {}",
+                    node,
+                    b
+                );
+                prop_assert_eq!(q.current(), b);
+                self.open.remove(&node);
+                self.floor = b + u64::from(exact);
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks the queue's invariants and that it holds exactly the model's entries, none below
+    /// the current bucket.
+    fn compare<Q: RingQueue>(&self, q: &Q) -> Result<(), TestCaseError> {
+        q.check().map_err(TestCaseError::fail)?;
+        let mut held = q.held();
+        held.sort_unstable();
+        let mut expected: Vec<(u32, u64)> = self
+            .entries
+            .iter()
+            .flat_map(|(&b, nodes)| nodes.iter().map(move |&n| (n, b)))
+            .collect();
+        expected.sort_unstable();
+        prop_assert_eq!(q.len(), expected.len());
+        if !Q::LAZY {
+            prop_assert_eq!(q.len(), self.open.len());
+        }
+        prop_assert_eq!(&held, &expected);
+        let cur = q.current();
+        prop_assert!(held.iter().all(|&(_, b)| b >= cur));
+        Ok(())
+    }
+}
+
+/// The ring of `Q` against [`RingModel`], after every operation.
+fn ring_matches_model<Q: RingQueue>(
+    exact: bool,
+    span: f64,
+    ops: &[Op],
+) -> Result<(), TestCaseError> {
+    let mut q = Q::build(DF, span, exact);
+    let mut stats = Stats::default();
+    q.reset(NODES as usize, F0);
+    let mut model = RingModel::default();
+    for op in ops {
+        model.apply(&mut q, op, exact, &mut stats)?;
+        model.compare(&q)?;
+    }
+    Ok(())
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 400, failure_persistence: None, ..ProptestConfig::default() })]
 
-    /// The lazy ring against a model of its entries: bucket → nodes, duplicates included (a
-    /// decrease adds an entry and leaves the old one, as the engine expects).
+    #[test]
+    fn bucket_queue_matches_model(exact: bool, span in 0.0f64..20.0, ops in prop::collection::vec(op(), 1..300)) {
+        ring_matches_model::<BucketQueue>(exact, span, &ops)?;
+    }
+
     #[test]
     fn lazy_bucket_queue_matches_model(exact: bool, span in 0.0f64..20.0, ops in prop::collection::vec(op(), 1..300)) {
-        let mut q = LazyBucketQueue::new(DF, span, exact);
-        let mut stats = Stats::default();
-        q.reset(NODES as usize, F0);
-        let mut model: BTreeMap<u64, Vec<u32>> = BTreeMap::new();
-        // Nodes the engine would call open, with their latest key.
-        let mut open: BTreeMap<u32, f64> = BTreeMap::new();
-        let mut floor = 0u64;
-        for op in ops {
-            match op {
-                Op::Push { pick, offset, frac } => {
-                    let free: Vec<u32> = (0..NODES).filter(|n| !open.contains_key(n)).collect();
-                    if free.is_empty() { continue; }
-                    let node = free[pick as usize % free.len()];
-                    let f = key(q.current_bucket() + offset, frac);
-                    let b = q.bucket_of(f).max(floor);
-                    q.push(node, f, 0.0, &mut stats);
-                    model.entry(b).or_default().push(node);
-                    open.insert(node, f);
-                }
-                Op::Decrease { pick, frac } => {
-                    if open.is_empty() { continue; }
-                    let (&node, &old_f) = open.iter().nth(pick as usize % open.len()).unwrap();
-                    let lowest = key(q.current_bucket(), 0.0);
-                    let f = lowest + (old_f - lowest).max(0.0) * frac;
-                    let b = q.bucket_of(f).max(floor);
-                    q.decrease(node, f, 0.0, &mut stats);
-                    model.entry(b).or_default().push(node);
-                    open.insert(node, f);
-                }
-                Op::Pop => {
-                    let got = q.pop(&mut stats);
-                    match model.first_entry() {
-                        None => prop_assert_eq!(got, None),
-                        Some(mut entry) => {
-                            let b = *entry.key();
-                            let node = got.expect("model has entries");
-                            let at = entry.get().iter().position(|&n| n == node);
-                            prop_assert!(at.is_some(), "popped {} not in lowest bucket {}", node, b);
-                            entry.get_mut().swap_remove(at.unwrap());
-                            if entry.get().is_empty() { entry.remove(); }
-                            prop_assert_eq!(q.current_bucket(), b);
-                            open.remove(&node);
-                            floor = b + u64::from(exact);
-                        }
-                    }
-                }
-            }
-            q.check_invariants().map_err(TestCaseError::fail)?;
-            let mut held = q.entries();
-            held.sort_unstable();
-            let mut expected: Vec<(u32, u64)> = model.iter().flat_map(|(&b, nodes)| nodes.iter().map(move |&n| (n, b))).collect();
-            expected.sort_unstable();
-            prop_assert_eq!(q.len(), expected.len());
-            prop_assert_eq!(held, expected);
-        }
+        ring_matches_model::<LazyBucketQueue>(exact, span, &ops)?;
     }
 }
 
