@@ -8,6 +8,7 @@ mod support;
 #[path = "../../lstar-io/tests/gdal_support/mod.rs"]
 mod gdal_support;
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command as Process;
@@ -443,158 +444,152 @@ fn corridor_equals_two_single_pair_plans() {
     assert_eq!(*mask.get(1, 1).unwrap(), 1.0);
 }
 
-/// [`refused`] for each `(command and flags, needle)`: the words of the first, split at spaces,
-/// with the DEM `dem` after the command.
-fn refused_each(dir: &Path, dem: &str, cases: &[(&str, &str)]) {
-    for (words, needle) in cases {
-        let mut args: Vec<&str> = words.split(' ').collect();
-        args.insert(1, dem);
-        refused(dir, &args, needle);
+/// Bad command lines of `cost`, `corridor` and `path`, each with a fragment of the message it
+/// must give. The words are split at spaces; the capitalised ones stand for the files of
+/// [`bad_input_files`].
+const BAD_INPUT: &[(&str, &str)] = &[
+    ("cost DEM --out OUT", "no source given"),
+    (
+        "cost DEM --from 40,0 --out OUT",
+        "--from 40,0: source 1 (40, 0) is outside the 40 x 30 raster",
+    ),
+    (
+        "cost DEM --from 1,1 --from 3,3 --out OUT",
+        "--from 3,3: source 2 (3, 3) is an obstacle",
+    ),
+    (
+        "cost DEM --from 1,1 --from 2,2 --from 1,1 --out OUT",
+        "sources 1 and 3 are the same cell (1, 1)",
+    ),
+    (
+        "cost DEM --from-xy 0,0 --out OUT",
+        "--from-xy 0,0: the point (0, 0) is outside the raster",
+    ),
+    (
+        "cost DEM --from 1,1 --max-cost 0 --out OUT",
+        "--max-cost 0: expected a finite cost > 0",
+    ),
+    (
+        "cost DEM --from 1,1 --max-cost NaN --out OUT",
+        "--max-cost NaN",
+    ),
+    (
+        "cost DEM --from 1,1 --isochrones ISO --levels 5,5 --out OUT",
+        "--levels: isochrone levels must increase",
+    ),
+    (
+        "cost DEM --from 1,1 --isochrones ISO --out OUT",
+        "--isochrones needs --levels",
+    ),
+    (
+        "cost DEM --from 1,1 --to 3,3 --out OUT",
+        "--to 3,3: target cell (3, 3) is an obstacle",
+    ),
+    (
+        "cost DEM --from 1,1 --max-memory 0.00001 --out OUT",
+        "fits about",
+    ),
+    (
+        "cost DEM --sources BAD_CSV --out OUT",
+        "bad.csv line 3: expected two comma-separated values",
+    ),
+    (
+        "cost DEM --sources FAR_CSV --out OUT",
+        "far.csv line 2: source 2 (99, 2) is outside",
+    ),
+    // A header claiming 50,000² cells, more than 24 GiB holds: refused from the header, with
+    // the size that fits, before the heights are read or allocated.
+    (
+        "cost HUGE --quiet --max-cells 10000000000 --from 1,1 --out OUT",
+        "more than --max-memory 24 GiB (which fits about 41276 x 41276 cells)",
+    ),
+    (
+        "cost HUGE --json --max-cells 10000000000 --from 1,1 --out OUT",
+        "more than --max-memory 24 GiB (which fits about 36707 x 36707 cells)",
+    ),
+    (
+        "corridor DEM --from 1,1 --to 2,2 --within 0 --out OUT",
+        "--within 0: expected a percentage > 0",
+    ),
+    (
+        "corridor DEM --from 1,1 --to 3,3 --out OUT",
+        "--to 3,3: source 1 (3, 3) is an obstacle",
+    ),
+    // Backlinks that are not ours, or not of this DEM.
+    (
+        "path DEM --dem DEM --from 1,1 --geojson GEOJSON",
+        "is not a backlink code",
+    ),
+    (
+        "path OTHER --dem DEM --from 1,1 --geojson GEOJSON",
+        "is 2 x 2 cells but the DEM is 40 x 30",
+    ),
+];
+
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = bad_input_files(dir.path());
+    for (words, needle) in BAD_INPUT {
+        let args: Vec<&str> = words
+            .split(' ')
+            .map(|w| files.get(w).map_or(w, String::as_str))
+            .collect();
+        refused(dir.path(), &args, needle);
     }
 }
 
-/// Runs a command that must fail with exit 2, a message containing `needle`, and no output.
+/// Writes the input files of [`BAD_INPUT`] into `dir`, and names them and the outputs there by
+/// their placeholder.
+fn bad_input_files(dir: &Path) -> BTreeMap<&'static str, String> {
+    let inputs = [
+        ("BAD_CSV", "bad.csv", "col,row\n1,1\n2;3\n"),
+        ("FAR_CSV", "far.csv", "4,4\n99,2\n"),
+        (
+            "HUGE",
+            "huge.asc",
+            "ncols 50000\nnrows 50000\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 0\n",
+        ),
+        (
+            "OTHER",
+            "other.asc",
+            "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 1\n1 1\n",
+        ),
+    ];
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_owned();
+    let mut files = BTreeMap::from([
+        ("DEM", dem(dir).to_str().unwrap().to_owned()),
+        ("OUT", path("out.tif")),
+        ("ISO", path("i.geojson")),
+        ("GEOJSON", path("p.geojson")),
+    ]);
+    for (key, name, text) in inputs {
+        std::fs::write(dir.join(name), text).unwrap();
+        files.insert(key, path(name));
+    }
+    files
+}
+
+/// Runs a command that must fail with exit 2 and a message containing `needle`, leaving `dir`
+/// as it was (no output, no temporary file).
 fn refused(dir: &Path, args: &[&str], needle: &str) {
-    let out_file = dir.join("out.tif");
-    let out = lstar()
-        .args(args)
-        .arg("--out")
-        .arg(&out_file)
-        .output()
-        .unwrap();
+    let listing = || -> BTreeSet<_> {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect()
+    };
+    let before = listing();
+    let out = lstar().args(args).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
     assert!(
         stderr.contains(needle),
         "{args:?}: {stderr:?} lacks {needle:?}"
     );
-    assert!(!out_file.exists(), "{args:?} wrote a file");
-    let leftovers: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".tif") || n.contains("tmp"))
-        .collect();
-    assert!(leftovers.is_empty(), "{args:?} left {leftovers:?}");
-}
-
-#[test]
-fn bad_input_exits_2_and_writes_nothing() {
-    let dir = tempfile::tempdir().unwrap();
-    let dem = dem(dir.path());
-    let d = dem.to_str().unwrap();
-    let bad_csv = dir.path().join("bad.csv");
-    std::fs::write(&bad_csv, "col,row\n1,1\n2;3\n").unwrap();
-    let far_csv = dir.path().join("far.csv");
-    std::fs::write(&far_csv, "4,4\n99,2\n").unwrap();
-    let b = bad_csv.to_str().unwrap();
-    let f = far_csv.to_str().unwrap();
-    refused_each(
-        dir.path(),
-        d,
-        &[
-            ("cost", "no source given"),
-            (
-                "cost --from 40,0",
-                "--from 40,0: source 1 (40, 0) is outside the 40 x 30 raster",
-            ),
-            (
-                "cost --from 1,1 --from 3,3",
-                "--from 3,3: source 2 (3, 3) is an obstacle",
-            ),
-            (
-                "cost --from 1,1 --from 2,2 --from 1,1",
-                "sources 1 and 3 are the same cell (1, 1)",
-            ),
-            (
-                "cost --from-xy 0,0",
-                "--from-xy 0,0: the point (0, 0) is outside the raster",
-            ),
-            (
-                "cost --from 1,1 --max-cost 0",
-                "--max-cost 0: expected a finite cost > 0",
-            ),
-            ("cost --from 1,1 --max-cost NaN", "--max-cost NaN"),
-            (
-                "cost --from 1,1 --isochrones i.geojson --levels 5,5",
-                "--levels: isochrone levels must increase",
-            ),
-            (
-                "cost --from 1,1 --isochrones i.geojson",
-                "--isochrones needs --levels",
-            ),
-            (
-                "cost --from 1,1 --to 3,3",
-                "--to 3,3: target cell (3, 3) is an obstacle",
-            ),
-            ("cost --from 1,1 --max-memory 0.00001", "fits about"),
-            (
-                "corridor --from 1,1 --to 2,2 --within 0",
-                "--within 0: expected a percentage > 0",
-            ),
-            (
-                "corridor --from 1,1 --to 3,3",
-                "--to 3,3: source 1 (3, 3) is an obstacle",
-            ),
-        ],
-    );
-    let sources = [
-        (b, "bad.csv line 3: expected two comma-separated values"),
-        (f, "far.csv line 2: source 2 (99, 2) is outside"),
-    ];
-    for (file, needle) in sources {
-        refused(dir.path(), &["cost", d, "--sources", file], needle);
-    }
-    // A header claiming 50,000² cells, more than 24 GiB holds: refused from the header, with
-    // the size that fits, before the heights are read or allocated.
-    let huge = dir.path().join("huge.asc");
-    std::fs::write(
-        &huge,
-        "ncols 50000\nnrows 50000\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 0\n",
-    )
-    .unwrap();
-    let huge = huge.to_str().unwrap();
-    let big_budget = ["--max-cells", "10000000000", "--from", "1,1"];
-    for (extra, fits) in [("--quiet", "41276 x 41276"), ("--json", "36707 x 36707")] {
-        let args = [&["cost", huge, extra][..], &big_budget[..]].concat();
-        refused(
-            dir.path(),
-            &args,
-            &format!("more than --max-memory 24 GiB (which fits about {fits} cells)"),
-        );
-    }
-    refused_backlinks(dir.path(), d);
-}
-
-/// `lstar path` on a backlink raster that is not one of ours, or not of the DEM `dem`: exit 2,
-/// no GeoJSON.
-fn refused_backlinks(dir: &Path, d: &str) {
-    let other = dir.join("other.asc");
-    std::fs::write(
-        &other,
-        "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 1\n1 1\n",
-    )
-    .unwrap();
-    for (links, needle) in [
-        (d, "is not a backlink code"),
-        (
-            other.to_str().unwrap(),
-            "is 2 x 2 cells but the DEM is 40 x 30",
-        ),
-    ] {
-        let out = lstar()
-            .args(["path", links, "--dem", d, "--from", "1,1", "--geojson"])
-            .arg(dir.join("p.geojson"))
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2));
-        assert!(
-            String::from_utf8_lossy(&out.stderr).contains(needle),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        assert!(!dir.join("p.geojson").exists());
-    }
+    let after = listing();
+    let written: Vec<_> = after.difference(&before).collect();
+    assert!(written.is_empty(), "{args:?} wrote {written:?}");
 }
 
 #[test]
