@@ -242,74 +242,77 @@ mod leastcostpath {
     }
 }
 
-/// The functions that equal `leastcostpath`'s on every slope: name, our cost of a move
-/// (planar length, dh), its conductance.
-type SameAsLeastcostpath = (&'static str, fn(f64, f64) -> f64, fn(f64) -> f64);
+/// Where one of our functions and `leastcostpath`'s part ways, and what holds there instead.
+#[derive(Clone, Copy)]
+enum Differs {
+    /// Equal on every slope.
+    Never,
+    /// Naismith: equal outside the (−5°, 0] band, where we keep 0.72 s/m and `leastcostpath`
+    /// 1.40 m/s.
+    FlatBand,
+    /// Irmischer-Clarke: equal on climbs; on gentle descents our signed slope is faster than
+    /// `leastcostpath`'s |S|.
+    Descents,
+}
 
-const SAME_AS_LEASTCOSTPATH: [SameAsLeastcostpath; 7] = [
+impl Differs {
+    /// Checks our cost per metre `ours` against `leastcostpath`'s `theirs` at slope `s`.
+    fn check(self, s: f64, ours: f64, theirs: f64) -> Result<(), String> {
+        let deg = leastcostpath::slope2deg(s);
+        let (holds, what) = match self {
+            Self::FlatBand if deg > -5.0 && deg <= 0.0 => (
+                close(ours, 0.72, 1e-15) && close(theirs, 1.0 / 1.40, 1e-15),
+                "0.72 s/m against 1.40 m/s",
+            ),
+            Self::Descents if s < 0.0 && s > -0.1 => (ours < theirs, "faster downhill"),
+            Self::Descents if s < 0.0 => return Ok(()),
+            _ => (close(ours, theirs, 1e-12), "equal"),
+        };
+        if holds {
+            Ok(())
+        } else {
+            Err(format!("{ours} vs leastcostpath {theirs}: not {what}"))
+        }
+    }
+}
+
+/// A function of [`PUBLISHED`] that `leastcostpath` also has: our name, its conductance, where
+/// the two differ.
+type SameAsLeastcostpath = (&'static str, fn(f64) -> f64, Differs);
+
+const SAME_AS_LEASTCOSTPATH: [SameAsLeastcostpath; 9] = [
+    ("tobler", leastcostpath::tobler, Differs::Never),
+    ("tobler-offpath", leastcostpath::offpath, Differs::Never),
+    ("marquez-perez", leastcostpath::modified, Differs::Never),
+    ("llobera-sluckin", leastcostpath::llobera, Differs::Never),
+    ("herzog", leastcostpath::herzog, Differs::Never),
+    ("herzog-vehicle", leastcostpath::wheeled, Differs::Never),
+    ("campbell2019", leastcostpath::campbell, Differs::Never),
     (
-        "tobler",
-        |a, b| Tobler::on_path().cost(a, b),
-        leastcostpath::tobler,
+        "naismith-langmuir",
+        leastcostpath::naismith,
+        Differs::FlatBand,
     ),
     (
-        "offpath",
-        |a, b| Tobler::off_path().cost(a, b),
-        leastcostpath::offpath,
-    ),
-    (
-        "modified",
-        |a, b| MarquezPerez.cost(a, b),
-        leastcostpath::modified,
-    ),
-    (
-        "llobera",
-        |a, b| LloberaSluckin.cost(a, b),
-        leastcostpath::llobera,
-    ),
-    ("herzog", |a, b| Herzog.cost(a, b), leastcostpath::herzog),
-    (
-        "wheeled",
-        |a, b| HerzogVehicle::default().cost(a, b),
-        leastcostpath::wheeled,
-    ),
-    (
-        "campbell",
-        |a, b| Campbell2019.cost(a, b),
-        leastcostpath::campbell,
+        "irmischer-clarke",
+        leastcostpath::irmischer_clarke,
+        Differs::Descents,
     ),
 ];
 
 #[test]
 fn matches_leastcostpath_formulas() {
-    for s in (-40..=40).map(|i| f64::from(i) * 0.02) {
-        for (name, cost, conductance) in SAME_AS_LEASTCOSTPATH {
+    for (name, conductance, differs) in SAME_AS_LEASTCOSTPATH {
+        let (_, cost, _) = PUBLISHED
+            .iter()
+            .find(|(n, ..)| *n == name)
+            .unwrap_or_else(|| panic!("{name} is not in PUBLISHED"));
+        for s in (-40..=40).map(|i| f64::from(i) * 0.02) {
             let ours = cost(10.0, 10.0 * s) / 10.0;
             let theirs = 1.0 / conductance(s);
-            assert!(
-                close(ours, theirs, 1e-12),
-                "{name} at {s}: {ours} vs leastcostpath {theirs}"
-            );
-        }
-        // Naismith: equal outside the flat band, where leastcostpath uses 1.40 m/s.
-        let ours = NaismithLangmuir.per_metre(s);
-        let theirs = 1.0 / leastcostpath::naismith(s);
-        let deg = leastcostpath::slope2deg(s);
-        if deg > -5.0 && deg <= 0.0 {
-            assert!(close(ours, 0.72, 1e-15) && close(theirs, 1.0 / 1.40, 1e-15));
-        } else {
-            assert!(
-                close(ours, theirs, 1e-12),
-                "naismith at {s}: {ours} vs {theirs}"
-            );
-        }
-        // Irmischer-Clarke: equal on climbs; leastcostpath's |S| differs on descents.
-        let ours = IrmischerClarke::on_road().per_metre(s);
-        let theirs = 1.0 / leastcostpath::irmischer_clarke(s);
-        if s >= 0.0 {
-            assert!(close(ours, theirs, 1e-12), "ic at {s}");
-        } else if s > -0.1 {
-            assert!(ours < theirs, "ic at {s}: signed slope is faster downhill");
+            if let Err(e) = differs.check(s, ours, theirs) {
+                panic!("{name} at {s}: {e}");
+            }
         }
     }
 }
