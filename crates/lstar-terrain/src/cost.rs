@@ -353,19 +353,13 @@ impl CostModel {
     /// `≥ 0`; the vertical scale finite and `> 0`; slope limits `≥ 0` (`+∞` allowed, NaN not);
     /// roughness `k` finite and `≥ 0`, its limit `≥ 0` and not NaN.
     pub fn validate(&self) -> Result<(), TerrainError> {
-        let w = "a finite number >= 0";
-        check(
-            "up_weight",
-            self.up_weight,
-            self.up_weight.is_finite() && self.up_weight >= 0.0,
-            w,
-        )?;
-        check(
-            "down_weight",
-            self.down_weight,
-            self.down_weight.is_finite() && self.down_weight >= 0.0,
-            w,
-        )?;
+        self.slope_cost().validate()?;
+        self.validate_terrain()
+    }
+
+    /// [`validate`](Self::validate) without the weights, which only [`SlopeCost`] reads: the
+    /// fields a terrain space reads whatever its cost function.
+    pub(crate) fn validate_terrain(&self) -> Result<(), TerrainError> {
         check(
             "vertical_scale",
             self.vertical_scale,
@@ -378,7 +372,12 @@ impl CostModel {
             check("max_down", s.max_down, s.max_down >= 0.0, e)?;
         }
         if let Some(r) = &self.roughness {
-            check("roughness.k", r.k, r.k.is_finite() && r.k >= 0.0, w)?;
+            check(
+                "roughness.k",
+                r.k,
+                r.k.is_finite() && r.k >= 0.0,
+                "a finite number >= 0",
+            )?;
             if let Some(l) = r.limit {
                 check("roughness.limit", l, l >= 0.0, "a number >= 0")?;
             }
@@ -508,6 +507,19 @@ impl MoveCost for SlopeCost {
             }
         };
         len + (self.up_weight * climb).max(self.down_weight * descent)
+    }
+
+    /// Weights finite and `≥ 0`.
+    fn validate(&self) -> Result<(), TerrainError> {
+        let w = "a finite number >= 0";
+        let weight_ok = |v: f64| v.is_finite() && v >= 0.0;
+        check("up_weight", self.up_weight, weight_ok(self.up_weight), w)?;
+        check(
+            "down_weight",
+            self.down_weight,
+            weight_ok(self.down_weight),
+            w,
+        )
     }
 }
 

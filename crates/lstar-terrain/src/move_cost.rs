@@ -9,6 +9,7 @@
 use core::fmt;
 
 use crate::cost::SlopeLimit;
+use crate::error::TerrainError;
 
 /// The unit of a cost.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -138,4 +139,13 @@ pub trait MoveCost: Clone + fmt::Debug + Send + Sync {
     /// An upper bound of the cost of a move of planar length `ds` with a height change in
     /// `[−descent, climb]` (both `≥ 0`, finite). Used to size L\*'s bucket ring.
     fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64;
+
+    /// Checks the function's own parameters; the terrain space calls it before it prices a
+    /// move. Default: nothing to check (a function whose constructor refuses bad values).
+    ///
+    /// # Errors
+    /// [`TerrainError::InvalidParameter`] naming the first bad parameter.
+    fn validate(&self) -> Result<(), TerrainError> {
+        Ok(())
+    }
 }

@@ -239,9 +239,9 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
     /// O(cells × neighbours) time, once: every move's legality is decided here.
     ///
     /// # Errors
-    /// - [`TerrainError::InvalidParameter`] if the model does not validate, a cell size is zero
-    ///   or not finite, a latitude is outside (−90, 90), or a roughness raster has a negative
-    ///   value;
+    /// - [`TerrainError::InvalidParameter`] if the model's terrain settings or the function's
+    ///   parameters ([`MoveCost::validate`]) do not validate, a cell size is zero or not finite,
+    ///   a latitude is outside (−90, 90), or a roughness raster has a negative value;
     /// - [`TerrainError::Misaligned`] if the obstacle mask or the roughness raster is not the
     ///   size of the elevation raster.
     pub fn with_cost(
@@ -251,7 +251,9 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         cost: C,
         options: &TerrainOptions,
     ) -> Result<Self, TerrainError> {
-        model.validate()?;
+        // The model's weights are `SlopeCost`'s: checked by it when it is the function.
+        model.validate_terrain()?;
+        cost.validate()?;
         let (width, height) = (raster.width(), raster.height());
         if let Some(mask) = &options.obstacles {
             aligned("obstacle mask", (mask.width(), mask.height()), &raster)?;

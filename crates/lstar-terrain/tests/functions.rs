@@ -930,3 +930,81 @@ proptest! {
         }
     }
 }
+
+/// The model's weights belong to the slope function alone: a function that never reads them
+/// builds and plans with a NaN weight, the slope function refuses it, naming the field.
+#[test]
+fn weights_are_checked_by_the_slope_function_only() {
+    use lstar_terrain::{CostModel, Neighbourhood, Raster, SlopeCost, TerrainError, TerrainSpace};
+    use std::borrow::Cow;
+    let z: Vec<f32> = (0..64u8)
+        .map(|i| f32::from(i % 8) * 0.7 + f32::from(i / 8))
+        .collect();
+    let dem = Raster::new(8, 8, z).unwrap();
+    let options = lstar_terrain::TerrainOptions::default();
+    let plain = CostModel::slope_rule();
+    let nan_up = CostModel {
+        up_weight: f64::NAN,
+        ..plain.clone()
+    };
+    let tobler = |model: &CostModel| {
+        TerrainSpace::with_cost(
+            Cow::Borrowed(&dem),
+            Neighbourhood::Eight,
+            model.clone(),
+            Tobler::on_path(),
+            &options,
+        )
+    };
+    let space = tobler(&nan_up).expect("Tobler reads no weight");
+    three_searches_agree(&space, 0, 63).unwrap();
+    let with_nan = LStar::default().search(&space, 0, 63).unwrap().cost();
+    let with_plain = LStar::default()
+        .search(&tobler(&plain).unwrap(), 0, 63)
+        .unwrap()
+        .cost();
+    assert!(with_nan.is_some_and(f64::is_finite), "{with_nan:?}");
+    assert_eq!(with_nan, with_plain);
+
+    let refused = |result: Result<TerrainSpace<'_, SlopeCost>, TerrainError>, field: &str| {
+        let e = result.expect_err("the slope function reads the weights");
+        assert!(
+            matches!(e, TerrainError::InvalidParameter { field: f, .. } if f == field),
+            "{e:?}"
+        );
+        let text = e.to_string();
+        assert!(
+            text.contains(field) && text.contains("a finite number >= 0"),
+            "{text}"
+        );
+    };
+    let slope_space = |model: &CostModel| {
+        TerrainSpace::with_options(
+            Cow::Borrowed(&dem),
+            Neighbourhood::Eight,
+            model.clone(),
+            &options,
+        )
+    };
+    refused(slope_space(&nan_up), "up_weight");
+    let negative_down = CostModel {
+        down_weight: -1.0,
+        ..plain.clone()
+    };
+    refused(slope_space(&negative_down), "down_weight");
+    // A slope function given directly is checked too, whatever the model says.
+    let direct = SlopeCost {
+        up_weight: f64::INFINITY,
+        ..plain.slope_cost()
+    };
+    refused(
+        TerrainSpace::with_cost(
+            Cow::Borrowed(&dem),
+            Neighbourhood::Eight,
+            plain,
+            direct,
+            &options,
+        ),
+        "up_weight",
+    );
+}
