@@ -36,11 +36,36 @@ use crate::space::{NodeId, Space};
 pub trait ReverseSpace: Space {
     /// Calls `visit(predecessor, cost of predecessor → node)` for every edge entering `node`.
     fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F);
+
+    /// As [`for_each_predecessor`](ReverseSpace::for_each_predecessor), but only for the
+    /// predecessors `u` with `wanted(u)`: the reverse twin of [`Space::for_each_successor_if`],
+    /// which the reversed field search calls so that an edge's cost is computed only when it can
+    /// improve its end. The default computes every cost and filters; override it when asking
+    /// first is cheaper. `wanted` is asked at most once per edge.
+    #[inline]
+    fn for_each_predecessor_if<W, F>(&self, node: NodeId, mut wanted: W, mut visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        self.for_each_predecessor(node, |prev, cost| {
+            if wanted(prev) {
+                visit(prev, cost);
+            }
+        });
+    }
 }
 
 impl<S: ReverseSpace + ?Sized> ReverseSpace for &S {
     fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
         (**self).for_each_predecessor(node, visit);
+    }
+    fn for_each_predecessor_if<W, F>(&self, node: NodeId, wanted: W, visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        (**self).for_each_predecessor_if(node, wanted, visit);
     }
 }
 
@@ -56,6 +81,20 @@ impl<S: ReverseSpace> Space for Reversed<S> {
     #[inline]
     fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
         self.0.for_each_predecessor(node, visit);
+    }
+    #[inline]
+    fn for_each_successor_if<W, F>(&self, node: NodeId, wanted: W, visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        self.0.for_each_predecessor_if(node, wanted, visit);
+    }
+    /// The original space's hint: for a neighbourhood closed under reversal (every grid here),
+    /// the cells a node's predecessors lie in are those its successors lie in.
+    #[inline]
+    fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, touch: F) {
+        self.0.prefetch_successors(node, touch);
     }
     fn heuristic(&self, _: NodeId, _: NodeId) -> f64 {
         0.0
@@ -75,5 +114,12 @@ where
 {
     fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
         self.0.for_each_successor(node, visit);
+    }
+    fn for_each_predecessor_if<W, F>(&self, node: NodeId, wanted: W, visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        self.0.for_each_successor_if(node, wanted, visit);
     }
 }

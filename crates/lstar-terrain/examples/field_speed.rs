@@ -10,14 +10,16 @@
 //! - `queue`: `buckets` (default) or `heap`;
 //! - `keep`: `all` (parents and sources, the default), `cost` (neither: what `lstar cost`
 //!   keeps for one source without `--backlinks`) or `codes` (the parents as one-byte move
-//!   codes, no sources: what `lstar cost --backlinks` keeps for one source).
+//!   codes, no sources: what `lstar cost --backlinks` keeps for one source), or `reverse` (the
+//!   cost alone over reversed moves: the cost of reaching the source from every cell, what
+//!   `lstar cost --reverse` and `lstar corridor` search).
 //!
 //! One source at (size/3, size/2), to exhaustion. Under callgrind, collect
 //! `*CostField*run*` to count the search alone.
 
 use std::time::Instant;
 
-use lstar_core::{CostField, FieldQueue};
+use lstar_core::{CostField, FieldQueue, Reversed};
 use lstar_terrain::{CostModel, CostSurface, GeoTransform, Neighbourhood, Raster, TerrainSpace};
 
 fn main() {
@@ -61,6 +63,10 @@ fn main() {
     let (settled, generated) = if keep == "codes" {
         let surface = CostSurface::compute(&space, &[source], &search).expect("surface");
         (surface.field().settled, surface.field().generated)
+    } else if keep == "reverse" {
+        let node = space.node(n / 3, n / 2).expect("source inside the raster");
+        let field = search.run(&Reversed(&space), &[node]).expect("field");
+        (field.settled, field.generated)
     } else {
         let node = space.node(n / 3, n / 2).expect("source inside the raster");
         let field = search.run(&space, &[node]).expect("field");

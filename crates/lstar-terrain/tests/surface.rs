@@ -9,12 +9,13 @@
 mod dijkstra;
 
 use dijkstra::dijkstra_all;
-use lstar_core::{CostField, FieldQueue, LStar, NodeId, Space};
+use lstar_core::{CostField, FieldQueue, LStar, NodeId, Reversed, Space};
 use lstar_terrain::{
     walk_backlinks, Corridor, CostModel, CostSurface, Neighbourhood, Raster, SurfaceError,
     TerrainSpace, BACKLINK_NONE,
 };
 use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
 
 const TOL: f64 = 1e-9;
 
@@ -155,6 +156,7 @@ proptest! {
         prop_assert_eq!(one.per_source(), full.per_source());
     }
 
+    /// Forward and over reversed moves, asking first leaves the same moves with the same costs.
     #[test]
     fn successors_if_are_the_filtered_successors(seed in any::<u64>(), nb in 0usize..3) {
         let mut rng = Rng(seed);
@@ -162,29 +164,8 @@ proptest! {
         let dem = dem(&mut rng, w, h);
         let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
         let keep: Vec<bool> = (0..space.len()).map(|_| rng.below(2) == 0).collect();
-        for node in 0..space.len() {
-            let node = NodeId::try_from(node).unwrap();
-            let mut all = Vec::new();
-            space.for_each_successor(node, |next, cost| {
-                if keep[next as usize] {
-                    all.push((next, cost.to_bits()));
-                }
-            });
-            let mut asked = Vec::new();
-            let mut filtered = Vec::new();
-            space.for_each_successor_if(
-                node,
-                |next| {
-                    asked.push(next);
-                    keep[next as usize]
-                },
-                |next, cost| filtered.push((next, cost.to_bits())),
-            );
-            prop_assert_eq!(&filtered, &all, "node {}", node);
-            let mut every = Vec::new();
-            space.for_each_successor(node, |next, _| every.push(next));
-            prop_assert_eq!(asked, every, "node {} asks about each successor once", node);
-        }
+        filtered_equals_asked(&space, &keep)?;
+        filtered_equals_asked(&Reversed(&space), &keep)?;
     }
 
     /// Each set of outputs has its own loop: every one gives the reference costs, and the same
@@ -405,4 +386,33 @@ fn bad_backlinks_are_refused() {
         walk_backlinks(&[0, 1, 1], 3, 1, 2, 0).unwrap(),
         vec![(0, 0), (1, 0), (2, 0)]
     );
+}
+
+/// `for_each_successor_if` gives what `for_each_successor` gives for the wanted nodes (cost bits
+/// included), and asks about each successor once.
+fn filtered_equals_asked<S: Space>(space: &S, keep: &[bool]) -> Result<(), TestCaseError> {
+    for node in 0..space.len() {
+        let node = NodeId::try_from(node).unwrap();
+        let mut all = Vec::new();
+        space.for_each_successor(node, |next, cost| {
+            if keep[next as usize] {
+                all.push((next, cost.to_bits()));
+            }
+        });
+        let mut asked = Vec::new();
+        let mut filtered = Vec::new();
+        space.for_each_successor_if(
+            node,
+            |next| {
+                asked.push(next);
+                keep[next as usize]
+            },
+            |next, cost| filtered.push((next, cost.to_bits())),
+        );
+        prop_assert_eq!(&filtered, &all, "node {}", node);
+        let mut every = Vec::new();
+        space.for_each_successor(node, |next, _| every.push(next));
+        prop_assert_eq!(asked, every, "node {} asks about each successor once", node);
+    }
+    Ok(())
 }

@@ -27,7 +27,18 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     /// assert_eq!(to_top.g[0], 4.0);
     /// ```
     #[inline]
-    fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, mut visit: F) {
+    fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
+        self.for_each_predecessor_if(node, |_| true, visit);
+    }
+
+    /// Asks `wanted` before the move's cost is computed (the reversed field search skips the
+    /// predecessors it cannot improve, most of them).
+    #[inline]
+    fn for_each_predecessor_if<W, F>(&self, node: NodeId, mut wanted: W, mut visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
         let v = node as usize;
         let len = self.moves.len();
         for d in 0..self.neighbourhood.len() {
@@ -37,7 +48,10 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
             if u < len && self.moves[u] >> d & 1 == 1 {
                 // u < len() < u32::MAX.
                 #[allow(clippy::cast_possible_truncation)]
-                visit(u as NodeId, self.cost_of(u, d, v));
+                let prev = u as NodeId;
+                if wanted(prev) {
+                    visit(prev, self.cost_of(u, d, v));
+                }
             }
         }
     }
