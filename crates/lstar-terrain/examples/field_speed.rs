@@ -12,7 +12,7 @@
 //!   keeps for one source without `--backlinks`) or `codes` (the parents as one-byte move
 //!   codes, no sources: what `lstar cost --backlinks` keeps for one source), or `reverse` (the
 //!   cost alone over reversed moves: the cost of reaching the source from every cell, what
-//!   `lstar cost --reverse` and `lstar corridor` search).
+//!   `CostSurface::compute_to` and `lstar corridor` search).
 //!
 //! One source at (size/3, size/2), to exhaustion. Under callgrind, collect
 //! `*CostField*run*` to count the search alone.
