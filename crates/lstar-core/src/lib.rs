@@ -41,6 +41,7 @@ extern crate alloc;
 mod dstar;
 mod field;
 mod graph;
+pub mod kernel;
 pub mod mem;
 pub mod queue;
 mod readable;

@@ -306,6 +306,10 @@ pub struct Scratch {
     buckets: Option<LazyBucketQueue>,
     heap: DecreaseKeyHeap,
     lazy: LazyHeap,
+    /// The state of a search loop written for one space ([`crate::kernel`]).
+    kernel: crate::kernel::KernelTable,
+    /// Whether the last search used `kernel` rather than `nodes`.
+    kernel_last: bool,
 }
 
 impl Scratch {
@@ -356,7 +360,23 @@ impl Scratch {
     /// ```
     #[must_use]
     pub fn expanded(&self, node: NodeId) -> bool {
-        matches!(self.nodes.state(node), CLOSED | REOPENED)
+        let state = if self.kernel_last {
+            self.kernel.state(node)
+        } else {
+            self.nodes.state(node)
+        };
+        matches!(state, CLOSED | REOPENED)
+    }
+
+    /// The node table and open lists for a search loop written for one space; that search
+    /// becomes the one [`Scratch::expanded`] answers for.
+    pub fn kernel_parts(&mut self) -> crate::kernel::KernelParts<'_> {
+        self.kernel_last = true;
+        crate::kernel::KernelParts {
+            table: &mut self.kernel,
+            buckets: &mut self.buckets,
+            heap: &mut self.heap,
+        }
     }
 
     /// The generation after which the stamps are cleared and counting restarts at 1.
@@ -778,6 +798,7 @@ impl Search for LStar {
         limits: &Limits,
     ) -> Result<SearchResult, SearchError> {
         check_nodes(space, start, goal)?;
+        scratch.kernel_last = false;
         let (df, exact) = self.resolve_df(space)?;
         // Open keys span at most (1 + w)·dg_max above the current bucket (docs/design.md, "The
         // L* ring").
@@ -847,6 +868,7 @@ impl Search for AStar {
         limits: &Limits,
     ) -> Result<SearchResult, SearchError> {
         check_nodes(space, start, goal)?;
+        scratch.kernel_last = false;
         let nodes = &mut scratch.nodes;
         Ok(match self.heap {
             HeapKind::DecreaseKey => {
@@ -883,6 +905,7 @@ impl Search for Dijkstra {
         limits: &Limits,
     ) -> Result<SearchResult, SearchError> {
         check_nodes(space, start, goal)?;
+        scratch.kernel_last = false;
         let (nodes, heap) = (&mut scratch.nodes, &mut scratch.heap);
         Ok(run::<_, _, true>(
             &Blind(space),

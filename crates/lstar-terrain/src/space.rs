@@ -12,6 +12,7 @@ use crate::move_cost::MoveCost;
 use crate::neighbourhood::{Corners, Neighbourhood, OFFSETS};
 use crate::raster::Raster;
 
+mod kernel;
 mod masks;
 mod reverse;
 pub(crate) mod update;
@@ -530,6 +531,13 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
     #[inline]
     fn planar_from(&self, node: NodeId, c2: u32, r2: u32) -> f64 {
         let (c1, r1) = self.div.divmod(node);
+        self.planar_cells(c1, r1, c2, r2)
+    }
+
+    /// The planar part of the heuristic between cells (`c1`, `r1`) and (`c2`, `r2`).
+    #[allow(clippy::inline_always)] // the heuristic of every improved successor
+    #[inline(always)]
+    fn planar_cells(&self, c1: u32, r1: u32, c2: u32, r2: u32) -> f64 {
         let (dc, dr) = (c1.abs_diff(c2), r1.abs_diff(r2));
         // The minimum taken on the integers: the same value as `f64::min` of the two
         // (exactly converted) distances, without its NaN handling.

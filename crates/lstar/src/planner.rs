@@ -411,9 +411,17 @@ impl<'a, C: MoveCost> Planner<'a, C> {
                 return Err(no_move(Endpoint::Goal, to));
             }
         }
-        let result = self
-            .algorithm
-            .search_with(&self.space, start, goal, scratch, &self.limits)?;
+        // The loop written for the grid where it serves the search, the engine otherwise
+        // (both give the same result; BENCHMARKS.md, "Close to the machine").
+        let grid = self
+            .space
+            .search_grid(&self.algorithm, start, goal, scratch, &self.limits);
+        let result = match grid {
+            Some(result) => result,
+            None => self
+                .algorithm
+                .search_with(&self.space, start, goal, scratch, &self.limits)?,
+        };
         let metrics = match (&result.outcome, self.metrics) {
             (Outcome::Found(path), true) => Some(PathMetrics::compute(&self.space, &path.nodes)?),
             _ => None,

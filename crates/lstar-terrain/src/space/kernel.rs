@@ -1,0 +1,393 @@
+//! A search loop written for the terrain grid: L\* and A\* over a [`TerrainSpace`] with the
+//! engine's open lists, but the grid's own successor loop and 12-byte node state
+//! ([`lstar_core::kernel`]).
+//!
+//! It finds what the generic engine finds ([`lstar_core::Search`] over the [`Space`] trait), to
+//! the bit: the same moves in the same order, the same float operations for costs, keys and the
+//! heuristic, the same open list, so the same path, cost and [`Stats`]. What differs is how:
+//! the column and row of the expanded node come from one division per expansion and its
+//! successors' by adding the move's offsets (the heuristic of an improved successor divides
+//! nothing), a node's parent is the 4-bit number of the move that reached it (the path is
+//! rebuilt by walking moves back), and the loop holds the space's state in locals instead of
+//! reaching it through a closure.
+
+use lstar_core::kernel::{KernelTable, Slot, CLOSED, CODE_MASK, LOW_BITS, OPEN, REOPENED};
+use lstar_core::queue::{LazyBucketQueue, OpenList, MAX_RING_BUCKETS};
+use lstar_core::{
+    AStar, Algorithm, HeapKind, LStar, Limits, NodeId, Outcome, Path, Scratch, SearchResult, Stats,
+};
+use pieces::{GridLimits, Step};
+
+use super::TerrainSpace;
+use crate::move_cost::MoveCost;
+use crate::neighbourhood::{Neighbourhood, OFFSETS};
+
+/// The tag bits of a generation (the bits above the state and the move code).
+const LIVE_MASK: u32 = !((1 << LOW_BITS) - 1);
+
+impl<C: MoveCost> TerrainSpace<'_, C> {
+    /// Searches from `start` to `goal` with the loop written for this grid, when `algorithm`
+    /// is one it serves: exact L\* (a bucket width within `(1 − w)·dg_min`) and A\* with the
+    /// decrease-key heap. `None` for anything else (Dijkstra, the lazy heap, approximate L\*,
+    /// ids out of range, a search that cannot start or whose L\* ring would outgrow its
+    /// bound): the caller then runs the generic engine, which reports such errors.
+    ///
+    /// The result equals the generic engine's, path, cost and statistics alike, and
+    /// [`Scratch::expanded`] answers for it.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::{Algorithm, Limits, Scratch};
+    /// use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
+    ///
+    /// let dem = Raster::new(3, 3, vec![0.0f32, 5.0, 0.0,
+    ///                                  0.0, 5.0, 0.0,
+    ///                                  0.0, 0.5, 0.0]).unwrap();
+    /// let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
+    /// let (start, goal) = (space.node(0, 0).unwrap(), space.node(2, 0).unwrap());
+    /// let mut scratch = Scratch::new();
+    /// for algorithm in Algorithm::all() {
+    ///     let generic = algorithm.search(&space, start, goal).unwrap();
+    ///     let limits = Limits::default();
+    ///     match space.search_grid(&algorithm, start, goal, &mut scratch, &limits) {
+    ///         Some(grid) => assert_eq!(grid, generic),
+    ///         None => assert_eq!(algorithm.name(), "dijkstra"), // left to the engine
+    ///     }
+    /// }
+    /// ```
+    pub fn search_grid(
+        &self,
+        algorithm: &Algorithm,
+        start: NodeId,
+        goal: NodeId,
+        scratch: &mut Scratch,
+        limits: &Limits,
+    ) -> Option<SearchResult> {
+        let n = self.moves.len();
+        if n >= u32::MAX as usize || start as usize >= n || goal as usize >= n {
+            return None;
+        }
+        match algorithm {
+            Algorithm::LStar(lstar) => self.grid_lstar(lstar, start, goal, scratch, limits),
+            Algorithm::AStar(AStar {
+                heap: HeapKind::DecreaseKey,
+            }) => {
+                let parts = scratch.kernel_parts();
+                let grid = Grid::new(self, goal, 1.0);
+                Some(grid.run(start, parts.table, parts.heap, limits))
+            }
+            _ => None,
+        }
+    }
+
+    /// Exact L\* with the grid loop, sized and checked as [`LStar`] does.
+    fn grid_lstar(
+        &self,
+        lstar: &LStar,
+        start: NodeId,
+        goal: NodeId,
+        scratch: &mut Scratch,
+        limits: &Limits,
+    ) -> Option<SearchResult> {
+        let (df, exact) = lstar.resolve_df(self).ok()?;
+        let span = self.dg_max.map_or(0.0, |d| (1.0 + lstar.w()) * d);
+        #[allow(clippy::cast_precision_loss)]
+        if !exact || span / df > MAX_RING_BUCKETS as f64 {
+            return None;
+        }
+        let parts = scratch.kernel_parts();
+        let queue = parts
+            .buckets
+            .get_or_insert_with(|| LazyBucketQueue::new(df, span, exact));
+        queue.configure(df, span, exact);
+        let result = Grid::new(self, goal, lstar.w()).run(start, parts.table, queue, limits);
+        // An outgrown ring voids the result; the engine reports it.
+        queue.overflow().is_none().then_some(result)
+    }
+}
+
+/// What the loop reads, held in locals: the space, the goal, the weight, the moves' offsets.
+struct Grid<'g, 'a, C: MoveCost> {
+    space: &'g TerrainSpace<'a, C>,
+    z: &'g [f32],
+    moves: &'g [u16],
+    goal: NodeId,
+    /// The goal's column, row and (unscaled) height.
+    goal_cell: (u32, u32, f64),
+    w: f64,
+    /// Per move: index offset, column and row offsets.
+    steps: [Step; 16],
+}
+
+impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
+    fn new(space: &'g TerrainSpace<'a, C>, goal: NodeId, w: f64) -> Self {
+        let z = space.raster.data();
+        let (c2, r2) = space.div.divmod(goal);
+        let steps = core::array::from_fn(|d| Step {
+            offset: space.offsets[d],
+            dc: OFFSETS[d].0,
+            dr: OFFSETS[d].1,
+        });
+        Self {
+            space,
+            z,
+            moves: &space.moves,
+            goal,
+            goal_cell: (c2, r2, f64::from(z[goal as usize])),
+            w,
+            steps,
+        }
+    }
+
+    /// The heuristic of cell `j` at (`c`, `r`): [`TerrainSpace::heuristic_from`]'s operations.
+    #[allow(clippy::inline_always)] // once per improved successor
+    #[inline(always)]
+    fn h(&self, j: usize, c: u32, r: u32) -> f64 {
+        let s = self.space;
+        let (c2, r2, zg) = self.goal_cell;
+        let planar = s.planar_cells(c, r, c2, r2);
+        if s.climb_in_heuristic {
+            debug_assert!(j < self.z.len());
+            // SAFETY: `j` is a node of the space (the start, or a move's target inside the
+            // raster), so `j < z.len()`.
+            let zj = unsafe { *self.z.get_unchecked(j) };
+            let dz = s.vs * (zg - f64::from(zj));
+            s.cost.lower_bound(planar, dz, s.limit) * s.fric_min
+        } else {
+            planar
+        }
+    }
+
+    /// The search: the generic engine's loop (`lstar_core`'s `run`) with the grid's expansion.
+    fn run<Q: OpenList>(
+        &self,
+        start: NodeId,
+        table: &mut KernelTable,
+        open: &mut Q,
+        limits: &Limits,
+    ) -> SearchResult {
+        let mut stats = Stats::default();
+        let n = self.moves.len();
+        let live = table.begin(n);
+        let slots = &mut table.slots_mut()[..n];
+        slots[start as usize].set(0.0, live | OPEN << 4);
+        let (cs, rs) = self.space.div.divmod(start);
+        let f0 = self.w * self.h(start as usize, cs, rs);
+        open.reset(n, f0);
+        open.push(start, f0, 0.0, &mut stats);
+        let mut peak = 1usize;
+        let mut gate = GridLimits::new(limits);
+        let mut generated = 0u64;
+        let outcome = loop {
+            let Some(node) = open.pop(&mut stats) else {
+                break Outcome::Unreachable;
+            };
+            let i = node as usize;
+            let tag = slots[i].tag;
+            debug_assert_eq!(tag & LIVE_MASK, live, "a popped node was reached");
+            let state = tag >> 4 & 3;
+            if state == CLOSED {
+                stats.stale_pops += 1;
+                continue;
+            }
+            if let Some(ahead) = open.peek() {
+                self.prefetch(slots, ahead as usize);
+            }
+            slots[i].tag = live | CLOSED << 4 | tag & CODE_MASK;
+            let g = slots[i].g;
+            if node == self.goal {
+                let nodes = self.path(slots, start);
+                break Outcome::Found(Path { nodes, cost: g });
+            }
+            if stats.expansions == gate.at {
+                if let Some(stop) = gate.check(stats.expansions, open.overflowed()) {
+                    break stop;
+                }
+            }
+            stats.expansions += 1;
+            if state == REOPENED {
+                stats.reexpansions += 1;
+            }
+            generated += self.expand(slots, live, i, g, open, &mut stats);
+            peak = peak.max(open.len());
+        };
+        stats.generated = generated;
+        stats.peak_open = peak as u64;
+        SearchResult { outcome, stats }
+    }
+
+    /// Relaxes the moves of node `i` (at cost `g_node`); returns how many it has.
+    #[allow(clippy::inline_always)] // the hot loop
+    #[inline(always)]
+    fn expand<Q: OpenList>(
+        &self,
+        slots: &mut [Slot],
+        live: u32,
+        i: usize,
+        g_node: f64,
+        open: &mut Q,
+        stats: &mut Stats,
+    ) -> u64 {
+        let mut bits = self.moves[i];
+        if bits == 0 {
+            return 0;
+        }
+        let s = self.space;
+        let z = self.z;
+        debug_assert!(slots.len() == z.len() && s.moves.len() == z.len());
+        debug_assert!(s.rough.is_empty() || s.rough.len() == z.len());
+        #[allow(clippy::cast_possible_truncation)] // i < len() < u32::MAX
+        let (c, r) = s.div.divmod(i as u32);
+        // SAFETY: `moves[i]` above proved `i < moves.len() == z.len()`.
+        let z0 = f64::from(unsafe { *z.get_unchecked(i) });
+        let base = if s.uniform { 0 } else { r as usize * 16 };
+        let ds: &[f64; 16] = s.ds[base..base + 16].try_into().expect("16 lengths");
+        let (rough, fric) = (!s.rough.is_empty(), s.fric.is_on());
+        let count = u64::from(bits.count_ones());
+        while bits != 0 {
+            let d = bits.trailing_zeros() as usize & 15;
+            bits &= bits - 1;
+            let step = self.steps[d];
+            let j = i.wrapping_add_signed(step.offset);
+            debug_assert!(j < z.len(), "move {d} of cell {i} leaves the raster");
+            // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
+            // inside the raster, and `j` is its index, so `j < z.len() == slots.len()`, and
+            // `rough` when not empty has one entry per cell.
+            let zj = unsafe { *z.get_unchecked(j) };
+            let dh = s.vs * (f64::from(zj) - z0);
+            let mut cost = s.cost.cost(ds[d], dh);
+            if rough {
+                cost *= 1.0 + s.k * f64::from(unsafe { *s.rough.get_unchecked(j) });
+            }
+            if fric {
+                cost = s.fric.apply(cost, ds[d], i, j);
+            }
+            debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
+            let g_next = g_node + cost;
+            let slot = unsafe { slots.get_unchecked_mut(j) };
+            let tag = slot.tag;
+            let seen = tag & LIVE_MASK == live;
+            if seen && g_next >= slot.g {
+                continue;
+            }
+            let old = tag >> 4 & 3;
+            let (state, in_open) = match (seen, old) {
+                (false, _) => (OPEN, false),
+                (true, CLOSED) => (REOPENED, false),
+                (true, old) => (old, true),
+            };
+            #[allow(clippy::cast_possible_truncation)] // d < 16
+            slot.set(g_next, live | state << 4 | d as u32);
+            let (cj, rj) = (
+                c.wrapping_add_signed(step.dc),
+                r.wrapping_add_signed(step.dr),
+            );
+            let f_next = g_next + self.w * self.h(j, cj, rj);
+            #[allow(clippy::cast_possible_truncation)] // j < len() < u32::MAX
+            let next = j as NodeId;
+            if in_open {
+                open.decrease(next, f_next, g_next, stats);
+            } else {
+                open.push(next, f_next, g_next, stats);
+            }
+        }
+        count
+    }
+
+    /// Fetches what the expansion of `node` will read: its move mask, its slot, and the heights
+    /// and slots at both ends of each row of its neighbourhood.
+    #[inline]
+    fn prefetch(&self, slots: &[Slot], node: usize) {
+        use lstar_core::mem::prefetch;
+        prefetch(self.moves, node);
+        prefetch(slots, node);
+        let w = self.space.width;
+        let row = |centre: usize, reach: usize| {
+            // Wrapping: ids beyond the raster are harmless hints.
+            for j in [centre.wrapping_sub(reach), centre.wrapping_add(reach)] {
+                prefetch(self.z, j);
+                prefetch(slots, j);
+            }
+        };
+        if self.space.neighbourhood == Neighbourhood::Sixteen {
+            for k in 0..5 {
+                row((node + k * w).wrapping_sub(2 * w), 2);
+            }
+        } else {
+            row(node.wrapping_sub(w), 1);
+            row(node, 1);
+            row(node.wrapping_add(w), 1);
+        }
+    }
+
+    /// The path from `start` to the goal, walking the move codes back from the goal.
+    fn path(&self, slots: &[Slot], start: NodeId) -> Vec<NodeId> {
+        let mut nodes = vec![self.goal];
+        let mut node = self.goal as usize;
+        while node != start as usize {
+            let d = (slots[node].tag & CODE_MASK) as usize;
+            node = node.wrapping_add_signed(-self.steps[d].offset);
+            debug_assert!(nodes.len() <= slots.len(), "the move codes form a cycle");
+            #[allow(clippy::cast_possible_truncation)] // a node id
+            nodes.push(node as NodeId);
+        }
+        nodes.reverse();
+        nodes
+    }
+}
+
+/// Small pieces of the loop.
+mod pieces {
+    use core::sync::atomic::{AtomicBool, Ordering};
+
+    use lstar_core::{Limit, Limits, Outcome};
+
+    /// Expansions between two reads of the cancel flag (as the engine).
+    const CANCEL_POLL: u64 = 1024;
+
+    /// A move: its index offset and its column and row offsets.
+    #[derive(Clone, Copy, Debug)]
+    pub(super) struct Step {
+        pub(super) offset: isize,
+        pub(super) dc: i32,
+        pub(super) dr: i32,
+    }
+
+    /// The engine's limit checkpoint: looked at only when the expansion count reaches `at`.
+    pub(super) struct GridLimits<'l> {
+        pub(super) at: u64,
+        max_expansions: u64,
+        cancel: Option<&'l AtomicBool>,
+    }
+
+    impl<'l> GridLimits<'l> {
+        pub(super) fn new(limits: &'l Limits) -> Self {
+            Self {
+                at: 0,
+                max_expansions: limits.max_expansions.unwrap_or(u64::MAX),
+                cancel: limits.cancel.as_deref(),
+            }
+        }
+
+        /// The outcome that stops the search after `expansions` expansions, if any; else moves
+        /// the checkpoint on.
+        pub(super) fn check(&mut self, expansions: u64, overflowed: bool) -> Option<Outcome> {
+            if overflowed {
+                // The result is void; the caller hands the search to the engine.
+                return Some(Outcome::Unreachable);
+            }
+            if expansions >= self.max_expansions {
+                return Some(Outcome::LimitReached(Limit::Expansions));
+            }
+            if expansions % CANCEL_POLL == 0
+                && self.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
+            {
+                return Some(Outcome::LimitReached(Limit::Cancelled));
+            }
+            self.at = (expansions / CANCEL_POLL + 1)
+                .saturating_mul(CANCEL_POLL)
+                .min(self.max_expansions);
+            None
+        }
+    }
+}
