@@ -16,9 +16,10 @@ callgrind_annotate --inclusive=yes "${CG_OUT:-$out/cg}" >"$out/annotated"
 ir() { grep -E "plan_profile::$1[^:]*( |$)" "$out/annotated" | grep -v ' \* ' | head -1 | awk '{gsub(",", "", $1); print $1}'; }
 prep=$(ir profile_prepare)
 search=$(ir profile_search)
+generic=$(ir profile_generic)
 total=$(grep 'PROGRAM TOTALS' "$out/annotated" | awk '{gsub(",", "", $1); print $1}')
 cells=$(sed -n 's/^cells \([0-9]*\) .*/\1/p' "$out/stdout")
 exp=$(sed -n 's/.* expansions \([0-9]*\) .*/\1/p' "$out/stdout")
-awk -v p="$prep" -v s="$search" -v t="$total" -v c="$cells" -v e="$exp" 'BEGIN {
-    printf "Ir: prepare %d (%.1f per cell), search %d (%.1f per expansion), program %d\n", p, p / c, s, s / e, t
+awk -v p="$prep" -v s="$search" -v g="$generic" -v t="$total" -v c="$cells" -v e="$exp" 'BEGIN {
+    printf "Ir: prepare %d (%.1f per cell), search %d (%.1f per expansion), generic engine %d (%.1f per expansion), program %d\n", p, p / c, s, s / e, g, g / e, t
 }'

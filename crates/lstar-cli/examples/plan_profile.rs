@@ -1,6 +1,8 @@
 //! One terrain plan split into its two parts, for instruction counts: preparing the
 //! `TerrainSpace` and searching it, each in its own function so that callgrind can count them
-//! apart (BENCHMARKS.md, "Close to the machine").
+//! apart (BENCHMARKS.md, "Close to the machine"). The search runs as the `Planner` runs it (the
+//! loop written for the grid, `TerrainSpace::search_grid`, where it serves the algorithm), then
+//! again with the generic engine (`profile_generic`), and the two results must be equal.
 //!
 //! ```text
 //! cargo run --release -p lstar-cli --example plan_profile -- [SIDE] [COST] [ALGORITHM] [--npy OUT] [--neighbours N]
@@ -22,7 +24,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use lstar_cli::generate::{fractal, FractalSpec};
-use lstar_core::{AStar, Algorithm, Dijkstra, LStar, SearchResult, Space};
+use lstar_core::{AStar, Algorithm, Dijkstra, LStar, Limits, NodeId, Scratch, SearchResult, Space};
 use lstar_terrain::functions::{CostFunction, CostVisitor};
 use lstar_terrain::{CostModel, MoveCost, Neighbourhood, Raster, TerrainOptions, TerrainSpace};
 
@@ -43,13 +45,29 @@ fn profile_prepare<C: MoveCost>(
     .expect("space")
 }
 
-/// Runs the search: what callgrind counts as the search.
+/// Runs the search as the `Planner` does (the grid loop where it serves the algorithm): what
+/// callgrind counts as the search.
 #[inline(never)]
 fn profile_search<C: MoveCost>(space: &TerrainSpace<'_, C>, algorithm: Algorithm) -> SearchResult {
+    let (start, goal) = corners(space);
+    let mut scratch = Scratch::new();
+    space
+        .search_grid(&algorithm, start, goal, &mut scratch, &Limits::default())
+        .unwrap_or_else(|| algorithm.search(space, start, goal).expect("search"))
+}
+
+/// The same search with the generic engine, for comparison.
+#[inline(never)]
+fn profile_generic<C: MoveCost>(space: &TerrainSpace<'_, C>, algorithm: Algorithm) -> SearchResult {
+    let (start, goal) = corners(space);
+    algorithm.search(space, start, goal).expect("search")
+}
+
+fn corners<C: MoveCost>(space: &TerrainSpace<'_, C>) -> (NodeId, NodeId) {
     let side = space.width();
     let start = space.node(0, 0).expect("start");
     let goal = space.node(side - 1, side - 1).expect("goal");
-    algorithm.search(space, start, goal).expect("search")
+    (start, goal)
 }
 
 struct Run<'r> {
@@ -66,6 +84,10 @@ impl CostVisitor<()> for Run<'_> {
         let t = Instant::now();
         let result = profile_search(&space, self.algorithm);
         let search = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let generic = profile_generic(&space, self.algorithm);
+        let generic_secs = t.elapsed().as_secs_f64();
+        assert_eq!(generic, result, "the grid loop and the engine differ");
         println!(
             "cells {} expansions {} generated {} cost {:?}",
             space.len(),
@@ -80,9 +102,10 @@ impl CostVisitor<()> for Run<'_> {
         });
         println!("mask checksum {masks:016x}");
         println!(
-            "wall: prepare {:.1} ms, search {:.1} ms",
+            "wall: prepare {:.1} ms, search {:.1} ms (generic engine {:.1} ms)",
             prep * 1e3,
-            search * 1e3
+            search * 1e3,
+            generic_secs * 1e3
         );
     }
 }

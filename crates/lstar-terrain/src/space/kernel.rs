@@ -74,7 +74,7 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             }) => {
                 let parts = scratch.kernel_parts();
                 let grid = Grid::new(self, goal, 1.0);
-                Some(grid.run(start, parts.table, parts.heap, limits))
+                Some(grid.run_any(start, parts.table, parts.heap, limits))
             }
             _ => None,
         }
@@ -100,7 +100,7 @@ impl<C: MoveCost> TerrainSpace<'_, C> {
             .buckets
             .get_or_insert_with(|| LazyBucketQueue::new(df, span, exact));
         queue.configure(df, span, exact);
-        let result = Grid::new(self, goal, lstar.w()).run(start, parts.table, queue, limits);
+        let result = Grid::new(self, goal, lstar.w()).run_any(start, parts.table, queue, limits);
         // An outgrown ring voids the result; the engine reports it.
         queue.overflow().is_none().then_some(result)
     }
@@ -158,8 +158,26 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         }
     }
 
-    /// The search: the generic engine's loop (`lstar_core`'s `run`) with the grid's expansion.
-    fn run<Q: OpenList>(
+    /// [`Grid::run`] compiled for the space's cost terms: one loop per combination of
+    /// roughness and friction, so that the successor loop tests neither.
+    fn run_any<Q: OpenList>(
+        &self,
+        start: NodeId,
+        table: &mut KernelTable,
+        open: &mut Q,
+        limits: &Limits,
+    ) -> SearchResult {
+        match (!self.space.rough.is_empty(), self.space.fric.is_on()) {
+            (false, false) => self.run::<Q, false, false>(start, table, open, limits),
+            (true, false) => self.run::<Q, true, false>(start, table, open, limits),
+            (false, true) => self.run::<Q, false, true>(start, table, open, limits),
+            (true, true) => self.run::<Q, true, true>(start, table, open, limits),
+        }
+    }
+
+    /// The search: the generic engine's loop (`lstar_core`'s `run`) with the grid's expansion;
+    /// `ROUGH` and `FRIC` say whether the space has a roughness and a friction term.
+    fn run<Q: OpenList, const ROUGH: bool, const FRIC: bool>(
         &self,
         start: NodeId,
         table: &mut KernelTable,
@@ -208,7 +226,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             if state == REOPENED {
                 stats.reexpansions += 1;
             }
-            generated += self.expand(slots, live, i, g, open, &mut stats);
+            generated += self.expand::<Q, ROUGH, FRIC>(slots, live, i, g, open, &mut stats);
             peak = peak.max(open.len());
         };
         stats.generated = generated;
@@ -219,7 +237,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
     /// Relaxes the moves of node `i` (at cost `g_node`); returns how many it has.
     #[allow(clippy::inline_always)] // the hot loop
     #[inline(always)]
-    fn expand<Q: OpenList>(
+    fn expand<Q: OpenList, const ROUGH: bool, const FRIC: bool>(
         &self,
         slots: &mut [Slot],
         live: u32,
@@ -242,9 +260,10 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let z0 = f64::from(unsafe { *z.get_unchecked(i) });
         let base = if s.uniform { 0 } else { r as usize * 16 };
         let ds: &[f64; 16] = s.ds[base..base + 16].try_into().expect("16 lengths");
-        let (rough, fric) = (!s.rough.is_empty(), s.fric.is_on());
-        let count = u64::from(bits.count_ones());
+        debug_assert_eq!((ROUGH, FRIC), (!s.rough.is_empty(), s.fric.is_on()));
+        let mut count = 0u64;
         while bits != 0 {
+            count += 1;
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
             let step = self.steps[d];
@@ -256,10 +275,10 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             let zj = unsafe { *z.get_unchecked(j) };
             let dh = s.vs * (f64::from(zj) - z0);
             let mut cost = s.cost.cost(ds[d], dh);
-            if rough {
+            if ROUGH {
                 cost *= 1.0 + s.k * f64::from(unsafe { *s.rough.get_unchecked(j) });
             }
-            if fric {
+            if FRIC {
                 cost = s.fric.apply(cost, ds[d], i, j);
             }
             debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
@@ -294,20 +313,19 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         count
     }
 
-    /// Fetches what the expansion of `node` will read: its move mask, its slot, and the heights
-    /// and slots at both ends of each row of its neighbourhood.
+    /// Fetches what the expansion of `node` will read: its move mask, and per row of its
+    /// neighbourhood the heights (one line holds the row's three or five, unless they straddle
+    /// two) and the slots at both ends (36 or 60 bytes, often on two lines).
     #[inline]
     fn prefetch(&self, slots: &[Slot], node: usize) {
         use lstar_core::mem::prefetch;
         prefetch(self.moves, node);
-        prefetch(slots, node);
         let w = self.space.width;
         let row = |centre: usize, reach: usize| {
             // Wrapping: ids beyond the raster are harmless hints.
-            for j in [centre.wrapping_sub(reach), centre.wrapping_add(reach)] {
-                prefetch(self.z, j);
-                prefetch(slots, j);
-            }
+            prefetch(self.z, centre);
+            prefetch(slots, centre.wrapping_sub(reach));
+            prefetch(slots, centre.wrapping_add(reach));
         };
         if self.space.neighbourhood == Neighbourhood::Sixteen {
             for k in 0..5 {
