@@ -261,19 +261,19 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let base = if s.uniform { 0 } else { r as usize * 16 };
         let ds: &[f64; 16] = s.ds[base..base + 16].try_into().expect("16 lengths");
         debug_assert_eq!((ROUGH, FRIC), (!s.rough.is_empty(), s.fric.is_on()));
+        let vs = s.vs;
         let mut count = 0u64;
         while bits != 0 {
             count += 1;
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
-            let step = self.steps[d];
-            let j = i.wrapping_add_signed(step.offset);
+            let j = i.wrapping_add_signed(self.steps[d].offset);
             debug_assert!(j < z.len(), "move {d} of cell {i} leaves the raster");
             // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
             // inside the raster, and `j` is its index, so `j < z.len() == slots.len()`, and
             // `rough` when not empty has one entry per cell.
             let zj = unsafe { *z.get_unchecked(j) };
-            let dh = s.vs * (f64::from(zj) - z0);
+            let dh = vs * (f64::from(zj) - z0);
             let mut cost = s.cost.cost(ds[d], dh);
             if ROUGH {
                 cost *= 1.0 + s.k * f64::from(unsafe { *s.rough.get_unchecked(j) });
@@ -297,6 +297,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             };
             #[allow(clippy::cast_possible_truncation)] // d < 16
             slot.set(g_next, live | state << 4 | d as u32);
+            let step = self.steps[d];
             let (cj, rj) = (
                 c.wrapping_add_signed(step.dc),
                 r.wrapping_add_signed(step.dr),
