@@ -7,8 +7,11 @@
 //! - `neighbours`: 4, 8 or 16 (default 8);
 //! - `slope`: `default` for [`CostModel::slope_rule`] as it is (limits 0.85), or a number for a
 //!   symmetric slope limit (default `0.3`, a hillier test);
-//! - `algorithms`: a comma-separated subset of `lstar,astar,dijkstra,scan` (default all of them;
-//!   `scan` enumerates every node's successors once, without searching);
+//! - `algorithms`: a comma-separated subset of `lstar,astar,dijkstra,scan,lstar-engine,astar-engine`
+//!   (default `scan,lstar,astar,dijkstra`; `scan` enumerates every node's successors once,
+//!   without searching). `lstar` and `astar` run as the `Planner` runs them, with the loop written
+//!   for the grid (`TerrainSpace::search_grid`); `lstar-engine` and `astar-engine` run the same
+//!   searches with the generic engine, for comparison;
 //! - `repeats`: searches per algorithm on one reused `Scratch` (default 3). The first search of
 //!   the first algorithm also pays for allocating and faulting in the per-node state; the
 //!   median of the later ones is the warm figure (a single repeat reports the cold one).
@@ -23,7 +26,7 @@ mod sines;
 
 use std::time::Instant;
 
-use lstar_core::{AStar, Dijkstra, LStar, Limits, Scratch, SearchResult, Space};
+use lstar_core::{AStar, Algorithm, Dijkstra, LStar, Limits, Scratch, SearchResult, Space};
 use lstar_terrain::{CostModel, GeoTransform, Neighbourhood, Raster, TerrainSpace};
 
 fn main() {
@@ -59,7 +62,7 @@ fn main() {
     });
     let mut scratch = Scratch::new();
     let limits = Limits::default();
-    for name in ["lstar", "astar", "dijkstra"] {
+    for name in ["lstar", "astar", "dijkstra", "lstar-engine", "astar-engine"] {
         if !which.split(',').any(|w| w == name) {
             continue;
         }
@@ -67,12 +70,22 @@ fn main() {
         let mut last: Option<SearchResult> = None;
         for _ in 0..repeats.max(1) {
             let t = Instant::now();
-            let result = match name {
-                "lstar" => lstar.search_with(&space, start, goal, &mut scratch, &limits),
-                "astar" => AStar::default().search_with(&space, start, goal, &mut scratch, &limits),
-                _ => Dijkstra.search_with(&space, start, goal, &mut scratch, &limits),
-            }
-            .unwrap();
+            let algorithm = match name {
+                "lstar" | "lstar-engine" => Algorithm::LStar(lstar),
+                "astar" | "astar-engine" => Algorithm::AStar(AStar::default()),
+                _ => Algorithm::Dijkstra(Dijkstra),
+            };
+            let grid = if name.ends_with("-engine") {
+                None
+            } else {
+                space.search_grid(&algorithm, start, goal, &mut scratch, &limits)
+            };
+            let result = grid
+                .map_or_else(
+                    || algorithm.search_with(&space, start, goal, &mut scratch, &limits),
+                    Ok,
+                )
+                .unwrap();
             times.push(t.elapsed().as_secs_f64());
             last = Some(result);
         }
