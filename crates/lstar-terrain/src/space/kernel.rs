@@ -2,7 +2,7 @@
 //! engine's open lists, but the grid's own successor loop and 12-byte node state
 //! ([`lstar_core::kernel`]).
 //!
-//! It finds what the generic engine finds ([`lstar_core::Search`] over the [`Space`] trait), to
+//! It finds what the generic engine finds ([`lstar_core::Search`] over the [`lstar_core::Space`] trait), to
 //! the bit: the same moves in the same order, the same float operations for costs, keys and the
 //! heuristic, the same open list, so the same path, cost and [`Stats`]. What differs is how:
 //! the column and row of the expanded node come from one division per expansion and its
@@ -203,8 +203,8 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             let i = node as usize;
             let tag = slots[i].tag;
             debug_assert_eq!(tag & LIVE_MASK, live, "a popped node was reached");
-            let state = tag >> 4 & 3;
-            if state == CLOSED {
+            let popped = tag >> 4 & 3;
+            if popped == CLOSED {
                 stats.stale_pops += 1;
                 continue;
             }
@@ -223,7 +223,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
                 }
             }
             stats.expansions += 1;
-            if state == REOPENED {
+            if popped == REOPENED {
                 stats.reexpansions += 1;
             }
             generated += self.expand::<Q, ROUGH, FRIC>(slots, live, i, g, open, &mut stats);
@@ -290,13 +290,13 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
                 continue;
             }
             let old = tag >> 4 & 3;
-            let (state, in_open) = match (seen, old) {
+            let (new_state, in_open) = match (seen, old) {
                 (false, _) => (OPEN, false),
                 (true, CLOSED) => (REOPENED, false),
                 (true, old) => (old, true),
             };
             #[allow(clippy::cast_possible_truncation)] // d < 16
-            slot.set(g_next, live | state << 4 | d as u32);
+            slot.set(g_next, live | new_state << 4 | d as u32);
             let step = self.steps[d];
             let (cj, rj) = (
                 c.wrapping_add_signed(step.dc),
