@@ -8,6 +8,10 @@
 //! node is marked by the sign of its `g` (costs are never negative), which also makes the
 //! successor test a single comparison; the signs are cleared when the search ends. The
 //! open list holds bare node ids (4 bytes per entry) and discards stale entries when popped.
+//! Successors are offered through [`Space::for_each_successor_if`] with the test `g(node) <
+//! g(next)` first: a move costs `≥ 0`, so no other successor can be improved, and a space that
+//! honours the test (the terrain does) skips the costs of the moves into nodes settled before
+//! (half of all moves) or already as cheap (61 % in all on a flat grid).
 //!
 //! The default queue is Dial's bucket queue over `g` with buckets `dg_min` wide: every successor
 //! lands in a later bucket than its parent, so each bucket is emptied in any order and every
@@ -18,6 +22,7 @@ use alloc::collections::BinaryHeap;
 use alloc::sync::Arc;
 use alloc::vec;
 use alloc::vec::Vec;
+use core::cell::Cell;
 use core::cmp::Ordering as CmpOrdering;
 use core::fmt;
 use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -32,6 +37,8 @@ pub const NO_SOURCE: u32 = u32::MAX;
 pub const CODE_SOURCE: u8 = 0;
 /// The move code of a node that was not settled (see [`MoveCodes`]).
 pub const CODE_NONE: u8 = 255;
+/// How many pops ahead of the bucket's end [`Buckets::peek`] looks.
+const AHEAD: usize = 2;
 /// Settlements between two reads of the cancel flag and two progress updates.
 const POLL: u64 = 4096;
 /// What the loop keeps of each node's predecessor: nothing, its id, or the code of the move.
@@ -589,13 +596,20 @@ impl CostField {
                 return FieldOutcome::Cancelled;
             }
             let src = if SOURCES { source[i] } else { NO_SOURCE };
-            space.for_each_successor(node, |next, cost| {
+            // Shared by the two closures below: the test reads it, the update writes it.
+            let cells = Cell::from_mut(&mut g[..]).as_slice_of_cells();
+            // A move costs `≥ 0`, so only a successor above `g_node` can be improved; settled
+            // ones hold `-g ≤ 0` and fail too. Their costs are then never computed (about half
+            // of all moves lead to a node settled before).
+            let open_above = |next: NodeId| {
                 counts.generated += 1;
+                cells.get(next as usize).is_some_and(|g| g_node < g.get())
+            };
+            space.for_each_successor_if(node, open_above, |next, cost| {
                 let g_next = g_node + cost;
                 let j = next as usize;
-                // Settled nodes hold `-g ≤ 0` here and fail the first test.
-                if g_next < g[j] && g_next <= limit {
-                    g[j] = g_next;
+                if g_next < cells[j].get() && g_next <= limit {
+                    cells[j].set(g_next);
                     if LINKS == LINKS_IDS {
                         parent[j] = node;
                     }
@@ -705,19 +719,25 @@ trait Frontier {
     fn push(&mut self, node: NodeId, g: f64);
     /// The next node to settle (possibly a stale entry of a settled node).
     fn pop(&mut self) -> Option<NodeId>;
-    /// The entry [`Frontier::pop`] would return next, if it is known cheaply (a hint).
+    /// An entry [`Frontier::pop`] will return soon, if one is known cheaply: a hint for
+    /// prefetching.
     fn peek(&self) -> Option<NodeId>;
 }
 
-/// Dial's queue: a ring of unsorted buckets of width `df` over `g`.
+/// Dial's queue: a ring of unsorted buckets of width `df` over `g`. The bucket being emptied is
+/// kept apart from the ring, so that a pop is a bare `Vec::pop` and a peek a bare index.
 struct Buckets {
     /// `1 / df`: bucket numbers by a multiplication (monotone in `g`, like the division).
     per_df: f64,
-    /// A power of two of buckets, so that slots are found with a mask.
+    /// The bucket being emptied, number `base`.
+    cur: Vec<NodeId>,
+    /// The later buckets: a power of two of them, so that slots are found with a mask. The
+    /// slot of `base` is always empty (its entries are in `cur`).
     ring: Vec<Vec<NodeId>>,
     /// Absolute index of the bucket being emptied.
     base: u64,
-    len: usize,
+    /// Entries in `ring`, not counting `cur`.
+    pending: usize,
 }
 
 impl Buckets {
@@ -727,16 +747,19 @@ impl Buckets {
         let size = (((span / df).ceil() as usize).clamp(1, 1 << 24) + 2).next_power_of_two();
         Self {
             per_df: 1.0 / df,
+            cur: Vec::new(),
             ring: (0..size).map(|_| Vec::new()).collect(),
             base: 0,
-            len: 0,
+            pending: 0,
         }
     }
 
+    /// The bucket of a key `g ≥ 0`: through `i64`, whose conversion is shorter than `u64`'s
+    /// (the same value for every key below 2⁶³ buckets; larger ones saturate either way).
     #[inline]
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     fn bucket(&self, g: f64) -> u64 {
-        (g * self.per_df) as u64
+        (g * self.per_df) as i64 as u64
     }
 
     #[inline]
@@ -744,40 +767,65 @@ impl Buckets {
     fn slot(&self, bucket: u64) -> usize {
         (bucket & (self.ring.len() as u64 - 1)) as usize
     }
+
+    /// Moves on to the next bucket that holds entries; false if there is none.
+    #[inline(never)]
+    fn advance(&mut self) -> bool {
+        if self.pending == 0 {
+            return false;
+        }
+        loop {
+            self.base += 1;
+            let slot = self.slot(self.base);
+            if !self.ring[slot].is_empty() {
+                // `cur` is empty: it becomes the ring's empty slot, keeping its capacity.
+                core::mem::swap(&mut self.cur, &mut self.ring[slot]);
+                self.pending -= self.cur.len();
+                return true;
+            }
+        }
+    }
 }
 
 impl Frontier for Buckets {
     #[inline]
     fn push(&mut self, node: NodeId, g: f64) {
+        let b = self.bucket(g);
         // A rounding step can land a successor in the current bucket, never before it.
-        let b = self.bucket(g).max(self.base);
+        if b <= self.base {
+            self.cur.push(node);
+            return;
+        }
         if b - self.base >= self.ring.len() as u64 {
             self.grow_for(node, b);
             return;
         }
         let slot = self.slot(b);
         self.ring[slot].push(node);
-        self.len += 1;
+        self.pending += 1;
     }
 
     #[inline]
     fn pop(&mut self) -> Option<NodeId> {
-        if self.len == 0 {
-            return None;
-        }
         loop {
-            let slot = self.slot(self.base);
-            if let Some(node) = self.ring[slot].pop() {
-                self.len -= 1;
+            if let Some(node) = self.cur.pop() {
                 return Some(node);
             }
-            self.base += 1;
+            if !self.advance() {
+                return None;
+            }
         }
     }
 
+    /// The entry after next (the next one was hinted at the previous pop): the loop is short
+    /// enough that one settlement does not hide the fetch.
     #[inline]
     fn peek(&self) -> Option<NodeId> {
-        self.ring[self.slot(self.base)].last().copied()
+        let n = self.cur.len();
+        self.cur
+            .get(n.wrapping_sub(AHEAD))
+            .or(self.cur.last())
+            .copied()
     }
 }
 
@@ -793,7 +841,8 @@ impl Buckets {
         }
         let old = core::mem::replace(&mut self.ring, (0..new_size).map(|_| Vec::new()).collect());
         for (slot, entries) in old.into_iter().enumerate() {
-            // The absolute bucket of this slot: the first at or after `base` with this residue.
+            // The absolute bucket of this slot: the first at or after `base` with this residue
+            // (the slot of `base` itself is empty).
             let slot = slot as u64;
             let offset = (slot + size - self.base % size) % size;
             let abs = self.base + offset;
@@ -802,7 +851,7 @@ impl Buckets {
         }
         let to = self.slot(b);
         self.ring[to].push(node);
-        self.len += 1;
+        self.pending += 1;
     }
 }
 
