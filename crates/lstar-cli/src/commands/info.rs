@@ -57,7 +57,8 @@ pub fn describe<C: MoveCost>(raster: &Raster<f32>, space: &TerrainSpace<'_, C>) 
         "stranded_cells": stranded,
         "stranded_cell_share": stranded_share,
         "cost_unit": space.cost_function().unit().symbol(),
-        "bytes_per_cell_search_state": lstar_core::Scratch::bytes_per_node(&lstar_core::Algorithm::LStar(lstar_core::LStar::default())),
+        // What `plan` keeps per cell: the grid loop's table (L* and A* on terrain).
+        "bytes_per_cell_search_state": lstar_core::kernel::KernelTable::BYTES_PER_NODE,
     })
 }
 
