@@ -411,9 +411,14 @@ fn run_query(
 ) -> QueryResult {
     match c {
         Contender::Ours(a) => {
-            let r = a
-                .search_with(space, start, goal, scratch, &Limits::default())
-                .expect("valid query");
+            // As the Planner does: the grid loop where it serves, the engine otherwise.
+            let limits = Limits::default();
+            let r = space
+                .search_grid(&a, start, goal, scratch, &limits)
+                .unwrap_or_else(|| {
+                    a.search_with(space, start, goal, scratch, &limits)
+                        .expect("valid query")
+                });
             QueryResult {
                 cost: r.cost(),
                 steps: r.path().map_or(0, |p| p.nodes.len() - 1),
