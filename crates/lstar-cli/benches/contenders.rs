@@ -71,6 +71,8 @@ struct Opts {
     parts: Vec<String>,
     export: Option<PathBuf>,
     data: PathBuf,
+    /// `--side N` (repeatable): W1 on generated DEMs of these sides only, no real maps.
+    sides: Vec<usize>,
 }
 
 fn parse_args() -> Opts {
@@ -80,6 +82,7 @@ fn parse_args() -> Opts {
         repeat_set: false,
         parts: Vec::new(),
         export: None,
+        sides: Vec::new(),
         data: std::env::var_os("LSTAR_DATA").map_or_else(
             || PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")),
             PathBuf::from,
@@ -98,12 +101,16 @@ fn parse_args() -> Opts {
                     .expect("--repeat N (N >= 1)");
                 opts.repeat_set = true;
             }
+            "--side" => {
+                let side = args.next().and_then(|v| v.parse().ok()).filter(|&n: &usize| n >= 2);
+                opts.sides.push(side.expect("--side N (N >= 2)"));
+            }
             "--export-npy" => {
                 opts.export = Some(PathBuf::from(args.next().expect("--export-npy DIR")));
             }
             "w1" | "w2" | "w3" | "w4" | "big" => opts.parts.push(a),
             other if other.starts_with("--") => {} // cargo/libtest flags
-            other => panic!("unknown argument {other:?}: expected --quick, --repeat N, --export-npy DIR, w1, w2, w3, w4 or big"),
+            other => panic!("unknown argument {other:?}: expected --quick, --repeat N, --side N, --export-npy DIR, w1, w2, w3, w4 or big"),
         }
     }
     if opts.parts.is_empty() && opts.export.is_none() {

@@ -17,7 +17,7 @@ pub(super) fn generated(side: usize) -> Raster<f32> {
 pub(super) fn w1_maps(opts: &Opts) -> Vec<Terrain> {
     let mut maps = Vec::new();
     let dem = opts.data.join("dem");
-    let real: &[(&str, &str)] = if opts.quick {
+    let real: &[(&str, &str)] = if opts.quick || !opts.sides.is_empty() {
         &[]
     } else {
         &[
@@ -42,8 +42,15 @@ pub(super) fn w1_maps(opts: &Opts) -> Vec<Terrain> {
             )),
         }
     }
+    let chosen: Vec<(usize, usize)> = opts
+        .sides
+        .iter()
+        .map(|&side| (side, if side > 4096 { 3 } else { 20 }))
+        .collect();
     let sides: &[(usize, usize)] = if opts.quick {
         &[(128, 5), (256, 5)]
+    } else if !chosen.is_empty() {
+        &chosen
     } else {
         &[(1024, 20), (4096, 20), (8192, 3)]
     };
