@@ -625,8 +625,9 @@ fn header(title: &str, command: &str) {
 }
 
 fn command(opts: &Opts, part: &str) -> String {
+    let sides: String = opts.sides.iter().map(|n| format!(" --side {n}")).collect();
     format!(
-        "CARGO_TARGET_DIR=/work/target-bench cargo bench -p lstar-cli --bench contenders --{}{} {part}",
+        "CARGO_TARGET_DIR=/work/target-bench cargo bench -p lstar-cli --bench contenders --{}{}{sides} {part}",
         if opts.quick { " --quick" } else { "" },
         if opts.repeat == 3 {
             String::new()
