@@ -19,9 +19,11 @@ pub(super) fn big(opts: &Opts) {
     let pick = t.elapsed().as_secs_f64();
     let before = status_kib("VmRSS:");
     let t = Instant::now();
-    let r = LStar::default()
-        .search_with(&space, q.0, q.1, &mut Scratch::new(), &Limits::default())
-        .expect("search");
+    // As the Planner searches: the grid loop (exact L* is one it serves).
+    let lstar = Algorithm::LStar(LStar::default());
+    let r = space
+        .search_grid(&lstar, q.0, q.1, &mut Scratch::new(), &Limits::default())
+        .expect("the grid loop serves exact L*");
     let search = t.elapsed().as_secs_f64();
     let hwm = status_kib("VmHWM:");
     out(&format!(
