@@ -115,18 +115,33 @@ struct Grid<'g, 'a, C: MoveCost> {
     /// The goal's column, row and (unscaled) height.
     goal_cell: (u32, u32, f64),
     w: f64,
-    /// Per move: index offset, column and row offsets.
+    /// Per move: index offset.
+    offsets: [isize; 16],
+    /// Per move: column and row offsets.
     steps: [Step; 16],
+    /// Per move code: the bit of the move back to the cell it came from (0 for code
+    /// [`START_CODE`], the start's, which has no parent).
+    back: [u16; 16],
 }
+
+/// The move code of the start node (it has no parent): the last code, whose `back` bit is 0.
+const START_CODE: u32 = 15;
 
 impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
     fn new(space: &'g TerrainSpace<'a, C>, goal: NodeId, w: f64) -> Self {
         let z = space.raster.data();
         let (c2, r2) = space.div.divmod(goal);
         let steps = core::array::from_fn(|d| Step {
-            offset: space.offsets[d],
             dc: OFFSETS[d].0,
             dr: OFFSETS[d].1,
+        });
+        let moves = space.neighbourhood.offsets();
+        let back = core::array::from_fn(|d| {
+            let reverse = (-OFFSETS[d].0, -OFFSETS[d].1);
+            match moves.iter().position(|&o| o == reverse) {
+                Some(b) if d < moves.len() && d != START_CODE as usize => 1 << b,
+                _ => 0,
+            }
         });
         Self {
             space,
@@ -135,7 +150,9 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             goal,
             goal_cell: (c2, r2, f64::from(z[goal as usize])),
             w,
+            offsets: space.offsets,
             steps,
+            back,
         }
     }
 
@@ -188,7 +205,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let n = self.moves.len();
         let live = table.begin(n);
         let slots = &mut table.slots_mut()[..n];
-        slots[start as usize].set(0.0, live | OPEN << 4);
+        slots[start as usize].set(0.0, live | OPEN << 4 | START_CODE);
         let (cs, rs) = self.space.div.divmod(start);
         let f0 = self.w * self.h(start as usize, cs, rs);
         open.reset(n, f0);
@@ -226,7 +243,8 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             if popped == REOPENED {
                 stats.reexpansions += 1;
             }
-            generated += self.expand::<Q, ROUGH, FRIC>(slots, live, i, g, open, &mut stats);
+            let back = self.back[(tag & CODE_MASK) as usize];
+            generated += self.expand::<Q, ROUGH, FRIC>(slots, live, i, g, back, open, &mut stats);
             peak = peak.max(open.len());
         };
         stats.generated = generated;
@@ -235,14 +253,20 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
     }
 
     /// Relaxes the moves of node `i` (at cost `g_node`); returns how many it has.
+    ///
+    /// `back` is the bit of the move back to the node's parent (or 0): that move is counted
+    /// but not priced. The parent's `g` is at most `g_node` (costs are `≥ 0`, and `g` only
+    /// falls), so `g_node + cost ≥ g_parent` for any cost and the engine leaves it too.
     #[allow(clippy::inline_always)] // the hot loop
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn expand<Q: OpenList, const ROUGH: bool, const FRIC: bool>(
         &self,
         slots: &mut [Slot],
         live: u32,
         i: usize,
         g_node: f64,
+        back: u16,
         open: &mut Q,
         stats: &mut Stats,
     ) -> u64 {
@@ -250,6 +274,14 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         if bits == 0 {
             return 0;
         }
+        let mut count = u64::from(bits & back != 0);
+        debug_assert!(
+            bits & back == 0 || {
+                let parent = i.wrapping_add_signed(self.offsets[back.trailing_zeros() as usize]);
+                slots[parent].tag & LIVE_MASK == live && slots[parent].g <= g_node
+            }
+        );
+        bits &= !back;
         let s = self.space;
         let z = self.z;
         debug_assert!(slots.len() == z.len() && s.moves.len() == z.len());
@@ -262,12 +294,11 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let ds: &[f64; 16] = s.ds[base..base + 16].try_into().expect("16 lengths");
         debug_assert_eq!((ROUGH, FRIC), (!s.rough.is_empty(), s.fric.is_on()));
         let vs = s.vs;
-        let mut count = 0u64;
         while bits != 0 {
             count += 1;
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
-            let j = i.wrapping_add_signed(self.steps[d].offset);
+            let j = i.wrapping_add_signed(self.offsets[d]);
             debug_assert!(j < z.len(), "move {d} of cell {i} leaves the raster");
             // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
             // inside the raster, and `j` is its index, so `j < z.len() == slots.len()`, and
@@ -345,7 +376,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let mut node = self.goal as usize;
         while node != start as usize {
             let d = (slots[node].tag & CODE_MASK) as usize;
-            node = node.wrapping_add_signed(-self.steps[d].offset);
+            node = node.wrapping_add_signed(-self.offsets[d]);
             debug_assert!(nodes.len() <= slots.len(), "the move codes form a cycle");
             #[allow(clippy::cast_possible_truncation)] // a node id
             nodes.push(node as NodeId);
@@ -364,10 +395,9 @@ mod pieces {
     /// Expansions between two reads of the cancel flag (as the engine).
     const CANCEL_POLL: u64 = 1024;
 
-    /// A move: its index offset and its column and row offsets.
+    /// A move: its column and row offsets.
     #[derive(Clone, Copy, Debug)]
     pub(super) struct Step {
-        pub(super) offset: isize,
         pub(super) dc: i32,
         pub(super) dr: i32,
     }
