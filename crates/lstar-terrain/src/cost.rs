@@ -498,6 +498,11 @@ impl MoveCost for SlopeCost {
         self.up_weight > 0.0 || self.down_weight > 0.0
     }
 
+    /// The weights, for the planar length (a surface length is not linear).
+    fn linear_weights(&self) -> Option<(f64, f64)> {
+        (self.length == Length::Planar).then_some((self.up_weight, self.down_weight))
+    }
+
     fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64 {
         let len = match self.length {
             Length::Planar => ds,
@@ -591,6 +596,43 @@ mod tests {
         assert_eq!(m.move_cost(2.0, 0.0, 4.0), Some(6.0));
         assert_eq!(m.move_cost(2.0, 0.0, 4.5), None);
         assert_eq!(m.move_cost(2.0, 0.0, f64::NAN), None);
+    }
+
+    /// What the grid search computes from `linear_weights` (`(−down)·dh` is `down·(−dh)` to
+    /// the bit: a product's magnitude does not depend on the signs).
+    #[test]
+    fn linear_weights_give_the_same_bits() {
+        let mut rng = lstar_core::rng::SplitMix64::new(7);
+        for _ in 0..10_000 {
+            let f = SlopeCost {
+                up_weight: rng.next_f64() * 4.0,
+                down_weight: if rng.next_f64() < 0.2 {
+                    0.0
+                } else {
+                    rng.next_f64() * 2.0
+                },
+                length: Length::Planar,
+            };
+            let (up, down) = f.linear_weights().expect("planar");
+            let ds = 0.1 + rng.next_f64() * 30.0;
+            let dh = match rng.next_f64() {
+                x if x < 0.05 => 0.0,
+                x if x < 0.1 => -0.0,
+                _ => (rng.next_f64() - 0.5) * 40.0,
+            };
+            let weights = [-down, up];
+            let linear = ds + weights[usize::from(dh >= 0.0)] * dh;
+            assert_eq!(
+                linear.to_bits(),
+                f.cost(ds, dh).to_bits(),
+                "{f:?} {ds} {dh}"
+            );
+        }
+        let surface = SlopeCost {
+            length: Length::Surface,
+            ..SlopeCost::default()
+        };
+        assert_eq!(surface.linear_weights(), None);
     }
 
     #[test]

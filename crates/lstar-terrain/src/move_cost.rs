@@ -136,6 +136,15 @@ pub trait MoveCost: Clone + fmt::Debug + Send + Sync {
         false
     }
 
+    /// `Some((up, down))` when [`cost`](MoveCost::cost) is, to the bit, `ds + up·dh` for
+    /// `dh ≥ 0` and `ds + down·(−dh)` for `dh < 0` (the founding paper's planar model): the
+    /// terrain's grid search then prices a move with one multiply by a weight chosen by the
+    /// sign of `dh`, without calling `cost`. Default: `None` (the search calls `cost`).
+    #[inline]
+    fn linear_weights(&self) -> Option<(f64, f64)> {
+        None
+    }
+
     /// An upper bound of the cost of a move of planar length `ds` with a height change in
     /// `[−descent, climb]` (both `≥ 0`, finite). Used to size L\*'s bucket ring.
     fn max_cost(&self, ds: f64, climb: f64, descent: f64) -> f64;

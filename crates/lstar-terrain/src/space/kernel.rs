@@ -122,6 +122,8 @@ struct Grid<'g, 'a, C: MoveCost> {
     /// Per move code: the bit of the move back to the cell it came from (0 for code
     /// [`START_CODE`], the start's, which has no parent).
     back: [u16; 16],
+    /// `[−down, up]` of [`MoveCost::linear_weights`] (zeros when it is `None`).
+    weights: [f64; 2],
 }
 
 /// The move code of the start node (it has no parent): the last code, whose `back` bit is 0.
@@ -153,6 +155,10 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             offsets: space.offsets,
             steps,
             back,
+            weights: space
+                .cost
+                .linear_weights()
+                .map_or([0.0; 2], |(up, down)| [-down, up]),
         }
     }
 
@@ -176,7 +182,8 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
     }
 
     /// [`Grid::run`] compiled for the space's cost terms: one loop per combination of
-    /// roughness and friction, so that the successor loop tests neither.
+    /// roughness and friction, so that the successor loop tests neither, and for a cost
+    /// function with [`MoveCost::linear_weights`] or without.
     fn run_any<Q: OpenList>(
         &self,
         start: NodeId,
@@ -184,17 +191,24 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         open: &mut Q,
         limits: &Limits,
     ) -> SearchResult {
-        match (!self.space.rough.is_empty(), self.space.fric.is_on()) {
-            (false, false) => self.run::<Q, false, false>(start, table, open, limits),
-            (true, false) => self.run::<Q, true, false>(start, table, open, limits),
-            (false, true) => self.run::<Q, false, true>(start, table, open, limits),
-            (true, true) => self.run::<Q, true, true>(start, table, open, limits),
+        let s = self.space;
+        let linear = s.cost.linear_weights().is_some();
+        match (!s.rough.is_empty(), s.fric.is_on(), linear) {
+            (false, false, false) => self.run::<Q, false, false, false>(start, table, open, limits),
+            (true, false, false) => self.run::<Q, true, false, false>(start, table, open, limits),
+            (false, true, false) => self.run::<Q, false, true, false>(start, table, open, limits),
+            (true, true, false) => self.run::<Q, true, true, false>(start, table, open, limits),
+            (false, false, true) => self.run::<Q, false, false, true>(start, table, open, limits),
+            (true, false, true) => self.run::<Q, true, false, true>(start, table, open, limits),
+            (false, true, true) => self.run::<Q, false, true, true>(start, table, open, limits),
+            (true, true, true) => self.run::<Q, true, true, true>(start, table, open, limits),
         }
     }
 
     /// The search: the generic engine's loop (`lstar_core`'s `run`) with the grid's expansion;
-    /// `ROUGH` and `FRIC` say whether the space has a roughness and a friction term.
-    fn run<Q: OpenList, const ROUGH: bool, const FRIC: bool>(
+    /// `ROUGH` and `FRIC` say whether the space has a roughness and a friction term, `LIN`
+    /// whether the cost function has linear weights.
+    fn run<Q: OpenList, const ROUGH: bool, const FRIC: bool, const LIN: bool>(
         &self,
         start: NodeId,
         table: &mut KernelTable,
@@ -244,7 +258,8 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
                 stats.reexpansions += 1;
             }
             let back = self.back[(tag & CODE_MASK) as usize];
-            generated += self.expand::<Q, ROUGH, FRIC>(slots, live, i, g, back, open, &mut stats);
+            generated +=
+                self.expand::<Q, ROUGH, FRIC, LIN>(slots, live, i, g, back, open, &mut stats);
             peak = peak.max(open.len());
         };
         stats.generated = generated;
@@ -260,7 +275,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
     #[allow(clippy::inline_always)] // the hot loop
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn expand<Q: OpenList, const ROUGH: bool, const FRIC: bool>(
+    fn expand<Q: OpenList, const ROUGH: bool, const FRIC: bool, const LIN: bool>(
         &self,
         slots: &mut [Slot],
         live: u32,
@@ -293,6 +308,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let base = if s.uniform { 0 } else { r as usize * 16 };
         let ds: &[f64; 16] = s.ds[base..base + 16].try_into().expect("16 lengths");
         debug_assert_eq!((ROUGH, FRIC), (!s.rough.is_empty(), s.fric.is_on()));
+        debug_assert_eq!(LIN, s.cost.linear_weights().is_some());
         let vs = s.vs;
         while bits != 0 {
             count += 1;
@@ -305,7 +321,13 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             // `rough` when not empty has one entry per cell.
             let zj = unsafe { *z.get_unchecked(j) };
             let dh = vs * (f64::from(zj) - z0);
-            let mut cost = s.cost.cost(ds[d], dh);
+            let mut cost = if LIN {
+                // `MoveCost::cost` to the bit, by its contract.
+                ds[d] + self.weights[usize::from(dh >= 0.0)] * dh
+            } else {
+                s.cost.cost(ds[d], dh)
+            };
+            debug_assert!(!LIN || cost.to_bits() == s.cost.cost(ds[d], dh).to_bits());
             if ROUGH {
                 cost *= 1.0 + s.k * f64::from(unsafe { *s.rough.get_unchecked(j) });
             }
