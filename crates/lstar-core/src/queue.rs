@@ -171,9 +171,38 @@ impl Ring {
     #[inline(always)]
     fn set_head(&mut self, slot: usize, item: u32, old: u32) {
         if old == NIL {
-            self.occupied[slot >> 6] |= 1 << (slot & 63);
+            *self.word_mut(slot) |= 1 << (slot & 63);
         }
-        self.heads[slot] = item;
+        *self.head_mut(slot) = item;
+    }
+
+    /// The head of `slot`, which must come from [`slot`](Self::slot) (or be below the ring's
+    /// length).
+    #[allow(clippy::inline_always)] // every push and pop
+    #[inline(always)]
+    fn head(&self, slot: usize) -> u32 {
+        debug_assert!(slot < self.heads.len());
+        // SAFETY: `slot` is `bucket & mask` (or a bit of `occupied`), and `mask` is always
+        // `heads.len() − 1` (`configure`, `grow`), so `slot < heads.len()`.
+        unsafe { *self.heads.get_unchecked(slot) }
+    }
+
+    #[allow(clippy::inline_always)] // every push and pop
+    #[inline(always)]
+    fn head_mut(&mut self, slot: usize) -> &mut u32 {
+        debug_assert!(slot < self.heads.len());
+        // SAFETY: as in `head`.
+        unsafe { self.heads.get_unchecked_mut(slot) }
+    }
+
+    /// The bitmap word of `slot` (a slot below the ring's length).
+    #[allow(clippy::inline_always)] // every push and pop that fills or empties a slot
+    #[inline(always)]
+    fn word_mut(&mut self, slot: usize) -> &mut u64 {
+        debug_assert!(slot >> 6 < self.occupied.len());
+        // SAFETY: `occupied` has `heads.len() / 64` words (`configure`, `grow`; the ring has
+        // at least 64 slots) and `slot < heads.len()`.
+        unsafe { self.occupied.get_unchecked_mut(slot >> 6) }
     }
 
     /// Makes `next` the head of `slot` after its head left (marking the slot empty if `next` is
@@ -181,16 +210,16 @@ impl Ring {
     #[allow(clippy::inline_always)] // every pop
     #[inline(always)]
     fn drop_head(&mut self, slot: usize, next: u32) {
-        self.heads[slot] = next;
+        *self.head_mut(slot) = next;
         if next == NIL {
-            self.occupied[slot >> 6] &= !(1 << (slot & 63));
+            *self.word_mut(slot) &= !(1 << (slot & 63));
         }
     }
 
     /// The head of the bucket being emptied, `NIL` if it is empty.
     #[inline]
     fn current_head(&self) -> u32 {
-        self.heads[self.slot(self.cur)]
+        self.head(self.slot(self.cur))
     }
 
     /// Moves to the first non-empty bucket (the ring must hold an item) and returns its slot.
@@ -199,7 +228,7 @@ impl Ring {
     #[inline(always)]
     fn advance(&mut self, stats: &mut Stats) -> usize {
         let mut slot = self.slot(self.cur);
-        if self.heads[slot] == NIL {
+        if self.head(slot) == NIL {
             let skip = next_occupied(&self.occupied, slot, self.heads.len());
             stats.buckets_visited += skip as u64;
             self.cur += skip as u64;
@@ -640,12 +669,23 @@ impl LazyBucketQueue {
         }
     }
 
+    /// Pool entry `e`, an entry linked in the ring or in the free list.
+    #[allow(clippy::inline_always)] // every push and pop
+    #[inline(always)]
+    fn entry_mut(&mut self, e: u32) -> &mut [u32; 2] {
+        debug_assert!((e as usize) < self.pool.len());
+        // SAFETY: entries are only made by `pool.push` in `link` and the pool is only cleared
+        // by `reset`, which empties the ring and the free list with it: every entry the ring
+        // or the free list links is below `pool.len()`.
+        unsafe { self.pool.get_unchecked_mut(e as usize) }
+    }
+
     /// Links a pool entry for `node` at the head of `bucket`'s slot.
     #[allow(clippy::inline_always)] // the push of every improved successor
     #[inline(always)]
     fn link(&mut self, node: NodeId, bucket: u64) {
         let slot = self.ring.slot(bucket);
-        let head = self.ring.heads[slot];
+        let head = self.ring.head(slot);
         let e = if self.free == NIL {
             // Only when the pool grows, so off the common path.
             assert!(
@@ -658,8 +698,10 @@ impl LazyBucketQueue {
             e
         } else {
             let e = self.free;
-            self.free = self.pool[e as usize][1];
-            self.pool[e as usize] = [node, head];
+            let entry = self.entry_mut(e);
+            let next_free = entry[1];
+            *entry = [node, head];
+            self.free = next_free;
             e
         };
         self.ring.set_head(slot, e, head);
@@ -708,10 +750,12 @@ impl OpenList for LazyBucketQueue {
             return None;
         }
         let slot = self.ring.advance(stats);
-        let e = self.ring.heads[slot];
-        let [node, next] = self.pool[e as usize];
+        let e = self.ring.head(slot);
+        let free = self.free;
+        let entry = self.entry_mut(e);
+        let [node, next] = *entry;
+        entry[1] = free;
         self.ring.drop_head(slot, next);
-        self.pool[e as usize][1] = self.free;
         self.free = e;
         self.len -= 1;
         stats.pops += 1;
@@ -724,7 +768,9 @@ impl OpenList for LazyBucketQueue {
 
     fn peek(&self) -> Option<NodeId> {
         let head = self.ring.current_head();
-        (head != NIL).then(|| self.pool[head as usize][0])
+        debug_assert!(head == NIL || (head as usize) < self.pool.len());
+        // SAFETY: a head that is not `NIL` is a linked entry, below `pool.len()` (`entry_mut`).
+        (head != NIL).then(|| unsafe { self.pool.get_unchecked(head as usize)[0] })
     }
 
     fn bytes_per_node(&self) -> usize {
