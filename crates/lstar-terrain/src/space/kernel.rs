@@ -232,7 +232,11 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
                 break Outcome::Unreachable;
             };
             let i = node as usize;
-            let tag = slots[i].tag;
+            debug_assert!(i < n);
+            // SAFETY: the open list holds only the start (checked below `n` by `search_grid`)
+            // and targets of moves, which are inside the raster: `i < n == slots.len()`.
+            let slot = unsafe { slots.get_unchecked_mut(i) };
+            let tag = slot.tag;
             debug_assert_eq!(tag & LIVE_MASK, live, "a popped node was reached");
             let popped = tag >> 4 & 3;
             if popped == CLOSED {
@@ -242,8 +246,9 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             if let Some(ahead) = open.peek() {
                 self.prefetch(slots, ahead as usize);
             }
-            slots[i].tag = live | CLOSED << 4 | tag & CODE_MASK;
-            let g = slots[i].g;
+            let slot = unsafe { slots.get_unchecked_mut(i) }; // SAFETY: as above
+            slot.tag = live | CLOSED << 4 | tag & CODE_MASK;
+            let g = slot.g;
             if node == self.goal {
                 let nodes = self.path(slots, start);
                 break Outcome::Found(Path { nodes, cost: g });
@@ -285,7 +290,9 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         open: &mut Q,
         stats: &mut Stats,
     ) -> u64 {
-        let mut bits = self.moves[i];
+        debug_assert!(i < self.moves.len());
+        // SAFETY: `i` is a node the open list held (`run`), so `i < moves.len()`.
+        let mut bits = unsafe { *self.moves.get_unchecked(i) };
         if bits == 0 {
             return 0;
         }
@@ -303,10 +310,13 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         debug_assert!(s.rough.is_empty() || s.rough.len() == z.len());
         #[allow(clippy::cast_possible_truncation)] // i < len() < u32::MAX
         let (c, r) = s.div.divmod(i as u32);
-        // SAFETY: `moves[i]` above proved `i < moves.len() == z.len()`.
+        // SAFETY: `i < moves.len() == z.len()`.
         let z0 = f64::from(unsafe { *z.get_unchecked(i) });
         let base = if s.uniform { 0 } else { r as usize * 16 };
-        let ds: &[f64; 16] = s.ds[base..base + 16].try_into().expect("16 lengths");
+        debug_assert!(base + 16 <= s.ds.len(), "16 lengths per row, or 16 in all");
+        // SAFETY: `ds` holds 16 lengths per row (or 16 in all when `uniform`) and `r` is the
+        // row of a cell, so `base + 16 <= ds.len()`.
+        let ds = unsafe { &*s.ds.as_ptr().add(base).cast::<[f64; 16]>() };
         debug_assert_eq!((ROUGH, FRIC), (!s.rough.is_empty(), s.fric.is_on()));
         debug_assert_eq!(LIN, s.cost.linear_weights().is_some());
         let vs = s.vs;
