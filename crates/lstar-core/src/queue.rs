@@ -130,6 +130,7 @@ impl Ring {
     /// ring, so both end in [`grow`](Self::grow) alike). Three instructions instead of the dozen
     /// a saturating `f64 → u64` conversion takes on x86-64.
     #[inline]
+    #[allow(clippy::cast_sign_loss)] // see the end
     fn bucket_of(&self, f: f64) -> u64 {
         /// The largest `f64` below 2⁶³.
         const LIMIT: f64 = 9_223_372_036_854_774_784.0;
@@ -141,7 +142,9 @@ impl Ring {
         // SAFETY: `k` is finite and in [0, 2⁶³), so it is representable as an i64 after
         // truncation, as `to_int_unchecked` requires.
         let b = unsafe { k.to_int_unchecked::<i64>() };
-        b.unsigned_abs()
+        debug_assert!(b >= 0);
+        // `k ≥ 0`, so `b` is too: a cast (`unsigned_abs` would take three instructions).
+        b as u64
     }
 
     /// The bucket a push of key `f` goes to: its own, raised to the floor (the rounding guard).
