@@ -126,6 +126,26 @@ struct Grid<'g, 'a, C: MoveCost> {
     weights: [f64; 2],
 }
 
+/// Set bits of each byte: x86-64 without `popcnt` counts a mask's moves in two loads, where
+/// `count_ones` takes a dozen instructions and a counter in the loop one per move.
+const ONES: [u8; 256] = {
+    let mut t = [0u8; 256];
+    let mut b = 0;
+    while b < 256 {
+        #[allow(clippy::cast_possible_truncation)] // at most 8
+        let ones = (b as u8).count_ones() as u8;
+        t[b] = ones;
+        b += 1;
+    }
+    t
+};
+
+/// The number of moves in a 16-bit mask.
+#[inline]
+fn ones(bits: u32) -> u8 {
+    ONES[(bits & 0xFF) as usize] + ONES[(bits >> 8 & 0xFF) as usize]
+}
+
 /// The move code of the start node (it has no parent): the last code, whose `back` bit is 0.
 const START_CODE: u32 = 15;
 
@@ -292,11 +312,13 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
     ) -> u64 {
         debug_assert!(i < self.moves.len());
         // SAFETY: `i` is a node the open list held (`run`), so `i < moves.len()`.
-        let mut bits = unsafe { *self.moves.get_unchecked(i) };
+        // As `u32`: the loop's `bits &= bits − 1` then sets the flags its test needs.
+        let mut bits = u32::from(unsafe { *self.moves.get_unchecked(i) });
         if bits == 0 {
             return 0;
         }
-        let mut count = u64::from(bits & back != 0);
+        let back = u32::from(back);
+        let count = u64::from(ones(bits));
         debug_assert!(
             bits & back == 0 || {
                 let parent = i.wrapping_add_signed(self.offsets[back.trailing_zeros() as usize]);
@@ -321,7 +343,6 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         debug_assert_eq!(LIN, s.cost.linear_weights().is_some());
         let vs = s.vs;
         while bits != 0 {
-            count += 1;
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
             let j = i.wrapping_add_signed(self.offsets[d]);
