@@ -18,7 +18,7 @@ use lstar_core::{
 };
 use pieces::{GridLimits, Step};
 
-use super::TerrainSpace;
+use super::{Heuristic, TerrainSpace};
 use crate::move_cost::MoveCost;
 use crate::neighbourhood::{Neighbourhood, OFFSETS};
 
@@ -124,6 +124,10 @@ struct Grid<'g, 'a, C: MoveCost> {
     back: [u16; 16],
     /// `[−down, up]` of [`MoveCost::linear_weights`] (zeros when it is `None`).
     weights: [f64; 2],
+    /// The space's heuristic, Manhattan written as octile with `e = 0` (`x + 0·m` is `x`).
+    planar: Heuristic,
+    /// [`TerrainSpace::climb_in_heuristic`].
+    climb: bool,
 }
 
 /// Set bits of each byte: x86-64 without `popcnt` counts a mask's moves in two loads, where
@@ -179,6 +183,11 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
                 .cost
                 .linear_weights()
                 .map_or([0.0; 2], |(up, down)| [-down, up]),
+            planar: match space.heuristic {
+                Heuristic::Manhattan { a, b } => Heuristic::Octile { a, b, e: 0.0 },
+                other => other,
+            },
+            climb: space.climb_in_heuristic,
         }
     }
 
@@ -188,8 +197,20 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
     fn h(&self, j: usize, c: u32, r: u32) -> f64 {
         let s = self.space;
         let (c2, r2, zg) = self.goal_cell;
-        let planar = s.planar_cells(c, r, c2, r2);
-        if s.climb_in_heuristic {
+        let (dc, dr) = (c.abs_diff(c2), r.abs_diff(r2));
+        let m = f64::from(dc.min(dr));
+        let (dc, dr) = (f64::from(dc), f64::from(dr));
+        // `TerrainSpace::planar_cells`, with one test instead of a three-way match.
+        let planar = match self.planar {
+            Heuristic::Octile { a, b, e } => a * dc + b * dr + e * m,
+            Heuristic::Euclid { a, b, c } => {
+                let (x, y) = (a * dc, b * dr);
+                c * (x * x + y * y).sqrt()
+            }
+            Heuristic::Manhattan { .. } => unreachable!("made octile in Grid::new"),
+        };
+        debug_assert_eq!(planar.to_bits(), s.planar_cells(c, r, c2, r2).to_bits());
+        if self.climb {
             debug_assert!(j < self.z.len());
             // SAFETY: `j` is a node of the space (the start, or a move's target inside the
             // raster), so `j < z.len()`.
