@@ -224,7 +224,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
 
     /// [`Grid::run`] compiled for the space's cost terms: one loop per combination of
     /// roughness and friction, so that the successor loop tests neither, and for a cost
-    /// function with [`MoveCost::linear_weights`] or without.
+    /// function with [`MoveCost::linear_weights`] (both `≥ 0`) or without.
     fn run_any<Q: OpenList>(
         &self,
         start: NodeId,
@@ -233,7 +233,11 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         limits: &Limits,
     ) -> SearchResult {
         let s = self.space;
-        let linear = s.cost.linear_weights().is_some();
+        // With weights `≥ 0` a move costs at least its length, which `expand` uses.
+        let linear = s
+            .cost
+            .linear_weights()
+            .is_some_and(|(up, down)| up >= 0.0 && down >= 0.0);
         match (!s.rough.is_empty(), s.fric.is_on(), linear) {
             (false, false, false) => self.run::<Q, false, false, false>(start, table, open, limits),
             (true, false, false) => self.run::<Q, true, false, false>(start, table, open, limits),
@@ -361,7 +365,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         // row of a cell, so `base + 16 <= ds.len()`.
         let ds = unsafe { &*s.ds.as_ptr().add(base).cast::<[f64; 16]>() };
         debug_assert_eq!((ROUGH, FRIC), (!s.rough.is_empty(), s.fric.is_on()));
-        debug_assert_eq!(LIN, s.cost.linear_weights().is_some());
+        debug_assert!(!LIN || s.cost.linear_weights().is_some());
         let vs = s.vs;
         while bits != 0 {
             let d = bits.trailing_zeros() as usize & 15;
@@ -371,6 +375,18 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
             // inside the raster, and `j` is its index, so `j < z.len() == slots.len()`, and
             // `rough` when not empty has one entry per cell.
+            let slot = unsafe { slots.get_unchecked_mut(j) };
+            let tag = slot.tag;
+            let seen = tag & LIVE_MASK == live;
+            if LIN && !ROUGH && !FRIC && seen && g_node + ds[d] >= slot.g {
+                // The cost is `ds[d]` plus a term `≥ 0` (the weights are), so `g_node + cost`
+                // rounds to at least `g_node + ds[d]`: the test below would skip it too.
+                debug_assert!({
+                    let dh = vs * (f64::from(z[j]) - z0);
+                    g_node + s.cost.cost(ds[d], dh) >= slot.g
+                });
+                continue;
+            }
             let zj = unsafe { *z.get_unchecked(j) };
             let dh = vs * (f64::from(zj) - z0);
             let mut cost = if LIN {
@@ -388,9 +404,6 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             }
             debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
             let g_next = g_node + cost;
-            let slot = unsafe { slots.get_unchecked_mut(j) };
-            let tag = slot.tag;
-            let seen = tag & LIVE_MASK == live;
             if seen && g_next >= slot.g {
                 continue;
             }
