@@ -124,6 +124,11 @@ struct Grid<'g, 'a, C: MoveCost> {
     back: [u16; 16],
     /// `[−down, up]` of [`MoveCost::linear_weights`] (zeros when it is `None`).
     weights: [f64; 2],
+    /// A factor that no move's cost falls below once multiplied by its length: 1 for linear
+    /// weights `≥ 0` (a move costs its length plus a term `≥ 0`), the least cost per metre less
+    /// a margin of 10⁻⁹ (far above rounding) for other functions, 0 with roughness or friction
+    /// (a cost is `≥ 0`).
+    floor: f64,
     /// The space's heuristic, Manhattan written as octile with `e = 0` (`x + 0·m` is `x`).
     planar: Heuristic,
     /// [`TerrainSpace::climb_in_heuristic`].
@@ -148,6 +153,26 @@ const ONES: [u8; 256] = {
 #[inline]
 fn ones(bits: u32) -> u8 {
     ONES[(bits & 0xFF) as usize] + ONES[(bits >> 8 & 0xFF) as usize]
+}
+
+/// [`Grid::floor`] of a space.
+fn cost_floor<C: MoveCost>(space: &TerrainSpace<'_, C>) -> f64 {
+    if !space.rough.is_empty() || space.fric.is_on() {
+        return 0.0;
+    }
+    match space.cost.linear_weights() {
+        Some((up, down)) if up >= 0.0 && down >= 0.0 => 1.0,
+        _ => {
+            // The contract: `min_cost_per_metre ≤ cost(1, s)` for every allowed slope, and
+            // `cost(ds, dh) = ds·cost(1, dh/ds)`.
+            let m = space.cost.min_cost_per_metre(space.limit);
+            if m.is_finite() && m > 0.0 {
+                m * (1.0 - 1e-9)
+            } else {
+                0.0
+            }
+        }
+    }
 }
 
 /// The move code of the start node (it has no parent): the last code, whose `back` bit is 0.
@@ -188,6 +213,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
                 other => other,
             },
             climb: space.climb_in_heuristic,
+            floor: cost_floor(space),
         }
     }
 
@@ -366,6 +392,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let ds = unsafe { &*s.ds.as_ptr().add(base).cast::<[f64; 16]>() };
         debug_assert_eq!((ROUGH, FRIC), (!s.rough.is_empty(), s.fric.is_on()));
         debug_assert!(!LIN || s.cost.linear_weights().is_some());
+        debug_assert!(!LIN || ROUGH || FRIC || self.floor.to_bits() == 1f64.to_bits());
         let vs = s.vs;
         while bits != 0 {
             let d = bits.trailing_zeros() as usize & 15;
@@ -378,12 +405,25 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             let slot = unsafe { slots.get_unchecked_mut(j) };
             let tag = slot.tag;
             let seen = tag & LIVE_MASK == live;
-            if LIN && !ROUGH && !FRIC && seen && g_node + ds[d] >= slot.g {
-                // The cost is `ds[d]` plus a term `≥ 0` (the weights are), so `g_node + cost`
-                // rounds to at least `g_node + ds[d]`: the test below would skip it too.
+            // `floor` is 1 for linear weights without roughness or friction: no multiply.
+            let least = if LIN && !ROUGH && !FRIC {
+                ds[d]
+            } else {
+                ds[d] * self.floor
+            };
+            if seen && g_node + least >= slot.g {
+                // The move costs at least `ds[d]·floor` (`Grid::floor`), so `g_node + cost`
+                // rounds to at least `g_node + ds[d]·floor`: the test below would skip it too.
                 debug_assert!({
                     let dh = vs * (f64::from(z[j]) - z0);
-                    g_node + s.cost.cost(ds[d], dh) >= slot.g
+                    let mut cost = s.cost.cost(ds[d], dh);
+                    if ROUGH {
+                        cost *= 1.0 + s.k * f64::from(s.rough[j]);
+                    }
+                    if FRIC {
+                        cost = s.fric.apply(cost, ds[d], i, j);
+                    }
+                    g_node + cost >= slot.g
                 });
                 continue;
             }
