@@ -38,6 +38,9 @@ use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use crate::space::{NodeId, Space};
 
+mod skew;
+use skew::{Skewed, Sweep, SWEEP};
+
 /// The parent of a source or of a node that was not settled.
 pub const NO_PARENT: u32 = u32::MAX;
 /// The source of a node that was not settled.
@@ -254,6 +257,8 @@ pub struct CostField {
     progress: Option<Arc<AtomicU64>>,
     /// Open entries from which a bucket is put in id order ([`ORDER_MIN`]).
     order_min: usize,
+    /// The band sweep for spaces with a bounded id reach; `None`: the plain bucket loop.
+    sweep: Option<Sweep>,
 }
 
 /// A settled cost field.
@@ -353,6 +358,7 @@ impl CostField {
             cancel: None,
             progress: None,
             order_min: ORDER_MIN,
+            sweep: Some(SWEEP),
         }
     }
 
@@ -459,6 +465,22 @@ impl CostField {
         Self { order_min, ..self }
     }
 
+    /// The shape of the band sweep used on large frontiers of spaces with a bounded
+    /// [`Space::id_reach`]: `depth` buckets at a time (`0`: never sweep), `lag` steps between
+    /// one bucket and the next (at least 2), bands of at least `band` ids, from `min` open
+    /// entries on. The costs do not depend on it; for tests and measurements.
+    #[doc(hidden)]
+    #[must_use]
+    pub fn with_band_sweep(self, depth: usize, lag: usize, band: usize, min: usize) -> Self {
+        let sweep = (depth > 0).then_some(Sweep {
+            depth,
+            lag: lag.max(2),
+            band,
+            min,
+        });
+        Self { sweep, ..self }
+    }
+
     /// Stops with [`FieldOutcome::Cancelled`] soon after `flag` is set (read every 4,096
     /// settlements).
     #[must_use]
@@ -508,7 +530,16 @@ impl CostField {
                     return Err(FieldError::InvalidDgMin(df));
                 }
                 let span = space.dg_max().unwrap_or(df * 64.0);
-                Ok(self.settle(space, sources, &mut Buckets::new(df, span, self.order_min)))
+                let plain = Buckets::new(df, span, self.order_min);
+                // The stop on targets depends on the order of settlement: the plain loop keeps
+                // the set of cells settled by then as it was.
+                match (self.sweep, space.id_reach(), self.targets.is_empty()) {
+                    (Some(sweep), Some(reach), true) => {
+                        let mut open = Skewed::new(plain, n, reach, sweep);
+                        Ok(self.settle(space, sources, &mut open))
+                    }
+                    _ => Ok(self.settle(space, sources, &mut { plain })),
+                }
             }
             FieldQueue::Heap => Ok(self.settle(space, sources, &mut Heap::default())),
         }
@@ -840,9 +871,20 @@ impl Buckets {
         (bucket & (self.ring.len() as u64 - 1)) as usize
     }
 
-    /// Moves on to the next bucket that holds entries; false if there is none.
+    /// Moves on to the next bucket that holds entries, put in id order if the frontier is
+    /// large; false if there is none.
     #[inline(never)]
     fn advance(&mut self) -> bool {
+        let more = self.next_bucket();
+        if more {
+            self.order_if_large();
+        }
+        more
+    }
+
+    /// Moves on to the next bucket that holds entries (into `cur`, in the order they came);
+    /// false if there is none.
+    fn next_bucket(&mut self) -> bool {
         if self.pending == 0 {
             return false;
         }
@@ -853,14 +895,18 @@ impl Buckets {
                 // `cur` is empty: it becomes the ring's empty slot, keeping its capacity.
                 core::mem::swap(&mut self.cur, &mut self.ring[slot]);
                 self.pending -= self.cur.len();
-                if self.cur.len() + self.pending >= self.order_min {
-                    // No entry of a bucket improves another of it (moves cost ≥ `df`), so
-                    // the order is free: by id, the frontier's cells are visited in row
-                    // sweeps that share cache lines, not scattered.
-                    bin_order(&mut self.cur, &mut self.spare, &mut self.counts);
-                }
                 return true;
             }
+        }
+    }
+
+    /// Puts `cur` in rough id order once the frontier is large.
+    fn order_if_large(&mut self) {
+        if self.cur.len() + self.pending >= self.order_min {
+            // No entry of a bucket improves another of it (moves cost ≥ `df`), so the order
+            // is free: by id, the frontier's cells are visited in row sweeps that share cache
+            // lines, not scattered.
+            bin_order(&mut self.cur, &mut self.spare, &mut self.counts);
         }
     }
 }

@@ -105,6 +105,10 @@ impl<S: ReverseSpace> Space for Reversed<S> {
     fn dg_max(&self) -> Option<f64> {
         self.0.dg_max()
     }
+    /// A predecessor is as far in ids as the move into the node.
+    fn id_reach(&self) -> Option<usize> {
+        self.0.id_reach()
+    }
 }
 
 impl<S: Space> ReverseSpace for Reversed<S>

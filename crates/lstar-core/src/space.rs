@@ -165,6 +165,14 @@ pub trait Space {
     fn dg_max(&self) -> Option<f64> {
         None
     }
+
+    /// The largest `|next − node|` of any move, if the ids are laid out so that it is bounded
+    /// (a raster's neighbourhood: about one row). The cost field uses it to sweep a large
+    /// frontier in bands of ids several buckets at once; `None` (the default, for general graphs)
+    /// keeps its plain bucket loop.
+    fn id_reach(&self) -> Option<usize> {
+        None
+    }
 }
 
 impl<S: Space + ?Sized> Space for &S {
@@ -195,5 +203,8 @@ impl<S: Space + ?Sized> Space for &S {
     }
     fn dg_max(&self) -> Option<f64> {
         (**self).dg_max()
+    }
+    fn id_reach(&self) -> Option<usize> {
+        (**self).id_reach()
     }
 }

@@ -58,6 +58,13 @@ fn main() {
         .with_queue(queue)
         .with_sources(all)
         .with_parents(all || keep == "codes");
+    let search = match std::env::var("SWEEP") {
+        Ok(v) => {
+            let p: Vec<usize> = v.split(',').map(|x| x.parse().expect("sweep")).collect();
+            search.with_band_sweep(p[0], p[1], p[2], p[3])
+        }
+        Err(_) => search,
+    };
     let (t, cpu) = (Instant::now(), cpu_seconds());
     // The surface keeps the parents as move codes; `all` asks for the ids.
     let (settled, generated) = if keep == "codes" {

@@ -757,6 +757,12 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
     fn dg_max(&self) -> Option<f64> {
         self.dg_max
     }
+
+    /// The farthest move in ids: `width + 1` for 8 neighbours, `2·width + 1` for 16.
+    fn id_reach(&self) -> Option<usize> {
+        let moves = &self.offsets[..self.neighbourhood.len()];
+        moves.iter().map(|d| d.unsigned_abs()).max()
+    }
 }
 
 #[cfg(test)]
