@@ -468,7 +468,8 @@ impl CostField {
     /// The shape of the band sweep used on large frontiers of spaces with a bounded
     /// [`Space::id_reach`]: `depth` buckets at a time (`0`: never sweep), `lag` steps between
     /// one bucket and the next (at least 2), bands of at least `band` ids, from `min` open
-    /// entries on. The costs do not depend on it; for tests and measurements.
+    /// entries on, whatever the reach (the default sweeps only rasters about 3072 cells wide
+    /// or more). The costs do not depend on it; for tests and measurements.
     #[doc(hidden)]
     #[must_use]
     pub fn with_band_sweep(self, depth: usize, lag: usize, band: usize, min: usize) -> Self {
@@ -477,6 +478,7 @@ impl CostField {
             lag: lag.max(2),
             band,
             min,
+            reach_min: 0,
         });
         Self { sweep, ..self }
     }
@@ -534,7 +536,7 @@ impl CostField {
                 // The stop on targets depends on the order of settlement: the plain loop keeps
                 // the set of cells settled by then as it was.
                 match (self.sweep, space.id_reach(), self.targets.is_empty()) {
-                    (Some(sweep), Some(reach), true) => {
+                    (Some(sweep), Some(reach), true) if reach >= sweep.reach_min => {
                         let mut open = Skewed::new(plain, n, reach, sweep);
                         Ok(self.settle(space, sources, &mut open))
                     }

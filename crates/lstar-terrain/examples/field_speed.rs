@@ -14,8 +14,13 @@
 //!   cost alone over reversed moves: the cost of reaching the source from every cell, what
 //!   `CostSurface::compute_to` and `lstar corridor` search).
 //!
-//! One source at (size/3, size/2), to exhaustion. Under callgrind, collect
-//! `*CostField*run*` to count the search alone.
+//! - `sources`: how many sources (default 1): one at (size/3, size/2), or `k` at
+//!   ((7919·i) mod size, (104729·i) mod size) for i < k, the 100-source list of
+//!   `scripts/bench-cost-surface.sh`.
+//!
+//! To exhaustion. Under callgrind, collect `*CostField*run*` to count the search alone.
+//! `SWEEP=depth,lag,band,min` in the environment overrides the band sweep's shape
+//! (`CostField::with_band_sweep`; depth `0`: the plain bucket loop).
 
 use std::time::Instant;
 
@@ -48,10 +53,27 @@ fn main() {
         .expect("transform");
     let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule())
         .expect("terrain space");
-    let source = (
-        i64::try_from(n / 3).expect("col"),
-        i64::try_from(n / 2).expect("row"),
-    );
+    let k: usize = args.get(4).map_or(1, |s| s.parse().expect("sources"));
+    let cells: Vec<(usize, usize)> = if k == 1 {
+        vec![(n / 3, n / 2)]
+    } else {
+        (0..k)
+            .map(|i| ((i * 7919) % n, (i * 104_729) % n))
+            .collect()
+    };
+    let nodes: Vec<_> = cells
+        .iter()
+        .map(|&(c, r)| space.node(c, r).expect("source inside the raster"))
+        .collect();
+    let sources: Vec<(i64, i64)> = cells
+        .iter()
+        .map(|&(c, r)| {
+            (
+                i64::try_from(c).expect("col"),
+                i64::try_from(r).expect("row"),
+            )
+        })
+        .collect();
     let keep = args.get(3).map_or("all", String::as_str);
     let all = keep == "all";
     let search = CostField::new()
@@ -68,15 +90,13 @@ fn main() {
     let (t, cpu) = (Instant::now(), cpu_seconds());
     // The surface keeps the parents as move codes; `all` asks for the ids.
     let (settled, generated) = if keep == "codes" {
-        let surface = CostSurface::compute(&space, &[source], &search).expect("surface");
+        let surface = CostSurface::compute(&space, &sources, &search).expect("surface");
         (surface.field().settled, surface.field().generated)
     } else if keep == "reverse" {
-        let node = space.node(n / 3, n / 2).expect("source inside the raster");
-        let field = search.run(&Reversed(&space), &[node]).expect("field");
+        let field = search.run(&Reversed(&space), &nodes).expect("field");
         (field.settled, field.generated)
     } else {
-        let node = space.node(n / 3, n / 2).expect("source inside the raster");
-        let field = search.run(&space, &[node]).expect("field");
+        let field = search.run(&space, &nodes).expect("field");
         (field.settled, field.generated)
     };
     let s = t.elapsed().as_secs_f64();
@@ -84,9 +104,8 @@ fn main() {
     #[allow(clippy::cast_precision_loss)]
     let rate = |s: f64| settled as f64 / s / 1e6;
     println!(
-        "{n}x{n} {terrain} {queue:?} {}: {} settled, {} edges, {s:.3} s wall, {:.1} M cells/s; \
+        "{n}x{n} {terrain} {queue:?} {keep}, {k} source(s): {} settled, {} edges, {s:.3} s wall, {:.1} M cells/s; \
          on the CPU {}",
-        keep,
         settled,
         generated,
         rate(s),

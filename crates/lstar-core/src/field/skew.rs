@@ -53,6 +53,10 @@ pub(super) struct Sweep {
     pub band: usize,
     /// Open entries from which a window is opened.
     pub min: usize,
+    /// The smallest reach (in ids: about the raster's width) swept at all: on narrower
+    /// rasters the frontier's lines fit the caches well enough and the sweep costs more than
+    /// it saves.
+    pub reach_min: usize,
 }
 
 /// The default sweep (BENCHMARKS.md, "Cost surfaces: a skewed band sweep").
@@ -61,6 +65,7 @@ pub(super) const SWEEP: Sweep = Sweep {
     lag: 2,
     band: 1 << 17,
     min: 1024,
+    reach_min: 3072,
 };
 
 /// [`Buckets`] with windows of skewed band lists over it.
