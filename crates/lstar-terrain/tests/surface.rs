@@ -92,6 +92,20 @@ fn node_of(space: &TerrainSpace<'_>, (c, r): (i64, i64)) -> NodeId {
         .unwrap()
 }
 
+/// A random DEM (see [`dem`]) with each side in `sides`, and its space.
+fn random_space(
+    rng: &mut Rng,
+    sides: core::ops::Range<usize>,
+    neighbourhood: Neighbourhood,
+) -> TerrainSpace<'static> {
+    let spread = sides.end - sides.start;
+    let (w, h) = (
+        sides.start + rng.below(spread),
+        sides.start + rng.below(spread),
+    );
+    TerrainSpace::owned(dem(rng, w, h), neighbourhood, model()).unwrap()
+}
+
 fn neighbourhood(i: usize) -> Neighbourhood {
     [
         Neighbourhood::Four,
@@ -106,9 +120,8 @@ proptest! {
     #[test]
     fn surface_allocation_and_backlinks_match_dijkstra(seed in any::<u64>(), nb in 0usize..3, k in 1usize..8) {
         let mut rng = Rng(seed);
-        let (w, h) = (2 + rng.below(24), 2 + rng.below(24));
-        let dem = dem(&mut rng, w, h);
-        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let space = random_space(&mut rng, 2..26, neighbourhood(nb));
+        let (w, h) = (space.width(), space.height());
         let sources = free_cells(&space, &mut rng, k);
         prop_assume!(!sources.is_empty());
         let surface = CostSurface::compute(&space, &sources, &CostField::new()).unwrap();
@@ -160,9 +173,7 @@ proptest! {
     #[test]
     fn successors_if_are_the_filtered_successors(seed in any::<u64>(), nb in 0usize..3) {
         let mut rng = Rng(seed);
-        let (w, h) = (2 + rng.below(16), 2 + rng.below(16));
-        let dem = dem(&mut rng, w, h);
-        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let space = random_space(&mut rng, 2..18, neighbourhood(nb));
         let keep: Vec<bool> = (0..space.len()).map(|_| rng.below(2) == 0).collect();
         filtered_equals_asked(&space, &keep)?;
         filtered_equals_asked(&Reversed(&space), &keep)?;
@@ -173,9 +184,7 @@ proptest! {
     #[test]
     fn every_output_set_equals_dijkstra(seed in any::<u64>(), nb in 0usize..3, k in 1usize..5) {
         let mut rng = Rng(seed);
-        let (w, h) = (2 + rng.below(24), 2 + rng.below(24));
-        let dem = dem(&mut rng, w, h);
-        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let space = random_space(&mut rng, 2..26, neighbourhood(nb));
         let cells = free_cells(&space, &mut rng, k);
         prop_assume!(!cells.is_empty());
         let nodes: Vec<NodeId> = cells.iter().map(|&c| node_of(&space, c)).collect();
@@ -249,9 +258,7 @@ proptest! {
     #[test]
     fn cost_to_b_equals_single_pair_searches(seed in any::<u64>(), nb in 0usize..3) {
         let mut rng = Rng(seed);
-        let (w, h) = (2 + rng.below(24), 2 + rng.below(24));
-        let dem = dem(&mut rng, w, h);
-        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let space = random_space(&mut rng, 2..26, neighbourhood(nb));
         let cells = free_cells(&space, &mut rng, 1);
         prop_assume!(!cells.is_empty());
         let b = node_of(&space, cells[0]);
@@ -273,9 +280,7 @@ proptest! {
     #[test]
     fn corridor_equals_two_single_pair_searches(seed in any::<u64>()) {
         let mut rng = Rng(seed);
-        let (w, h) = (3 + rng.below(20), 3 + rng.below(20));
-        let dem = dem(&mut rng, w, h);
-        let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model()).unwrap();
+        let space = random_space(&mut rng, 3..23, Neighbourhood::Eight);
         let ends = free_cells(&space, &mut rng, 2);
         prop_assume!(ends.len() == 2);
         let (a, b) = (node_of(&space, ends[0]), node_of(&space, ends[1]));
@@ -305,9 +310,7 @@ proptest! {
     #[test]
     fn cost_limit_writes_nothing_beyond_it(seed in any::<u64>(), k in 1usize..4) {
         let mut rng = Rng(seed);
-        let (w, h) = (4 + rng.below(20), 4 + rng.below(20));
-        let dem = dem(&mut rng, w, h);
-        let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model()).unwrap();
+        let space = random_space(&mut rng, 4..24, Neighbourhood::Eight);
         let sources = free_cells(&space, &mut rng, k);
         prop_assume!(!sources.is_empty());
         let full = CostSurface::compute(&space, &sources, &CostField::new()).unwrap();
