@@ -18,14 +18,20 @@
 //! settled cost is exact (L\* with `w = 0`). Once the frontier is large (8192 open entries), each
 //! bucket is put roughly in id order before it is emptied (a counting pass on the top bits of
 //! the ids, with scratch space the size of the bucket): on a raster the frontier is then visited
-//! in row sweeps whose cells share cache lines, rather than in the order it was reached.
+//! in row sweeps whose cells share cache lines, rather than in the order it was reached. On
+//! rasters about 3072 cells wide or more (a space that reports [`Space::id_reach`]), a large
+//! frontier is instead emptied 8 buckets at a time in skewed bands of ids, so that the cache
+//! lines one bucket touches are still cached when the next bucket touches them; the proof that
+//! this order settles every node with its least cost is in the `skew` module. Without targets
+//! only: the set of nodes settled when the last target is reached depends on the order.
 //! [`FieldQueue::Heap`] is the textbook binary heap, kept for comparison.
 //!
 //! Ties: a node's parent is the first settled of the nodes that give it its least cost, and
-//! costs are compared exactly, so on equal costs (flat terrain has many) the parent depends on
-//! the queue and the order within buckets. Each queue is deterministic (the same input gives
-//! the same parents), and every parent is on a least-cost path; the queues may pick different
-//! ones. The costs themselves do not depend on the order.
+//! costs are compared exactly, so on equal costs (flat terrain has many) the parent (and with
+//! several sources, the source) depends on the queue, the order within buckets and the band
+//! sweep. Each queue is deterministic (the same input gives the same parents), and every
+//! parent is on a least-cost path; the queues may pick different ones. The costs themselves do
+//! not depend on the order.
 
 use alloc::collections::BinaryHeap;
 use alloc::sync::Arc;

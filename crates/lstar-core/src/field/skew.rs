@@ -29,10 +29,14 @@
 //!    `≥ a − 2 + δ′·lag ≥ a + δ·lag + lag − 2 ≥ a + δ·lag`: with `δ′ > δ`, its position comes
 //!    after the current one. Every push into the window therefore lands in a list not emptied
 //!    yet (checked in debug builds), and pushes beyond the window go to the ring.
-//! 3. The entry that gives a node its least cost is therefore processed before the node's
-//!    list (its push lands in that list, not yet emptied), so every node is settled with its
-//!    least cost, as in the plain queue: the costs are the same to the bit; only the order of
-//!    equal-cost parents differs.
+//! 3. Let `x` give node `y` its least cost, `x` in an earlier bucket (an earlier window is
+//!    emptied first; the same bucket is the plain queue's premise). Every entry of `y` in its
+//!    bucket `k + δ_y` is processed at band `≥ band(y)`, so not before step
+//!    `band(y) + δ_y·lag`; `x` is processed at band `≤ band(x) + 1 ≤ band(y) + 2` and
+//!    `δ_x ≤ δ_y − 1`, so at step `≤ band(y) + 2 + δ_y·lag − lag`, which is not later, with a
+//!    smaller `δ`. So `x` is expanded before `y` is first popped, and `y` is settled with its
+//!    least cost, as in the plain queue: the costs are the same to the bit; only the choice
+//!    among equally cheap parents (and sources) differs.
 //!
 //! With `lag = 1`, point 2 fails only after a rounding step (a successor two bands below the
 //! position, one step earlier); `lag = 0` fails on any move to a lower band.
@@ -159,7 +163,6 @@ impl Skewed {
                     if !list.is_empty() {
                         core::mem::swap(&mut self.plain.cur, list);
                         self.held -= self.plain.cur.len();
-
                         return true;
                     }
                 }
@@ -174,6 +177,9 @@ impl Skewed {
     }
 }
 
+// Without `inline(always)` the compiler calls `push` and `pop` from the loop: 19 more
+// instructions per settled cell (callgrind, 512², sweep forced).
+#[allow(clippy::inline_always)]
 impl Frontier for Skewed {
     #[inline(always)]
     fn push(&mut self, node: NodeId, g: f64) {
