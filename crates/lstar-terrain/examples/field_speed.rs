@@ -1,12 +1,13 @@
 //! One whole-raster cost field (`lstar_core::CostField`), for settled cells per second and
 //! instruction counts per settled cell.
 //!
-//! `cargo run --release -p lstar-terrain --example field_speed -- [size] [terrain] [queue]`
+//! `cargo run --release -p lstar-terrain --example field_speed -- [size] [terrain] [queue] [keep]
+//! [sources]`
 //!
 //! - `size`: side of the square DEM (default 2048);
 //! - `terrain`: `flat` (every move costs its length: the isotropic workload of
-//!   `scripts/bench-cost-surface.sh`) or `hills` (a sum of sines on 10 m cells, default slope
-//!   rule); default `flat`;
+//!   `scripts/bench-cost-surface.sh`), `flat16` (the same with 16 neighbours instead of 8) or
+//!   `hills` (a sum of sines on 10 m cells, default slope rule); default `flat`;
 //! - `queue`: `buckets` (default) or `heap`;
 //! - `keep`: `all` (parents and sources, the default), `cost` (neither: what `lstar cost`
 //!   keeps for one source without `--backlinks`) or `codes` (the parents as one-byte move
@@ -38,20 +39,25 @@ fn main() {
     #[allow(clippy::cast_precision_loss)]
     let z: Vec<f32> = (0..n * n)
         .map(|i| match terrain {
-            "flat" => 100.0,
+            "flat" | "flat16" => 100.0,
             _ => {
                 let (x, y) = ((i % n) as f32, (i / n) as f32);
                 60.0 * (x / 37.0).sin() * (y / 53.0).cos() + 25.0 * ((x + y) / 23.0).sin()
             }
         })
         .collect();
-    let cell = if terrain == "flat" { 1.0 } else { 10.0 };
+    let cell = if terrain.starts_with("flat") { 1.0 } else { 10.0 };
+    let moves = if terrain == "flat16" {
+        Neighbourhood::Sixteen
+    } else {
+        Neighbourhood::Eight
+    };
     let gt = GeoTransform::from_gdal([0.0, cell, 0.0, 0.0, 0.0, -cell]).expect("transform");
     let dem = Raster::new(n, n, z)
         .expect("raster")
         .with_geotransform(gt)
         .expect("transform");
-    let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule())
+    let space = TerrainSpace::new(&dem, moves, CostModel::slope_rule())
         .expect("terrain space");
     let k: usize = args.get(4).map_or(1, |s| s.parse().expect("sources"));
     let cells: Vec<(usize, usize)> = if k == 1 {
