@@ -46,7 +46,11 @@ fn main() {
             }
         })
         .collect();
-    let cell = if terrain.starts_with("flat") { 1.0 } else { 10.0 };
+    let cell = if terrain.starts_with("flat") {
+        1.0
+    } else {
+        10.0
+    };
     let moves = if terrain == "flat16" {
         Neighbourhood::Sixteen
     } else {
@@ -57,8 +61,7 @@ fn main() {
         .expect("raster")
         .with_geotransform(gt)
         .expect("transform");
-    let space = TerrainSpace::new(&dem, moves, CostModel::slope_rule())
-        .expect("terrain space");
+    let space = TerrainSpace::new(&dem, moves, CostModel::slope_rule()).expect("terrain space");
     let k: usize = args.get(4).map_or(1, |s| s.parse().expect("sources"));
     let cells: Vec<(usize, usize)> = if k == 1 {
         vec![(n / 3, n / 2)]
