@@ -18,14 +18,20 @@
 //! settled cost is exact (L\* with `w = 0`). Once the frontier is large (8192 open entries), each
 //! bucket is put roughly in id order before it is emptied (a counting pass on the top bits of
 //! the ids, with scratch space the size of the bucket): on a raster the frontier is then visited
-//! in row sweeps whose cells share cache lines, rather than in the order it was reached.
+//! in row sweeps whose cells share cache lines, rather than in the order it was reached. On
+//! rasters about 3072 cells wide or more (a space that reports [`Space::id_reach`]), a large
+//! frontier is instead emptied 8 buckets at a time in skewed bands of ids, so that the cache
+//! lines one bucket touches are still cached when the next bucket touches them; the proof that
+//! this order settles every node with its least cost is in the `skew` module. Without targets
+//! only: the set of nodes settled when the last target is reached depends on the order.
 //! [`FieldQueue::Heap`] is the textbook binary heap, kept for comparison.
 //!
 //! Ties: a node's parent is the first settled of the nodes that give it its least cost, and
-//! costs are compared exactly, so on equal costs (flat terrain has many) the parent depends on
-//! the queue and the order within buckets. Each queue is deterministic (the same input gives
-//! the same parents), and every parent is on a least-cost path; the queues may pick different
-//! ones. The costs themselves do not depend on the order.
+//! costs are compared exactly, so on equal costs (flat terrain has many) the parent (and with
+//! several sources, the source) depends on the queue, the order within buckets and the band
+//! sweep. Each queue is deterministic (the same input gives the same parents), and every
+//! parent is on a least-cost path; the queues may pick different ones. The costs themselves do
+//! not depend on the order.
 
 use alloc::collections::BinaryHeap;
 use alloc::sync::Arc;
@@ -37,6 +43,9 @@ use core::fmt;
 use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use crate::space::{NodeId, Space};
+
+mod skew;
+use skew::{Skewed, Sweep, SWEEP};
 
 /// The parent of a source or of a node that was not settled.
 pub const NO_PARENT: u32 = u32::MAX;
@@ -254,6 +263,8 @@ pub struct CostField {
     progress: Option<Arc<AtomicU64>>,
     /// Open entries from which a bucket is put in id order ([`ORDER_MIN`]).
     order_min: usize,
+    /// The band sweep for spaces with a bounded id reach; `None`: the plain bucket loop.
+    sweep: Option<Sweep>,
 }
 
 /// A settled cost field.
@@ -353,6 +364,7 @@ impl CostField {
             cancel: None,
             progress: None,
             order_min: ORDER_MIN,
+            sweep: Some(SWEEP),
         }
     }
 
@@ -459,6 +471,24 @@ impl CostField {
         Self { order_min, ..self }
     }
 
+    /// The shape of the band sweep used on large frontiers of spaces with a bounded
+    /// [`Space::id_reach`]: `depth` buckets at a time (`0`: never sweep), `lag` steps between
+    /// one bucket and the next (at least 2), bands of at least `band` ids, from `min` open
+    /// entries on, whatever the reach (the default sweeps only rasters about 3072 cells wide
+    /// or more). The costs do not depend on it; for tests and measurements.
+    #[doc(hidden)]
+    #[must_use]
+    pub fn with_band_sweep(self, depth: usize, lag: usize, band: usize, min: usize) -> Self {
+        let sweep = (depth > 0).then_some(Sweep {
+            depth,
+            lag: lag.max(2),
+            band,
+            min,
+            reach_min: 0,
+        });
+        Self { sweep, ..self }
+    }
+
     /// Stops with [`FieldOutcome::Cancelled`] soon after `flag` is set (read every 4,096
     /// settlements).
     #[must_use]
@@ -508,7 +538,16 @@ impl CostField {
                     return Err(FieldError::InvalidDgMin(df));
                 }
                 let span = space.dg_max().unwrap_or(df * 64.0);
-                Ok(self.settle(space, sources, &mut Buckets::new(df, span, self.order_min)))
+                let plain = Buckets::new(df, span, self.order_min);
+                // The stop on targets depends on the order of settlement: the plain loop keeps
+                // the set of cells settled by then as it was.
+                match (self.sweep, space.id_reach(), self.targets.is_empty()) {
+                    (Some(sweep), Some(reach), true) if reach >= sweep.reach_min => {
+                        let mut open = Skewed::new(plain, n, reach, sweep);
+                        Ok(self.settle(space, sources, &mut open))
+                    }
+                    _ => Ok(self.settle(space, sources, &mut { plain })),
+                }
             }
             FieldQueue::Heap => Ok(self.settle(space, sources, &mut Heap::default())),
         }
@@ -840,9 +879,20 @@ impl Buckets {
         (bucket & (self.ring.len() as u64 - 1)) as usize
     }
 
-    /// Moves on to the next bucket that holds entries; false if there is none.
+    /// Moves on to the next bucket that holds entries, put in id order if the frontier is
+    /// large; false if there is none.
     #[inline(never)]
     fn advance(&mut self) -> bool {
+        let more = self.next_bucket();
+        if more {
+            self.order_if_large();
+        }
+        more
+    }
+
+    /// Moves on to the next bucket that holds entries (into `cur`, in the order they came);
+    /// false if there is none.
+    fn next_bucket(&mut self) -> bool {
         if self.pending == 0 {
             return false;
         }
@@ -853,14 +903,18 @@ impl Buckets {
                 // `cur` is empty: it becomes the ring's empty slot, keeping its capacity.
                 core::mem::swap(&mut self.cur, &mut self.ring[slot]);
                 self.pending -= self.cur.len();
-                if self.cur.len() + self.pending >= self.order_min {
-                    // No entry of a bucket improves another of it (moves cost ≥ `df`), so
-                    // the order is free: by id, the frontier's cells are visited in row
-                    // sweeps that share cache lines, not scattered.
-                    bin_order(&mut self.cur, &mut self.spare, &mut self.counts);
-                }
                 return true;
             }
+        }
+    }
+
+    /// Puts `cur` in rough id order once the frontier is large.
+    fn order_if_large(&mut self) {
+        if self.cur.len() + self.pending >= self.order_min {
+            // No entry of a bucket improves another of it (moves cost ≥ `df`), so the order
+            // is free: by id, the frontier's cells are visited in row sweeps that share cache
+            // lines, not scattered.
+            bin_order(&mut self.cur, &mut self.spare, &mut self.counts);
         }
     }
 }

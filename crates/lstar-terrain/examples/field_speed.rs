@@ -1,12 +1,13 @@
 //! One whole-raster cost field (`lstar_core::CostField`), for settled cells per second and
 //! instruction counts per settled cell.
 //!
-//! `cargo run --release -p lstar-terrain --example field_speed -- [size] [terrain] [queue]`
+//! `cargo run --release -p lstar-terrain --example field_speed -- [size] [terrain] [queue] [keep]
+//! [sources]`
 //!
 //! - `size`: side of the square DEM (default 2048);
 //! - `terrain`: `flat` (every move costs its length: the isotropic workload of
-//!   `scripts/bench-cost-surface.sh`) or `hills` (a sum of sines on 10 m cells, default slope
-//!   rule); default `flat`;
+//!   `scripts/bench-cost-surface.sh`), `flat16` (the same with 16 neighbours instead of 8) or
+//!   `hills` (a sum of sines on 10 m cells, default slope rule); default `flat`;
 //! - `queue`: `buckets` (default) or `heap`;
 //! - `keep`: `all` (parents and sources, the default), `cost` (neither: what `lstar cost`
 //!   keeps for one source without `--backlinks`) or `codes` (the parents as one-byte move
@@ -14,8 +15,13 @@
 //!   cost alone over reversed moves: the cost of reaching the source from every cell, what
 //!   `CostSurface::compute_to` and `lstar corridor` search).
 //!
-//! One source at (size/3, size/2), to exhaustion. Under callgrind, collect
-//! `*CostField*run*` to count the search alone.
+//! - `sources`: how many sources (default 1): one at (size/3, size/2), or `k` at
+//!   ((7919·i) mod size, (104729·i) mod size) for i < k, the 100-source list of
+//!   `scripts/bench-cost-surface.sh`.
+//!
+//! To exhaustion. Under callgrind, collect `*CostField*run*` to count the search alone.
+//! `SWEEP=depth,lag,band,min` in the environment overrides the band sweep's shape
+//! (`CostField::with_band_sweep`; depth `0`: the plain bucket loop).
 
 use std::time::Instant;
 
@@ -33,43 +39,73 @@ fn main() {
     #[allow(clippy::cast_precision_loss)]
     let z: Vec<f32> = (0..n * n)
         .map(|i| match terrain {
-            "flat" => 100.0,
+            "flat" | "flat16" => 100.0,
             _ => {
                 let (x, y) = ((i % n) as f32, (i / n) as f32);
                 60.0 * (x / 37.0).sin() * (y / 53.0).cos() + 25.0 * ((x + y) / 23.0).sin()
             }
         })
         .collect();
-    let cell = if terrain == "flat" { 1.0 } else { 10.0 };
+    let cell = if terrain.starts_with("flat") {
+        1.0
+    } else {
+        10.0
+    };
+    let moves = if terrain == "flat16" {
+        Neighbourhood::Sixteen
+    } else {
+        Neighbourhood::Eight
+    };
     let gt = GeoTransform::from_gdal([0.0, cell, 0.0, 0.0, 0.0, -cell]).expect("transform");
     let dem = Raster::new(n, n, z)
         .expect("raster")
         .with_geotransform(gt)
         .expect("transform");
-    let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule())
-        .expect("terrain space");
-    let source = (
-        i64::try_from(n / 3).expect("col"),
-        i64::try_from(n / 2).expect("row"),
-    );
+    let space = TerrainSpace::new(&dem, moves, CostModel::slope_rule()).expect("terrain space");
+    let k: usize = args.get(4).map_or(1, |s| s.parse().expect("sources"));
+    let cells: Vec<(usize, usize)> = if k == 1 {
+        vec![(n / 3, n / 2)]
+    } else {
+        (0..k)
+            .map(|i| ((i * 7919) % n, (i * 104_729) % n))
+            .collect()
+    };
+    let nodes: Vec<_> = cells
+        .iter()
+        .map(|&(c, r)| space.node(c, r).expect("source inside the raster"))
+        .collect();
+    let sources: Vec<(i64, i64)> = cells
+        .iter()
+        .map(|&(c, r)| {
+            (
+                i64::try_from(c).expect("col"),
+                i64::try_from(r).expect("row"),
+            )
+        })
+        .collect();
     let keep = args.get(3).map_or("all", String::as_str);
     let all = keep == "all";
     let search = CostField::new()
         .with_queue(queue)
         .with_sources(all)
         .with_parents(all || keep == "codes");
+    let search = match std::env::var("SWEEP") {
+        Ok(v) => {
+            let p: Vec<usize> = v.split(',').map(|x| x.parse().expect("sweep")).collect();
+            search.with_band_sweep(p[0], p[1], p[2], p[3])
+        }
+        Err(_) => search,
+    };
     let (t, cpu) = (Instant::now(), cpu_seconds());
     // The surface keeps the parents as move codes; `all` asks for the ids.
     let (settled, generated) = if keep == "codes" {
-        let surface = CostSurface::compute(&space, &[source], &search).expect("surface");
+        let surface = CostSurface::compute(&space, &sources, &search).expect("surface");
         (surface.field().settled, surface.field().generated)
     } else if keep == "reverse" {
-        let node = space.node(n / 3, n / 2).expect("source inside the raster");
-        let field = search.run(&Reversed(&space), &[node]).expect("field");
+        let field = search.run(&Reversed(&space), &nodes).expect("field");
         (field.settled, field.generated)
     } else {
-        let node = space.node(n / 3, n / 2).expect("source inside the raster");
-        let field = search.run(&space, &[node]).expect("field");
+        let field = search.run(&space, &nodes).expect("field");
         (field.settled, field.generated)
     };
     let s = t.elapsed().as_secs_f64();
@@ -77,9 +113,8 @@ fn main() {
     #[allow(clippy::cast_precision_loss)]
     let rate = |s: f64| settled as f64 / s / 1e6;
     println!(
-        "{n}x{n} {terrain} {queue:?} {}: {} settled, {} edges, {s:.3} s wall, {:.1} M cells/s; \
+        "{n}x{n} {terrain} {queue:?} {keep}, {k} source(s): {} settled, {} edges, {s:.3} s wall, {:.1} M cells/s; \
          on the CPU {}",
-        keep,
         settled,
         generated,
         rate(s),
