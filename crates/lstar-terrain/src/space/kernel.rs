@@ -11,7 +11,7 @@
 //! rebuilt by walking moves back), and the loop holds the space's state in locals instead of
 //! reaching it through a closure.
 
-use lstar_core::kernel::{KernelTable, Slot, CLOSED, CODE_MASK, LOW_BITS, OPEN, REOPENED};
+use lstar_core::kernel::{KernelTable, Slot, CLOSED, CODE_MASK, LOW_BITS, OPEN, REOPENED, UNSEEN};
 use lstar_core::queue::{LazyBucketQueue, OpenList, MAX_RING_BUCKETS};
 use lstar_core::{
     AStar, Algorithm, HeapKind, LStar, Limits, NodeId, Outcome, Path, Scratch, SearchResult, Stats,
@@ -447,14 +447,15 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             if seen && g_next >= slot.g {
                 continue;
             }
-            let old = tag >> 4 & 3;
-            let (new_state, in_open) = match (seen, old) {
-                (false, _) => (OPEN, false),
-                (true, CLOSED) => (REOPENED, false),
-                (true, old) => (old, true),
-            };
+            // The state bits: unseen → OPEN, OPEN → OPEN, CLOSED → REOPENED, REOPENED →
+            // REOPENED, which is the old state (0 if unseen) with its low bit set; the node is
+            // in the open list when that bit was set already.
+            let old = if seen { tag & 3 << 4 } else { 0 };
+            let in_open = old & OPEN << 4 != 0;
+            debug_assert!(!seen || tag >> 4 & 3 != UNSEEN, "a live tag has a state");
+            debug_assert_eq!(OPEN | CLOSED, REOPENED);
             #[allow(clippy::cast_possible_truncation)] // d < 16
-            slot.set(g_next, live | new_state << 4 | d as u32);
+            slot.set(g_next, live | old | OPEN << 4 | d as u32);
             let step = self.steps[d];
             let (cj, rj) = (
                 c.wrapping_add_signed(step.dc),
