@@ -636,6 +636,13 @@ impl CostField {
         let codes = self.codes.as_deref();
         // Why a bucket's entries may be settled in any order (checked in debug builds).
         let dg_min = space.dg_min();
+        // No move costs less than `dg_min`; the margin of 10⁻⁹ lies far above the rounding of
+        // a `dg_min` computed as a product. 0 (no move skipped) for a `dg_min` not usable.
+        let least = if dg_min > 0.0 && dg_min.is_finite() {
+            dg_min * (1.0 - 1e-9)
+        } else {
+            0.0
+        };
         loop {
             let Some(node) = open.pop() else {
                 return FieldOutcome::Exhausted;
@@ -665,12 +672,14 @@ impl CostField {
             let src = if SOURCES { source[i] } else { NO_SOURCE };
             // Shared by the two closures below: the test reads it, the update writes it.
             let cells = Cell::from_mut(&mut g[..]).as_slice_of_cells();
-            // A move costs `≥ 0`, so only a successor above `g_node` can be improved; settled
-            // ones hold `-g ≤ 0` and fail too. Their costs are then never computed (about half
-            // of all moves lead to a node settled before).
+            // A move costs `≥ least`, so `g_node + cost` rounds to `≥ bar`: only a successor
+            // above `bar` can be improved; settled ones hold `-g ≤ 0` and fail too. Their costs
+            // are then never computed (about half of all moves lead to a node settled before,
+            // and many others to one already within a move's least cost of `g_node`).
+            let bar = g_node + least;
             let open_above = |next: NodeId| {
                 counts.generated += 1;
-                cells.get(next as usize).is_some_and(|g| g_node < g.get())
+                cells.get(next as usize).is_some_and(|g| bar < g.get())
             };
             space.for_each_successor_if(node, open_above, |next, cost| {
                 debug_assert!(
@@ -1020,5 +1029,69 @@ impl Frontier for Heap {
 
     fn peek(&self) -> Option<NodeId> {
         self.0.peek().map(|&Entry(_, node)| node)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `0 → 1` costs 1.2, `0 → 2` 2.1, `1 → 2` 1; counts the moves whose cost is asked for.
+    struct Triangle {
+        dg_min: f64,
+        priced: Cell<u32>,
+    }
+
+    impl Space for Triangle {
+        fn len(&self) -> usize {
+            3
+        }
+        fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
+            self.for_each_successor_if(node, |_| true, visit);
+        }
+        fn for_each_successor_if<W, F>(&self, node: NodeId, mut wanted: W, mut visit: F)
+        where
+            W: FnMut(NodeId) -> bool,
+            F: FnMut(NodeId, f64),
+        {
+            let edges: &[(NodeId, f64)] = match node {
+                0 => &[(1, 1.2), (2, 2.1)],
+                1 => &[(2, 1.0)],
+                _ => &[],
+            };
+            for &(next, cost) in edges {
+                if wanted(next) {
+                    self.priced.set(self.priced.get() + 1);
+                    visit(next, cost);
+                }
+            }
+        }
+        fn heuristic(&self, _: NodeId, _: NodeId) -> f64 {
+            0.0
+        }
+        fn dg_min(&self) -> f64 {
+            self.dg_min
+        }
+    }
+
+    /// Node 2 is reached at 2.1 before node 1 (at 1.2, one bucket lower) is settled, and no
+    /// move costs less than `dg_min` = 1: `1 → 2` cannot improve node 2 and is not priced. With
+    /// a looser `dg_min` of 0.4 it must be priced.
+    #[test]
+    fn moves_within_dg_min_of_the_node_are_not_priced() {
+        for queue in [FieldQueue::Buckets, FieldQueue::Heap] {
+            for (dg_min, priced) in [(1.0, 2), (0.4, 3)] {
+                let space = Triangle {
+                    dg_min,
+                    priced: Cell::new(0),
+                };
+                let field = CostField::new()
+                    .with_queue(queue)
+                    .run(&space, &[0])
+                    .unwrap();
+                assert_eq!(field.g, [0.0, 1.2, 2.1], "{queue:?}, dg_min {dg_min}");
+                assert_eq!(space.priced.get(), priced, "{queue:?}, dg_min {dg_min}");
+            }
+        }
     }
 }

@@ -470,7 +470,11 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         // from < len() < u32::MAX.
         #[allow(clippy::cast_possible_truncation)]
         let ds = self.ds_of(from as NodeId, d);
-        let cost = self.cost.cost(ds, dh);
+        let cost = match self.cost.linear_weights() {
+            Some((up, down)) => ds + [-down, up][usize::from(dh >= 0.0)] * dh,
+            None => self.cost.cost(ds, dh),
+        };
+        debug_assert_eq!(cost.to_bits(), self.cost.cost(ds, dh).to_bits());
         let cost = match self.rough.get(to) {
             Some(&r) => cost * (1.0 + self.k * f64::from(r)),
             None => cost,
@@ -607,6 +611,9 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         let ds: &[f64; 16] = self.ds[base..base + 16].try_into().expect("16 lengths");
         let vs = self.vs;
         let cost_fn = &self.cost;
+        // `[−down, up]`: a move then costs `ds + weights[dh ≥ 0]·dh`, `cost`'s bits by the
+        // contract of `linear_weights`, with one multiply and no call.
+        let weights = cost_fn.linear_weights().map(|(up, down)| [-down, up]);
         // Tested per move rather than by one loop per variant: `visit` (the search's successor
         // test) then has a single call site and is inlined (two loops, one without the tests,
         // left it out of line: 1,013 Ir per expansion instead of 835, BENCHMARKS.md); the
@@ -628,7 +635,11 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             // not empty, has one entry per cell too (checked aligned, or computed from `z`).
             let zj = unsafe { *z.get_unchecked(j) };
             let dh = vs * (f64::from(zj) - z0);
-            let mut cost = cost_fn.cost(ds[d], dh);
+            let mut cost = match weights {
+                Some(w) => ds[d] + w[usize::from(dh >= 0.0)] * dh,
+                None => cost_fn.cost(ds[d], dh),
+            };
+            debug_assert_eq!(cost.to_bits(), cost_fn.cost(ds[d], dh).to_bits());
             if rough {
                 cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
             }
