@@ -8,10 +8,11 @@
 //! node is marked by the sign of its `g` (costs are never negative), which also makes the
 //! successor test a single comparison; the signs are cleared when the search ends. The
 //! open list holds bare node ids (4 bytes per entry) and discards stale entries when popped.
-//! Successors are offered through [`Space::for_each_successor_if`] with the test `g(node) <
-//! g(next)` first: a move costs `≥ 0`, so no other successor can be improved, and a space that
-//! honours the test (the terrain does) skips the costs of the moves into nodes settled before
-//! (half of all moves) or already as cheap (61 % in all on a flat grid).
+//! Successors are offered through [`Space::for_each_successor_if`] with the test `g(node) +
+//! least < g(next)` first, `least` being [`Space::dg_min`] less a margin of 10⁻⁹ (or 0): no move
+//! costs less, so no other successor can be improved, and a space that honours the test (the
+//! terrain does) skips the costs of the moves into nodes settled before (half of all moves) or
+//! already within a move's least cost of `g(node)`.
 //!
 //! The default queue is Dial's bucket queue over `g` with buckets `dg_min` wide: every successor
 //! lands in a later bucket than its parent, so each bucket is emptied in any order and every
