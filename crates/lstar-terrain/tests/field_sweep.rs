@@ -6,38 +6,17 @@
 
 #[path = "../../../testing/dijkstra.rs"]
 mod dijkstra;
+#[path = "../../../testing/random.rs"]
+mod random;
 
 use dijkstra::dijkstra_all;
 use lstar_core::{CostField, Field, NodeId, Reversed, Space, NO_PARENT, NO_SOURCE};
 use lstar_terrain::{CostModel, CostSurface, Neighbourhood, Raster, TerrainSpace};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
+use random::{rel, Rng};
 
 const TOL: f64 = 1e-9;
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / a.abs().max(b.abs()).max(1.0)
-}
-
-/// SplitMix64.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    #[allow(clippy::cast_precision_loss)]
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    #[allow(clippy::cast_possible_truncation)]
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
 
 /// A random DEM of one of four kinds: flat (many ties), hilly, flat with walls of nodata,
 /// rough with scattered nodata.
@@ -75,6 +54,12 @@ fn model() -> CostModel {
         .unwrap()
         .with_down_weight(0.5)
         .unwrap()
+}
+
+/// A random DEM of 3 to 42 cells a side of the given kind (see [`dem`]), and its space.
+fn small_space(rng: &mut Rng, nb: usize, kind: usize) -> TerrainSpace<'static> {
+    let (w, h) = (3 + rng.below(40), 3 + rng.below(40));
+    TerrainSpace::owned(dem(rng, w, h, kind), neighbourhood(nb), model()).unwrap()
 }
 
 /// Up to `k` distinct free cells.
@@ -160,9 +145,7 @@ proptest! {
     #[test]
     fn sweep_equals_plain_loop_and_dijkstra(seed in any::<u64>(), nb in 0usize..3, kind in 0usize..4, k in 1usize..5) {
         let mut rng = Rng(seed);
-        let (w, h) = (3 + rng.below(40), 3 + rng.below(40));
-        let dem = dem(&mut rng, w, h, kind);
-        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let space = small_space(&mut rng, nb, kind);
         let nodes = sources(&space, &mut rng, k);
         prop_assume!(!nodes.is_empty());
         let field = swept(&mut rng).run(&space, &nodes).unwrap();
@@ -182,9 +165,7 @@ proptest! {
     #[test]
     fn reversed_and_limited_sweeps_equal_plain_loop(seed in any::<u64>(), nb in 0usize..3, kind in 0usize..4, k in 1usize..4) {
         let mut rng = Rng(seed);
-        let (w, h) = (3 + rng.below(40), 3 + rng.below(40));
-        let dem = dem(&mut rng, w, h, kind);
-        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let space = small_space(&mut rng, nb, kind);
         let nodes = sources(&space, &mut rng, k);
         prop_assume!(!nodes.is_empty());
         let sweep = swept(&mut rng);
@@ -249,9 +230,7 @@ proptest! {
     #[test]
     fn targets_rule_keeps_the_plain_loop(seed in any::<u64>(), nb in 0usize..3, kind in 0usize..4) {
         let mut rng = Rng(seed);
-        let (w, h) = (3 + rng.below(40), 3 + rng.below(40));
-        let dem = dem(&mut rng, w, h, kind);
-        let space = TerrainSpace::new(&dem, neighbourhood(nb), model()).unwrap();
+        let space = small_space(&mut rng, nb, kind);
         let nodes = sources(&space, &mut rng, 2);
         let targets = sources(&space, &mut rng, 3);
         prop_assume!(!nodes.is_empty() && !targets.is_empty());

@@ -7,6 +7,8 @@
 
 #[path = "../../../testing/dijkstra.rs"]
 mod dijkstra;
+#[path = "../../../testing/random.rs"]
+mod random;
 
 use dijkstra::dijkstra_all;
 use lstar_core::{CostField, FieldQueue, LStar, NodeId, Reversed, Space};
@@ -16,32 +18,9 @@ use lstar_terrain::{
 };
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
+use random::{rel, Rng};
 
 const TOL: f64 = 1e-9;
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / a.abs().max(b.abs()).max(1.0)
-}
-
-/// SplitMix64.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    #[allow(clippy::cast_precision_loss)]
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    #[allow(clippy::cast_possible_truncation)]
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
 
 /// A rough random DEM (unit cells) with 10 % nodata.
 #[allow(clippy::cast_possible_truncation)]
