@@ -129,10 +129,54 @@ struct Grid<'g, 'a, C: MoveCost> {
     /// a margin of 10⁻⁹ (far above rounding) for other functions, 0 with roughness or friction
     /// (a cost is `≥ 0`).
     floor: f64,
-    /// The space's heuristic, Manhattan written as octile with `e = 0` (`x + 0·m` is `x`).
-    planar: Heuristic,
+    /// The space's heuristic, its products by the distances to the goal's column and row
+    /// tabulated ([`Planar`]).
+    planar: Planar,
+    /// Per column: `[a·dc, e·dc]` for the distance `dc` to the goal's column ([`Planar`]).
+    cols: Vec<[f64; 2]>,
+    /// Per row: `[b·dr, e·dr]` for the distance `dr` to the goal's row.
+    rows: Vec<[f64; 2]>,
     /// [`TerrainSpace::climb_in_heuristic`].
     climb: bool,
+}
+
+/// How [`Grid::h`] computes the heuristic's planar part: from the per-column and per-row
+/// products `[a·dc, e·dc]` and `[b·dr, e·dr]` (the same products [`TerrainSpace::planar_cells`]
+/// forms, so the same bits), or by its formula.
+#[derive(Clone, Copy, Debug)]
+enum Planar {
+    /// Octile (Manhattan as octile with `e = 0`, since `x + 0·m` is `x`) with `e ≤ 0`:
+    /// `e·min(dc, dr)` is `max(e·dc, e·dr)`, as rounding is monotone.
+    Octile,
+    /// Euclid: `c·sqrt((a·dc)² + (b·dr)²)` with `a·dc` and `b·dr` from the tables.
+    Euclid { scale: f64 },
+    /// Octile with `e > 0` (or NaN), which `TerrainSpace` does not make: the formula.
+    Formula { a: f64, b: f64, e: f64 },
+}
+
+/// [`Grid::planar`], [`Grid::cols`] and [`Grid::rows`] of a space's heuristic towards the cell
+/// (`c2`, `r2`).
+fn planar_tables(
+    heuristic: Heuristic,
+    (width, height): (usize, usize),
+    (c2, r2): (u32, u32),
+) -> (Planar, Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let (a, b, e, planar) = match heuristic {
+        Heuristic::Manhattan { a, b } => (a, b, 0.0, Planar::Octile),
+        Heuristic::Octile { a, b, e } if e <= 0.0 => (a, b, e, Planar::Octile),
+        Heuristic::Octile { a, b, e } => return (Planar::Formula { a, b, e }, vec![], vec![]),
+        Heuristic::Euclid { a, b, c } => (a, b, 0.0, Planar::Euclid { scale: c }),
+    };
+    let table = |len: usize, at: u32, k: f64| {
+        (0..len)
+            .map(|x| {
+                #[allow(clippy::cast_possible_truncation)] // a column or row of the raster
+                let d = f64::from((x as u32).abs_diff(at));
+                [k * d, e * d]
+            })
+            .collect()
+    };
+    (planar, table(width, c2, a), table(height, r2, b))
 }
 
 /// Set bits of each byte: x86-64 without `popcnt` counts a mask's moves in two loads, where
@@ -187,6 +231,8 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             dr: OFFSETS[d].1,
         });
         let moves = space.neighbourhood.offsets();
+        let (planar, cols, rows) =
+            planar_tables(space.heuristic, (space.width, space.height), (c2, r2));
         let back = core::array::from_fn(|d| {
             let reverse = (-OFFSETS[d].0, -OFFSETS[d].1);
             match moves.iter().position(|&o| o == reverse) {
@@ -208,10 +254,9 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
                 .cost
                 .linear_weights()
                 .map_or([0.0; 2], |(up, down)| [-down, up]),
-            planar: match space.heuristic {
-                Heuristic::Manhattan { a, b } => Heuristic::Octile { a, b, e: 0.0 },
-                other => other,
-            },
+            planar,
+            cols,
+            rows,
             climb: space.climb_in_heuristic,
             floor: cost_floor(space),
         }
@@ -223,17 +268,22 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
     fn h(&self, j: usize, c: u32, r: u32) -> f64 {
         let s = self.space;
         let (c2, r2, zg) = self.goal_cell;
-        let (dc, dr) = (c.abs_diff(c2), r.abs_diff(r2));
-        let m = f64::from(dc.min(dr));
-        let (dc, dr) = (f64::from(dc), f64::from(dr));
-        // `TerrainSpace::planar_cells`, with one test instead of a three-way match.
+        // `TerrainSpace::planar_cells`, its products read from the tables.
         let planar = match self.planar {
-            Heuristic::Octile { a, b, e } => a * dc + b * dr + e * m,
-            Heuristic::Euclid { a, b, c } => {
-                let (x, y) = (a * dc, b * dr);
-                c * (x * x + y * y).sqrt()
+            Planar::Octile => {
+                let ([x, ec], [y, er]) = self.products(c, r);
+                // `e·min(dc, dr)` for `e ≤ 0`; without `f64::max`'s NaN handling.
+                x + y + if ec > er { ec } else { er }
             }
-            Heuristic::Manhattan { .. } => unreachable!("made octile in Grid::new"),
+            Planar::Euclid { scale } => {
+                let ([x, _], [y, _]) = self.products(c, r);
+                scale * (x * x + y * y).sqrt()
+            }
+            Planar::Formula { a, b, e } => {
+                let (dc, dr) = (c.abs_diff(c2), r.abs_diff(r2));
+                let m = f64::from(dc.min(dr));
+                a * f64::from(dc) + b * f64::from(dr) + e * m
+            }
         };
         debug_assert_eq!(planar.to_bits(), s.planar_cells(c, r, c2, r2).to_bits());
         if self.climb {
@@ -246,6 +296,17 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         } else {
             planar
         }
+    }
+
+    /// The tabulated products of column `c` and row `r` of a cell.
+    #[allow(clippy::inline_always)] // once per improved successor
+    #[inline(always)]
+    fn products(&self, c: u32, r: u32) -> ([f64; 2], [f64; 2]) {
+        let (c, r) = (c as usize, r as usize);
+        debug_assert!(c < self.cols.len() && r < self.rows.len());
+        // SAFETY: (`c`, `r`) is the cell of a node of the space, and the tables have one entry
+        // per column and per row of the raster.
+        unsafe { (*self.cols.get_unchecked(c), *self.rows.get_unchecked(r)) }
     }
 
     /// [`Grid::run`] compiled for the space's cost terms: one loop per combination of
