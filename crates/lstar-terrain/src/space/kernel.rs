@@ -629,3 +629,66 @@ mod pieces {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use lstar_core::rng::SplitMix64;
+
+    use super::{planar_tables, Heuristic, Planar};
+
+    /// The tables' octile and Euclid values against the formula of `planar_cells`, to the bit,
+    /// on rasters far larger than the searches of `tests/grid_search.rs` can afford.
+    #[test]
+    fn tables_give_the_formulas_bits() {
+        let mut rng = SplitMix64::new(0x007A_B1E5);
+        for _ in 0..200 {
+            let (a, b) = (0.01 + 100.0 * rng.next_f64(), 0.01 + 100.0 * rng.next_f64());
+            let e = (a * a + b * b).sqrt() - a - b;
+            #[allow(clippy::cast_possible_truncation)] // below 2^20
+            let (width, height) = (1 + rng.below(1 << 20) as u32, 1 + rng.below(1 << 20) as u32);
+            #[allow(clippy::cast_possible_truncation)]
+            let goal = (
+                rng.below(u64::from(width)) as u32,
+                rng.below(u64::from(height)) as u32,
+            );
+            let size = (width as usize, height as usize);
+            for heuristic in [
+                Heuristic::Octile { a, b, e },
+                Heuristic::Manhattan { a, b },
+                Heuristic::Euclid {
+                    a,
+                    b,
+                    c: 1.0 + rng.next_f64(),
+                },
+            ] {
+                let (planar, cols, rows) = planar_tables(heuristic, size, goal);
+                for _ in 0..200 {
+                    #[allow(clippy::cast_possible_truncation)]
+                    let (c, r) = (
+                        rng.below(u64::from(width)) as u32,
+                        rng.below(u64::from(height)) as u32,
+                    );
+                    let (dc, dr) = (c.abs_diff(goal.0), r.abs_diff(goal.1));
+                    let m = f64::from(dc.min(dr));
+                    let (dc, dr) = (f64::from(dc), f64::from(dr));
+                    let ([x, ec], [y, er]) = (cols[c as usize], rows[r as usize]);
+                    let (want, got) = match (heuristic, planar) {
+                        (Heuristic::Octile { a, b, e }, Planar::Octile) => (
+                            a * dc + b * dr + e * m,
+                            x + y + if ec > er { ec } else { er },
+                        ),
+                        (Heuristic::Manhattan { a, b }, Planar::Octile) => {
+                            (a * dc + b * dr, x + y + if ec > er { ec } else { er })
+                        }
+                        (Heuristic::Euclid { a, b, c }, Planar::Euclid { scale }) => {
+                            let (p, q) = (a * dc, b * dr);
+                            (c * (p * p + q * q).sqrt(), scale * (x * x + y * y).sqrt())
+                        }
+                        other => panic!("unexpected table kind {other:?}"),
+                    };
+                    assert_eq!(want.to_bits(), got.to_bits(), "{heuristic:?} at ({c}, {r})");
+                }
+            }
+        }
+    }
+}
