@@ -637,13 +637,7 @@ impl CostField {
         let codes = self.codes.as_deref();
         // Why a bucket's entries may be settled in any order (checked in debug builds).
         let dg_min = space.dg_min();
-        // No move costs less than `dg_min`; the margin of 10⁻⁹ lies far above the rounding of
-        // a `dg_min` computed as a product. 0 (no move skipped) for a `dg_min` not usable.
-        let least = if dg_min > 0.0 && dg_min.is_finite() {
-            dg_min * (1.0 - 1e-9)
-        } else {
-            0.0
-        };
+        let least = least_move_cost(dg_min);
         loop {
             let Some(node) = open.pop() else {
                 return FieldOutcome::Exhausted;
@@ -661,14 +655,8 @@ impl CostField {
             }
             g[i] = -g_node;
             counts.settled += 1;
-            if remaining > 0 && self.targets.binary_search(&node).is_ok() {
-                remaining -= 1;
-                if remaining == 0 {
-                    return FieldOutcome::TargetsSettled;
-                }
-            }
-            if counts.settled % POLL == 0 && self.poll(counts.settled) {
-                return FieldOutcome::Cancelled;
+            if let Some(stop) = self.stop_after(node, &mut remaining, counts.settled) {
+                return stop;
             }
             let src = if SOURCES { source[i] } else { NO_SOURCE };
             // Shared by the two closures below: the test reads it, the update writes it.
@@ -706,6 +694,24 @@ impl CostField {
         }
     }
 
+    /// Whether the search stops once `node` is settled (the `settled`-th): the last of the
+    /// targets (`remaining` of them not settled yet), or a cancel seen at a poll.
+    #[inline]
+    fn stop_after(
+        &self,
+        node: NodeId,
+        remaining: &mut usize,
+        settled: u64,
+    ) -> Option<FieldOutcome> {
+        if *remaining > 0 && self.targets.binary_search(&node).is_ok() {
+            *remaining -= 1;
+            if *remaining == 0 {
+                return Some(FieldOutcome::TargetsSettled);
+            }
+        }
+        (settled % POLL == 0 && self.poll(settled)).then_some(FieldOutcome::Cancelled)
+    }
+
     /// Publishes progress; whether the search is to stop.
     fn poll(&self, settled: u64) -> bool {
         if let Some(p) = &self.progress {
@@ -714,6 +720,17 @@ impl CostField {
         self.cancel
             .as_ref()
             .is_some_and(|c| c.load(Ordering::Relaxed))
+    }
+}
+
+/// A cost no move falls below, for the successor test: `dg_min` less a margin of 10⁻⁹, far
+/// above the rounding of a `dg_min` computed as a product; 0 (no move skipped) for a `dg_min`
+/// that is not a positive number.
+fn least_move_cost(dg_min: f64) -> f64 {
+    if dg_min > 0.0 && dg_min.is_finite() {
+        dg_min * (1.0 - 1e-9)
+    } else {
+        0.0
     }
 }
 

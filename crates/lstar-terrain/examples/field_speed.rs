@@ -36,78 +36,19 @@ fn main() {
         "heap" => FieldQueue::Heap,
         _ => FieldQueue::Buckets,
     };
-    #[allow(clippy::cast_precision_loss)]
-    let z: Vec<f32> = (0..n * n)
-        .map(|i| match terrain {
-            "flat" | "flat16" => 100.0,
-            _ => {
-                let (x, y) = ((i % n) as f32, (i / n) as f32);
-                60.0 * (x / 37.0).sin() * (y / 53.0).cos() + 25.0 * ((x + y) / 23.0).sin()
-            }
-        })
-        .collect();
-    let cell = if terrain.starts_with("flat") {
-        1.0
-    } else {
-        10.0
-    };
+    let keep = args.get(3).map_or("all", String::as_str);
+    let k: usize = args.get(4).map_or(1, |s| s.parse().expect("sources"));
+    let dem = dem(n, terrain);
     let moves = if terrain == "flat16" {
         Neighbourhood::Sixteen
     } else {
         Neighbourhood::Eight
     };
-    let gt = GeoTransform::from_gdal([0.0, cell, 0.0, 0.0, 0.0, -cell]).expect("transform");
-    let dem = Raster::new(n, n, z)
-        .expect("raster")
-        .with_geotransform(gt)
-        .expect("transform");
     let space = TerrainSpace::new(&dem, moves, CostModel::slope_rule()).expect("terrain space");
-    let k: usize = args.get(4).map_or(1, |s| s.parse().expect("sources"));
-    let cells: Vec<(usize, usize)> = if k == 1 {
-        vec![(n / 3, n / 2)]
-    } else {
-        (0..k)
-            .map(|i| ((i * 7919) % n, (i * 104_729) % n))
-            .collect()
-    };
-    let nodes: Vec<_> = cells
-        .iter()
-        .map(|&(c, r)| space.node(c, r).expect("source inside the raster"))
-        .collect();
-    let sources: Vec<(i64, i64)> = cells
-        .iter()
-        .map(|&(c, r)| {
-            (
-                i64::try_from(c).expect("col"),
-                i64::try_from(r).expect("row"),
-            )
-        })
-        .collect();
-    let keep = args.get(3).map_or("all", String::as_str);
-    let all = keep == "all";
-    let search = CostField::new()
-        .with_queue(queue)
-        .with_sources(all)
-        .with_parents(all || keep == "codes");
-    let search = match std::env::var("SWEEP") {
-        Ok(v) => {
-            let p: Vec<usize> = v.split(',').map(|x| x.parse().expect("sweep")).collect();
-            search.with_band_sweep(p[0], p[1], p[2], p[3])
-        }
-        Err(_) => search,
-    };
+    let cells = source_cells(n, k);
+    let search = field_search(queue, keep);
     let (t, cpu) = (Instant::now(), cpu_seconds());
-    // The surface keeps the parents as move codes; `all` asks for the ids.
-    let (settled, generated) = if keep == "codes" {
-        let surface = CostSurface::compute(&space, &sources, &search).expect("surface");
-        (surface.field().settled, surface.field().generated)
-    } else if keep == "reverse" {
-        let field = search.run(&Reversed(&space), &nodes).expect("field");
-        (field.settled, field.generated)
-    } else {
-        let field = search.run(&space, &nodes).expect("field");
-        (field.settled, field.generated)
-    };
+    let (settled, generated) = run(&space, &cells, &search, keep);
     let s = t.elapsed().as_secs_f64();
     let on_cpu = cpu_seconds().zip(cpu).map(|(b, a)| b - a);
     #[allow(clippy::cast_precision_loss)]
@@ -123,6 +64,90 @@ fn main() {
             rate(c)
         ))
     );
+}
+
+/// The `n`×`n` DEM of `terrain`: flat on 1 m cells, or hills on 10 m cells.
+fn dem(n: usize, terrain: &str) -> Raster<f32> {
+    #[allow(clippy::cast_precision_loss)]
+    let z: Vec<f32> = (0..n * n)
+        .map(|i| match terrain {
+            "flat" | "flat16" => 100.0,
+            _ => {
+                let (x, y) = ((i % n) as f32, (i / n) as f32);
+                60.0 * (x / 37.0).sin() * (y / 53.0).cos() + 25.0 * ((x + y) / 23.0).sin()
+            }
+        })
+        .collect();
+    let cell = if terrain.starts_with("flat") {
+        1.0
+    } else {
+        10.0
+    };
+    let gt = GeoTransform::from_gdal([0.0, cell, 0.0, 0.0, 0.0, -cell]).expect("transform");
+    Raster::new(n, n, z)
+        .expect("raster")
+        .with_geotransform(gt)
+        .expect("transform")
+}
+
+/// The (column, row) of the `k` sources on an `n`×`n` raster.
+fn source_cells(n: usize, k: usize) -> Vec<(usize, usize)> {
+    if k == 1 {
+        vec![(n / 3, n / 2)]
+    } else {
+        (0..k)
+            .map(|i| ((i * 7919) % n, (i * 104_729) % n))
+            .collect()
+    }
+}
+
+/// The search `keep` asks for, with the sweep of `SWEEP` if set.
+fn field_search(queue: FieldQueue, keep: &str) -> CostField {
+    let all = keep == "all";
+    let search = CostField::new()
+        .with_queue(queue)
+        .with_sources(all)
+        .with_parents(all || keep == "codes");
+    match std::env::var("SWEEP") {
+        Ok(v) => {
+            let p: Vec<usize> = v.split(',').map(|x| x.parse().expect("sweep")).collect();
+            search.with_band_sweep(p[0], p[1], p[2], p[3])
+        }
+        Err(_) => search,
+    }
+}
+
+/// Runs the field from `cells`; the cells settled and the moves generated.
+fn run(
+    space: &TerrainSpace<'_>,
+    cells: &[(usize, usize)],
+    search: &CostField,
+    keep: &str,
+) -> (u64, u64) {
+    let nodes: Vec<_> = cells
+        .iter()
+        .map(|&(c, r)| space.node(c, r).expect("source inside the raster"))
+        .collect();
+    if keep == "codes" {
+        // The surface keeps the parents as move codes; `all` asks for the ids.
+        let sources: Vec<(i64, i64)> = cells
+            .iter()
+            .map(|&(c, r)| {
+                (
+                    i64::try_from(c).expect("col"),
+                    i64::try_from(r).expect("row"),
+                )
+            })
+            .collect();
+        let surface = CostSurface::compute(space, &sources, search).expect("surface");
+        (surface.field().settled, surface.field().generated)
+    } else if keep == "reverse" {
+        let field = search.run(&Reversed(space), &nodes).expect("field");
+        (field.settled, field.generated)
+    } else {
+        let field = search.run(space, &nodes).expect("field");
+        (field.settled, field.generated)
+    }
 }
 
 /// Seconds this thread spent on a CPU (Linux: `/proc/thread-self/schedstat`), so that figures

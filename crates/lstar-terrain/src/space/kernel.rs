@@ -219,6 +219,19 @@ fn cost_floor<C: MoveCost>(space: &TerrainSpace<'_, C>) -> f64 {
     }
 }
 
+/// The node being expanded, as its moves read it.
+struct Origin<'g> {
+    /// Its index, column and row.
+    i: usize,
+    c: u32,
+    r: u32,
+    /// Its height (unscaled) and cost.
+    z0: f64,
+    g: f64,
+    /// The planar lengths of the moves from its row.
+    ds: &'g [f64; 16],
+}
+
 /// The move code of the start node (it has no parent): the last code, whose `back` bit is 0.
 const START_CODE: u32 = 15;
 
@@ -438,9 +451,28 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             }
         );
         bits &= !back;
+        let from = self.origin(i, g_node);
+        debug_assert_eq!(
+            (ROUGH, FRIC),
+            (!self.space.rough.is_empty(), self.space.fric.is_on())
+        );
+        debug_assert!(!LIN || self.space.cost.linear_weights().is_some());
+        debug_assert!(!LIN || ROUGH || FRIC || self.floor.to_bits() == 1f64.to_bits());
+        while bits != 0 {
+            let d = bits.trailing_zeros() as usize & 15;
+            bits &= bits - 1;
+            self.relax::<Q, ROUGH, FRIC, LIN>(slots, live, &from, d, open, stats);
+        }
+        count
+    }
+
+    /// What the moves of node `i` share: its cell, height, cost and row of lengths.
+    #[allow(clippy::inline_always)] // the hot loop
+    #[inline(always)]
+    fn origin(&self, i: usize, g: f64) -> Origin<'g> {
         let s = self.space;
         let z = self.z;
-        debug_assert!(slots.len() == z.len() && s.moves.len() == z.len());
+        debug_assert!(s.moves.len() == z.len());
         debug_assert!(s.rough.is_empty() || s.rough.len() == z.len());
         #[allow(clippy::cast_possible_truncation)] // i < len() < u32::MAX
         let (c, r) = s.div.divmod(i as u32);
@@ -451,87 +483,107 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         // SAFETY: `ds` holds 16 lengths per row (or 16 in all when `uniform`) and `r` is the
         // row of a cell, so `base + 16 <= ds.len()`.
         let ds = unsafe { &*s.ds.as_ptr().add(base).cast::<[f64; 16]>() };
-        debug_assert_eq!((ROUGH, FRIC), (!s.rough.is_empty(), s.fric.is_on()));
-        debug_assert!(!LIN || s.cost.linear_weights().is_some());
-        debug_assert!(!LIN || ROUGH || FRIC || self.floor.to_bits() == 1f64.to_bits());
-        let vs = s.vs;
-        while bits != 0 {
-            let d = bits.trailing_zeros() as usize & 15;
-            bits &= bits - 1;
-            let j = i.wrapping_add_signed(self.offsets[d]);
-            debug_assert!(j < z.len(), "move {d} of cell {i} leaves the raster");
-            // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
-            // inside the raster, and `j` is its index, so `j < z.len() == slots.len()`, and
-            // `rough` when not empty has one entry per cell.
-            let slot = unsafe { slots.get_unchecked_mut(j) };
-            let tag = slot.tag;
-            let seen = tag & LIVE_MASK == live;
-            // `floor` is 1 for linear weights without roughness or friction: no multiply.
-            let least = if LIN && !ROUGH && !FRIC {
-                ds[d]
-            } else {
-                ds[d] * self.floor
-            };
-            if seen && g_node + least >= slot.g {
-                // The move costs at least `ds[d]·floor` (`Grid::floor`), so `g_node + cost`
-                // rounds to at least `g_node + ds[d]·floor`: the test below would skip it too.
-                debug_assert!({
-                    let dh = vs * (f64::from(z[j]) - z0);
-                    let mut cost = s.cost.cost(ds[d], dh);
-                    if ROUGH {
-                        cost *= 1.0 + s.k * f64::from(s.rough[j]);
-                    }
-                    if FRIC {
-                        cost = s.fric.apply(cost, ds[d], i, j);
-                    }
-                    g_node + cost >= slot.g
-                });
-                continue;
-            }
-            let zj = unsafe { *z.get_unchecked(j) };
-            let dh = vs * (f64::from(zj) - z0);
-            let mut cost = if LIN {
-                // `MoveCost::cost` to the bit, by its contract.
-                ds[d] + self.weights[usize::from(dh >= 0.0)] * dh
-            } else {
-                s.cost.cost(ds[d], dh)
-            };
-            debug_assert!(!LIN || cost.to_bits() == s.cost.cost(ds[d], dh).to_bits());
-            if ROUGH {
-                cost *= 1.0 + s.k * f64::from(unsafe { *s.rough.get_unchecked(j) });
-            }
-            if FRIC {
-                cost = s.fric.apply(cost, ds[d], i, j);
-            }
-            debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
-            let g_next = g_node + cost;
-            if seen && g_next >= slot.g {
-                continue;
-            }
-            // The state bits: unseen → OPEN, OPEN → OPEN, CLOSED → REOPENED, REOPENED →
-            // REOPENED, which is the old state (0 if unseen) with its low bit set; the node is
-            // in the open list when that bit was set already.
-            let old = if seen { tag & 3 << 4 } else { 0 };
-            let in_open = old & OPEN << 4 != 0;
-            debug_assert!(!seen || tag >> 4 & 3 != UNSEEN, "a live tag has a state");
-            debug_assert_eq!(OPEN | CLOSED, REOPENED);
-            #[allow(clippy::cast_possible_truncation)] // d < 16
-            slot.set(g_next, live | old | OPEN << 4 | d as u32);
-            let step = self.steps[d];
-            let (cj, rj) = (
-                c.wrapping_add_signed(step.dc),
-                r.wrapping_add_signed(step.dr),
-            );
-            let f_next = g_next + self.w * self.h(j, cj, rj);
-            #[allow(clippy::cast_possible_truncation)] // j < len() < u32::MAX
-            let next = j as NodeId;
-            if in_open {
-                open.decrease(next, f_next, g_next, stats);
-            } else {
-                open.push(next, f_next, g_next, stats);
-            }
+        Origin { i, c, r, z0, g, ds }
+    }
+
+    /// Relaxes move `d` of the node `from`: skipped before pricing when it cannot improve its
+    /// target (see [`Grid::floor`]), else priced, and its target's slot and open entry updated
+    /// when it does.
+    #[allow(clippy::inline_always)] // the hot loop
+    #[inline(always)]
+    fn relax<Q: OpenList, const ROUGH: bool, const FRIC: bool, const LIN: bool>(
+        &self,
+        slots: &mut [Slot],
+        live: u32,
+        from: &Origin<'_>,
+        d: usize,
+        open: &mut Q,
+        stats: &mut Stats,
+    ) {
+        let j = from.i.wrapping_add_signed(self.offsets[d]);
+        debug_assert!(
+            j < self.z.len(),
+            "move {d} of cell {} leaves the raster",
+            from.i
+        );
+        debug_assert!(slots.len() == self.z.len());
+        // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
+        // inside the raster, and `j` is its index, so `j < z.len() == slots.len()`.
+        let slot = unsafe { slots.get_unchecked_mut(j) };
+        let tag = slot.tag;
+        let seen = tag & LIVE_MASK == live;
+        // `floor` is 1 for linear weights without roughness or friction: no multiply.
+        let least = if LIN && !ROUGH && !FRIC {
+            from.ds[d]
+        } else {
+            from.ds[d] * self.floor
+        };
+        if seen && from.g + least >= slot.g {
+            // The move costs at least `ds[d]·floor` (`Grid::floor`), so `g_node + cost`
+            // rounds to at least `g_node + ds[d]·floor`: the test below would skip it too.
+            debug_assert!(from.g + self.space.cost_of(from.i, d, j) >= slot.g);
+            return;
         }
-        count
+        let g_next = from.g + self.price::<ROUGH, FRIC, LIN>(from, j, d);
+        if seen && g_next >= slot.g {
+            return;
+        }
+        // The state bits: unseen → OPEN, OPEN → OPEN, CLOSED → REOPENED, REOPENED →
+        // REOPENED, which is the old state (0 if unseen) with its low bit set; the node is
+        // in the open list when that bit was set already.
+        let old = if seen { tag & 3 << 4 } else { 0 };
+        let in_open = old & OPEN << 4 != 0;
+        debug_assert!(!seen || tag >> 4 & 3 != UNSEEN, "a live tag has a state");
+        debug_assert_eq!(OPEN | CLOSED, REOPENED);
+        #[allow(clippy::cast_possible_truncation)] // d < 16
+        slot.set(g_next, live | old | OPEN << 4 | d as u32);
+        let step = self.steps[d];
+        let (cj, rj) = (
+            from.c.wrapping_add_signed(step.dc),
+            from.r.wrapping_add_signed(step.dr),
+        );
+        let f_next = g_next + self.w * self.h(j, cj, rj);
+        #[allow(clippy::cast_possible_truncation)] // j < len() < u32::MAX
+        let next = j as NodeId;
+        if in_open {
+            open.decrease(next, f_next, g_next, stats);
+        } else {
+            open.push(next, f_next, g_next, stats);
+        }
+    }
+
+    /// The cost of move `d` from `from` to cell `j`: [`TerrainSpace::cost_of`]'s operations,
+    /// the function's linear weights used when `LIN`, and no test for a term the space lacks.
+    #[allow(clippy::inline_always)] // the hot loop
+    #[inline(always)]
+    fn price<const ROUGH: bool, const FRIC: bool, const LIN: bool>(
+        &self,
+        from: &Origin<'_>,
+        j: usize,
+        d: usize,
+    ) -> f64 {
+        let s = self.space;
+        // SAFETY: `j` is the target of an accepted move (`relax`), inside the raster, and
+        // `rough` when not empty has one entry per cell.
+        let zj = unsafe { *self.z.get_unchecked(j) };
+        let dh = s.vs * (f64::from(zj) - from.z0);
+        let ds = from.ds[d];
+        let mut cost = if LIN {
+            // `MoveCost::cost` to the bit, by its contract.
+            ds + self.weights[usize::from(dh >= 0.0)] * dh
+        } else {
+            s.cost.cost(ds, dh)
+        };
+        debug_assert!(!LIN || cost.to_bits() == s.cost.cost(ds, dh).to_bits());
+        if ROUGH {
+            cost *= 1.0 + s.k * f64::from(unsafe { *s.rough.get_unchecked(j) });
+        }
+        if FRIC {
+            cost = s.fric.apply(cost, ds, from.i, j);
+        }
+        debug_assert!(cost.is_finite() && cost >= 0.0, "edge cost {cost}");
+        debug_assert_eq!(cost.to_bits(), s.cost_of(from.i, d, j).to_bits());
+        cost
     }
 
     /// Fetches what the expansion of `node` will read: its move mask, and per row of its
