@@ -702,30 +702,52 @@ mod tests {
         u
     }
 
-    /// A small random raster for [`row_wise_masks_match_the_per_cell_rules`]: 10 % nodata;
-    /// with `coarse`, heights on a 0.25 grid (some one ulp off) so that many differences hit the
-    /// slope limit exactly or by one ulp (the single-precision test then leaves rows to the double one).
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // small random sizes
-    fn random_dem(state: &mut u64, coarse: bool, geographic: bool) -> Raster<f32> {
+    /// How the heights of [`random_dem`] are drawn.
+    #[derive(Clone, Copy, PartialEq)]
+    enum Heights {
+        /// Uniform in `[0, 3)`.
+        Fine,
+        /// On a 0.25 grid, some one ulp off, so that many differences hit the slope limit
+        /// exactly or by one ulp (the single-precision test then leaves rows to the double one).
+        Coarse,
+        /// One height everywhere.
+        Flat,
+    }
+
+    /// A small random raster for [`row_wise_masks_match_the_per_cell_rules`]: 10 % nodata, up
+    /// to `max_width` columns (wide enough, at 150, for every lane count the vectorised loops
+    /// use) and 7 rows.
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        clippy::cast_precision_loss
+    )] // small random sizes
+    fn random_dem(
+        state: &mut u64,
+        heights: Heights,
+        geographic: bool,
+        max_width: usize,
+    ) -> Raster<f32> {
         use crate::raster::{Crs, GeoTransform};
-        let w = 1 + (uniform(state) * 7.0) as usize;
+        let w = 1 + (uniform(state) * max_width as f64) as usize;
         let h = 1 + (uniform(state) * 7.0) as usize;
         let z: Vec<f32> = (0..w * h)
             .map(|_| {
                 let (u, v) = (uniform(state), uniform(state));
                 if u < 0.1 {
-                    f32::NAN
-                } else if coarse {
-                    // Some one ulp off the grid, so that differences one ulp above or below
-                    // the limit occur too.
-                    let q = (v * 12.0).floor() as f32 / 4.0;
-                    match (uniform(state) * 6.0) as u32 {
-                        0 => f32::from_bits(q.to_bits() + 1),
-                        1 if q > 0.0 => f32::from_bits(q.to_bits() - 1),
-                        _ => q,
+                    return f32::NAN;
+                }
+                match heights {
+                    Heights::Flat => 1.5,
+                    Heights::Fine => (v * 3.0) as f32,
+                    Heights::Coarse => {
+                        let q = (v * 12.0).floor() as f32 / 4.0;
+                        match (uniform(state) * 6.0) as u32 {
+                            0 => f32::from_bits(q.to_bits() + 1),
+                            1 if q > 0.0 => f32::from_bits(q.to_bits() - 1),
+                            _ => q,
+                        }
                     }
-                } else {
-                    (v * 3.0) as f32
                 }
             })
             .collect();
@@ -743,54 +765,96 @@ mod tests {
         dem.with_geotransform(gt).unwrap().with_crs(Crs::wgs84())
     }
 
+    /// One instance of [`row_wise_masks_match_the_per_cell_rules`], chosen by `case`.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // small random sizes
+    fn random_case(
+        state: &mut u64,
+        case: usize,
+    ) -> (Raster<f32>, Neighbourhood, CostModel, TerrainOptions) {
+        let heights = match case % 6 {
+            0 | 2 | 4 => Heights::Coarse,
+            5 if case % 5 == 0 => Heights::Flat,
+            _ => Heights::Fine,
+        };
+        let max_width = if case % 4 == 3 { 150 } else { 7 };
+        let dem = random_dem(state, heights, case % 5 == 0, max_width);
+        let (w, h) = (dem.width(), dem.height());
+        let marks: Vec<bool> = (0..w * h).map(|_| uniform(state) < 0.1).collect();
+        let neighbourhood = [
+            Neighbourhood::Four,
+            Neighbourhood::Eight,
+            Neighbourhood::Sixteen,
+        ][case % 3];
+        let corners = [Corners::NoCutting, Corners::AllowCutting, Corners::Ignore][case / 3 % 3];
+        let options = TerrainOptions {
+            corners,
+            obstacles: (case % 4 != 1).then(|| Raster::new(w, h, marks).unwrap()),
+            friction: None,
+        };
+        let limit = if heights == Heights::Coarse {
+            [0.25, 0.5, 1.0][case / 2 % 3]
+        } else {
+            0.2 + uniform(state)
+        };
+        let down = if case % 4 < 2 { limit } else { limit * 1.5 };
+        let vs = [1.0, 1.0, 0.5, 3.0][case / 7 % 4];
+        let model = if case % 7 == 0 {
+            CostModel::slope_rule().without_slope_limit()
+        } else {
+            CostModel::slope_rule()
+                .with_slope_limit(limit, down)
+                .unwrap()
+        };
+        let model = model.with_vertical_scale(vs).unwrap();
+        (dem, neighbourhood, model, options)
+    }
+
     /// The row-wise mask builder against the per-cell rules `update_cells` uses (an
     /// independent formulation of the same decisions), on small random rasters with nodata,
-    /// with and without obstacle marks, every neighbourhood, corner rule and border shape,
-    /// metric and geographic, symmetric and asymmetric slope rules (limits hit exactly or
-    /// not), vertical scales other than 1, and no slope rule.
+    /// flat or not, with and without obstacle marks, every neighbourhood, corner rule and
+    /// border shape, metric and geographic, symmetric and asymmetric slope rules (limits hit
+    /// exactly or not), vertical scales other than 1, and no slope rule. Each raster is
+    /// prepared twice: by the copy the processor selects (AVX2 where it has it) and by the
+    /// baseline copy, which must give the same masks.
     #[test]
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // small random sizes
     fn row_wise_masks_match_the_per_cell_rules() {
+        const CASES: u32 = 1200;
         let mut state = 7u64;
-        for case in 0..1200 {
-            let coarse = case % 2 == 0;
-            let dem = random_dem(&mut state, coarse, case % 5 == 0);
-            let (w, h) = (dem.width(), dem.height());
-            let marks: Vec<bool> = (0..w * h).map(|_| uniform(&mut state) < 0.1).collect();
-            let neighbourhood = [
-                Neighbourhood::Four,
-                Neighbourhood::Eight,
-                Neighbourhood::Sixteen,
-            ][case % 3];
-            let corners =
-                [Corners::NoCutting, Corners::AllowCutting, Corners::Ignore][case / 3 % 3];
-            let options = TerrainOptions {
-                corners,
-                obstacles: (case % 4 != 1).then(|| Raster::new(w, h, marks).unwrap()),
-                friction: None,
+        rows::isa::RUNS.set((0, 0));
+        for case in 0..CASES as usize {
+            let (dem, neighbourhood, model, options) = random_case(&mut state, case);
+            let prepare = |baseline: bool| {
+                rows::isa::FORCE_BASELINE.set(baseline);
+                let space = TerrainSpace::with_options(
+                    Cow::Borrowed(&dem),
+                    neighbourhood,
+                    model.clone(),
+                    &options,
+                );
+                rows::isa::FORCE_BASELINE.set(false);
+                space.unwrap()
             };
-            let limit = if coarse {
-                [0.25, 0.5, 1.0][case / 2 % 3]
-            } else {
-                0.2 + uniform(&mut state)
-            };
-            let down = if case % 4 < 2 { limit } else { limit * 1.5 };
-            let vs = [1.0, 1.0, 0.5, 3.0][case / 7 % 4];
-            let model = if case % 7 == 0 {
-                CostModel::slope_rule().without_slope_limit()
-            } else {
-                CostModel::slope_rule()
-                    .with_slope_limit(limit, down)
-                    .unwrap()
-            };
-            let model = model.with_vertical_scale(vs).unwrap();
-            let space =
-                TerrainSpace::with_options(Cow::Borrowed(&dem), neighbourhood, model, &options)
-                    .unwrap();
-            for i in 0..w * h {
-                assert_eq!(space.moves[i], space.decide(i).0, "case {case}, cell {i}");
+            let (selected, baseline) = (prepare(false), prepare(true));
+            for i in 0..dem.len() {
+                assert_eq!(
+                    selected.moves[i],
+                    selected.decide(i).0,
+                    "case {case}, cell {i}"
+                );
             }
+            assert_eq!(baseline.moves, selected.moves, "case {case}: baseline copy");
         }
+        let (baseline_runs, avx2_runs) = rows::isa::RUNS.get();
+        assert_eq!(baseline_runs, CASES, "baseline copy runs");
+        #[cfg(target_arch = "x86_64")]
+        let expected = if is_x86_feature_detected!("avx2") {
+            CASES
+        } else {
+            0
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let expected = 0;
+        assert_eq!(avx2_runs, expected, "AVX2 copy runs");
     }
 
     /// The two ways to the free bits agree: from the heights and from bytes of 0 or 1.

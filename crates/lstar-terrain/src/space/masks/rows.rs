@@ -59,6 +59,8 @@ impl Row {
     /// Row `r` of the grid, or an all-obstacle row beyond the last, with its heights added to
     /// `range`. `finite_is_free`: the free cells are the finite heights (no other rule), so the
     /// free bytes need not be read.
+    #[inline(always)]
+    #[allow(clippy::inline_always)] // compiled into each instruction-set copy of `eight`
     fn load(&mut self, grid: &Grid<'_>, r: usize, finite_is_free: bool, range: &mut Columns) {
         let w = grid.width;
         let z = &mut self.z[1..=w];
@@ -243,6 +245,8 @@ fn free_bits(z: f32, below: f32) -> u16 {
 
 /// Pair words of one row: `above` is row `r`, `below` row `r + 1`; `out[c + 1]` for column `c`.
 /// Returns `false` when some pair is undecided in single precision (nothing is then trusted).
+#[inline(always)]
+#[allow(clippy::inline_always)] // compiled into each instruction-set copy of `eight`
 fn pairs_single(above: &Row, below: &Row, t: &[Single; 4], out: &mut [u16]) -> bool {
     let w = out.len() - 2;
     let (a, e) = (&above.z[1..=w], &above.z[2..w + 2]);
@@ -348,10 +352,92 @@ fn gather<const RULE: u8>(
 }
 
 /// Writes the masks of the eight-neighbour (or, with `keep = 0xF`, four-neighbour) moves into
-/// `masks` (one per cell, every one written: the caller need not initialise them) under the slope rule `limit`, and returns the range of
-/// the free heights; the cost function's own test is the caller's. `finite_is_free`: as
-/// [`Row::load`].
+/// `masks` (one per cell, every one written: the caller need not initialise them) under the
+/// slope rule `limit`, and returns the range of the free heights; the cost function's own test
+/// is the caller's. `finite_is_free`: as [`Row::load`].
+///
+/// The loops run as a copy compiled for AVX2 (eight `f32` or sixteen `u16` lanes per
+/// instruction) where the processor has it, else as the baseline copy (SSE2 on x86-64). Both
+/// are the same IEEE operations on the same lanes (subtract, absolute value, compare, select;
+/// no fused multiply-add, no reordered reduction), so they write the same bits.
 pub(super) fn eight(
+    grid: &Grid<'_>,
+    rule: (SlopeLimit, f64),
+    corners: Corners,
+    keep: u16,
+    finite_is_free: bool,
+    masks: &mut [MaybeUninit<u16>],
+) -> Range {
+    #[cfg(target_arch = "x86_64")]
+    if isa::avx2() {
+        // SAFETY: `isa::avx2` has just seen AVX2 on this processor (`is_x86_feature_detected!`),
+        // the one feature `eight_avx2` is compiled for.
+        return unsafe { eight_avx2(grid, rule, corners, keep, finite_is_free, masks) };
+    }
+    isa::note_baseline();
+    eight_rows(grid, rule, corners, keep, finite_is_free, masks)
+}
+
+/// [`eight`] compiled for AVX2.
+///
+/// # Safety
+/// The processor must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn eight_avx2(
+    grid: &Grid<'_>,
+    rule: (SlopeLimit, f64),
+    corners: Corners,
+    keep: u16,
+    finite_is_free: bool,
+    masks: &mut [MaybeUninit<u16>],
+) -> Range {
+    debug_assert!(is_x86_feature_detected!("avx2"));
+    isa::note_avx2();
+    eight_rows(grid, rule, corners, keep, finite_is_free, masks)
+}
+
+/// Which copy of [`eight`] runs: AVX2 when detected (the answer is cached by the standard
+/// library), unless a test asks for the baseline; tests can also see which copies ran.
+pub(super) mod isa {
+    #[cfg(test)]
+    use std::cell::Cell;
+
+    #[cfg(test)]
+    thread_local! {
+        /// Set by a test to run the baseline copy on this thread.
+        pub(in super::super) static FORCE_BASELINE: Cell<bool> = const { Cell::new(false) };
+        /// How many times each copy ran on this thread: (baseline, AVX2).
+        pub(in super::super) static RUNS: Cell<(u32, u32)> = const { Cell::new((0, 0)) };
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    pub(super) fn avx2() -> bool {
+        #[cfg(test)]
+        if FORCE_BASELINE.get() {
+            return false;
+        }
+        is_x86_feature_detected!("avx2")
+    }
+
+    #[allow(clippy::missing_const_for_fn)] // not const with the test bookkeeping
+    pub(super) fn note_baseline() {
+        #[cfg(test)]
+        RUNS.set((RUNS.get().0 + 1, RUNS.get().1));
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[allow(clippy::missing_const_for_fn)]
+    pub(super) fn note_avx2() {
+        #[cfg(test)]
+        RUNS.set((RUNS.get().0, RUNS.get().1 + 1));
+    }
+}
+
+/// The body of [`eight`], compiled into each instruction-set copy.
+#[inline(always)]
+#[allow(clippy::inline_always)]
+fn eight_rows(
     grid: &Grid<'_>,
     (limit, vs): (SlopeLimit, f64),
     corners: Corners,
