@@ -11,6 +11,7 @@ use crate::raster::Raster;
 
 use super::{aligned, Heuristic, TerrainOptions};
 
+mod isa;
 mod rows;
 
 /// The planar length of each direction from a row: 16 per table row.
@@ -429,15 +430,66 @@ impl Grid<'_> {
         unsafe { moves.set_len(n) };
         debug_assert!(moves.iter().all(|&m| m & !keep == 0));
         if neighbourhood == Neighbourhood::Sixteen {
-            let mut back = vec![0u16; self.width];
-            for r in 0..self.height {
-                for &(d, d_back) in &FORWARD[4..] {
-                    self.mark_row(&mut moves, &mut back, r, (d, d_back), corners, model, cost);
-                }
-            }
+            self.knights(&mut moves, corners, model, cost);
         }
         self.filter_allowed(&mut moves, model, cost);
         (moves, range)
+    }
+
+    /// Adds the knight moves of 16 neighbours to `moves`, by the copy [`isa`] selects.
+    fn knights<C: MoveCost>(
+        &self,
+        moves: &mut [u16],
+        corners: Corners,
+        model: &CostModel,
+        cost: &C,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if isa::avx2() {
+            // SAFETY: `isa::avx2` has just seen AVX2 on this processor, the one feature
+            // `knights_avx2` is compiled for.
+            unsafe { self.knights_avx2(moves, corners, model, cost) };
+            return;
+        }
+        isa::note_baseline();
+        self.knight_rows(moves, corners, model, cost);
+    }
+
+    /// [`Self::knights`] compiled for AVX2 (four `f64` lanes per instruction instead of two;
+    /// the same IEEE operations, no fused multiply-add, so the same bits).
+    ///
+    /// # Safety
+    /// The processor must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn knights_avx2<C: MoveCost>(
+        &self,
+        moves: &mut [u16],
+        corners: Corners,
+        model: &CostModel,
+        cost: &C,
+    ) {
+        debug_assert!(is_x86_feature_detected!("avx2"));
+        isa::note_avx2();
+        self.knight_rows(moves, corners, model, cost);
+    }
+
+    /// The body of [`Self::knights`]: each knight direction and its reverse, row by row.
+    #[inline(always)]
+    #[allow(clippy::inline_always)] // compiled into each instruction-set copy
+    fn knight_rows<C: MoveCost>(
+        &self,
+        moves: &mut [u16],
+        corners: Corners,
+        model: &CostModel,
+        cost: &C,
+    ) {
+        let mut back = vec![0u16; self.width];
+        for r in 0..self.height {
+            for &(d, d_back) in &FORWARD[4..] {
+                self.mark_row(moves, &mut back, r, (d, d_back), corners, model, cost);
+            }
+        }
     }
 
     /// Clears the moves the cost function's own test refuses. For a function without one (the
@@ -468,6 +520,8 @@ impl Grid<'_> {
     /// The bits of direction `d` in row `r` and of its reverse `d_back` in the row it leads to.
     #[allow(clippy::cast_possible_wrap, clippy::cast_sign_loss)] // indices inside the raster
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    #[allow(clippy::inline_always)] // compiled into each instruction-set copy of `knights`
     fn mark_row<C: MoveCost>(
         &self,
         moves: &mut [u16],
@@ -820,18 +874,18 @@ mod tests {
     fn row_wise_masks_match_the_per_cell_rules() {
         const CASES: u32 = 1200;
         let mut state = 7u64;
-        rows::isa::RUNS.set((0, 0));
+        isa::RUNS.set((0, 0));
         for case in 0..CASES as usize {
             let (dem, neighbourhood, model, options) = random_case(&mut state, case);
             let prepare = |baseline: bool| {
-                rows::isa::FORCE_BASELINE.set(baseline);
+                isa::FORCE_BASELINE.set(baseline);
                 let space = TerrainSpace::with_options(
                     Cow::Borrowed(&dem),
                     neighbourhood,
                     model.clone(),
                     &options,
                 );
-                rows::isa::FORCE_BASELINE.set(false);
+                isa::FORCE_BASELINE.set(false);
                 space.unwrap()
             };
             let (selected, baseline) = (prepare(false), prepare(true));
@@ -844,17 +898,20 @@ mod tests {
             }
             assert_eq!(baseline.moves, selected.moves, "case {case}: baseline copy");
         }
-        let (baseline_runs, avx2_runs) = rows::isa::RUNS.get();
-        assert_eq!(baseline_runs, CASES, "baseline copy runs");
+        // One run of the eight-neighbour rows per preparation, one of the knight moves per
+        // preparation with 16 neighbours (every third case).
+        let runs = CASES + CASES / 3;
+        let (baseline_runs, avx2_runs) = isa::RUNS.get();
         #[cfg(target_arch = "x86_64")]
         let expected = if is_x86_feature_detected!("avx2") {
-            CASES
+            runs
         } else {
             0
         };
         #[cfg(not(target_arch = "x86_64"))]
         let expected = 0;
         assert_eq!(avx2_runs, expected, "AVX2 copy runs");
+        assert_eq!(baseline_runs, 2 * runs - expected, "baseline copy runs");
     }
 
     /// The two ways to the free bits agree: from the heights and from bytes of 0 or 1.

@@ -27,7 +27,7 @@
 
 use std::mem::MaybeUninit;
 
-use super::Grid;
+use super::{isa, Grid};
 use crate::cost::SlopeLimit;
 use crate::neighbourhood::Corners;
 
@@ -395,43 +395,6 @@ unsafe fn eight_avx2(
     debug_assert!(is_x86_feature_detected!("avx2"));
     isa::note_avx2();
     eight_rows(grid, rule, corners, keep, finite_is_free, masks)
-}
-
-/// Which copy of [`eight`] runs: AVX2 when detected (the answer is cached by the standard
-/// library), unless a test asks for the baseline; tests can also see which copies ran.
-pub(super) mod isa {
-    #[cfg(test)]
-    use std::cell::Cell;
-
-    #[cfg(test)]
-    thread_local! {
-        /// Set by a test to run the baseline copy on this thread.
-        pub(in super::super) static FORCE_BASELINE: Cell<bool> = const { Cell::new(false) };
-        /// How many times each copy ran on this thread: (baseline, AVX2).
-        pub(in super::super) static RUNS: Cell<(u32, u32)> = const { Cell::new((0, 0)) };
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    pub(super) fn avx2() -> bool {
-        #[cfg(test)]
-        if FORCE_BASELINE.get() {
-            return false;
-        }
-        is_x86_feature_detected!("avx2")
-    }
-
-    #[allow(clippy::missing_const_for_fn)] // not const with the test bookkeeping
-    pub(super) fn note_baseline() {
-        #[cfg(test)]
-        RUNS.set((RUNS.get().0 + 1, RUNS.get().1));
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[allow(clippy::missing_const_for_fn)]
-    pub(super) fn note_avx2() {
-        #[cfg(test)]
-        RUNS.set((RUNS.get().0, RUNS.get().1 + 1));
-    }
 }
 
 /// The body of [`eight`], compiled into each instruction-set copy.
