@@ -3,7 +3,9 @@
 //! Supported: one band of `int8/16/32`, `uint8/16/32`, `float32`, `float64`; strips or tiles;
 //! no compression, LZW, deflate (both codes 8 and 32946) or PackBits; horizontal (2) and
 //! floating-point (3) predictors; classic TIFF and BigTIFF, either byte order. LZW chunks are
-//! decompressed by lstar-io itself (`src/tiff_lzw.rs` says why), every other codec by the crate.
+//! decompressed by lstar-io itself (`src/tiff_lzw.rs` says why), and uncompressed `float32`
+//! chunks are converted from the file's bytes (`src/tiff_raw.rs`); every other codec goes
+//! through the crate.
 //!
 //! Georeferencing, as GDAL reads it:
 //! - `ModelPixelScale` (33550) + one `ModelTiepoint` (33922), or `ModelTransformation` (34264;
@@ -274,6 +276,55 @@ impl Placer<'_> {
     }
 }
 
+impl Placer<'_> {
+    /// Converts the stored `float32` samples of chunk `c` (`data` holds at least its rows
+    /// inside the image), as [`Placer::place`] converts decoded ones.
+    pub(crate) fn place_f32_bytes(
+        &mut self,
+        data: &[u8],
+        big: bool,
+        c: crate::tiff_raw::Chunk,
+    ) -> Result<(), IoError> {
+        #[allow(clippy::cast_possible_truncation)] // GDAL compares in the band's type
+        let nd32 = self.nodata.map(|v| v as f32);
+        for r in 0..c.dh {
+            let start = (c.y0 + r) * self.width + c.x0;
+            let dst = self.out.get_mut(start..start + c.dw).ok_or_else(|| {
+                IoError::malformed(
+                    "chunk layout",
+                    "chunks inside the image",
+                    format!("row {}", c.y0 + r),
+                )
+            })?;
+            let from = r * c.row_len * 4;
+            let src = &data[from..from + c.dw * 4];
+            // NaN equals nothing: without nodata, only non-finite values become NaN.
+            let nd = nd32.unwrap_or(f32::NAN);
+            if big {
+                f32_row::<true>(dst, src, nd);
+            } else {
+                f32_row::<false>(dst, src, nd);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Stored `float32` samples (big-endian when `BIG`) into heights: `nodata` and non-finite
+/// values as NaN. Without branches, so that it compiles to vector instructions.
+fn f32_row<const BIG: bool>(dst: &mut [f32], src: &[u8], nodata: f32) {
+    for (d, s) in dst.iter_mut().zip(src.chunks_exact(4)) {
+        let b = [s[0], s[1], s[2], s[3]];
+        let v = f32::from_bits(if BIG {
+            u32::from_be_bytes(b)
+        } else {
+            u32::from_le_bytes(b)
+        });
+        let keep = v.is_finite() & (v != nodata);
+        *d = if keep { v } else { f32::NAN };
+    }
+}
+
 /// The sample layout and codec of the first image, checked.
 pub(crate) struct Layout {
     pub(crate) width: usize,
@@ -283,7 +334,7 @@ pub(crate) struct Layout {
     /// SampleFormat: 1 unsigned, 2 signed, 3 float.
     pub(crate) sample_format: u16,
     /// Compression code (1, 5, 8, 32773 or 32946).
-    compression: u16,
+    pub(crate) compression: u16,
     /// Predictor: 1 none, 2 horizontal, 3 floating point.
     pub(crate) predictor: u16,
     /// The best ratio the codec can reach: bounds the cells a file of a given size can hold.
@@ -436,6 +487,12 @@ fn read_chunks<R: std::io::Read + std::io::Seek>(
 /// image is beyond the cell budget or the file size (at the compression's best ratio),
 /// [`IoErrorKind::Raster`](crate::IoErrorKind::Raster) for a rotated or degenerate transform.
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError> {
+    parse_with(bytes, options, true)
+}
+
+/// [`parse`], with uncompressed `float32` chunks converted from the bytes (`direct`) or
+/// decoded by the crate (the tests compare the two).
+fn parse_with(bytes: &[u8], options: &ReadOptions, direct: bool) -> Result<Raster<f32>, IoError> {
     let mut limits = Limits::default();
     limits.ifd_value_size = 16 << 20;
     let mut dec = Decoder::new(Cursor::new(bytes))
@@ -462,6 +519,8 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
     };
     if l.compression == 5 {
         crate::tiff_lzw::read_chunks(&mut dec, bytes, &l, chunk, &mut placer)?;
+    } else if direct && crate::tiff_raw::reads(&l) {
+        crate::tiff_raw::read_f32_chunks(&mut dec, bytes, &l, chunk, &mut placer)?;
     } else {
         read_chunks(&mut dec, &l, chunk, &mut placer)?;
     }
@@ -483,4 +542,108 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster<f32>, IoError
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Raster<f32>, IoError> {
     let bytes = read_file_within(path, options.max_cells, 16, "GeoTIFF")?;
     parse(&bytes, options).map_err(|e| e.with_path(path))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::io::Cursor;
+
+    use lstar_terrain::Raster;
+    use proptest::prelude::*;
+    use tiff::encoder::{colortype::Gray32Float, TiffEncoder};
+    use tiff::tags::Tag;
+
+    use super::parse_with;
+    use crate::ReadOptions;
+
+    /// An uncompressed float32 TIFF of `z` in strips of `rows` rows, with GDAL_NODATA if given.
+    fn strips(w: u32, h: u32, rows: u32, z: &[f32], nodata: Option<&str>) -> Vec<u8> {
+        let mut out = Cursor::new(Vec::new());
+        let mut enc = TiffEncoder::new(&mut out).unwrap();
+        let mut img = enc.new_image::<Gray32Float>(w, h).unwrap();
+        img.rows_per_strip(rows).unwrap();
+        if let Some(nd) = nodata {
+            img.encoder().write_tag(Tag::Unknown(42113), nd).unwrap();
+        }
+        img.write_data(z).unwrap();
+        out.into_inner()
+    }
+
+    /// Lowers the last StripByteCounts (279) entry of a little-endian classic TIFF by `by`.
+    fn shorten_last_strip(file: &mut [u8], by: u32) {
+        let u16_at = |f: &[u8], at: usize| u16::from_le_bytes([f[at], f[at + 1]]);
+        let u32_at = |f: &[u8], at: usize| u32::from_le_bytes(f[at..at + 4].try_into().unwrap());
+        let ifd = u32_at(file, 4) as usize;
+        for k in 0..usize::from(u16_at(file, ifd)) {
+            let entry = ifd + 2 + 12 * k;
+            if u16_at(file, entry) != 279 {
+                continue;
+            }
+            let (kind, count) = (u16_at(file, entry + 2), u32_at(file, entry + 4) as usize);
+            assert_eq!(kind, 4, "LONG strip byte counts");
+            let values = if count == 1 {
+                entry + 8
+            } else {
+                u32_at(file, entry + 8) as usize
+            };
+            let last = values + 4 * (count - 1);
+            let v = u32_at(file, last) - by;
+            file[last..last + 4].copy_from_slice(&v.to_le_bytes());
+            return;
+        }
+        panic!("no StripByteCounts");
+    }
+
+    fn bits(r: &Raster<f32>) -> Vec<u32> {
+        r.data().iter().map(|v| v.to_bits()).collect()
+    }
+
+    proptest! {
+        /// The direct conversion of uncompressed float32 chunks gives the crate's decoding to
+        /// the bit: nodata, NaN and infinities read as NaN, every other value kept.
+        #[test]
+        fn direct_float32_matches_the_crate(
+            (w, h) in (1u32..40, 1u32..40),
+            rows in 1u32..50,
+            picks in proptest::collection::vec((0u8..8, -1e6f32..1e6), 1600),
+            nodata in proptest::option::of(-9999.0f32..-9998.0),
+        ) {
+            let nd = nodata.map(|v| format!("{v}"));
+            let z: Vec<f32> = (0..(w * h) as usize)
+                .map(|i| match picks[i].0 {
+                    0 => f32::NAN,
+                    1 => f32::INFINITY,
+                    2 => f32::NEG_INFINITY,
+                    3 => nd.as_deref().map_or(-0.0, |s| s.parse().unwrap()),
+                    _ => picks[i].1,
+                })
+                .collect();
+            let file = strips(w, h, rows, &z, nd.as_deref());
+            let options = ReadOptions::default();
+            let direct = parse_with(&file, &options, true).unwrap();
+            let crate_read = parse_with(&file, &options, false).unwrap();
+            prop_assert_eq!(bits(&direct), bits(&crate_read));
+            prop_assert_eq!(direct.nodata, crate_read.nodata);
+            for (got, want) in direct.data().iter().zip(&z) {
+                let nodata_cell = nd.as_deref().is_some_and(|s| s.parse::<f32>().unwrap() == *want);
+                if want.is_finite() && !nodata_cell {
+                    prop_assert_eq!(got.to_bits(), want.to_bits());
+                } else {
+                    prop_assert!(got.is_nan());
+                }
+            }
+        }
+
+        /// A last strip whose byte count is too short for its rows is refused, naming it, as
+        /// libtiff refuses it (the crate's decoder accepts it).
+        #[test]
+        fn a_short_strip_is_refused(cut in 1u32..16) {
+            let (w, h) = (8u32, 6u32);
+            let z: Vec<f32> = (0..w * h).map(|i| i as f32).collect();
+            let mut file = strips(w, h, 4, &z, None);
+            shorten_last_strip(&mut file, cut);
+            let e = parse_with(&file, &ReadOptions::default(), true).unwrap_err();
+            prop_assert!(e.to_string().contains("the chunk at (0, 4)"), "{}", e);
+        }
+    }
 }

@@ -67,6 +67,7 @@ pub mod npy;
 pub mod pngheight;
 pub mod render;
 mod tiff_lzw;
+mod tiff_raw;
 mod util;
 pub mod wgs84;
 

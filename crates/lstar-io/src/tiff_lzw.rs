@@ -9,10 +9,10 @@
 //! (`fuzz/regressions/geotiff/`). So LZW chunks are decompressed with `weezl` directly and the
 //! predictor undone here; every other codec goes through the crate.
 
-use tiff::decoder::{ChunkType, Decoder, DecodingResult};
-use tiff::tags::Tag;
+use tiff::decoder::{Decoder, DecodingResult};
 
-use crate::geotiff::{tiff_err, Layout, Placer};
+use crate::geotiff::{Layout, Placer};
+use crate::tiff_raw::for_each_chunk;
 use crate::IoError;
 
 /// Decodes every chunk of an LZW image into `placer`.
@@ -20,51 +20,22 @@ pub(crate) fn read_chunks<R: std::io::Read + std::io::Seek>(
     dec: &mut Decoder<R>,
     bytes: &[u8],
     l: &Layout,
-    (cw, ch): (usize, usize),
+    chunk: (usize, usize),
     placer: &mut Placer<'_>,
 ) -> Result<(), IoError> {
-    let tiled = matches!(dec.get_chunk_type(), ChunkType::Tile);
-    let (off_tag, count_tag) = if tiled {
-        (Tag::TileOffsets, Tag::TileByteCounts)
-    } else {
-        (Tag::StripOffsets, Tag::StripByteCounts)
-    };
-    let offsets = dec.get_tag_u64_vec(off_tag).map_err(tiff_err)?;
-    let counts = dec.get_tag_u64_vec(count_tag).map_err(tiff_err)?;
-    let (across, down) = (l.width.div_ceil(cw), l.height.div_ceil(ch));
-    let n = across * down;
-    if offsets.len() < n || counts.len() < n {
-        return Err(IoError::malformed(
-            "tags 273/279 or 324/325 (chunk offsets)",
-            format!("{n} chunk offsets and byte counts"),
-            format!("{} and {}", offsets.len(), counts.len()),
-        ));
-    }
     let word = l.sample_bytes as usize;
-    for i in 0..n {
-        let (x0, y0) = ((i % across) * cw, (i / across) * ch);
-        let (dw, dh) = (cw.min(l.width - x0), ch.min(l.height - y0));
-        // Tiles are stored padded; strips hold just their rows.
-        let rows = if tiled { ch } else { dh };
-        let start = usize::try_from(offsets[i]).unwrap_or(usize::MAX);
-        let len = usize::try_from(counts[i]).unwrap_or(usize::MAX);
-        let data = bytes.get(start..start.saturating_add(len)).ok_or_else(|| {
-            IoError::truncated(
-                format!("chunk {i}"),
-                offsets[i].saturating_add(counts[i]),
-                bytes.len() as u64,
-            )
-        })?;
-        let raw = decompress(data, cw * rows * word)?;
-        let samples = samples(
-            raw,
-            dec.byte_order() == tiff::tags::ByteOrder::BigEndian,
-            l,
-            cw,
-        );
-        placer.place(&crop(&samples, l, cw, (dw, dh))?, x0, y0, dw, dh)?;
-    }
-    Ok(())
+    let big = dec.byte_order() == tiff::tags::ByteOrder::BigEndian;
+    for_each_chunk(dec, bytes, l, chunk, |data, c| {
+        let raw = decompress(data, c.row_len * c.rows * word)?;
+        let samples = samples(raw, big, l, c.row_len);
+        placer.place(
+            &crop(&samples, l, c.row_len, (c.dw, c.dh))?,
+            c.x0,
+            c.y0,
+            c.dw,
+            c.dh,
+        )
+    })
 }
 
 /// Decompresses one LZW chunk into exactly `expected` bytes.

@@ -281,6 +281,7 @@ fn check_extra_variants(prefix: &str, src: &Path, win: &[&str], tmp: &Path) -> u
             "bigendian",
             "-co ENDIANNESS=BIG -co COMPRESS=LZW -co PREDICTOR=2",
         ),
+        ("bigendian_raw", "-ot Float32 -co ENDIANNESS=BIG"),
         (
             "bigtiff",
             "-co BIGTIFF=YES -co TILED=YES -co COMPRESS=DEFLATE",
