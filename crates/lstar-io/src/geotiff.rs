@@ -320,6 +320,7 @@ fn f32_row<const BIG: bool>(dst: &mut [f32], src: &[u8], nodata: f32) {
         } else {
             u32::from_le_bytes(b)
         });
+        #[allow(clippy::needless_bitwise_bool)] // both tests, no branch
         let keep = v.is_finite() & (v != nodata);
         *d = if keep { v } else { f32::NAN };
     }
