@@ -1,4 +1,4 @@
-//! Preparing a [`TerrainSpace`]: the move lengths, the free cells, the allowed-move masks
+//! Preparing a [`TerrainSpace`](super::TerrainSpace): the move lengths, the free cells, the allowed-move masks
 //! (decided row by row with branch-free, vectorised loops) and the bounds the searches need.
 
 #![allow(clippy::many_single_char_names)] // grid arithmetic: (c, r), (a, b, d), z
