@@ -203,12 +203,38 @@ impl FreeCells {
     }
 }
 
-/// The finite heights as bits, 64 to a word (as [`pack_bits`] of their bytes).
+/// The finite heights as bits, 64 to a word (as [`pack_bits`] of their bytes), by the copy
+/// [`isa`] selects.
 fn finite_bits(z: &[f32]) -> Vec<u64> {
+    #[cfg(target_arch = "x86_64")]
+    if isa::avx2() {
+        // SAFETY: `isa::avx2` has just seen AVX2 on this processor, the one feature
+        // `finite_bits_avx2` is compiled for.
+        return unsafe { finite_bits_avx2(z) };
+    }
+    finite_bits_with(z, finite_word)
+}
+
+/// [`finite_bits`] with 32 heights per compare-and-gather ([`finite_word_avx2`]).
+///
+/// # Safety
+/// The processor must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn finite_bits_avx2(z: &[f32]) -> Vec<u64> {
+    debug_assert!(is_x86_feature_detected!("avx2"));
+    // SAFETY: this function runs only with AVX2 (its own contract).
+    finite_bits_with(z, |sixty_four| unsafe { finite_word_avx2(sixty_four) })
+}
+
+/// The bits of whole words from `word`, the tail's from bytes.
+#[inline(always)]
+#[allow(clippy::inline_always)] // compiled into each instruction-set copy
+fn finite_bits_with(z: &[f32], word: impl Fn(&[f32; 64]) -> u64) -> Vec<u64> {
     let chunks = z.chunks_exact(64);
     let tail = chunks.remainder();
     let mut bits: Vec<u64> = chunks
-        .map(|chunk| finite_word(chunk.try_into().expect("64 heights")))
+        .map(|chunk| word(chunk.try_into().expect("64 heights")))
         .collect();
     if !tail.is_empty() {
         let bytes: Vec<u8> = tail.iter().map(|h| u8::from(h.is_finite())).collect();
@@ -247,6 +273,52 @@ fn finite_word(z: &[f32; 64]) -> u64 {
         #[allow(clippy::cast_sign_loss)]
         let finite = !(mask as u32) & 0xFFFF;
         word |= u64::from(finite) << (16 * k);
+    }
+    word
+}
+
+/// [`finite_word`] with AVX2: 32 heights per compare and `vpmovmskb`.
+///
+/// # Safety
+/// The processor must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn finite_word_avx2(z: &[f32; 64]) -> u64 {
+    use core::arch::x86_64::{
+        __m256i, _mm256_and_si256, _mm256_cmpeq_epi32, _mm256_loadu_si256, _mm256_movemask_epi8,
+        _mm256_packs_epi16, _mm256_packs_epi32, _mm256_permutevar8x32_epi32, _mm256_set1_epi32,
+        _mm256_setr_epi32,
+    };
+    debug_assert!(is_x86_feature_detected!("avx2"));
+    let mut word = 0u64;
+    for (k, half) in z.chunks_exact(32).enumerate() {
+        debug_assert_eq!(half.len(), 32);
+        // SAFETY: AVX2 is this function's contract; each unaligned load reads eight f32 inside
+        // `half` (offsets 0, 8, 16, 24 of its 32).
+        let mask = unsafe {
+            let exp = _mm256_set1_epi32(0x7F80_0000);
+            let load = |o: usize| -> __m256i {
+                // An all-ones exponent: infinite or NaN.
+                _mm256_cmpeq_epi32(
+                    _mm256_and_si256(_mm256_loadu_si256(half.as_ptr().add(o).cast()), exp),
+                    exp,
+                )
+            };
+            // The packs work within 128-bit halves: dwords 0–3 hold heights 0–3, 8–11, 16–19,
+            // 24–27 and dwords 4–7 heights 4–7, 12–15, 20–23, 28–31; the permutation restores
+            // the order.
+            let ab = _mm256_packs_epi32(load(0), load(8));
+            let cd = _mm256_packs_epi32(load(16), load(24));
+            let order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+            _mm256_movemask_epi8(_mm256_permutevar8x32_epi32(
+                _mm256_packs_epi16(ab, cd),
+                order,
+            ))
+        };
+        // The mask has a bit per non-finite height.
+        #[allow(clippy::cast_sign_loss)]
+        let finite = !(mask as u32);
+        word |= u64::from(finite) << (32 * k);
     }
     word
 }
@@ -914,7 +986,8 @@ mod tests {
         assert_eq!(baseline_runs, 2 * runs - expected, "baseline copy runs");
     }
 
-    /// The two ways to the free bits agree: from the heights and from bytes of 0 or 1.
+    /// The two ways to the free bits agree: from the heights (by the selected copy, the baseline
+    /// one and, where the processor has it, the AVX2 one) and from bytes of 0 or 1.
     #[test]
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // small random values
     fn finite_bits_match_packed_bytes() {
@@ -932,6 +1005,14 @@ mod tests {
                 .collect();
             let bytes: Vec<u8> = z.iter().map(|h| u8::from(h.is_finite())).collect();
             assert_eq!(finite_bits(&z), pack_bits(&bytes), "{len} heights");
+            let baseline = finite_bits_with(&z, finite_word);
+            assert_eq!(baseline, pack_bits(&bytes), "{len} heights, baseline copy");
+            #[cfg(target_arch = "x86_64")]
+            if is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor has AVX2, just checked.
+                let avx2 = unsafe { finite_bits_avx2(&z) };
+                assert_eq!(avx2, pack_bits(&bytes), "{len} heights, AVX2 copy");
+            }
             for (i, &b) in bytes.iter().enumerate() {
                 assert_eq!(bit(&pack_bits(&bytes), i), b == 1, "bit {i} of {len}");
             }
