@@ -76,6 +76,39 @@ pub trait Sample: Copy + Sync {
     const FORMAT: u16;
     /// Appends the value in the machine's byte order (the file's), NaN replaced by `nodata`.
     fn push(self, nodata: Option<f64>, out: &mut Vec<u8>);
+    /// Appends the values of a row as [`Sample::push`] does each.
+    fn push_row(row: &[Self], nodata: Option<f64>, out: &mut Vec<u8>) {
+        for &v in row {
+            v.push(nodata, out);
+        }
+    }
+}
+
+/// [`Sample::push_row`] for floats: the bytes written in place, without a capacity test per
+/// value (a cost raster is mostly one row after another of them).
+macro_rules! float_rows {
+    ($t:ty, $nodata:expr) => {
+        #[allow(clippy::cast_possible_truncation)] // `f32` nodata in the band's type, as `push`
+        fn push_row(row: &[Self], nodata: Option<f64>, out: &mut Vec<u8>) {
+            const BYTES: usize = core::mem::size_of::<$t>();
+            let start = out.len();
+            out.resize(start + row.len() * BYTES, 0);
+            let dst = out[start..].chunks_exact_mut(BYTES).zip(row);
+            match nodata {
+                Some(nd) => {
+                    let nd: $t = $nodata(nd);
+                    for (d, &v) in dst {
+                        d.copy_from_slice(&if v.is_nan() { nd } else { v }.to_ne_bytes());
+                    }
+                }
+                None => {
+                    for (d, &v) in dst {
+                        d.copy_from_slice(&v.to_ne_bytes());
+                    }
+                }
+            }
+        }
+    };
 }
 
 impl Sample for f64 {
@@ -88,6 +121,7 @@ impl Sample for f64 {
         };
         out.extend_from_slice(&v.to_ne_bytes());
     }
+    float_rows!(f64, |nd: f64| nd);
 }
 
 impl Sample for f32 {
@@ -101,6 +135,7 @@ impl Sample for f32 {
         };
         out.extend_from_slice(&v.to_ne_bytes());
     }
+    float_rows!(f32, |nd: f64| nd as f32);
 }
 
 impl Sample for u8 {
@@ -523,9 +558,7 @@ fn chunk_bytes<T: Sample>(
         let y = y0 + r;
         let used = if y < h { layout.cw.min(w - x0) } else { 0 };
         if used > 0 {
-            for &v in &data[y * w + x0..][..used] {
-                v.push(nodata, out);
-            }
+            T::push_row(&data[y * w + x0..][..used], nodata, out);
         }
         for _ in used..layout.cw {
             out.extend_from_slice(&pad);
@@ -563,6 +596,23 @@ fn horizontal_difference(row: &mut [u8], bps: usize) {
 /// (0 the most significant) of sample `k` goes to `b × n + k`, then each byte becomes itself
 /// minus the one before it. `planes` is scratch space of the row's length.
 fn floating_point_difference(row: &mut [u8], bps: usize, planes: &mut [u8]) {
+    match bps {
+        4 => byte_planes::<4>(row, planes),
+        8 => byte_planes::<8>(row, planes),
+        _ => byte_planes_of(row, bps, planes),
+    }
+    let Some((&first, _)) = planes.split_first() else {
+        return;
+    };
+    // Each byte less the one before it, from the planes: no carried value, so it vectorises.
+    row[0] = first;
+    for ((out, &byte), &before) in row[1..].iter_mut().zip(&planes[1..]).zip(&planes[..]) {
+        *out = byte.wrapping_sub(before);
+    }
+}
+
+/// [`byte_planes`] for a sample size known only at run time.
+fn byte_planes_of(row: &[u8], bps: usize, planes: &mut [u8]) {
     let n = row.len() / bps;
     for (k, sample) in row.chunks_exact(bps).enumerate() {
         for (b, &byte) in sample.iter().enumerate() {
@@ -574,10 +624,24 @@ fn floating_point_difference(row: &mut [u8], bps: usize, planes: &mut [u8]) {
             planes[significance * n + k] = byte;
         }
     }
-    let mut prev = 0u8;
-    for (out, &byte) in row.iter_mut().zip(planes.iter()) {
-        *out = byte.wrapping_sub(prev);
-        prev = byte;
+}
+
+/// The byte planes of a row of `BPS`-byte samples, most significant plane first.
+fn byte_planes<const BPS: usize>(row: &[u8], planes: &mut [u8]) {
+    debug_assert!(row.len() % BPS == 0 && planes.len() == row.len());
+    let n = row.len() / BPS;
+    if n == 0 {
+        return;
+    }
+    for (significance, plane) in planes.chunks_exact_mut(n).enumerate() {
+        let byte = if cfg!(target_endian = "little") {
+            BPS - 1 - significance
+        } else {
+            significance
+        };
+        for (p, sample) in plane.iter_mut().zip(row.chunks_exact(BPS)) {
+            *p = sample[byte];
+        }
     }
 }
 
@@ -640,4 +704,42 @@ fn write_georeferencing<W: Write + Seek, T, K: TiffKind>(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod predictor_tests {
+    use lstar_core::rng::SplitMix64;
+
+    use super::{byte_planes, byte_planes_of, floating_point_difference};
+
+    /// The planes of the 4- and 8-byte specialisations equal the run-time loop's, and the
+    /// differences undo to them, on random rows of every length up to 300 samples.
+    #[test]
+    fn byte_planes_match_the_generic_loop() {
+        let mut rng = SplitMix64::new(0x9E37);
+        for bps in [4usize, 8] {
+            for n in 0..300 {
+                #[allow(clippy::cast_possible_truncation)] // a byte
+                let row: Vec<u8> = (0..n * bps).map(|_| rng.below(256) as u8).collect();
+                let (mut want, mut got) = (vec![0u8; row.len()], vec![0u8; row.len()]);
+                byte_planes_of(&row, bps, &mut want);
+                match bps {
+                    4 => byte_planes::<4>(&row, &mut got),
+                    _ => byte_planes::<8>(&row, &mut got),
+                }
+                assert_eq!(got, want, "{bps}-byte samples, {n} of them");
+                let mut diff = row.clone();
+                floating_point_difference(&mut diff, bps, &mut got);
+                let mut sum = 0u8;
+                let undone: Vec<u8> = diff
+                    .iter()
+                    .map(|&d| {
+                        sum = sum.wrapping_add(d);
+                        sum
+                    })
+                    .collect();
+                assert_eq!(undone, want, "differences of {n} samples");
+            }
+        }
+    }
 }
