@@ -592,10 +592,12 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         F: FnMut(NodeId, f64),
     {
         let i = node as usize;
-        let mut bits = self.moves[i];
+        // Widened once: the loop's bit tricks then need no 16-bit tests or zero extensions.
+        let mut bits = u32::from(self.moves[i]);
         if bits == 0 {
             return;
         }
+        let offsets = &self.offsets;
         let z = self.raster.data();
         debug_assert_eq!(self.moves.len(), z.len(), "one move mask per height");
         debug_assert!(self.rough.is_empty() || self.rough.len() == z.len());
@@ -623,11 +625,15 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         while bits != 0 {
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
-            let j = i.wrapping_add_signed(self.offsets[d]);
+            // In 32 bits (ids are below u32::MAX, and the move stays inside the raster): the
+            // id handed to `wanted` and the index `j` are then the same register, with no
+            // truncation between them.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let next = node.wrapping_add(offsets[d] as NodeId);
+            let j = next as usize;
+            debug_assert_eq!(j, i.wrapping_add_signed(offsets[d]));
             debug_assert!(j < z.len(), "move {d} of cell {i} leaves the raster");
-            // j < len() < u32::MAX.
-            #[allow(clippy::cast_possible_truncation)]
-            if !wanted(j as NodeId) {
+            if !wanted(next) {
                 continue;
             }
             // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
@@ -646,9 +652,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
             if fric {
                 cost = self.fric.apply(cost, ds[d], i, j);
             }
-            // j < len() < u32::MAX.
-            #[allow(clippy::cast_possible_truncation)]
-            visit(j as NodeId, cost);
+            visit(next, cost);
         }
     }
 }
