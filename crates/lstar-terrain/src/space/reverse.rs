@@ -42,16 +42,15 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
         let v = node as usize;
         let len = self.moves.len();
         for d in 0..self.neighbourhood.len() {
-            let u = v.wrapping_add_signed(-self.offsets[d]);
+            // In 32 bits, as the forward expansion: ids are below u32::MAX, so `prev` and the
+            // index `u` are one register with no truncation between them.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let prev = node.wrapping_sub(self.offsets[d] as NodeId);
+            let u = prev as usize;
             // Bit `d` of `u` set means the move `d` from `u` stays inside the raster and lands
             // on `u + offset`, which is `node`; a wrapped `u` beyond the raster fails `u < len`.
-            if u < len && self.moves[u] >> d & 1 == 1 {
-                // u < len() < u32::MAX.
-                #[allow(clippy::cast_possible_truncation)]
-                let prev = u as NodeId;
-                if wanted(prev) {
-                    visit(prev, self.cost_of(u, d, v));
-                }
+            if u < len && self.moves[u] >> d & 1 == 1 && wanted(prev) {
+                visit(prev, self.cost_of(u, d, v));
             }
         }
     }
