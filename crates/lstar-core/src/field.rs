@@ -843,6 +843,9 @@ struct Buckets {
     order_min: usize,
 }
 
+/// The largest bucket number [`Buckets::bucket`] gives (2⁶²): far beyond any ring.
+const BUCKET_CAP: f64 = 4_611_686_018_427_387_904.0;
+
 /// Bins of [`bin_order`].
 const BINS: usize = 256;
 
@@ -892,12 +895,20 @@ impl Buckets {
         }
     }
 
-    /// The bucket of a key `g ≥ 0`: through `i64`, whose conversion is shorter than `u64`'s
-    /// (the same value for every key below 2⁶³ buckets; larger ones saturate either way).
+    /// The bucket of a key `g ≥ 0`: clamped to `[0, BUCKET_CAP]` (one `minsd` and one
+    /// `maxsd`) and converted without the saturating conversion's range tests: the same value
+    /// as `as u64` for every key `≥ 0` below the cap, which no ring reaches.
     #[inline]
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    #[allow(clippy::cast_sign_loss)]
     fn bucket(&self, g: f64) -> u64 {
-        (g * self.per_df) as i64 as u64
+        let b = g * self.per_df;
+        // Comparisons rather than `f64::min`/`max`, so that each is a single instruction; a
+        // NaN fails the first and becomes the cap.
+        let b = if b < BUCKET_CAP { b } else { BUCKET_CAP };
+        let b = if b > 0.0 { b } else { 0.0 };
+        // SAFETY: `0 ≤ b ≤ 2⁶²` and `b` is not NaN, so its truncation fits an `i64`, as
+        // `to_int_unchecked` requires.
+        (unsafe { b.to_int_unchecked::<i64>() }) as u64
     }
 
     #[inline]
@@ -1090,6 +1101,28 @@ mod tests {
         fn dg_min(&self) -> f64 {
             self.dg_min
         }
+    }
+
+    /// The clamped conversion gives the saturating one's bucket for every key `≥ 0` below the
+    /// cap, and stays defined beyond it (the cap) and for NaN.
+    #[test]
+    fn bucket_numbers_are_the_saturating_conversions() {
+        let queue = Buckets::new(0.37, 10.0, ORDER_MIN);
+        let mut g = 0.0f64;
+        while g < 1e17 {
+            for key in [g, f64::from_bits(g.to_bits() + 1), g * 1.000_000_1] {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let want = (key * queue.per_df) as u64;
+                assert_eq!(queue.bucket(key), want, "key {key}");
+            }
+            g = g * 1.7 + 0.05;
+        }
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let cap = BUCKET_CAP as u64;
+        for key in [1e300, f64::INFINITY, f64::NAN] {
+            assert_eq!(queue.bucket(key), cap, "key {key}");
+        }
+        assert_eq!(queue.bucket(-1.0), 0);
     }
 
     /// Node 2 is reached at 2.1 before node 1 (at 1.2, one bucket lower) is settled, and no
