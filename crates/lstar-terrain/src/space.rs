@@ -622,6 +622,7 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         // branches always go the same way.
         let rough = !self.rough.is_empty();
         let fric = self.fric.is_on();
+        let rough_or_fric = rough || fric;
         while bits != 0 {
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
@@ -646,11 +647,14 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
                 None => cost_fn.cost(ds[d], dh),
             };
             debug_assert_eq!(cost.to_bits(), cost_fn.cost(ds[d], dh).to_bits());
-            if rough {
-                cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
-            }
-            if fric {
-                cost = self.fric.apply(cost, ds[d], i, j);
+            // One test for both terms in the common case of neither.
+            if rough_or_fric {
+                if rough {
+                    cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
+                }
+                if fric {
+                    cost = self.fric.apply(cost, ds[d], i, j);
+                }
             }
             visit(next, cost);
         }
