@@ -746,26 +746,31 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
     /// fetch its state for the cells around it: the ends of each row of the neighbourhood.
     #[inline]
     fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, mut touch: F) {
-        let i = node as usize;
-        lstar_core::mem::prefetch(&self.moves, i);
+        lstar_core::mem::prefetch(&self.moves, node as usize);
         let z = self.raster.data();
-        let w = self.width;
-        // Wrapping: ids beyond the raster are harmless hints.
-        let mut row = |centre: usize, reach: usize| {
+        // The width fits: it is at most the number of cells, below u32::MAX.
+        #[allow(clippy::cast_possible_truncation)]
+        let w = self.width as NodeId;
+        // In 32 bits, so that the id handed to `touch` and the index are one register (no
+        // truncation between them). Wrapping: ids beyond the raster are harmless hints.
+        let mut row = |centre: NodeId, reach: NodeId| {
             for j in [centre.wrapping_sub(reach), centre.wrapping_add(reach)] {
-                lstar_core::mem::prefetch(z, j);
-                #[allow(clippy::cast_possible_truncation)]
-                touch(j as NodeId);
+                lstar_core::mem::prefetch(z, j as usize);
+                touch(j);
             }
         };
         if self.neighbourhood == Neighbourhood::Sixteen {
-            for k in 0..5 {
-                row((i + k * w).wrapping_sub(2 * w), 2);
+            for k in 0..5u32 {
+                row(
+                    node.wrapping_add(k.wrapping_mul(w))
+                        .wrapping_sub(w.wrapping_mul(2)),
+                    2,
+                );
             }
         } else {
-            row(i.wrapping_sub(w), 1);
-            row(i, 1);
-            row(i.wrapping_add(w), 1);
+            row(node.wrapping_sub(w), 1);
+            row(node, 1);
+            row(node.wrapping_add(w), 1);
         }
     }
 
