@@ -60,6 +60,7 @@ impl<S: ReverseSpace + ?Sized> ReverseSpace for &S {
     fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
         (**self).for_each_predecessor(node, visit);
     }
+    #[inline]
     fn for_each_predecessor_if<W, F>(&self, node: NodeId, wanted: W, visit: F)
     where
         W: FnMut(NodeId) -> bool,

@@ -195,6 +195,7 @@ impl<S: Space + ?Sized> Space for &S {
     fn heuristic_to(&self, goal: NodeId) -> impl Fn(NodeId) -> f64 + '_ {
         (**self).heuristic_to(goal)
     }
+    #[inline]
     fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, touch: F) {
         (**self).prefetch_successors(node, touch);
     }
