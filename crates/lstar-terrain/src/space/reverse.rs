@@ -32,7 +32,9 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     }
 
     /// Asks `wanted` before the move's cost is computed (the reversed field search skips the
-    /// predecessors it cannot improve, most of them).
+    /// predecessors it cannot improve, most of them). What every move into `node` shares (its
+    /// height, the cost function's linear weights, the roughness of the cell entered) is read
+    /// once; each cost takes the operations of [`TerrainSpace::move_cost`], so the same bits.
     #[inline]
     fn for_each_predecessor_if<W, F>(&self, node: NodeId, mut wanted: W, mut visit: F)
     where
@@ -41,6 +43,17 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     {
         let v = node as usize;
         let len = self.moves.len();
+        let z = self.raster.data();
+        // No move enters a cell beyond the raster.
+        let Some(&zv) = z.get(v) else {
+            return;
+        };
+        debug_assert_eq!(len, z.len(), "one move mask per height");
+        let zv = f64::from(zv);
+        let weights = self.cost.linear_weights().map(|(up, down)| [-down, up]);
+        // The roughness term of the cell entered, the same for every move into it.
+        let rough = self.rough.get(v).map(|&r| 1.0 + self.k * f64::from(r));
+        let fric = self.fric.is_on();
         for d in 0..self.neighbourhood.len() {
             // In 32 bits, as the forward expansion: ids are below u32::MAX, so `prev` and the
             // index `u` are one register with no truncation between them.
@@ -50,7 +63,22 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
             // Bit `d` of `u` set means the move `d` from `u` stays inside the raster and lands
             // on `u + offset`, which is `node`; a wrapped `u` beyond the raster fails `u < len`.
             if u < len && self.moves[u] >> d & 1 == 1 && wanted(prev) {
-                visit(prev, self.cost_of(u, d, v));
+                // SAFETY: `u < len == z.len()` (one move mask per height, fixed at construction).
+                let zu = f64::from(unsafe { *z.get_unchecked(u) });
+                let dh = self.vs * (zv - zu);
+                let ds = self.ds_of(prev, d);
+                let mut cost = match weights {
+                    Some(w) => ds + w[usize::from(dh >= 0.0)] * dh,
+                    None => self.cost.cost(ds, dh),
+                };
+                if let Some(factor) = rough {
+                    cost *= factor;
+                }
+                if fric {
+                    cost = self.fric.apply(cost, ds, u, v);
+                }
+                debug_assert_eq!(cost.to_bits(), self.cost_of(u, d, v).to_bits());
+                visit(prev, cost);
             }
         }
     }
