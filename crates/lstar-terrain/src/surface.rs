@@ -7,7 +7,7 @@
 //! | code | meaning |
 //! |---|---|
 //! | 0 | a source |
-//! | 1–16 | reached by move `code − 1` of [`Neighbourhood::offsets`] order (`(dcol, drow)`, rows growing southwards): 1 E, 2 S, 3 W, 4 N, 5 SE, 6 SW, 7 NW, 8 NE, 9–16 the knight moves `(2,1) (1,2) (−1,2) (−2,1) (−2,−1) (−1,−2) (1,−2) (2,−1)` |
+//! | 1–16 | reached by move `code − 1` of [`Neighbourhood::offsets`](crate::Neighbourhood::offsets) order (`(dcol, drow)`, rows growing southwards): 1 E, 2 S, 3 W, 4 N, 5 SE, 6 SW, 7 NW, 8 NE, 9–16 the knight moves `(2,1) (1,2) (−1,2) (−2,1) (−2,−1) (−1,−2) (1,−2) (2,−1)` |
 //! | 255 | not reached (unreachable, or beyond the cost limit) |
 //!
 //! The cell a code points back to is `(col − dcol, row − drow)`. The table does not depend on
