@@ -31,6 +31,27 @@ pub trait OpenList {
     fn decrease(&mut self, node: NodeId, f: f64, g: f64, stats: &mut Stats);
     /// Removes a node of the lowest key class, or `None` when the list is empty.
     fn pop(&mut self, stats: &mut Stats) -> Option<NodeId>;
+    /// Pops until `fresh` accepts a node (returns `Some`), counting every node it refuses in
+    /// [`Stats::stale_pops`]; returns what `fresh` made of the accepted node and the
+    /// [`peek`](OpenList::peek) that follows its pop, or `None` once the list is empty. The
+    /// statistics are those of the same [`pop`](OpenList::pop)s. The default pops one at a
+    /// time; a list may hold its fields in locals across the refused pops.
+    fn pop_fresh<T>(
+        &mut self,
+        stats: &mut Stats,
+        mut fresh: impl FnMut(NodeId) -> Option<T>,
+    ) -> Option<(T, Option<NodeId>)>
+    where
+        Self: Sized,
+    {
+        loop {
+            let node = self.pop(stats)?;
+            if let Some(t) = fresh(node) {
+                return Some((t, self.peek()));
+            }
+            stats.stale_pops += 1;
+        }
+    }
     /// Entries currently held (duplicates included for a lazy heap).
     fn len(&self) -> usize;
     /// The node [`pop`](OpenList::pop) would return now, if cheap to tell; only a hint (pushes
@@ -230,14 +251,25 @@ impl Ring {
     #[allow(clippy::inline_always)] // every pop
     #[inline(always)]
     fn advance(&mut self, stats: &mut Stats) -> usize {
-        let mut slot = self.slot(self.cur);
+        let mut cur = self.cur;
+        let slot = self.advance_from(&mut cur, stats);
+        self.cur = cur;
+        self.floor = cur + u64::from(self.exact);
+        slot
+    }
+
+    /// [`advance`](Self::advance) from bucket `cur`, which it moves on, leaving the ring's
+    /// `cur` and `floor` to the caller: a loop of pops can hold `cur` in a register.
+    #[allow(clippy::inline_always)] // every pop
+    #[inline(always)]
+    fn advance_from(&self, cur: &mut u64, stats: &mut Stats) -> usize {
+        let mut slot = self.slot(*cur);
         if self.head(slot) == NIL {
             let skip = next_occupied(&self.occupied, slot, self.heads.len());
             stats.buckets_visited += skip as u64;
-            self.cur += skip as u64;
-            slot = self.slot(self.cur);
+            *cur += skip as u64;
+            slot = self.slot(*cur);
         }
-        self.floor = self.cur + u64::from(self.exact);
         slot
     }
 
@@ -763,6 +795,53 @@ impl OpenList for LazyBucketQueue {
         self.len -= 1;
         stats.pops += 1;
         Some(node)
+    }
+
+    /// The pops of [`pop`](OpenList::pop) with the count, the free list, the current bucket
+    /// and the counters in locals, stored once: a pool entry's store could otherwise alias
+    /// them, so that each refused pop stored every one of them.
+    #[allow(clippy::inline_always)] // the grid loop's only pop
+    #[inline(always)]
+    fn pop_fresh<T>(
+        &mut self,
+        stats: &mut Stats,
+        mut fresh: impl FnMut(NodeId) -> Option<T>,
+    ) -> Option<(T, Option<NodeId>)> {
+        let (mut len, mut free, mut cur) = (self.len, self.free, self.ring.cur);
+        let (mut popped, mut stale) = (0u64, 0u64);
+        let found = loop {
+            if len == 0 {
+                break None;
+            }
+            let slot = self.ring.advance_from(&mut cur, stats);
+            let e = self.ring.head(slot);
+            let entry = self.entry_mut(e);
+            let [node, next] = *entry;
+            entry[1] = free;
+            self.ring.drop_head(slot, next);
+            free = e;
+            len -= 1;
+            popped += 1;
+            if let Some(t) = fresh(node) {
+                break Some((t, next));
+            }
+            stale += 1;
+        };
+        self.len = len;
+        self.free = free;
+        self.ring.cur = cur;
+        if popped > 0 {
+            self.ring.floor = cur + u64::from(self.ring.exact);
+        }
+        stats.pops += popped;
+        stats.stale_pops += stale;
+        let (t, next) = found?;
+        // `next` is now the head of the current bucket: `peek`'s answer.
+        debug_assert_eq!(next, self.ring.current_head());
+        debug_assert!(next == NIL || (next as usize) < self.pool.len());
+        // SAFETY: a linked entry is below `pool.len()` (`entry_mut`).
+        let ahead = (next != NIL).then(|| unsafe { self.pool.get_unchecked(next as usize)[0] });
+        Some((t, ahead))
     }
 
     fn len(&self) -> usize {

@@ -522,3 +522,69 @@ fn heap_breaks_ties_towards_higher_g() {
     assert_eq!(order, vec![3, 1, 2, 0]);
     assert!(stats.sift_steps > 0);
 }
+
+/// `pop_fresh` against what it stands for: pops one at a time, each refused node counted
+/// stale, then `peek`. Two copies of a lazy queue take the same pushes and decreases (any
+/// node, any key: the lazy queue keeps no per-node state); at every pop both must return the
+/// same node and hint and count the same statistics, and after every operation they must hold
+/// the same entries in the same current bucket (so later pushes meet the same floor).
+fn pop_fresh_matches_pops(
+    exact: bool,
+    span: f64,
+    stale: &[bool],
+    ops: &[Op],
+) -> Result<(), TestCaseError> {
+    let mut fresh_q = LazyBucketQueue::new(DF, span, exact);
+    let (mut fresh_stats, mut ref_stats) = (Stats::default(), Stats::default());
+    fresh_q.reset(NODES as usize, F0);
+    let mut ref_q = fresh_q.clone();
+    let refused = |node: u32| stale[node as usize % stale.len()];
+    for op in ops {
+        match *op {
+            Op::Push { pick, offset, frac } => {
+                let f = key(ref_q.current_bucket() + offset, frac);
+                fresh_q.push(pick % NODES, f, 0.0, &mut fresh_stats);
+                ref_q.push(pick % NODES, f, 0.0, &mut ref_stats);
+            }
+            Op::Decrease { pick, frac } => {
+                let f = key(ref_q.current_bucket(), frac);
+                fresh_q.decrease(pick % NODES, f, 0.0, &mut fresh_stats);
+                ref_q.decrease(pick % NODES, f, 0.0, &mut ref_stats);
+            }
+            Op::Pop => {
+                let got =
+                    fresh_q.pop_fresh(&mut fresh_stats, |node| (!refused(node)).then_some(node));
+                let want = loop {
+                    let Some(node) = ref_q.pop(&mut ref_stats) else {
+                        break None;
+                    };
+                    if !refused(node) {
+                        break Some((node, ref_q.peek()));
+                    }
+                    ref_stats.stale_pops += 1;
+                };
+                prop_assert_eq!(got, want);
+            }
+        }
+        prop_assert_eq!(&fresh_stats, &ref_stats);
+        prop_assert_eq!(fresh_q.entries(), ref_q.entries());
+        prop_assert_eq!(fresh_q.current_bucket(), ref_q.current_bucket());
+        prop_assert_eq!(fresh_q.len(), ref_q.len());
+        fresh_q.check_invariants().map_err(TestCaseError::fail)?;
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn lazy_pop_fresh_matches_pops(
+        exact: bool,
+        span in 0.0f64..20.0,
+        stale in prop::collection::vec(any::<bool>(), 1..6),
+        ops in prop::collection::vec(op(), 1..300),
+    ) {
+        pop_fresh_matches_pops(exact, span, &stale, &ops)?;
+    }
+}

@@ -373,25 +373,25 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let mut gate = GridLimits::new(limits);
         let mut generated = 0u64;
         let outcome = loop {
-            let Some(node) = open.pop(&mut stats) else {
+            // A closed node's entry is stale (the node was pushed again since, and expanded).
+            let fresh = |node: NodeId| {
+                debug_assert!((node as usize) < n);
+                // SAFETY: the open list holds only the start (checked below `n` by
+                // `search_grid`) and targets of moves, which are inside the raster:
+                // `node < n == slots.len()`.
+                let tag = unsafe { slots.get_unchecked(node as usize) }.tag;
+                debug_assert_eq!(tag & LIVE_MASK, live, "a popped node was reached");
+                (tag >> 4 & 3 != CLOSED).then_some((node, tag))
+            };
+            let Some(((node, tag), ahead)) = open.pop_fresh(&mut stats, fresh) else {
                 break Outcome::Unreachable;
             };
             let i = node as usize;
-            debug_assert!(i < n);
-            // SAFETY: the open list holds only the start (checked below `n` by `search_grid`)
-            // and targets of moves, which are inside the raster: `i < n == slots.len()`.
-            let slot = unsafe { slots.get_unchecked_mut(i) };
-            let tag = slot.tag;
-            debug_assert_eq!(tag & LIVE_MASK, live, "a popped node was reached");
             let popped = tag >> 4 & 3;
-            if popped == CLOSED {
-                stats.stale_pops += 1;
-                continue;
-            }
-            if let Some(ahead) = open.peek() {
+            if let Some(ahead) = ahead {
                 self.prefetch(slots, ahead as usize);
             }
-            let slot = unsafe { slots.get_unchecked_mut(i) }; // SAFETY: as above
+            let slot = unsafe { slots.get_unchecked_mut(i) }; // SAFETY: as in `fresh`
             slot.tag = live | CLOSED << 4 | tag & CODE_MASK;
             let g = slot.g;
             if node == self.goal {
