@@ -117,6 +117,10 @@ struct Grid<'g, 'a, C: MoveCost> {
     w: f64,
     /// Per move: index offset.
     offsets: [isize; 16],
+    /// Per move: the offset of its target's [`Slot`] in bytes (the index offset times 12), so
+    /// that a move reaches its target's slot by one addition where the index would take two
+    /// more instructions to scale.
+    slot_steps: [isize; 16],
     /// Per move: column and row offsets.
     steps: [Step; 16],
     /// Per move code: the bit of the move back to the cell it came from (0 for code
@@ -223,6 +227,8 @@ fn cost_floor<C: MoveCost>(space: &TerrainSpace<'_, C>) -> f64 {
 struct Origin<'g> {
     /// Its index, column and row.
     i: usize,
+    /// The byte offset of its slot in the node table.
+    at: isize,
     c: u32,
     r: u32,
     /// Its height (unscaled) and cost.
@@ -231,6 +237,10 @@ struct Origin<'g> {
     /// The planar lengths of the moves from its row.
     ds: &'g [f64; 16],
 }
+
+/// The size of a [`Slot`] (12), as a byte offset.
+#[allow(clippy::cast_possible_wrap)] // 12
+const SLOT_BYTES: isize = core::mem::size_of::<Slot>() as isize;
 
 /// The move code of the start node (it has no parent): the last code, whose `back` bit is 0.
 const START_CODE: u32 = 15;
@@ -261,6 +271,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             goal_cell: (c2, r2, f64::from(z[goal as usize])),
             w,
             offsets: space.offsets,
+            slot_steps: space.offsets.map(|o| o * SLOT_BYTES),
             steps,
             back,
             weights: space
@@ -483,7 +494,17 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         // SAFETY: `ds` holds 16 lengths per row (or 16 in all when `uniform`) and `r` is the
         // row of a cell, so `base + 16 <= ds.len()`.
         let ds = unsafe { &*s.ds.as_ptr().add(base).cast::<[f64; 16]>() };
-        Origin { i, c, r, z0, g, ds }
+        #[allow(clippy::cast_possible_wrap)] // a node below u32::MAX, 12 bytes each
+        let at = i as isize * SLOT_BYTES;
+        Origin {
+            i,
+            at,
+            c,
+            r,
+            z0,
+            g,
+            ds,
+        }
     }
 
     /// Relaxes move `d` of the node `from`: skipped before pricing when it cannot improve its
@@ -507,9 +528,12 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             from.i
         );
         debug_assert!(slots.len() == self.z.len());
+        let at = from.at + self.slot_steps[d];
+        debug_assert_eq!(at.unsigned_abs(), j * size_of::<Slot>());
         // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
-        // inside the raster, and `j` is its index, so `j < z.len() == slots.len()`.
-        let slot = unsafe { slots.get_unchecked_mut(j) };
+        // inside the raster, and `j` is its index, so `j < z.len() == slots.len()`; `at` is
+        // `j` times the size of a slot.
+        let slot = unsafe { &mut *slots.as_mut_ptr().byte_offset(at) };
         let tag = slot.tag;
         let seen = tag & LIVE_MASK == live;
         // `floor` is 1 for linear weights without roughness or friction: no multiply.
