@@ -592,10 +592,12 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         F: FnMut(NodeId, f64),
     {
         let i = node as usize;
-        let mut bits = self.moves[i];
+        // Widened once: the loop's bit tricks then need no 16-bit tests or zero extensions.
+        let mut bits = u32::from(self.moves[i]);
         if bits == 0 {
             return;
         }
+        let offsets = &self.offsets;
         let z = self.raster.data();
         debug_assert_eq!(self.moves.len(), z.len(), "one move mask per height");
         debug_assert!(self.rough.is_empty() || self.rough.len() == z.len());
@@ -620,14 +622,19 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         // branches always go the same way.
         let rough = !self.rough.is_empty();
         let fric = self.fric.is_on();
+        let rough_or_fric = rough || fric;
         while bits != 0 {
             let d = bits.trailing_zeros() as usize & 15;
             bits &= bits - 1;
-            let j = i.wrapping_add_signed(self.offsets[d]);
+            // In 32 bits (ids are below u32::MAX, and the move stays inside the raster): the
+            // id handed to `wanted` and the index `j` are then the same register, with no
+            // truncation between them.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let next = node.wrapping_add(offsets[d] as NodeId);
+            let j = next as usize;
+            debug_assert_eq!(j, i.wrapping_add_signed(offsets[d]));
             debug_assert!(j < z.len(), "move {d} of cell {i} leaves the raster");
-            // j < len() < u32::MAX.
-            #[allow(clippy::cast_possible_truncation)]
-            if !wanted(j as NodeId) {
+            if !wanted(next) {
                 continue;
             }
             // SAFETY: `Grid::moves` sets bit `d` of a cell only when the cell `d` leads to is
@@ -640,15 +647,16 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
                 None => cost_fn.cost(ds[d], dh),
             };
             debug_assert_eq!(cost.to_bits(), cost_fn.cost(ds[d], dh).to_bits());
-            if rough {
-                cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
+            // One test for both terms in the common case of neither.
+            if rough_or_fric {
+                if rough {
+                    cost *= 1.0 + self.k * f64::from(unsafe { *self.rough.get_unchecked(j) });
+                }
+                if fric {
+                    cost = self.fric.apply(cost, ds[d], i, j);
+                }
             }
-            if fric {
-                cost = self.fric.apply(cost, ds[d], i, j);
-            }
-            // j < len() < u32::MAX.
-            #[allow(clippy::cast_possible_truncation)]
-            visit(j as NodeId, cost);
+            visit(next, cost);
         }
     }
 }
@@ -738,26 +746,31 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
     /// fetch its state for the cells around it: the ends of each row of the neighbourhood.
     #[inline]
     fn prefetch_successors<F: FnMut(NodeId)>(&self, node: NodeId, mut touch: F) {
-        let i = node as usize;
-        lstar_core::mem::prefetch(&self.moves, i);
+        lstar_core::mem::prefetch(&self.moves, node as usize);
         let z = self.raster.data();
-        let w = self.width;
-        // Wrapping: ids beyond the raster are harmless hints.
-        let mut row = |centre: usize, reach: usize| {
+        // The width fits: it is at most the number of cells, below u32::MAX.
+        #[allow(clippy::cast_possible_truncation)]
+        let w = self.width as NodeId;
+        // In 32 bits, so that the id handed to `touch` and the index are one register (no
+        // truncation between them). Wrapping: ids beyond the raster are harmless hints.
+        let mut row = |centre: NodeId, reach: NodeId| {
             for j in [centre.wrapping_sub(reach), centre.wrapping_add(reach)] {
-                lstar_core::mem::prefetch(z, j);
-                #[allow(clippy::cast_possible_truncation)]
-                touch(j as NodeId);
+                lstar_core::mem::prefetch(z, j as usize);
+                touch(j);
             }
         };
         if self.neighbourhood == Neighbourhood::Sixteen {
-            for k in 0..5 {
-                row((i + k * w).wrapping_sub(2 * w), 2);
+            for k in 0..5u32 {
+                row(
+                    node.wrapping_add(k.wrapping_mul(w))
+                        .wrapping_sub(w.wrapping_mul(2)),
+                    2,
+                );
             }
         } else {
-            row(i.wrapping_sub(w), 1);
-            row(i, 1);
-            row(i.wrapping_add(w), 1);
+            row(node.wrapping_sub(w), 1);
+            row(node, 1);
+            row(node.wrapping_add(w), 1);
         }
     }
 
