@@ -27,6 +27,20 @@ impl Rng {
         (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
 
+    /// `n` friction factors in `[0.2, 3.2)`, about 5 % of them NaN (no data).
+    #[allow(clippy::cast_possible_truncation)]
+    pub fn friction_factors(&mut self, n: usize) -> Vec<f32> {
+        (0..n)
+            .map(|_| {
+                if self.unit() < 0.05 {
+                    f32::NAN
+                } else {
+                    0.2 + (self.unit() * 3.0) as f32
+                }
+            })
+            .collect()
+    }
+
     /// Uniform in `0..n` (`n > 0`).
     #[allow(clippy::cast_possible_truncation)]
     pub fn below(&mut self, n: usize) -> usize {

@@ -19,27 +19,23 @@ use lstar_terrain::{
 };
 use proptest::prelude::*;
 
-struct Rng(lstar_core::rng::SplitMix64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0.next_f64()
-    }
-}
+#[path = "../../../testing/random.rs"]
+mod random;
+use random::Rng;
 
 /// Heights: smooth or noisy, some on a 0.25 grid so that slopes hit the limit exactly.
 fn heights(w: usize, h: usize, holes: f64, rng: &mut Rng) -> Vec<f32> {
-    let (smooth, amp, grid) = (rng.next() < 0.5, 0.5 + rng.next() * 6.0, rng.next() < 0.3);
-    let (fx, fy, p) = (rng.next() * 0.7, rng.next() * 0.7, rng.next() * 6.0);
+    let (smooth, amp, grid) = (rng.unit() < 0.5, 0.5 + rng.unit() * 6.0, rng.unit() < 0.3);
+    let (fx, fy, p) = (rng.unit() * 0.7, rng.unit() * 0.7, rng.unit() * 6.0);
     (0..w * h)
         .map(|i| {
             let (c, r) = ((i % w) as f64, (i / w) as f64);
-            let v = if rng.next() < holes {
+            let v = if rng.unit() < holes {
                 f64::NAN
             } else if smooth {
                 amp * (fx * c + fy * r + p).sin() + amp * 0.5 * (fy * c - fx * r).cos()
             } else {
-                rng.next() * amp
+                rng.unit() * amp
             };
             if grid {
                 ((v * 4.0).round() / 4.0) as f32
@@ -54,33 +50,33 @@ fn raster(w: usize, h: usize, holes: f64, geographic: bool, rng: &mut Rng) -> Ra
     let z = heights(w, h, holes, rng);
     let raster = Raster::new(w, h, z).unwrap();
     if geographic {
-        let lat = -60.0 + rng.next() * 120.0;
+        let lat = -60.0 + rng.unit() * 120.0;
         let gt = GeoTransform {
             origin_x: 10.0,
-            pixel_x: 1e-4 * (1.0 + rng.next()),
+            pixel_x: 1e-4 * (1.0 + rng.unit()),
             origin_y: lat,
-            pixel_y: -1e-4 * (1.0 + rng.next()),
+            pixel_y: -1e-4 * (1.0 + rng.unit()),
         };
         raster.with_geotransform(gt).unwrap().with_crs(Crs::wgs84())
     } else {
-        let cell = 0.5 + rng.next() * 5.0;
+        let cell = 0.5 + rng.unit() * 5.0;
         raster.with_geotransform(GeoTransform::unit(cell)).unwrap()
     }
 }
 
 fn model(rng: &mut Rng) -> CostModel {
-    let (up, down) = (0.1 + rng.next() * 1.4, 0.1 + rng.next() * 1.4);
+    let (up, down) = (0.1 + rng.unit() * 1.4, 0.1 + rng.unit() * 1.4);
     let mut m = CostModel::slope_rule()
         .with_slope_limit(up, down)
         .unwrap()
-        .with_up_weight(rng.next() * 3.0)
+        .with_up_weight(rng.unit() * 3.0)
         .unwrap()
-        .with_down_weight(rng.next())
+        .with_down_weight(rng.unit())
         .unwrap();
-    if rng.next() < 0.3 {
+    if rng.unit() < 0.3 {
         m = m.with_length(Length::Surface);
     }
-    match (rng.next() * 4.0) as u32 {
+    match (rng.unit() * 4.0) as u32 {
         0 => m.with_roughness(Roughness::relief(0.3)).unwrap(),
         1 => m
             .with_roughness(Roughness::relief(0.1).with_limit(3.0))
@@ -91,26 +87,18 @@ fn model(rng: &mut Rng) -> CostModel {
 
 fn options(w: usize, h: usize, rng: &mut Rng) -> TerrainOptions {
     let corners =
-        [Corners::NoCutting, Corners::AllowCutting, Corners::Ignore][(rng.next() * 3.0) as usize];
-    let obstacles = (rng.next() < 0.3).then(|| {
-        let marks = (0..w * h).map(|_| rng.next() < 0.1).collect();
+        [Corners::NoCutting, Corners::AllowCutting, Corners::Ignore][(rng.unit() * 3.0) as usize];
+    let obstacles = (rng.unit() < 0.3).then(|| {
+        let marks = (0..w * h).map(|_| rng.unit() < 0.1).collect();
         Raster::new(w, h, marks).unwrap()
     });
-    let friction = (rng.next() < 0.25).then(|| {
-        let f = (0..w * h)
-            .map(|_| {
-                if rng.next() < 0.05 {
-                    f32::NAN
-                } else {
-                    0.2 + (rng.next() * 3.0) as f32
-                }
-            })
-            .collect();
-        let mode = if rng.next() < 0.5 {
+    let friction = (rng.unit() < 0.25).then(|| {
+        let f = rng.friction_factors(w * h);
+        let mode = if rng.unit() < 0.5 {
             FrictionMode::Multiply
         } else {
             FrictionMode::Rwalk {
-                lambda: rng.next() * 2.0,
+                lambda: rng.unit() * 2.0,
             }
         };
         Friction::new(Raster::new(w, h, f).unwrap(), mode).unwrap()
@@ -186,7 +174,7 @@ proptest! {
         holes in 0.0f64..0.3, geographic in prop::bool::weighted(0.25),
         s in any::<prop::sample::Index>(), g in any::<prop::sample::Index>(), cap in 0u64..40,
     ) {
-        let mut rng = Rng(lstar_core::rng::SplitMix64::new(seed));
+        let mut rng = Rng(seed);
         let raster = raster(w, h, holes, geographic, &mut rng);
         let nb = [Neighbourhood::Four, Neighbourhood::Eight, Neighbourhood::Sixteen][nb];
         let model = model(&mut rng);
@@ -207,7 +195,7 @@ proptest! {
 /// What the grid loop leaves to the engine, and a cancelled search.
 #[test]
 fn unsupported_searches_fall_back_and_cancel_stops() {
-    let mut rng = Rng(lstar_core::rng::SplitMix64::new(7));
+    let mut rng = Rng(7);
     let raster = raster(40, 30, 0.05, false, &mut rng);
     let sp = TerrainSpace::new(&raster, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
     let (start, goal) = (0, sp.len() as NodeId - 1);

@@ -13,28 +13,19 @@ use lstar_terrain::{
 };
 use proptest::prelude::*;
 
-struct Rng(u64);
-
-impl Rng {
-    /// Uniform in `[0, 1)` (xorshift64).
-    #[allow(clippy::cast_precision_loss)]
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+#[path = "../../../testing/random.rs"]
+mod random;
+use random::Rng;
 
 /// Heights in `[0, 3)` with some nodata, on metre cells or on a geographic grid.
 #[allow(clippy::cast_possible_truncation)]
 fn raster(w: usize, h: usize, geographic: bool, rng: &mut Rng) -> Raster<f32> {
     let z = (0..w * h)
         .map(|_| {
-            if rng.next() < 0.08 {
+            if rng.unit() < 0.08 {
                 f32::NAN
             } else {
-                (rng.next() * 3.0) as f32
+                (rng.unit() * 3.0) as f32
             }
         })
         .collect();
@@ -42,13 +33,13 @@ fn raster(w: usize, h: usize, geographic: bool, rng: &mut Rng) -> Raster<f32> {
     if geographic {
         let gt = GeoTransform {
             origin_x: 10.0,
-            pixel_x: 2e-5 * (1.0 + rng.next()),
-            origin_y: -50.0 + rng.next() * 100.0,
-            pixel_y: -2e-5 * (1.0 + rng.next()),
+            pixel_x: 2e-5 * (1.0 + rng.unit()),
+            origin_y: -50.0 + rng.unit() * 100.0,
+            pixel_y: -2e-5 * (1.0 + rng.unit()),
         };
         raster.with_geotransform(gt).unwrap().with_crs(Crs::wgs84())
     } else {
-        let cell = 0.5 + rng.next() * 4.0;
+        let cell = 0.5 + rng.unit() * 4.0;
         raster.with_geotransform(GeoTransform::unit(cell)).unwrap()
     }
 }
@@ -73,15 +64,7 @@ fn model(rough: bool) -> CostModel {
 #[allow(clippy::cast_possible_truncation)]
 fn options(w: usize, h: usize, mode: usize, rng: &mut Rng) -> TerrainOptions {
     let friction = (mode > 0).then(|| {
-        let f = (0..w * h)
-            .map(|_| {
-                if rng.next() < 0.05 {
-                    f32::NAN
-                } else {
-                    0.2 + (rng.next() * 3.0) as f32
-                }
-            })
-            .collect();
+        let f = rng.friction_factors(w * h);
         let mode = if mode == 1 {
             FrictionMode::Multiply
         } else {
@@ -107,7 +90,7 @@ fn check<C: MoveCost>(space: &TerrainSpace<'_, C>, rng: &mut Rng) -> Result<(), 
         space.for_each_predecessor(v, |u, c| got.push((u, c.to_bits())));
         got.sort_unstable();
         prop_assert_eq!(&got, &want, "moves into {}", v);
-        let keep: Vec<bool> = (0..n).map(|_| rng.next() < 0.5).collect();
+        let keep: Vec<bool> = (0..n).map(|_| rng.unit() < 0.5).collect();
         let mut asked = Vec::new();
         space.for_each_predecessor_if(v, |u| keep[u as usize], |u, c| asked.push((u, c.to_bits())));
         asked.sort_unstable();
@@ -138,7 +121,7 @@ proptest! {
         w in 1usize..13, h in 1usize..13, seed in any::<u64>(), nb in 0usize..3,
         geographic in any::<bool>(), rough in any::<bool>(), friction in 0usize..3,
     ) {
-        let mut rng = Rng(seed | 1);
+        let mut rng = Rng(seed);
         let raster = raster(w, h, geographic, &mut rng);
         let nb = [Neighbourhood::Four, Neighbourhood::Eight, Neighbourhood::Sixteen][nb];
         let options = options(w, h, friction, &mut rng);
