@@ -644,7 +644,7 @@ mod tests {
             let mut file = strips(w, h, 4, &z, None);
             shorten_last_strip(&mut file, cut);
             let e = parse_with(&file, &ReadOptions::default(), true).unwrap_err();
-            prop_assert!(e.to_string().contains("the chunk at (0, 4)"), "{}", e);
+            prop_assert!(e.to_string().contains("the TIFF chunk at (0, 4)"), "{}", e);
         }
     }
 }

@@ -56,7 +56,7 @@ pub(crate) fn for_each_chunk<R: std::io::Read + std::io::Seek>(
         let len = usize::try_from(counts[i]).unwrap_or(usize::MAX);
         let data = bytes.get(start..start.saturating_add(len)).ok_or_else(|| {
             IoError::truncated(
-                format!("chunk {i}"),
+                format!("TIFF chunk {i}"),
                 offsets[i].saturating_add(counts[i]),
                 bytes.len() as u64,
             )
@@ -96,7 +96,7 @@ pub(crate) fn read_f32_chunks<R: std::io::Read + std::io::Seek>(
         let need = ((c.rows.min(c.dh).max(1) - 1) * c.row_len + c.dw) * 4;
         if data.len() < need {
             return Err(IoError::truncated(
-                format!("the chunk at ({}, {})", c.x0, c.y0),
+                format!("the TIFF chunk at ({}, {})", c.x0, c.y0),
                 need as u64,
                 data.len() as u64,
             ));
