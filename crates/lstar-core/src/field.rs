@@ -43,6 +43,7 @@ use core::cmp::Ordering as CmpOrdering;
 use core::fmt;
 use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
+use crate::mem;
 use crate::space::{NodeId, Space};
 
 mod skew;
@@ -757,13 +758,20 @@ impl State {
     /// host, a fresh 2 MiB page costs far more to fault in than its fewer TLB misses save
     /// (BENCHMARKS.md, "Cost surfaces: the search loop").
     fn new(n: usize, track_sources: bool, links: u8) -> Self {
-        let kept = |on: bool, value: u32| if on { vec![value; n] } else { Vec::new() };
+        // Every array is written whole here: its pages are mapped in one call.
+        let kept = |on: bool, value: u32| {
+            if on {
+                mem::filled(n, value)
+            } else {
+                Vec::new()
+            }
+        };
         Self {
-            g: vec![f64::INFINITY; n],
+            g: mem::filled(n, f64::INFINITY),
             parent: kept(links == LINKS_IDS, NO_PARENT),
             source: kept(track_sources, NO_SOURCE),
             code: if links == LINKS_CODES {
-                vec![CODE_NONE; n]
+                mem::filled(n, CODE_NONE)
             } else {
                 Vec::new()
             },

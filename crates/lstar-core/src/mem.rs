@@ -1,4 +1,5 @@
-//! Memory for per-node arrays: huge pages on Linux (with the `huge-pages` feature), prefetching.
+//! Memory for per-node arrays: huge pages on Linux (with the `huge-pages` feature), pages mapped
+//! ahead of a full write ([`prefault`]), prefetching.
 //!
 //! A search over a large map touches its per-node arrays (the node slots, the heap positions, and
 //! a terrain's heights and move masks) along a frontier that crosses many rows: with 4 KiB pages,
@@ -52,8 +53,72 @@ pub fn advise_huge_pages<T>(buf: &Vec<T>) {
     let _ = buf;
 }
 
+/// Arrays smaller than this are not prefaulted: their few faults cost nothing worth a call.
+#[cfg(all(feature = "prefault", target_os = "linux"))]
+const MIN_PREFAULT_BYTES: usize = 1 << 20;
+
+/// Asks the kernel to map the whole capacity of `buf` now (`madvise(MADV_POPULATE_WRITE)`,
+/// Linux 5.14 or later, with the `prefault` feature, on by default), for a buffer that is about
+/// to be written from end to end.
+///
+/// Writing a fresh allocation faults in each 4 KiB page separately, and on a virtual machine
+/// each fault is an exception costing microseconds; populating the range in one call does the
+/// same work (pages allocated and zeroed) without them, about 40 % less time for a 134 MB array
+/// here (BENCHMARKS.md, "Cost surfaces: pages mapped in one call"). Only for buffers written
+/// entirely right away: for one a search touches sparsely it would map pages never used.
+/// Buffers under 1 MiB are ignored. Only an advice: it never fails (an older kernel answers
+/// EINVAL and the pages fault in as before) and changes no value.
+///
+/// # Example
+/// ```
+/// let mut costs: Vec<f64> = Vec::with_capacity(1 << 20);
+/// lstar_core::mem::prefault(&costs);
+/// costs.resize(1 << 20, f64::INFINITY); // no page faults left to take
+/// assert_eq!(costs.len(), 1 << 20);
+/// ```
+pub fn prefault<T>(buf: &Vec<T>) {
+    #[cfg(all(feature = "prefault", target_os = "linux"))]
+    {
+        const PAGE: usize = 4096;
+        let bytes = buf.capacity().saturating_mul(core::mem::size_of::<T>());
+        let start = buf.as_ptr() as usize;
+        let first = start.next_multiple_of(PAGE);
+        let end = (start + bytes) & !(PAGE - 1);
+        if bytes >= MIN_PREFAULT_BYTES && end > first {
+            // SAFETY: `[first, end)` lies inside the allocation of `buf` (page-rounded inwards),
+            // which stays mapped for the call; MADV_POPULATE_WRITE only maps (zeroed or
+            // already present) pages of that private range, as writing to them would, and
+            // changes no byte of it. The result is ignored on purpose: see above.
+            unsafe {
+                libc::madvise(
+                    first as *mut libc::c_void,
+                    end - first,
+                    libc::MADV_POPULATE_WRITE,
+                );
+            }
+        }
+    }
+    #[cfg(not(all(feature = "prefault", target_os = "linux")))]
+    let _ = buf;
+}
+
+/// `len` copies of `value` in a fresh allocation, its pages mapped in one call first
+/// ([`prefault`]): `vec![value; len]` for arrays that are written whole.
+///
+/// # Example
+/// ```
+/// let g = lstar_core::mem::filled(3, f64::INFINITY);
+/// assert_eq!(g, vec![f64::INFINITY; 3]);
+/// ```
+pub fn filled<T: Clone>(len: usize, value: T) -> Vec<T> {
+    let mut v = Vec::with_capacity(len);
+    prefault(&v);
+    v.resize(len, value);
+    v
+}
+
 /// Grows `v` to `len` elements of `value` (never shrinks), advising huge pages for a new
-/// allocation before it is first written.
+/// allocation and mapping its pages before it is first written (every slot is written here).
 pub(crate) fn grow_to<T: Clone>(v: &mut Vec<T>, len: usize, value: T) {
     if v.len() >= len {
         return;
@@ -61,6 +126,7 @@ pub(crate) fn grow_to<T: Clone>(v: &mut Vec<T>, len: usize, value: T) {
     if v.capacity() < len {
         let mut fresh = Vec::with_capacity(len);
         advise_huge_pages(&fresh);
+        prefault(&fresh);
         fresh.extend_from_slice(v);
         *v = fresh;
     }

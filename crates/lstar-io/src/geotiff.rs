@@ -512,7 +512,7 @@ fn parse_with(bytes: &[u8], options: &ReadOptions, direct: bool) -> Result<Raste
     let nodata = gdal_nodata(&mut dec)?;
     let geo = read_geo(&mut dec)?;
     let chunk = chunk_size(&mut dec, &l, cells, file_len)?;
-    let mut out = vec![f32::NAN; cells];
+    let mut out = lstar_core::mem::filled(cells, f32::NAN);
     let mut placer = Placer {
         out: &mut out,
         width: l.width,

@@ -505,6 +505,24 @@ fn write_chunks<W: Write + Seek, T: Sample, K: TiffKind>(
     Ok((offsets, counts))
 }
 
+/// Buffers each writer thread keeps from chunk to chunk. A fresh compressor (about 270 KB of
+/// tables) and a fresh sample buffer per chunk mapped and zeroed new pages every time, seven of
+/// every eight page faults of a whole `lstar cost` once its big arrays were prefaulted
+/// (BENCHMARKS.md, "Cost surfaces: pages mapped in one call").
+#[derive(Default)]
+struct Scratch {
+    /// The chunk's samples, then their differences.
+    raw: Vec<u8>,
+    /// The floating-point predictor's byte planes of one row.
+    planes: Vec<u8>,
+    /// The compressor and its level.
+    deflate: Option<(u32, flate2::Compress)>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
+}
+
 /// Chunk `i` (row-major over the chunk grid) as stored: samples, predictor, DEFLATE.
 fn encode_chunk<T: Sample>(
     raster: &Raster<T>,
@@ -512,27 +530,47 @@ fn encode_chunk<T: Sample>(
     layout: &ChunkLayout,
     nodata: Option<f64>,
 ) -> Result<Vec<u8>, IoError> {
+    SCRATCH.with_borrow_mut(|scratch| encode_chunk_in(raster, i, layout, nodata, scratch))
+}
+
+/// [`encode_chunk`] with the thread's buffers.
+fn encode_chunk_in<T: Sample>(
+    raster: &Raster<T>,
+    i: usize,
+    layout: &ChunkLayout,
+    nodata: Option<f64>,
+    scratch: &mut Scratch,
+) -> Result<Vec<u8>, IoError> {
     let across = layout.across(raster.width());
     let (x0, y0) = ((i % across) * layout.cw, (i / across) * layout.ch);
     let bps = usize::from(T::BITS / 8);
-    let mut raw = Vec::with_capacity(layout.cw * layout.ch * bps);
-    chunk_bytes(raster, (x0, y0), layout, nodata, &mut raw);
+    let raw = &mut scratch.raw;
+    raw.clear();
+    raw.reserve(layout.cw * layout.ch * bps);
+    chunk_bytes(raster, (x0, y0), layout, nodata, raw);
     let row = layout.cw * bps;
     match layout.predictor {
         2 => raw
             .chunks_exact_mut(row)
             .for_each(|r| horizontal_difference(r, bps)),
         3 => {
-            let mut planes = vec![0u8; row];
+            scratch.planes.resize(row, 0);
             for r in raw.chunks_exact_mut(row) {
-                floating_point_difference(r, bps, &mut planes);
+                floating_point_difference(r, bps, &mut scratch.planes);
             }
         }
         _ => {}
     }
     match layout.level {
-        Some(level) => zlib(&raw, level),
-        None => Ok(raw),
+        Some(level) => {
+            let z = match &mut scratch.deflate {
+                Some((kept, z)) if *kept == level => z,
+                slot => &mut slot.insert((level, compressor(level))).1,
+            };
+            zlib(raw, z)
+        }
+        // Handed over whole: the next chunk allocates its own.
+        None => Ok(std::mem::take(raw)),
     }
 }
 
@@ -645,14 +683,32 @@ fn byte_planes<const BPS: usize>(row: &[u8], planes: &mut [u8]) {
     }
 }
 
-fn zlib(raw: &[u8], level: u32) -> Result<Vec<u8>, IoError> {
-    let mut z = flate2::write::ZlibEncoder::new(
-        Vec::with_capacity(raw.len() / 2),
-        flate2::Compression::new(level),
-    );
-    z.write_all(raw)
-        .and_then(|()| z.finish())
-        .map_err(|e| IoError::invalid(format!("deflate: {e}")))
+/// `raw` as one zlib stream from `z`, reset first (the same bytes as a fresh compressor's).
+fn zlib(raw: &[u8], z: &mut flate2::Compress) -> Result<Vec<u8>, IoError> {
+    use flate2::{FlushCompress, Status};
+    z.reset();
+    let mut out = Vec::with_capacity(raw.len() / 2 + 64);
+    // All input first, then the end, as a streaming encoder gives them: the same bytes.
+    let mut flush = FlushCompress::None;
+    loop {
+        let read = usize::try_from(z.total_in()).unwrap_or(raw.len());
+        if read == raw.len() {
+            flush = FlushCompress::Finish;
+        }
+        let status = z
+            .compress_vec(&raw[read..], &mut out, flush)
+            .map_err(|e| IoError::invalid(format!("deflate: {e}")))?;
+        if status == Status::StreamEnd {
+            return Ok(out);
+        }
+        // Out of room: the data did not shrink enough.
+        out.reserve(out.capacity().max(4096));
+    }
+}
+
+/// A zlib-wrapped DEFLATE compressor at `level`.
+fn compressor(level: u32) -> flate2::Compress {
+    flate2::Compress::new(flate2::Compression::new(level), true)
 }
 
 /// `ModelPixelScale` + `ModelTiepoint` for a north-up transform, `ModelTransformation`

@@ -42,6 +42,7 @@ pub(crate) fn read_file_within(
         return Err(too_large(len));
     }
     let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
+    lstar_core::mem::prefault(&bytes); // read whole, as its size says
     file.take(limit.saturating_add(1))
         .read_to_end(&mut bytes)
         .map_err(|e| IoError::io(path, e))?;

@@ -150,7 +150,7 @@ impl FreeCells {
                 m_max: 1.0,
             };
         }
-        let mut bytes = vec![0u8; z.len()];
+        let mut bytes = lstar_core::mem::filled(z.len(), 0u8);
         for (b, h) in bytes.iter_mut().zip(z) {
             *b = u8::from(h.is_finite());
         }
@@ -483,6 +483,7 @@ impl Grid<'_> {
         let n = self.z.len();
         let mut moves = Vec::with_capacity(n);
         lstar_core::mem::advise_huge_pages(&moves);
+        lstar_core::mem::prefault(&moves); // written whole by the row loops
         let keep = if neighbourhood == Neighbourhood::Four {
             0x0F
         } else {
