@@ -35,6 +35,7 @@
 //! not depend on the order.
 
 use alloc::collections::BinaryHeap;
+use alloc::string::String;
 use alloc::sync::Arc;
 use alloc::vec;
 use alloc::vec::Vec;
@@ -890,7 +891,9 @@ impl Buckets {
     fn new(df: f64, span: f64, order_min: usize) -> Self {
         // Keys of open nodes lie within `dg_max` of the current bucket's start.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let size = (((span / df).ceil() as usize).clamp(1, 1 << 24) + 2).next_power_of_two();
+        // `as usize` + 1 rather than `ceil`, which `core` lacks: a bucket more changes nothing.
+        let size =
+            (((span / df) as usize).saturating_add(1).clamp(1, 1 << 24) + 2).next_power_of_two();
         Self {
             per_df: 1.0 / df,
             cur: Vec::new(),
