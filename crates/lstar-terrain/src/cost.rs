@@ -635,6 +635,45 @@ mod tests {
         assert_eq!(surface.linear_weights(), None);
     }
 
+    /// A value for the linear bound's test: zero, the extremes of `f64` and ordinary values.
+    fn magnitude() -> impl proptest::strategy::Strategy<Value = f64> {
+        use proptest::prelude::*;
+        prop_oneof![
+            Just(0.0),
+            Just(f64::MIN_POSITIVE),
+            Just(5e-324),
+            Just(f64::MAX),
+            1e-300..1e-280f64,
+            1e280..1e300f64,
+            0.0..100.0f64,
+            0.0..1e6f64,
+        ]
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(4000))]
+
+        /// `lower_bound` is the linear form the grid search uses in its place
+        /// (`MoveCost::linear_weights`), to the bit, for every `dz` but NaN.
+        #[test]
+        fn lower_bound_is_the_linear_bound(
+            up in magnitude(),
+            down in magnitude(),
+            planar in magnitude(),
+            size in magnitude(),
+            negative in proptest::bool::ANY,
+            infinite in proptest::bool::weighted(0.02),
+        ) {
+            let f = SlopeCost { up_weight: up, down_weight: down, length: Length::Planar };
+            let size = if infinite { f64::INFINITY } else { size };
+            let dz = if negative { -size } else { size };
+            let (up, down) = f.linear_weights().expect("planar");
+            let linear = planar + [-down, up][usize::from(dz >= 0.0)] * dz;
+            let bound = f.lower_bound(planar, dz, SlopeLimit::default());
+            proptest::prop_assert_eq!(linear.to_bits(), bound.to_bits(), "{:?} {} {}", f, planar, dz);
+        }
+    }
+
     #[test]
     fn max_cost_bounds_move_cost() {
         let m = CostModel::slope_rule()

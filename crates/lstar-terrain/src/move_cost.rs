@@ -140,6 +140,12 @@ pub trait MoveCost: Clone + fmt::Debug + Send + Sync {
     /// `dh ≥ 0` and `ds + down·(−dh)` for `dh < 0` (the founding paper's planar model): the
     /// terrain's grid search then prices a move with one multiply by a weight chosen by the
     /// sign of `dh`, without calling `cost`. Default: `None` (the search calls `cost`).
+    ///
+    /// When [`lower_bound_uses_dz`](MoveCost::lower_bound_uses_dz) is true as well,
+    /// [`lower_bound`](MoveCost::lower_bound) must be, to the bit and for every `dz` but NaN,
+    /// `planar + up·dz` for `dz ≥ 0` and `planar + down·(−dz)` for `dz < 0`: the grid search
+    /// computes that linear bound in place of calling `lower_bound` (it still calls it when
+    /// `dz` may be NaN, for a nodata start or goal).
     #[inline]
     fn linear_weights(&self) -> Option<(f64, f64)> {
         None

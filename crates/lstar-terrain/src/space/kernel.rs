@@ -263,12 +263,13 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
                 _ => 0,
             }
         });
+        let zg = f64::from(z[goal as usize]);
         Self {
             space,
             z,
             moves: &space.moves,
             goal,
-            goal_cell: (c2, r2, f64::from(z[goal as usize])),
+            goal_cell: (c2, r2, zg),
             w,
             offsets: space.offsets,
             slot_steps: space.offsets.map(|o| o * SLOT_BYTES),
@@ -286,10 +287,16 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         }
     }
 
-    /// The heuristic of cell `j` at (`c`, `r`): [`TerrainSpace::heuristic_from`]'s operations.
+    /// The heuristic of cell `j` at (`c`, `r`), not the start: [`TerrainSpace::heuristic_from`]'s
+    /// bits.
+    ///
+    /// With `LIN` (linear weights, and a goal with a height when the climb counts: see
+    /// [`Grid::run_any`]) the climb term is `weights[dz ≥ 0]·dz`, which is
+    /// [`MoveCost::lower_bound`]'s bits by the contract of [`MoveCost::linear_weights`] as `dz`
+    /// is not NaN: the goal has a height and an improved successor is never a nodata cell.
     #[allow(clippy::inline_always)] // once per improved successor
     #[inline(always)]
-    fn h(&self, j: usize, c: u32, r: u32) -> f64 {
+    fn h<const LIN: bool>(&self, j: usize, c: u32, r: u32) -> f64 {
         let s = self.space;
         let (c2, r2, zg) = self.goal_cell;
         // `TerrainSpace::planar_cells`, its products read from the tables.
@@ -310,16 +317,28 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             }
         };
         debug_assert_eq!(planar.to_bits(), s.planar_cells(c, r, c2, r2).to_bits());
-        if self.climb {
-            debug_assert!(j < self.z.len());
-            // SAFETY: `j` is a node of the space (the start, or a move's target inside the
-            // raster), so `j < z.len()`.
-            let zj = unsafe { *self.z.get_unchecked(j) };
-            let dz = s.vs * (zg - f64::from(zj));
-            s.cost.lower_bound(planar, dz, s.limit) * s.fric_min
-        } else {
-            planar
+        if !self.climb {
+            return planar;
         }
+        debug_assert!(j < self.z.len());
+        // SAFETY: `j` is a node of the space (a move's target inside the raster), so
+        // `j < z.len()`.
+        let zj = unsafe { *self.z.get_unchecked(j) };
+        let dz = s.vs * (zg - f64::from(zj));
+        let h = if LIN {
+            debug_assert!(!dz.is_nan(), "a nodata cell was reached");
+            let [w_down, w_up] = self.weights;
+            (planar + if dz >= 0.0 { w_up * dz } else { w_down * dz }) * s.fric_min
+        } else {
+            s.cost.lower_bound(planar, dz, s.limit) * s.fric_min
+        };
+        debug_assert_eq!(
+            h.to_bits(),
+            s.heuristic_from(self.z, NodeId::try_from(j).unwrap_or(0), c2, r2, zg)
+                .to_bits(),
+            "cell {j}"
+        );
+        h
     }
 
     /// The tabulated products of column `c` and row `r` of a cell.
@@ -344,11 +363,14 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         limits: &Limits,
     ) -> SearchResult {
         let s = self.space;
-        // With weights `≥ 0` a move costs at least its length, which `expand` uses.
+        // With weights `≥ 0` a move costs at least its length, which `expand` uses. A goal
+        // without a height (NaN) makes every climb bound NaN, which only `lower_bound`
+        // handles: that search takes the general loop.
         let linear = s
             .cost
             .linear_weights()
-            .is_some_and(|(up, down)| up >= 0.0 && down >= 0.0);
+            .is_some_and(|(up, down)| up >= 0.0 && down >= 0.0)
+            && !(self.climb && self.goal_cell.2.is_nan());
         match (!s.rough.is_empty(), s.fric.is_on(), linear) {
             (false, false, false) => self.run::<Q, false, false, false>(start, table, open, limits),
             (true, false, false) => self.run::<Q, true, false, false>(start, table, open, limits),
@@ -377,7 +399,8 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
         let slots = &mut table.slots_mut()[..n];
         slots[start as usize].set(0.0, live | OPEN << 4 | START_CODE);
         let (cs, rs) = self.space.div.divmod(start);
-        let f0 = self.w * self.h(start as usize, cs, rs);
+        // The start may be a nodata cell: its bound is the general one (see `Grid::h`).
+        let f0 = self.w * self.h::<false>(start as usize, cs, rs);
         open.reset(n, f0);
         open.push(start, f0, 0.0, &mut stats);
         let mut peak = 1usize;
@@ -566,7 +589,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             from.c.wrapping_add_signed(step.dc),
             from.r.wrapping_add_signed(step.dr),
         );
-        let f_next = g_next + self.w * self.h(j, cj, rj);
+        let f_next = g_next + self.w * self.h::<LIN>(j, cj, rj);
         #[allow(clippy::cast_possible_truncation)] // j < len() < u32::MAX
         let next = j as NodeId;
         if in_open {
