@@ -32,25 +32,33 @@ const MIN_BYTES: usize = 4 << 20;
 /// assert_eq!(heights.len(), 1 << 22);
 /// ```
 pub fn advise_huge_pages<T>(buf: &Vec<T>) {
+    // The result is ignored on purpose: a kernel without THP answers EINVAL and nothing
+    // changes.
     #[cfg(all(feature = "huge-pages", target_os = "linux"))]
-    {
-        const PAGE: usize = 4096;
-        let bytes = buf.capacity().saturating_mul(core::mem::size_of::<T>());
-        let start = buf.as_ptr() as usize;
-        let first = start.next_multiple_of(PAGE);
-        let end = (start + bytes) & !(PAGE - 1);
-        if bytes >= MIN_BYTES && end > first {
-            // SAFETY: `[first, end)` lies inside the allocation of `buf` (page-rounded inwards),
-            // which stays mapped for the call; MADV_HUGEPAGE is advice only and changes neither
-            // the contents nor the validity of the memory. The result is ignored on purpose: a
-            // kernel without THP answers EINVAL and nothing changes.
-            unsafe {
-                libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_HUGEPAGE);
-            }
-        }
-    }
+    advise(buf, MIN_BYTES, libc::MADV_HUGEPAGE);
     #[cfg(not(all(feature = "huge-pages", target_os = "linux")))]
     let _ = buf;
+}
+
+/// `madvise(advice)` over the whole pages of `buf`'s capacity, if it spans `min_bytes` or more.
+/// For advice that changes no byte of the range (`MADV_HUGEPAGE`, `MADV_POPULATE_WRITE`); the
+/// result is ignored, as an advice may be unknown to the kernel.
+#[cfg(all(any(feature = "huge-pages", feature = "prefault"), target_os = "linux"))]
+fn advise<T>(buf: &Vec<T>, min_bytes: usize, advice: libc::c_int) {
+    const PAGE: usize = 4096;
+    let bytes = buf.capacity().saturating_mul(core::mem::size_of::<T>());
+    let start = buf.as_ptr() as usize;
+    let first = start.next_multiple_of(PAGE);
+    let end = (start + bytes) & !(PAGE - 1);
+    if bytes >= min_bytes && end > first {
+        // SAFETY: `[first, end)` lies inside the allocation of `buf` (page-rounded inwards),
+        // which stays mapped for the call; the callers' advice changes neither the contents nor
+        // the validity of the memory (a populated page of a private anonymous mapping reads as
+        // it would have been faulted in: zero, or what was written).
+        unsafe {
+            libc::madvise(first as *mut libc::c_void, end - first, advice);
+        }
+    }
 }
 
 /// Arrays smaller than this are not prefaulted: their few faults cost nothing worth a call.
@@ -78,26 +86,7 @@ const MIN_PREFAULT_BYTES: usize = 1 << 20;
 /// ```
 pub fn prefault<T>(buf: &Vec<T>) {
     #[cfg(all(feature = "prefault", target_os = "linux"))]
-    {
-        const PAGE: usize = 4096;
-        let bytes = buf.capacity().saturating_mul(core::mem::size_of::<T>());
-        let start = buf.as_ptr() as usize;
-        let first = start.next_multiple_of(PAGE);
-        let end = (start + bytes) & !(PAGE - 1);
-        if bytes >= MIN_PREFAULT_BYTES && end > first {
-            // SAFETY: `[first, end)` lies inside the allocation of `buf` (page-rounded inwards),
-            // which stays mapped for the call; MADV_POPULATE_WRITE only maps (zeroed or
-            // already present) pages of that private range, as writing to them would, and
-            // changes no byte of it. The result is ignored on purpose: see above.
-            unsafe {
-                libc::madvise(
-                    first as *mut libc::c_void,
-                    end - first,
-                    libc::MADV_POPULATE_WRITE,
-                );
-            }
-        }
-    }
+    advise(buf, MIN_PREFAULT_BYTES, libc::MADV_POPULATE_WRITE);
     #[cfg(not(all(feature = "prefault", target_os = "linux")))]
     let _ = buf;
 }
