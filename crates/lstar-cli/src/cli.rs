@@ -276,6 +276,10 @@ pub struct ScenArgs {
     /// Largest accepted |length − optimum|, on top of the printed precision.
     #[arg(long, default_value_t = 1e-4, value_name = "E")]
     pub tolerance: f64,
+    /// Run only every Nth problem of each file (its 1st, N+1st, …): a quicker check of a
+    /// large set that still covers every map and every length bucket.
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub every: u64,
     /// Print a JSON summary.
     #[arg(long)]
     pub json: bool,

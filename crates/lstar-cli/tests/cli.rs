@@ -393,6 +393,49 @@ fn scen_fixture_lengths_match_for_every_algorithm() {
     }
 }
 
+/// `--every N` runs the 1st, N+1st, … problem of each file, and only those: a wrong optimum
+/// on a skipped line goes unseen, one on a run line is a mismatch.
+#[test]
+fn scen_every_runs_every_nth_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    fs::copy(data("block.map"), dir.path().join("block.map")).unwrap();
+    let good = fs::read_to_string(data("block.map.scen")).unwrap();
+    let mut lines: Vec<&str> = good.lines().collect();
+    // Problems 0..5 are lines 1..6; break problem 1, which `--every 2` skips.
+    let broken = lines[2].rsplit_once('\t').unwrap().0.to_string() + "\t999";
+    lines[2] = &broken;
+    let scen = dir.path().join("block.map.scen");
+    fs::write(&scen, lines.join("\n") + "\n").unwrap();
+    let run = |every: &str| {
+        let out = lstar()
+            .arg("scen")
+            .arg(&scen)
+            .args(["--json", "--every", every])
+            .output()
+            .unwrap();
+        (out.status.code(), json_of(&out.stdout))
+    };
+    let (code, v) = run("2");
+    assert_eq!(code, Some(0));
+    assert_eq!(
+        (v["queries"].clone(), v["every"].clone()),
+        (3.into(), 2.into())
+    );
+    let (code, v) = run("1");
+    assert_eq!(code, Some(3));
+    assert_eq!(
+        (v["queries"].clone(), v["mismatches"].clone()),
+        (5.into(), 1.into())
+    );
+    lstar()
+        .arg("scen")
+        .arg(&scen)
+        .args(["--every", "0"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--every"));
+}
+
 #[test]
 fn scen_mismatch_exits_3_and_missing_map_exits_2() {
     let dir = tempfile::tempdir().unwrap();
@@ -443,7 +486,10 @@ fn bench_quick_writes_csv_and_plots() {
     }
 }
 
-/// Every map of the `dao` and `rooms` sets, every algorithm: no mismatch.
+/// Every map of the `dao` and `rooms` sets, every algorithm: no mismatch. L\* and A\* run all
+/// 238,305 problems; Dijkstra, whose searches cost several times theirs and which is the
+/// textbook reference rather than a search to vouch for, every fourth (still every map and
+/// every length bucket).
 #[test]
 fn movingai_dao_and_rooms_match_for_every_algorithm() {
     let Some(scenarios) = external::lstar_data("movingai/scenarios/dao")
@@ -451,22 +497,30 @@ fn movingai_dao_and_rooms_match_for_every_algorithm() {
     else {
         return;
     };
-    let out = lstar()
-        .arg("scen")
-        .arg(scenarios.join("dao"))
-        .arg(scenarios.join("rooms"))
-        .args(["--all-algorithms", "--json", "--quiet"])
-        .output()
-        .unwrap();
-    let v = json_of(&out.stdout);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "mismatches: {}",
-        v["mismatches"]
-    );
-    for row in v["by_algorithm"].as_array().unwrap() {
-        assert_eq!(row["mismatches"], 0, "{}", row["algorithm"]);
-        assert!(row["queries"].as_u64().unwrap() > 200_000);
+    for (algorithm, every, at_least) in [
+        ("lstar", 1, 200_000),
+        ("astar", 1, 200_000),
+        ("dijkstra", 4, 50_000),
+    ] {
+        let out = lstar()
+            .arg("scen")
+            .arg(scenarios.join("dao"))
+            .arg(scenarios.join("rooms"))
+            .args(["--algorithm", algorithm, "--every"])
+            .arg(every.to_string())
+            .args(["--json", "--quiet"])
+            .output()
+            .unwrap();
+        let v = json_of(&out.stdout);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{algorithm}: mismatches: {}",
+            v["mismatches"]
+        );
+        assert_eq!(v["algorithm"], algorithm);
+        assert_eq!(v["mismatches"], 0, "{algorithm}");
+        assert_eq!(v["invalid"], 0, "{algorithm}");
+        assert!(v["queries"].as_u64().unwrap() > at_least, "{algorithm}");
     }
 }

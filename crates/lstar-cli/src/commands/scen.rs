@@ -73,7 +73,16 @@ pub fn printed_precision(x: f64) -> f64 {
     0.5 * 10f64.powi(-i32::try_from(decimals).unwrap_or(15))
 }
 
-/// Runs one scenario file with one algorithm.
+/// Which problems of a file are run, and how closely their lengths must match.
+#[derive(Clone, Copy, Debug)]
+pub struct Check {
+    /// Largest accepted |length − optimum| on top of the printed precision.
+    pub tolerance: f64,
+    /// One problem in this many is run (1: all).
+    pub every: u64,
+}
+
+/// Runs one scenario file with one algorithm (every [`Check::every`]th problem).
 ///
 /// # Errors
 /// A missing or broken map, or a problem that lies outside the map. A problem on a blocked cell
@@ -82,7 +91,7 @@ pub fn run_file(
     scen: &Path,
     maps: Option<&Path>,
     algo: &Algorithm,
-    tolerance: f64,
+    check: &Check,
     max_cells: u64,
 ) -> Result<MapResult> {
     let scenario = Scenario::read(scen)?;
@@ -100,7 +109,8 @@ pub fn run_file(
         .build(map.to_raster()?)?;
     let mut scratch = Scratch::new();
     let mut result = MapResult::empty(scen, &map_path, &scenario);
-    for (i, entry) in scenario.entries.iter().enumerate() {
+    let every = usize::try_from(check.every).unwrap_or(usize::MAX);
+    for (i, entry) in scenario.entries.iter().enumerate().step_by(every) {
         if interrupt::interrupted() {
             break;
         }
@@ -144,7 +154,7 @@ pub fn run_file(
         };
         result.times_us.push(t.elapsed().as_secs_f64() * 1e6);
         result.queries += 1;
-        check_cost(&mut result, entry, cost, tolerance, line, algo);
+        check_cost(&mut result, entry, cost, check.tolerance, line, algo);
     }
     Ok(result)
 }
@@ -309,6 +319,10 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
     let files = collect_scen_files(&args.inputs)?;
     let algorithms = checked_algorithms(args)?;
     let pool = thread_pool(args.jobs)?;
+    let check = Check {
+        tolerance: args.tolerance,
+        every: args.every,
+    };
     interrupt::flag();
     let mut by_algorithm = Vec::new();
     for algo in &algorithms {
@@ -317,7 +331,7 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
             files
                 .par_iter()
                 .map(|f| {
-                    let r = run_file(f, args.maps.as_deref(), algo, args.tolerance, cli.max_cells);
+                    let r = run_file(f, args.maps.as_deref(), algo, &check, cli.max_cells);
                     bar.inc(1);
                     r
                 })
@@ -351,6 +365,7 @@ pub fn run(args: &ScenArgs, cli: &Cli) -> Result<Exit> {
     if args.json {
         let mut top = json_rows[0].clone();
         top["tolerance"] = json!(tolerance_note);
+        top["every"] = json!(args.every);
         if json_rows.len() > 1 {
             top["by_algorithm"] = json!(json_rows);
         }
