@@ -33,6 +33,71 @@ fn temp_name(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.lstar-tmp-{}", std::process::id()))
 }
 
+/// Refuses, before any work, outputs that would overwrite an input or each other, and outputs
+/// whose folder does not exist, naming the flag. `inputs` and `outputs` pair a label (the flag,
+/// or "the DEM") with its path; paths are compared after resolving `.`, `..` and links, so
+/// `./dem.tif` and `dem.tif` are the same file.
+///
+/// # Errors
+/// Two outputs on one file, an output on an input, a missing folder, or an output that is a
+/// folder.
+pub fn check_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> Result<()> {
+    let mut seen: Vec<(&str, &Path, PathBuf)> = Vec::new();
+    for &(flag, path) in outputs {
+        if path.is_dir() {
+            anyhow::bail!(
+                "{flag} {}: is a folder, expected a file name",
+                path.display()
+            );
+        }
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        if !folder.is_dir() {
+            anyhow::bail!(
+                "{flag} {}: the folder {} does not exist",
+                path.display(),
+                folder.display()
+            );
+        }
+        let id = identity(path);
+        for &(label, input) in inputs {
+            if identity(input) == id {
+                anyhow::bail!(
+                    "{flag} {}: the output would overwrite {label} {}; choose another file",
+                    path.display(),
+                    input.display()
+                );
+            }
+        }
+        if let Some((other, other_path, _)) = seen.iter().find(|s| s.2 == id) {
+            anyhow::bail!(
+                "{flag} {} and {other} {}: two outputs on the same file; give each its own",
+                path.display(),
+                other_path.display()
+            );
+        }
+        seen.push((flag, path, id));
+    }
+    Ok(())
+}
+
+/// The file `path` names: canonical if it exists, else its canonical folder joined with its name.
+fn identity(path: &Path) -> PathBuf {
+    if let Ok(p) = fs::canonicalize(path) {
+        return p;
+    }
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    match (fs::canonicalize(folder), path.file_name()) {
+        (Ok(f), Some(name)) => f.join(name),
+        _ => path.to_path_buf(),
+    }
+}
+
 /// A cost as text: three decimals within `[1e-3, 1e12)`, scientific notation outside (and `0`).
 #[must_use]
 pub fn cost_text(cost: f64) -> String {
@@ -118,6 +183,31 @@ mod tests {
     fn unwritable_target_is_an_error_naming_it() {
         let err = write_atomic(Path::new("/nonexistent-dir/x.png"), b"x").unwrap_err();
         assert!(format!("{err:#}").contains("/nonexistent-dir/x.png"));
+    }
+
+    #[test]
+    fn outputs_on_inputs_or_each_other_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let dem = dir.path().join("dem.tif");
+        fs::write(&dem, b"x").unwrap();
+        let via_dot = dir.path().join(".").join("dem.tif");
+        let out = dir.path().join("c.tif");
+        let err = |inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]| {
+            format!("{:#}", check_outputs(inputs, outputs).unwrap_err())
+        };
+        let e = err(&[("the DEM", &dem)], &[("--out", &via_dot)]);
+        assert!(e.contains("would overwrite the DEM"), "{e}");
+        let e = err(&[], &[("--out", &out), ("--backlinks", &out)]);
+        assert!(e.contains("--backlinks") && e.contains("same file"), "{e}");
+        let e = err(&[], &[("--out", &dir.path().join("no/c.tif"))]);
+        assert!(e.contains("does not exist"), "{e}");
+        let e = err(&[], &[("--out", dir.path())]);
+        assert!(e.contains("is a folder"), "{e}");
+        check_outputs(
+            &[("the DEM", &dem)],
+            &[("--out", &out), ("--png", Path::new("p.png"))],
+        )
+        .unwrap();
     }
 
     #[test]

@@ -332,6 +332,55 @@ fn max_cost_and_targets_stop_early() {
 }
 
 #[test]
+fn text_report_names_each_target_and_whether_it_was_reached() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lstar_on("cost", dem(dir.path()))
+        .args([
+            "--from",
+            "1,1",
+            "--to",
+            "2,2",
+            "--to",
+            "39,29",
+            "--max-cost",
+            "100",
+        ])
+        .arg("--out")
+        .arg(dir.path().join("c.tif"))
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("target (2, 2): cost "), "{text}");
+    assert!(text.contains("target (39, 29): not reached"), "{text}");
+}
+
+#[test]
+fn sources_csv_with_a_byte_order_mark() {
+    // Spreadsheets save CSV with a UTF-8 byte-order mark before the header.
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let per_source = |text: &str| {
+        let csv = dir.path().join("s.csv");
+        std::fs::write(&csv, text).unwrap();
+        let out = lstar_on("cost", &dem)
+            .arg("--sources")
+            .arg(&csv)
+            .arg("--out")
+            .arg(dir.path().join("c.tif"))
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert_exit(&out, 0);
+        json(&out.stdout)["per_source"].clone()
+    };
+    let plain = per_source("col,row\n1,1\n37,2\n");
+    assert_eq!(plain.as_array().unwrap().len(), 2);
+    assert_eq!(per_source("\u{feff}col,row\n1,1\n37,2\n"), plain);
+    assert_eq!(per_source("\u{feff}1,1\n37,2\n"), plain);
+}
+
+#[test]
 fn isochrones_and_sources_file() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("sources.csv");
@@ -513,7 +562,49 @@ const BAD_INPUT: &[(&str, &str)] = &[
     ),
     (
         "corridor DEM --from 1,1 --to 3,3 --out OUT",
-        "--to 3,3: source 1 (3, 3) is an obstacle",
+        "--to 3,3: target cell (3, 3) is an obstacle",
+    ),
+    (
+        "corridor DEM --from 1,1 --to 99,2 --out OUT",
+        "--to 99,2: target cell (99, 2) is outside the 40 x 30 raster",
+    ),
+    // An output on an input or on another output, or in a missing folder: refused before the
+    // search, the input left as it was.
+    (
+        "cost DEM --from 1,1 --out DEM",
+        "--out DEM_NAME: the output would overwrite the DEM",
+    ),
+    (
+        "cost DEM --sources GOOD_CSV --out GOOD_CSV",
+        "the output would overwrite --sources",
+    ),
+    (
+        "cost DEM --from 1,1 --out OUT --backlinks OUT",
+        "two outputs on the same file",
+    ),
+    (
+        "cost DEM --from 1,1 --out OUT --isochrones OUT --levels 100",
+        "--isochrones OUT_NAME and --out OUT_NAME: two outputs on the same file",
+    ),
+    (
+        "cost DEM --from 1,1 --out MISSING",
+        "the folder NO_FOLDER does not exist",
+    ),
+    (
+        "corridor DEM --from 1,1 --to 2,2 --out DEM",
+        "the output would overwrite the DEM",
+    ),
+    (
+        "corridor DEM --from 1,1 --to 2,2 --within 5 --out OUT --mask OUT",
+        "--mask OUT_NAME and --out OUT_NAME: two outputs on the same file",
+    ),
+    (
+        "path OTHER --dem DEM --from 1,1 --geojson OTHER",
+        "the output would overwrite the backlinks",
+    ),
+    (
+        "path OTHER --dem DEM --from 1,1 --geojson DEM",
+        "the output would overwrite the DEM",
     ),
     // Backlinks that are not ours, or not of this DEM.
     (
@@ -535,7 +626,16 @@ fn bad_input_exits_2_and_writes_nothing() {
             .split(' ')
             .map(|w| files.get(w).map_or(w, String::as_str))
             .collect();
-        refused(dir.path(), &args, needle);
+        let needle = ["DEM_NAME", "OUT_NAME", "NO_FOLDER"]
+            .iter()
+            .fold((*needle).to_owned(), |n, key| n.replace(key, &files[key]));
+        let dem_before = std::fs::read(&files["DEM"]).unwrap();
+        refused(dir.path(), &args, &needle);
+        assert_eq!(
+            std::fs::read(&files["DEM"]).unwrap(),
+            dem_before,
+            "{args:?}"
+        );
     }
 }
 
@@ -545,6 +645,7 @@ fn bad_input_files(dir: &Path) -> BTreeMap<&'static str, String> {
     let inputs = [
         ("BAD_CSV", "bad.csv", "col,row\n1,1\n2;3\n"),
         ("FAR_CSV", "far.csv", "4,4\n99,2\n"),
+        ("GOOD_CSV", "good.csv", "1,1\n"),
         (
             "HUGE",
             "huge.asc",
@@ -562,7 +663,11 @@ fn bad_input_files(dir: &Path) -> BTreeMap<&'static str, String> {
         ("OUT", path("out.tif")),
         ("ISO", path("i.geojson")),
         ("GEOJSON", path("p.geojson")),
+        ("MISSING", path("no/out.tif")),
+        ("NO_FOLDER", path("no")),
     ]);
+    files.insert("DEM_NAME", files["DEM"].clone());
+    files.insert("OUT_NAME", files["OUT"].clone());
     for (key, name, text) in inputs {
         std::fs::write(dir.join(name), text).unwrap();
         files.insert(key, path(name));

@@ -58,7 +58,19 @@ impl CostVisitor<Result<(Corridor, f64)>> for Between<'_> {
         let space = space_with(self.dem, self.model, cost)?;
         // Both ends are checked as sources, so errors name the flag.
         crate::commands::cost::source_nodes(&space, &self.ends[..1])?;
-        crate::commands::cost::source_nodes(&space, &self.ends[1..])?;
+        let goal = &self.ends[1];
+        // The goal is checked as a target, so its errors call it one.
+        let (Ok(c), Ok(r)) = (usize::try_from(goal.cell.0), usize::try_from(goal.cell.1)) else {
+            bail!(
+                "{}: target cell ({}, {}) is outside the {} x {} raster",
+                goal.origin,
+                goal.cell.0,
+                goal.cell.1,
+                space.width(),
+                space.height()
+            );
+        };
+        crate::commands::cost::target_node(&space, &goal.origin, (c, r))?;
         let search = CostField::new().with_cancel(crate::interrupt::flag());
         let t = std::time::Instant::now();
         let corridor = Corridor::compute(&space, self.ends[0].cell, self.ends[1].cell, &search)
@@ -110,6 +122,10 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
             bail!("--within {p}: expected a percentage > 0");
         }
     }
+    let mut outputs = vec![("--out", args.out.as_path())];
+    outputs.extend(args.mask.as_deref().map(|p| ("--mask", p)));
+    outputs.extend(args.png.as_deref().map(|p| ("--png", p)));
+    crate::output::check_outputs(&[("the DEM", &args.dem)], &outputs)?;
     let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let dem = load(&args.dem, &model, cli.quiet)?;
     check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)

@@ -233,7 +233,26 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
             args.max_memory
         );
     }
-    Ok(())
+    check_paths(args)
+}
+
+/// Refuses outputs on an input or on each other, or in a missing folder, before the search.
+fn check_paths(args: &SurfaceArgs) -> Result<()> {
+    let optional = [
+        ("--backlinks", &args.backlinks),
+        ("--allocation", &args.allocation),
+        ("--isochrones", &args.isochrones),
+        ("--png", &args.png),
+    ];
+    let mut outputs = vec![("--out", args.out.as_path())];
+    outputs.extend(
+        optional
+            .iter()
+            .filter_map(|(f, p)| Some((*f, p.as_deref()?))),
+    );
+    let mut inputs = vec![("the DEM", args.dem.as_path())];
+    inputs.extend(args.sources.as_deref().map(|p| ("--sources", p)));
+    crate::output::check_outputs(&inputs, &outputs)
 }
 
 /// Runs a field search with a progress bar of settled cells over the free cells.
@@ -553,19 +572,37 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         report["read_ms"] = json!(read_ms);
         report["terrain_ms"] = json!(terrain_ms);
         report["write_ms"] = json!(t.elapsed().as_secs_f64() * 1e3);
-        if args.common.json {
-            crate::output::outln!("{report}");
-        } else {
-            crate::output::outln!(
-                "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
-                args.dem.display(),
-                report["reachable_cells"],
-                nodes.len(),
-                report["max_cost"].as_f64().unwrap_or(0.0),
-                search_ms
-            );
-        }
+        print_report(args, &report, nodes.len(), search_ms);
         Ok(Exit::Ok)
+    }
+}
+
+/// Prints the report as JSON, or as text with the cost of each `--to` target (or that it was
+/// not reached).
+fn print_report(args: &SurfaceArgs, report: &Value, sources: usize, search_ms: f64) {
+    if args.common.json {
+        crate::output::outln!("{report}");
+        return;
+    }
+    crate::output::outln!(
+        "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
+        args.dem.display(),
+        report["reachable_cells"],
+        sources,
+        report["max_cost"].as_f64().unwrap_or(0.0),
+        search_ms
+    );
+    for target in report["targets"].as_array().into_iter().flatten() {
+        let cell = &target["cell"];
+        match target["cost"].as_f64() {
+            Some(g) => crate::output::outln!(
+                "  target ({}, {}): cost {}",
+                cell[0],
+                cell[1],
+                crate::output::cost_text(g)
+            ),
+            None => crate::output::outln!("  target ({}, {}): not reached", cell[0], cell[1]),
+        }
     }
 }
 

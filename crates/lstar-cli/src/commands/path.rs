@@ -75,6 +75,12 @@ pub fn backlink_codes(links: &Raster<f32>, dem: &Raster<f32>, name: &str) -> Res
 /// # Errors
 /// Bad flags, unreadable or mismatched rasters, a cell not reached.
 pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
+    if let Some(file) = &args.geojson {
+        crate::output::check_outputs(
+            &[("the DEM", &args.dem), ("the backlinks", &args.backlinks)],
+            &[("--geojson", file)],
+        )?;
+    }
     let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let dem = load(&args.dem, &model, cli.quiet)?;
     let read = ReadOptions {

@@ -20,14 +20,16 @@ use crate::commands::cost::{cell_of_point, Source};
 pub fn read_sources(file: &Path, raster: &Raster<f32>) -> Result<Vec<Source>> {
     let text = std::fs::read_to_string(file)
         .with_context(|| format!("cannot read --sources {}", file.display()))?;
+    // Spreadsheets often save CSV with a byte-order mark; it is not part of the first field.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let ext = file
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     let sources = if matches!(ext.as_deref(), Some("geojson" | "json")) {
-        geojson_sources(file, &text, raster)?
+        geojson_sources(file, text, raster)?
     } else {
-        csv_sources(file, &text, raster)?
+        csv_sources(file, text, raster)?
     };
     if sources.is_empty() {
         bail!("--sources {}: the file holds no source", file.display());
