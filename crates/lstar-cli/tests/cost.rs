@@ -557,6 +557,14 @@ const BAD_INPUT: &[(&str, &str)] = &[
         "more than --max-memory 24 GiB (which fits about 36707 x 36707 cells)",
     ),
     (
+        "corridor DEM --from 1,1 --to 2,2 --max-memory NaN --out OUT",
+        "--max-memory NaN: expected a size in GiB > 0",
+    ),
+    (
+        "corridor HUGE --quiet --max-cells 10000000000 --from 1,1 --to 2,2 --out OUT",
+        "more than --max-memory 24 GiB (which fits about 25905 x 25905 cells)",
+    ),
+    (
         "corridor DEM --from 1,1 --to 2,2 --within 0 --out OUT",
         "--within 0: expected a percentage > 0",
     ),

@@ -13,7 +13,8 @@ use serde_json::json;
 use crate::cli::{Cli, CorridorArgs};
 use crate::commands::cost::space_with;
 use crate::commands::cost::{
-    aligned, check_memory_per_cell, cost_output, write_all, Pending, Source,
+    aligned, cells_within, check_max_memory, check_memory_per_cell, cost_output, memory_refusal,
+    write_all, Pending, Source,
 };
 use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
@@ -126,10 +127,7 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     outputs.extend(args.mask.as_deref().map(|p| ("--mask", p)));
     outputs.extend(args.png.as_deref().map(|p| ("--png", p)));
     crate::output::check_outputs(&[("the DEM", &args.dem)], &outputs)?;
-    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
-    let dem = load(&args.dem, &model, cli.quiet)?;
-    check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)
-        .with_context(|| args.dem.display().to_string())?;
+    let (model, dem) = load_within_memory(args, cli)?;
     let ends = ends(&dem, args)?;
     let resolved = args.common.cost.resolve(&model.model)?;
     let unit = resolved.unit().symbol().to_owned();
@@ -184,6 +182,28 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     let within = mask.is_some().then_some(inside);
     print_summary(args, corridor.optimum, within, search_ms);
     Ok(Exit::Ok)
+}
+
+/// The model and the DEM, refused (from its header when it can be) if the run would not fit
+/// `--max-memory`.
+fn load_within_memory(args: &CorridorArgs, cli: &Cli) -> Result<(ModelConfig, Raster<f32>)> {
+    check_max_memory(args.max_memory)?;
+    let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
+    // As in `cost`: the reader refuses a header claiming more cells than the memory holds,
+    // before the heights are allocated.
+    let fit = cells_within(CORRIDOR_BYTES_PER_CELL, args.max_memory);
+    let capped = fit < model.read.max_cells;
+    model.read.max_cells = model.read.max_cells.min(fit);
+    let dem = load(&args.dem, &model, cli.quiet).map_err(|e| {
+        if capped {
+            memory_refusal(e, &args.dem, CORRIDOR_BYTES_PER_CELL, args.max_memory)
+        } else {
+            e
+        }
+    })?;
+    check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)
+        .with_context(|| args.dem.display().to_string())?;
+    Ok((model, dem))
 }
 
 /// The two ends, `--from`/`--from-xy` and `--to`/`--to-xy`.

@@ -157,7 +157,7 @@ pub fn cells_within(per_cell: f64, budget_gib: f64) -> u64 {
 
 /// The reader's refusal of a raster larger than the cell budget `--max-memory` set, told as
 /// the memory error it is.
-fn memory_refusal(
+pub fn memory_refusal(
     err: anyhow::Error,
     path: &Path,
     per_cell: f64,
@@ -227,13 +227,19 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
             other => other.into(),
         })?;
     }
-    if !(args.max_memory.is_finite() && args.max_memory > 0.0) {
-        bail!(
-            "--max-memory {}: expected a size in GiB > 0",
-            args.max_memory
-        );
-    }
+    check_max_memory(args.max_memory)?;
     check_paths(args)
+}
+
+/// Refuses a `--max-memory` that is not a finite size > 0 (NaN would turn the check off).
+///
+/// # Errors
+/// The value, with what was expected.
+pub fn check_max_memory(gib: f64) -> Result<()> {
+    if !(gib.is_finite() && gib > 0.0) {
+        bail!("--max-memory {gib}: expected a size in GiB > 0");
+    }
+    Ok(())
 }
 
 /// Refuses outputs on an input or on each other, or in a missing folder, before the search.
