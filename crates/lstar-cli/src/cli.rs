@@ -354,6 +354,12 @@ pub struct SurfaceModelArgs {
     /// The cost function.
     #[command(flatten)]
     pub cost: crate::cost_args::CostArgs,
+    /// Barriers, as `plan` takes them.
+    #[command(flatten)]
+    pub barriers: crate::barrier_args::BarrierArgs,
+    /// Friction, as `plan` takes it.
+    #[command(flatten)]
+    pub friction: crate::friction_args::FrictionArgs,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

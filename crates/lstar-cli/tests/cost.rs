@@ -493,6 +493,149 @@ fn corridor_equals_two_single_pair_plans() {
     assert_eq!(*mask.get(1, 1).unwrap(), 1.0);
 }
 
+/// Writes a raster of `value(c, r)` on the DEM's grid as ESRI ASCII.
+fn on_dem_grid(path: &Path, value: impl Fn(usize, usize) -> f64) {
+    let mut text = format!(
+        "ncols {W}\nnrows {H}\nxllcorner 500000\nyllcorner 4000000\ncellsize 30\nNODATA_value -9999\n"
+    );
+    for r in 0..H {
+        let row: Vec<String> = (0..W).map(|c| format!("{}", value(c, r))).collect();
+        writeln!(text, "{}", row.join(" ")).unwrap();
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+/// Writes the inputs of the barrier and friction flags into `dir`: a GeoJSON wall down column
+/// 20 open below row 24, a mask blocking column 25 but its first five rows, and a friction
+/// raster between 1 and 2. Returns their paths.
+fn model_flag_files(dir: &Path) -> [PathBuf; 3] {
+    let wall = dir.join("wall.geojson");
+    // Column 20's centre is x = 500000 + 20.5 · 30; row 24's lower edge is y = 4000150.
+    std::fs::write(
+        &wall,
+        r#"{"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
+            "geometry": {"type": "LineString",
+                         "coordinates": [[500615.0, 4000950.0], [500615.0, 4000160.0]]}}]}"#,
+    )
+    .unwrap();
+    let mask = dir.join("mask.asc");
+    on_dem_grid(&mask, |c, r| if c == 25 && r >= 5 { 1.0 } else { 0.0 });
+    let friction = dir.join("friction.asc");
+    #[allow(clippy::cast_precision_loss)]
+    on_dem_grid(&friction, |c, r| 1.0 + ((c * 7 + r * 3) % 5) as f64 / 4.0);
+    [wall, mask, friction]
+}
+
+/// `plan`'s cost from `from` to `to` under [`MODEL`] and `extra`.
+fn plan_cost(dem: &Path, from: &str, to: &str, extra: &[&str]) -> f64 {
+    let out = lstar_on("plan", dem)
+        .args(["--from", from, "--to", to])
+        .args(MODEL)
+        .args(extra)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    json(&out.stdout)["cost"].as_f64().unwrap()
+}
+
+/// `cost`'s cost at the `--to` target `to` from `from` under [`MODEL`] and `extra`, writing
+/// `dir/flags.tif` and `dir/flags_back.tif`.
+fn cost_at(dir: &Path, dem: &Path, from: &str, to: &str, extra: &[&str]) -> f64 {
+    let out = lstar_on("cost", dem)
+        .args(["--from", from, "--to", to])
+        .args(MODEL)
+        .args(extra)
+        .arg("--out")
+        .arg(dir.join("flags.tif"))
+        .arg("--backlinks")
+        .arg(dir.join("flags_back.tif"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    json(&out.stdout)["targets"][0]["cost"].as_f64().unwrap()
+}
+
+#[test]
+fn barrier_and_friction_flags_give_plans_costs() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let [wall, mask, friction] = model_flag_files(dir.path());
+    let (wall, mask, friction) = (
+        wall.to_str().unwrap(),
+        mask.to_str().unwrap(),
+        friction.to_str().unwrap(),
+    );
+    let (from, to) = ("1,10", "38,10");
+    let free = cost_at(dir.path(), &dem, from, to, &[]);
+    let runs: [&[&str]; 5] = [
+        &["--barriers", wall],
+        &["--barrier-mask", mask],
+        &["--barriers", wall, "--barrier-mask", mask],
+        &["--friction", friction],
+        &[
+            "--friction",
+            friction,
+            "--friction-mode",
+            "rwalk",
+            "--friction-lambda",
+            "0.5",
+        ],
+    ];
+    for flags in runs {
+        let surface = cost_at(dir.path(), &dem, from, to, flags);
+        let plan = plan_cost(&dem, from, to, flags);
+        assert!(
+            rel(surface, plan) <= 1e-9,
+            "{flags:?}: cost {surface}, plan {plan}"
+        );
+        assert!(
+            rel(surface, free) > 1e-6,
+            "{flags:?}: {surface} is the free cost"
+        );
+        // `path` under the same flags re-prices its walk to the surface's cost.
+        let out = walk_back(dir.path().join("flags_back.tif"), &dem)
+            .args(["--from", to])
+            .args(MODEL)
+            .args(flags)
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert_exit(&out, 0);
+        let walked = json(&out.stdout)["cost"].as_f64().unwrap();
+        assert!(
+            rel(walked, surface) <= 1e-9,
+            "{flags:?}: path {walked}, cost {surface}"
+        );
+    }
+}
+
+#[test]
+fn corridor_with_a_barrier_has_plans_optimum() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let [wall, ..] = model_flag_files(dir.path());
+    let flags = ["--barriers", wall.to_str().unwrap()];
+    let corridor = |extra: &[&str]| {
+        let out = lstar_on("corridor", &dem)
+            .args(["--from", "1,10", "--to", "38,10"])
+            .args(MODEL)
+            .args(extra)
+            .arg("--out")
+            .arg(dir.path().join("cor.tif"))
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert_exit(&out, 0);
+        json(&out.stdout)["optimum"].as_f64().unwrap()
+    };
+    let walled = corridor(&flags);
+    let plan = plan_cost(&dem, "1,10", "38,10", &flags);
+    assert!(rel(walled, plan) <= 1e-9, "corridor {walled}, plan {plan}");
+    assert!(rel(walled, corridor(&[])) > 1e-6);
+}
+
 /// Bad command lines of `cost`, `corridor` and `path`, each with a fragment of the message it
 /// must give. The words are split at spaces; the capitalised ones stand for the files of
 /// [`bad_input_files`].
@@ -556,6 +699,20 @@ const BAD_INPUT: &[(&str, &str)] = &[
         "cost HUGE --json --max-cells 10000000000 --from 1,1 --out OUT",
         "more than --max-memory 24 GiB (which fits about 36707 x 36707 cells)",
     ),
+    // Friction adds 8 bytes per cell (its raster and the space's copy), a barrier 1 (the
+    // mask): refused from the header, before the friction or barrier file is read.
+    (
+        "cost HUGE --quiet --max-cells 10000000000 --friction NOWHERE --from 1,1 --out OUT",
+        "at 23.12 bytes per cell the cost surface needs",
+    ),
+    (
+        "cost HUGE --quiet --max-cells 10000000000 --friction NOWHERE --from 1,1 --out OUT",
+        "(which fits about 33382 x 33382 cells)",
+    ),
+    (
+        "corridor HUGE --quiet --max-cells 10000000000 --barriers NOWHERE --from 1,1 --to 2,2 --out OUT",
+        "more than --max-memory 24 GiB (which fits about 25574 x 25574 cells)",
+    ),
     (
         "corridor DEM --from 1,1 --to 2,2 --max-memory NaN --out OUT",
         "--max-memory NaN: expected a size in GiB > 0",
@@ -614,6 +771,27 @@ const BAD_INPUT: &[(&str, &str)] = &[
         "path OTHER --dem DEM --from 1,1 --geojson DEM",
         "the output would overwrite the DEM",
     ),
+    // The barrier and friction flags: a missing file, a raster of another size.
+    (
+        "cost DEM --from 1,1 --barriers NOWHERE --out OUT",
+        "--barriers NOWHERE_NAME",
+    ),
+    (
+        "cost DEM --from 1,1 --barrier-mask OTHER --out OUT",
+        "2 x 2 cells, but the DEM has 40 x 30",
+    ),
+    (
+        "cost DEM --from 1,1 --friction NOWHERE --out OUT",
+        "--friction NOWHERE_NAME",
+    ),
+    (
+        "cost DEM --from 1,1 --friction SMALL_NPY --out OUT",
+        "2 x 2 cells, but the DEM has 40 x 30, and without georeferencing",
+    ),
+    (
+        "cost DEM --from 1,1 --out OUT --barriers OUT",
+        "the output would overwrite --barriers",
+    ),
     // Backlinks that are not ours, or not of this DEM.
     (
         "path DEM --dem DEM --from 1,1 --geojson GEOJSON",
@@ -634,7 +812,7 @@ fn bad_input_exits_2_and_writes_nothing() {
             .split(' ')
             .map(|w| files.get(w).map_or(w, String::as_str))
             .collect();
-        let needle = ["DEM_NAME", "OUT_NAME", "NO_FOLDER"]
+        let needle = ["DEM_NAME", "OUT_NAME", "NO_FOLDER", "NOWHERE_NAME"]
             .iter()
             .fold((*needle).to_owned(), |n, key| n.replace(key, &files[key]));
         let dem_before = std::fs::read(&files["DEM"]).unwrap();
@@ -673,9 +851,15 @@ fn bad_input_files(dir: &Path) -> BTreeMap<&'static str, String> {
         ("GEOJSON", path("p.geojson")),
         ("MISSING", path("no/out.tif")),
         ("NO_FOLDER", path("no")),
+        ("NOWHERE", path("nowhere.geojson")),
+        ("SMALL_NPY", path("small.npy")),
     ]);
     files.insert("DEM_NAME", files["DEM"].clone());
     files.insert("OUT_NAME", files["OUT"].clone());
+    files.insert("NOWHERE_NAME", files["NOWHERE"].clone());
+    // Unreferenced, so that it cannot be resampled onto the DEM's grid.
+    let small = Raster::new(2, 2, vec![1.0f32; 4]).unwrap();
+    std::fs::write(&files["SMALL_NPY"], lstar_io::npy::to_npy(&small)).unwrap();
     for (key, name, text) in inputs {
         std::fs::write(dir.join(name), text).unwrap();
         files.insert(key, path(name));

@@ -13,8 +13,8 @@ use serde_json::json;
 use crate::cli::{Cli, CorridorArgs};
 use crate::commands::cost::space_with;
 use crate::commands::cost::{
-    aligned, cells_within, check_max_memory, check_memory_per_cell, cost_output, memory_refusal,
-    write_all, Pending, Source,
+    aligned, apply_flags, cells_within, check_max_memory, check_memory_per_cell, cost_output,
+    flag_bytes_per_cell, flag_inputs, memory_refusal, write_all, Pending, Source,
 };
 use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
@@ -126,7 +126,9 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     let mut outputs = vec![("--out", args.out.as_path())];
     outputs.extend(args.mask.as_deref().map(|p| ("--mask", p)));
     outputs.extend(args.png.as_deref().map(|p| ("--png", p)));
-    crate::output::check_outputs(&[("the DEM", &args.dem)], &outputs)?;
+    let mut inputs = vec![("the DEM", args.dem.as_path())];
+    inputs.extend(flag_inputs(&args.common));
+    crate::output::check_outputs(&inputs, &outputs)?;
     let (model, dem) = load_within_memory(args, cli)?;
     let ends = ends(&dem, args)?;
     let resolved = args.common.cost.resolve(&model.model)?;
@@ -191,18 +193,20 @@ fn load_within_memory(args: &CorridorArgs, cli: &Cli) -> Result<(ModelConfig, Ra
     let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     // As in `cost`: the reader refuses a header claiming more cells than the memory holds,
     // before the heights are allocated.
-    let fit = cells_within(CORRIDOR_BYTES_PER_CELL, args.max_memory);
+    let per_cell = CORRIDOR_BYTES_PER_CELL + flag_bytes_per_cell(&args.common);
+    let fit = cells_within(per_cell, args.max_memory);
     let capped = fit < model.read.max_cells;
     model.read.max_cells = model.read.max_cells.min(fit);
     let dem = load(&args.dem, &model, cli.quiet).map_err(|e| {
         if capped {
-            memory_refusal(e, &args.dem, CORRIDOR_BYTES_PER_CELL, args.max_memory)
+            memory_refusal(e, &args.dem, per_cell, args.max_memory)
         } else {
             e
         }
     })?;
-    check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)
+    check_memory_per_cell(dem.len(), per_cell, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
+    apply_flags(&args.common, &dem, &mut model, cli.quiet)?;
     Ok((model, dem))
 }
 

@@ -16,7 +16,7 @@ use lstar_terrain::functions::CostVisitor;
 use lstar_terrain::{bytes_per_cell, CostSurface, MoveCost, Raster, SurfaceError, TerrainSpace};
 use serde_json::{json, Value};
 
-use crate::cli::{Cli, CostTypeArg, QueueArg, SurfaceArgs};
+use crate::cli::{Cli, CostTypeArg, QueueArg, SurfaceArgs, SurfaceModelArgs};
 use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
@@ -147,6 +147,54 @@ pub fn check_memory(cells: usize, allocation: bool, budget_gib: f64) -> Result<(
     check_memory_per_cell(cells, bytes_per_cell(allocation), budget_gib)
 }
 
+/// Bytes per cell the barrier and friction flags add while the space is searched: the
+/// obstacle mask (1) with a barrier flag; with `--friction`, the raster read (4) and the
+/// space's own copy of its values (4).
+#[must_use]
+pub fn flag_bytes_per_cell(common: &SurfaceModelArgs) -> f64 {
+    let barriers = if common.barriers.any() { 1.0 } else { 0.0 };
+    let friction = if common.friction.friction.is_some() {
+        8.0
+    } else {
+        0.0
+    };
+    barriers + friction
+}
+
+/// Applies `--barrier-mask`, `--barriers` and `--friction` to the model, as `plan` does:
+/// after the DEM is read, before the space is built.
+///
+/// # Errors
+/// An unreadable barrier or friction file, or one that does not fit the DEM's grid.
+pub fn apply_flags(
+    common: &SurfaceModelArgs,
+    dem: &Raster<f32>,
+    model: &mut ModelConfig,
+    quiet: bool,
+) -> Result<()> {
+    common
+        .barriers
+        .apply(dem, &model.read, &mut model.options)?;
+    common
+        .friction
+        .apply(dem, &model.read, quiet, &mut model.options)?;
+    Ok(())
+}
+
+/// The barrier and friction files given, as inputs no output may overwrite.
+#[must_use]
+pub fn flag_inputs(common: &SurfaceModelArgs) -> Vec<(&'static str, &Path)> {
+    let files = [
+        ("--barrier-mask", &common.barriers.barrier_mask),
+        ("--barriers", &common.barriers.barriers),
+        ("--friction", &common.friction.friction),
+    ];
+    files
+        .into_iter()
+        .filter_map(|(f, p)| Some((f, p.as_deref()?)))
+        .collect()
+}
+
 /// How many cells fit `budget_gib` GiB at `per_cell` bytes each.
 #[must_use]
 pub fn cells_within(per_cell: f64, budget_gib: f64) -> u64 {
@@ -258,6 +306,7 @@ fn check_paths(args: &SurfaceArgs) -> Result<()> {
     );
     let mut inputs = vec![("the DEM", args.dem.as_path())];
     inputs.extend(args.sources.as_deref().map(|p| ("--sources", p)));
+    inputs.extend(flag_inputs(&args.common));
     crate::output::check_outputs(&inputs, &outputs)
 }
 
@@ -484,7 +533,7 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     let keeps_sources = args.allocation.is_some() || args.common.json;
     // The reader refuses a header claiming more cells than the memory holds, before the
     // heights are allocated.
-    let per_cell = bytes_per_cell(keeps_sources);
+    let per_cell = bytes_per_cell(keeps_sources) + flag_bytes_per_cell(&args.common);
     let fit = cells_within(per_cell, args.max_memory);
     let capped = fit < model.read.max_cells;
     model.read.max_cells = model.read.max_cells.min(fit);
@@ -497,8 +546,9 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
         }
     })?;
     let read_ms = t.elapsed().as_secs_f64() * 1e3;
-    check_memory(raster.len(), keeps_sources, args.max_memory)
+    check_memory_per_cell(raster.len(), per_cell, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
+    apply_flags(&args.common, &raster, &mut model, cli.quiet)?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
     let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {

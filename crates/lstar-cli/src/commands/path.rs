@@ -12,7 +12,7 @@ use serde_json::json;
 
 use crate::cli::{Cli, PathArgs};
 use crate::commands::cost::cell_of_point;
-use crate::commands::cost::space_with;
+use crate::commands::cost::{apply_flags, flag_inputs, space_with};
 use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
@@ -76,13 +76,16 @@ pub fn backlink_codes(links: &Raster<f32>, dem: &Raster<f32>, name: &str) -> Res
 /// Bad flags, unreadable or mismatched rasters, a cell not reached.
 pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     if let Some(file) = &args.geojson {
-        crate::output::check_outputs(
-            &[("the DEM", &args.dem), ("the backlinks", &args.backlinks)],
-            &[("--geojson", file)],
-        )?;
+        let mut inputs = vec![
+            ("the DEM", args.dem.as_path()),
+            ("the backlinks", args.backlinks.as_path()),
+        ];
+        inputs.extend(flag_inputs(&args.common));
+        crate::output::check_outputs(&inputs, &[("--geojson", file)])?;
     }
-    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
+    let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let dem = load(&args.dem, &model, cli.quiet)?;
+    apply_flags(&args.common, &dem, &mut model, cli.quiet)?;
     let read = ReadOptions {
         max_cells: cli.max_cells,
         ..ReadOptions::default()
