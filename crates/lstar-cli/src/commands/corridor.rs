@@ -13,7 +13,8 @@ use serde_json::json;
 use crate::cli::{Cli, CorridorArgs};
 use crate::commands::cost::space_with;
 use crate::commands::cost::{
-    aligned, check_memory_per_cell, cost_output, write_all, Pending, Source,
+    aligned, apply_flags, cells_within, check_max_memory, check_memory_per_cell, cost_output,
+    flag_bytes_per_cell, flag_inputs, memory_refusal, write_all, Pending, Source,
 };
 use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
@@ -58,7 +59,19 @@ impl CostVisitor<Result<(Corridor, f64)>> for Between<'_> {
         let space = space_with(self.dem, self.model, cost)?;
         // Both ends are checked as sources, so errors name the flag.
         crate::commands::cost::source_nodes(&space, &self.ends[..1])?;
-        crate::commands::cost::source_nodes(&space, &self.ends[1..])?;
+        let goal = &self.ends[1];
+        // The goal is checked as a target, so its errors call it one.
+        let (Ok(c), Ok(r)) = (usize::try_from(goal.cell.0), usize::try_from(goal.cell.1)) else {
+            bail!(
+                "{}: target cell ({}, {}) is outside the {} x {} raster",
+                goal.origin,
+                goal.cell.0,
+                goal.cell.1,
+                space.width(),
+                space.height()
+            );
+        };
+        crate::commands::cost::target_node(&space, &goal.origin, (c, r))?;
         let search = CostField::new().with_cancel(crate::interrupt::flag());
         let t = std::time::Instant::now();
         let corridor = Corridor::compute(&space, self.ends[0].cell, self.ends[1].cell, &search)
@@ -110,10 +123,13 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
             bail!("--within {p}: expected a percentage > 0");
         }
     }
-    let model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
-    let dem = load(&args.dem, &model, cli.quiet)?;
-    check_memory_per_cell(dem.len(), CORRIDOR_BYTES_PER_CELL, args.max_memory)
-        .with_context(|| args.dem.display().to_string())?;
+    let mut outputs = vec![("--out", args.out.as_path())];
+    outputs.extend(args.mask.as_deref().map(|p| ("--mask", p)));
+    outputs.extend(args.png.as_deref().map(|p| ("--png", p)));
+    let mut inputs = vec![("the DEM", args.dem.as_path())];
+    inputs.extend(flag_inputs(&args.common));
+    crate::output::check_outputs(&inputs, &outputs)?;
+    let (model, dem) = load_within_memory(args, cli)?;
     let ends = ends(&dem, args)?;
     let resolved = args.common.cost.resolve(&model.model)?;
     let unit = resolved.unit().symbol().to_owned();
@@ -168,6 +184,30 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     let within = mask.is_some().then_some(inside);
     print_summary(args, corridor.optimum, within, search_ms);
     Ok(Exit::Ok)
+}
+
+/// The model and the DEM, refused (from its header when it can be) if the run would not fit
+/// `--max-memory`.
+fn load_within_memory(args: &CorridorArgs, cli: &Cli) -> Result<(ModelConfig, Raster<f32>)> {
+    check_max_memory(args.max_memory)?;
+    let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
+    // As in `cost`: the reader refuses a header claiming more cells than the memory holds,
+    // before the heights are allocated.
+    let per_cell = CORRIDOR_BYTES_PER_CELL + flag_bytes_per_cell(&args.common);
+    let fit = cells_within(per_cell, args.max_memory);
+    let capped = fit < model.read.max_cells;
+    model.read.max_cells = model.read.max_cells.min(fit);
+    let dem = load(&args.dem, &model, cli.quiet).map_err(|e| {
+        if capped {
+            memory_refusal(e, &args.dem, per_cell, args.max_memory)
+        } else {
+            e
+        }
+    })?;
+    check_memory_per_cell(dem.len(), per_cell, args.max_memory)
+        .with_context(|| args.dem.display().to_string())?;
+    apply_flags(&args.common, &dem, &mut model, cli.quiet)?;
+    Ok((model, dem))
 }
 
 /// The two ends, `--from`/`--from-xy` and `--to`/`--to-xy`.

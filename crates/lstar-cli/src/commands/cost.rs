@@ -16,7 +16,7 @@ use lstar_terrain::functions::CostVisitor;
 use lstar_terrain::{bytes_per_cell, CostSurface, MoveCost, Raster, SurfaceError, TerrainSpace};
 use serde_json::{json, Value};
 
-use crate::cli::{Cli, CostTypeArg, QueueArg, SurfaceArgs};
+use crate::cli::{Cli, CostTypeArg, QueueArg, SurfaceArgs, SurfaceModelArgs};
 use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
@@ -147,6 +147,54 @@ pub fn check_memory(cells: usize, allocation: bool, budget_gib: f64) -> Result<(
     check_memory_per_cell(cells, bytes_per_cell(allocation), budget_gib)
 }
 
+/// Bytes per cell the barrier and friction flags add while the space is searched: the
+/// obstacle mask (1) with a barrier flag; with `--friction`, the raster read (4) and the
+/// space's own copy of its values (4).
+#[must_use]
+pub fn flag_bytes_per_cell(common: &SurfaceModelArgs) -> f64 {
+    let barriers = if common.barriers.any() { 1.0 } else { 0.0 };
+    let friction = if common.friction.friction.is_some() {
+        8.0
+    } else {
+        0.0
+    };
+    barriers + friction
+}
+
+/// Applies `--barrier-mask`, `--barriers` and `--friction` to the model, as `plan` does:
+/// after the DEM is read, before the space is built.
+///
+/// # Errors
+/// An unreadable barrier or friction file, or one that does not fit the DEM's grid.
+pub fn apply_flags(
+    common: &SurfaceModelArgs,
+    dem: &Raster<f32>,
+    model: &mut ModelConfig,
+    quiet: bool,
+) -> Result<()> {
+    common
+        .barriers
+        .apply(dem, &model.read, &mut model.options)?;
+    common
+        .friction
+        .apply(dem, &model.read, quiet, &mut model.options)?;
+    Ok(())
+}
+
+/// The barrier and friction files given, as inputs no output may overwrite.
+#[must_use]
+pub fn flag_inputs(common: &SurfaceModelArgs) -> Vec<(&'static str, &Path)> {
+    let files = [
+        ("--barrier-mask", &common.barriers.barrier_mask),
+        ("--barriers", &common.barriers.barriers),
+        ("--friction", &common.friction.friction),
+    ];
+    files
+        .into_iter()
+        .filter_map(|(f, p)| Some((f, p.as_deref()?)))
+        .collect()
+}
+
 /// How many cells fit `budget_gib` GiB at `per_cell` bytes each.
 #[must_use]
 pub fn cells_within(per_cell: f64, budget_gib: f64) -> u64 {
@@ -157,7 +205,7 @@ pub fn cells_within(per_cell: f64, budget_gib: f64) -> u64 {
 
 /// The reader's refusal of a raster larger than the cell budget `--max-memory` set, told as
 /// the memory error it is.
-fn memory_refusal(
+pub fn memory_refusal(
     err: anyhow::Error,
     path: &Path,
     per_cell: f64,
@@ -227,13 +275,39 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
             other => other.into(),
         })?;
     }
-    if !(args.max_memory.is_finite() && args.max_memory > 0.0) {
-        bail!(
-            "--max-memory {}: expected a size in GiB > 0",
-            args.max_memory
-        );
+    check_max_memory(args.max_memory)?;
+    check_paths(args)
+}
+
+/// Refuses a `--max-memory` that is not a finite size > 0 (NaN would turn the check off).
+///
+/// # Errors
+/// The value, with what was expected.
+pub fn check_max_memory(gib: f64) -> Result<()> {
+    if !(gib.is_finite() && gib > 0.0) {
+        bail!("--max-memory {gib}: expected a size in GiB > 0");
     }
     Ok(())
+}
+
+/// Refuses outputs on an input or on each other, or in a missing folder, before the search.
+fn check_paths(args: &SurfaceArgs) -> Result<()> {
+    let optional = [
+        ("--backlinks", &args.backlinks),
+        ("--allocation", &args.allocation),
+        ("--isochrones", &args.isochrones),
+        ("--png", &args.png),
+    ];
+    let mut outputs = vec![("--out", args.out.as_path())];
+    outputs.extend(
+        optional
+            .iter()
+            .filter_map(|(f, p)| Some((*f, p.as_deref()?))),
+    );
+    let mut inputs = vec![("the DEM", args.dem.as_path())];
+    inputs.extend(args.sources.as_deref().map(|p| ("--sources", p)));
+    inputs.extend(flag_inputs(&args.common));
+    crate::output::check_outputs(&inputs, &outputs)
 }
 
 /// Runs a field search with a progress bar of settled cells over the free cells.
@@ -459,7 +533,7 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     let keeps_sources = args.allocation.is_some() || args.common.json;
     // The reader refuses a header claiming more cells than the memory holds, before the
     // heights are allocated.
-    let per_cell = bytes_per_cell(keeps_sources);
+    let per_cell = bytes_per_cell(keeps_sources) + flag_bytes_per_cell(&args.common);
     let fit = cells_within(per_cell, args.max_memory);
     let capped = fit < model.read.max_cells;
     model.read.max_cells = model.read.max_cells.min(fit);
@@ -472,8 +546,9 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
         }
     })?;
     let read_ms = t.elapsed().as_secs_f64() * 1e3;
-    check_memory(raster.len(), keeps_sources, args.max_memory)
+    check_memory_per_cell(raster.len(), per_cell, args.max_memory)
         .with_context(|| args.dem.display().to_string())?;
+    apply_flags(&args.common, &raster, &mut model, cli.quiet)?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
     let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
@@ -553,19 +628,37 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         report["read_ms"] = json!(read_ms);
         report["terrain_ms"] = json!(terrain_ms);
         report["write_ms"] = json!(t.elapsed().as_secs_f64() * 1e3);
-        if args.common.json {
-            crate::output::outln!("{report}");
-        } else {
-            crate::output::outln!(
-                "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
-                args.dem.display(),
-                report["reachable_cells"],
-                nodes.len(),
-                report["max_cost"].as_f64().unwrap_or(0.0),
-                search_ms
-            );
-        }
+        print_report(args, &report, nodes.len(), search_ms);
         Ok(Exit::Ok)
+    }
+}
+
+/// Prints the report as JSON, or as text with the cost of each `--to` target (or that it was
+/// not reached).
+fn print_report(args: &SurfaceArgs, report: &Value, sources: usize, search_ms: f64) {
+    if args.common.json {
+        crate::output::outln!("{report}");
+        return;
+    }
+    crate::output::outln!(
+        "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
+        args.dem.display(),
+        report["reachable_cells"],
+        sources,
+        report["max_cost"].as_f64().unwrap_or(0.0),
+        search_ms
+    );
+    for target in report["targets"].as_array().into_iter().flatten() {
+        let cell = &target["cell"];
+        match target["cost"].as_f64() {
+            Some(g) => crate::output::outln!(
+                "  target ({}, {}): cost {}",
+                cell[0],
+                cell[1],
+                crate::output::cost_text(g)
+            ),
+            None => crate::output::outln!("  target ({}, {}): not reached", cell[0], cell[1]),
+        }
     }
 }
 
