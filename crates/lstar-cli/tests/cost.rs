@@ -242,6 +242,7 @@ fn gdal_reads_the_same_values_and_georeferencing() {
     // Backlinks: u8 with 0 at the sources; allocation: u32.
     let links = gdalinfo(&dir.path().join("back.tif"), false);
     assert_eq!(links["bands"][0]["type"], "Byte");
+    assert_eq!(links["bands"][0]["noDataValue"], 255.0);
     let alloc = gdalinfo(&dir.path().join("alloc.tif"), false);
     assert_eq!(alloc["bands"][0]["type"], "UInt32");
     assert_eq!(alloc["bands"][0]["noDataValue"], 0.0);

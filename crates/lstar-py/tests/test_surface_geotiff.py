@@ -88,7 +88,7 @@ def test_cli_products_read_back_identically(rio, cli, dem_file, surface, tmp_pat
 
     codes, profile, *_ = read_band(rio, back)
     check_georeferencing(rio, back, dem_file)
-    assert profile["dtype"] == "uint8"
+    assert profile["dtype"] == "uint8" and profile["nodata"] == 255
     np.testing.assert_array_equal(codes, surface.backlinks)
 
     numbers, profile, *_ = read_band(rio, alloc)

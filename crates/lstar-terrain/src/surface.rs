@@ -496,7 +496,7 @@ impl Corridor {
 /// Bytes per cell `lstar cost` holds at its peak, at most: the heights (4), the move masks (2)
 /// and obstacle bits of the terrain, the field (cost 8, the backlink code 1, source 4 with
 /// allocation), for rasters at least 5 cells wide (narrower ones keep 4-byte parents, a few
-/// bytes in all).
+/// bytes in all). A barrier mask or a friction raster adds its own bytes on top.
 pub fn bytes_per_cell(allocation: bool) -> f64 {
     4.0 + 2.0 + 0.125 + 8.0 + 1.0 + if allocation { 4.0 } else { 0.0 }
 }

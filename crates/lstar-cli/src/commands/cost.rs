@@ -139,14 +139,6 @@ pub fn target_node<C: MoveCost>(
     Ok(node)
 }
 
-/// Refuses a raster whose cost run would need more than `budget_gib` GiB.
-///
-/// # Errors
-/// The raster is too large, with the size that fits.
-pub fn check_memory(cells: usize, allocation: bool, budget_gib: f64) -> Result<()> {
-    check_memory_per_cell(cells, bytes_per_cell(allocation), budget_gib)
-}
-
 /// Bytes per cell the barrier and friction flags add while the space is searched: the
 /// obstacle mask (1) with a barrier flag; with `--friction`, the raster read (4) and the
 /// space's own copy of its values (4).
@@ -785,7 +777,9 @@ fn outputs(
     let mut pending = Vec::new();
     if let Some(file) = &args.backlinks {
         let codes = surface.take_backlinks();
-        pending.push(Pending::U8(file.clone(), aligned(dem, codes)?, None));
+        // 255 (not reached) is the band's nodata, so GIS tools leave those cells blank.
+        let none = f64::from(lstar_terrain::BACKLINK_NONE);
+        pending.push(Pending::U8(file.clone(), aligned(dem, codes)?, Some(none)));
     }
     drop(surface.take_parents());
     if let Some(file) = &args.allocation {

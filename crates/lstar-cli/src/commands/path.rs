@@ -43,6 +43,12 @@ pub fn backlink_codes(links: &Raster<f32>, dem: &Raster<f32>, name: &str) -> Res
     let mut sources = 0usize;
     let mut codes = Vec::with_capacity(links.len());
     for (i, &v) in links.data().iter().enumerate() {
+        // The reader turns the band's nodata (255, "not reached", in ours) into NaN.
+        let v = if v.is_nan() {
+            f32::from(BACKLINK_NONE)
+        } else {
+            v
+        };
         let code = match v {
             v if (0.0..=16.0).contains(&v) || v.to_bits() == f32::from(BACKLINK_NONE).to_bits() => {
                 if v.fract() != 0.0 {
