@@ -187,6 +187,42 @@ fn plan_rejects_bad_parameters_naming_the_flag() {
     }
 }
 
+/// An export on the map itself, or two exports on one file, is refused before the search:
+/// exit 2, the map untouched, nothing written.
+#[test]
+fn plan_refuses_exports_on_the_map_or_on_each_other() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("dem.asc");
+    fs::copy(asset(), &map).unwrap();
+    let before = fs::read(&map).unwrap();
+    let same = dir.path().join("p.out");
+    for (args, needle) in [
+        (
+            vec!["--geojson".into(), map.clone()],
+            "would overwrite the map",
+        ),
+        (vec!["--png".into(), map.clone()], "would overwrite the map"),
+        (
+            vec!["--csv".into(), same.clone(), "--svg".into(), same.clone()],
+            "same file",
+        ),
+        (
+            vec!["--geojson".into(), dir.path().join("no/p.geojson")],
+            "does not exist",
+        ),
+    ] {
+        plan(&map, "1,1", "5,5")
+            .args(&args)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(needle))
+            .stderr(predicate::str::contains("panicked").not());
+        assert_eq!(fs::read(&map).unwrap(), before);
+        let left: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(left.len(), 1, "{args:?} left files: {left:?}");
+    }
+}
+
 #[test]
 fn plan_exports_read_back_to_the_same_path() {
     let dir = tempfile::tempdir().unwrap();

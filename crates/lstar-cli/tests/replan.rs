@@ -322,6 +322,34 @@ fn bad_input_is_exit_2_naming_the_line_or_cell() {
     }
 }
 
+/// An output on the map or on the changes file, or both outputs on one file, is refused
+/// before any step: exit 2, the inputs untouched.
+#[test]
+fn outputs_on_an_input_or_on_each_other_are_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_asc(dir.path(), "open.asc", &OPEN);
+    let changes = write_changes(dir.path(), "1,2,2,obstacle\n");
+    let (map_bytes, changes_bytes) = (fs::read(&map).unwrap(), fs::read(&changes).unwrap());
+    let both = dir.path().join("out.txt");
+    let (m, c, b) = (
+        map.to_str().unwrap(),
+        changes.to_str().unwrap(),
+        both.to_str().unwrap(),
+    );
+    let cases: [(&[&str], &str); 3] = [
+        (&["--geojson", m], "would overwrite the map"),
+        (&["--geojson", c], "would overwrite --changes"),
+        (&["--geojson", b, "--write-changes", b], "same file"),
+    ];
+    for (flags, needle) in cases {
+        let out = replan(&map, "0,3", &changes, flags);
+        assert_refused(&out, &format!("{flags:?}"), &[needle]);
+        assert_eq!(fs::read(&map).unwrap(), map_bytes);
+        assert_eq!(fs::read(&changes).unwrap(), changes_bytes);
+        assert!(!both.exists());
+    }
+}
+
 #[test]
 fn a_rover_drive_replays_from_its_changes_file() {
     let dir = tempfile::tempdir().unwrap();

@@ -16,10 +16,12 @@ use lstar_terrain::functions::CostVisitor;
 use lstar_terrain::{bytes_per_cell, CostSurface, MoveCost, Raster, SurfaceError, TerrainSpace};
 use serde_json::{json, Value};
 
+use crate::barrier_args::BarrierArgs;
 use crate::cli::{Cli, CostTypeArg, QueueArg, SurfaceArgs, SurfaceModelArgs};
 use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
+use crate::friction_args::FrictionArgs;
 use crate::interrupt;
 use crate::output::write_atomic;
 use crate::progress;
@@ -176,10 +178,19 @@ pub fn apply_flags(
 /// The barrier and friction files given, as inputs no output may overwrite.
 #[must_use]
 pub fn flag_inputs(common: &SurfaceModelArgs) -> Vec<(&'static str, &Path)> {
+    model_files(&common.barriers, &common.friction)
+}
+
+/// The files of the barrier and friction flags, labelled by their flag.
+#[must_use]
+pub fn model_files<'a>(
+    barriers: &'a BarrierArgs,
+    friction: &'a FrictionArgs,
+) -> Vec<(&'static str, &'a Path)> {
     let files = [
-        ("--barrier-mask", &common.barriers.barrier_mask),
-        ("--barriers", &common.barriers.barriers),
-        ("--friction", &common.friction.friction),
+        ("--barrier-mask", &barriers.barrier_mask),
+        ("--barriers", &barriers.barriers),
+        ("--friction", &friction.friction),
     ];
     files
         .into_iter()

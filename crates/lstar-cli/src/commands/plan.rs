@@ -46,6 +46,25 @@ impl Outputs {
     fn wants_render(&self) -> bool {
         self.png.is_some() || self.svg.is_some()
     }
+
+    /// Refuses, before any work, an output on one of `inputs` or on another output, or in a
+    /// missing folder ([`crate::output::check_outputs`]).
+    ///
+    /// # Errors
+    /// The first such output, naming its flag.
+    pub fn check(&self, inputs: &[(&str, &Path)]) -> Result<()> {
+        let files = [
+            ("--geojson", &self.geojson),
+            ("--csv", &self.csv),
+            ("--png", &self.png),
+            ("--svg", &self.svg),
+        ];
+        let outputs: Vec<(&str, &Path)> = files
+            .iter()
+            .filter_map(|(f, p)| Some((*f, p.as_deref()?)))
+            .collect();
+        crate::output::check_outputs(inputs, &outputs)
+    }
 }
 
 /// What a plan produced.
@@ -448,6 +467,25 @@ pub fn print_summary(report: &PlanReport, label: &str) {
 /// # Errors
 /// Bad flags, unreadable input, bad start or goal, unwritable outputs.
 pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
+    let outputs = Outputs {
+        geojson: args.geojson.clone(),
+        geojson_native: args.geojson_native,
+        csv: args.csv.clone(),
+        png: args.png.clone(),
+        svg: args.svg.clone(),
+        png_size: args.png_size,
+        title: args
+            .map
+            .file_name()
+            .map(|n| format!("Least-cost path on {}", n.to_string_lossy())),
+        png_palette: false,
+    };
+    let mut inputs = vec![("the map", args.map.as_path())];
+    inputs.extend(crate::commands::cost::model_files(
+        &args.barriers,
+        &args.friction,
+    ));
+    outputs.check(&inputs)?;
     let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
     let search = SearchConfig::from_args(&args.search, Some(interrupt::flag()))?;
     let raster = load(&args.map, &model, cli.quiet)?;
@@ -467,19 +505,6 @@ pub fn run(args: &PlanArgs, cli: &Cli) -> Result<Exit> {
         .apply(&raster, &model.read, &mut model.options)?;
     args.friction
         .apply(&raster, &model.read, cli.quiet, &mut model.options)?;
-    let outputs = Outputs {
-        geojson: args.geojson.clone(),
-        geojson_native: args.geojson_native,
-        csv: args.csv.clone(),
-        png: args.png.clone(),
-        svg: args.svg.clone(),
-        png_size: args.png_size,
-        title: args
-            .map
-            .file_name()
-            .map(|n| format!("Least-cost path on {}", n.to_string_lossy())),
-        png_palette: false,
-    };
     let run = PlanRun {
         args,
         raster: &raster,

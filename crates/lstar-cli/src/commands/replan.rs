@@ -340,6 +340,7 @@ impl Source {
 /// # Errors
 /// Bad flags or input files (exit 2).
 pub fn run(args: &ReplanArgs, cli: &Cli) -> Result<Exit> {
+    check_output_paths(args)?;
     let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
     let raster = match &args.map {
         Some(map) if !args.demo => super::plan::load(map, &model, cli.quiet)?,
@@ -498,6 +499,23 @@ fn print_step(r: &StepRecord) {
             ""
         }
     );
+}
+
+/// Refuses, before any work, an output on an input or on the other output, or in a missing
+/// folder.
+fn check_output_paths(args: &ReplanArgs) -> Result<()> {
+    let mut inputs: Vec<(&str, &Path)> = Vec::new();
+    inputs.extend(args.map.as_deref().map(|p| ("the map", p)));
+    inputs.extend(args.changes.as_deref().map(|p| ("--changes", p)));
+    inputs.extend(args.friction.friction.as_deref().map(|p| ("--friction", p)));
+    let mut outputs: Vec<(&str, &Path)> = Vec::new();
+    outputs.extend(args.geojson.as_deref().map(|p| ("--geojson", p)));
+    outputs.extend(
+        args.write_changes
+            .as_deref()
+            .map(|p| ("--write-changes", p)),
+    );
+    crate::output::check_outputs(&inputs, &outputs)
 }
 
 fn write_outputs(args: &ReplanArgs, records: &[StepRecord], log: &str) -> Result<()> {
