@@ -43,7 +43,7 @@ pub enum Command {
     /// Accumulated cost from many sources, with backlinks, allocation and isochrones.
     #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Cost(Box<SurfaceArgs>),
-    /// Walk a backlink raster of `lstar cost` from a cell back to its source.
+    /// Walk a backlink raster of `lstar cost`: the path between a cell and its source.
     #[command(after_help = EXIT_CODES_HELP, allow_negative_numbers = true)]
     Path(Box<PathArgs>),
     /// The corridor between two cells: the extra cost of passing through each cell.
@@ -392,6 +392,12 @@ pub struct SurfaceArgs {
     /// Also write the allocation (u32: 1-based source number, 0 not reached).
     #[arg(long, value_name = "A.tif")]
     pub allocation: Option<PathBuf>,
+    /// Accumulate the cost of travelling from each cell to its nearest source (over reversed
+    /// moves) rather than from the sources: where climbing and descending cost differently,
+    /// "time to reach the hut" is not "time from the hut". Backlinks then point on towards the
+    /// source and `lstar path` walks them in travel order.
+    #[arg(long)]
+    pub toward: bool,
     /// Settle nothing beyond this cost.
     #[arg(long, value_name = "X")]
     pub max_cost: Option<f64>,

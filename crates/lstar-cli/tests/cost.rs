@@ -302,6 +302,149 @@ fn path_from_backlinks_costs_the_surface_value() {
     }
 }
 
+/// Cells whose costs the `--toward` tests compare with `plan`.
+const TRAVELLERS: [(usize, usize); 5] = [(5, 5), (30, 20), (12, 28), (0, 29), (36, 8)];
+
+/// The cost of each `--to` target in a report of `cost`.
+fn target_costs(report: &Value) -> Vec<f64> {
+    let targets = report["targets"].as_array().unwrap();
+    targets
+        .iter()
+        .map(|t| t["cost"].as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn toward_costs_equal_plans_to_the_nearest_source() {
+    let (away, toward) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let to: Vec<String> = TRAVELLERS
+        .iter()
+        .flat_map(|(c, r)| ["--to".to_owned(), format!("{c},{r}")])
+        .collect();
+    let to: Vec<&str> = to.iter().map(String::as_str).collect();
+    let from_sources = target_costs(&run_cost(away.path(), &to));
+    let report = run_cost(toward.path(), &[&["--toward"][..], &to].concat());
+    assert_eq!(report["travel"], "to_source");
+    let to_sources = target_costs(&report);
+    let dem = dem(toward.path());
+    let allocation = read(&toward.path().join("alloc.tif"));
+    let mut nearest_of = Vec::new();
+    for (i, &(c, r)) in TRAVELLERS.iter().enumerate() {
+        let cell = format!("{c},{r}");
+        // Travel to each source, as `plan` from the cell finds it.
+        let plans: Vec<f64> = SOURCES
+            .iter()
+            .map(|&(sc, sr)| plan_cost(&dem, &cell, &format!("{sc},{sr}"), &[]))
+            .collect();
+        let (nearest, best) = plans
+            .iter()
+            .copied()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        assert!(
+            rel(to_sources[i], best) < 1e-9,
+            "({c}, {r}): {to_sources:?} {plans:?}"
+        );
+        #[allow(clippy::cast_precision_loss)]
+        let number = (nearest + 1) as f32;
+        assert_eq!(allocation.get(c, r), Some(&number), "({c}, {r})");
+        // The path walks from the cell to that source, at the surface's cost.
+        let out = walk_back(toward.path().join("back.tif"), &dem)
+            .args(["--from", &cell, "--json"])
+            .args(MODEL)
+            .output()
+            .unwrap();
+        assert_exit(&out, 0);
+        let walked = json(&out.stdout);
+        assert_eq!(walked["travel"], "to_source");
+        let path = walked["path"].as_array().unwrap();
+        let source = SOURCES[nearest];
+        nearest_of.push(source);
+        assert_eq!(path[0], serde_json::json!([c, r]));
+        assert_eq!(
+            path[path.len() - 1],
+            serde_json::json!([source.0, source.1])
+        );
+        assert_eq!(walked["source"], serde_json::json!([source.0, source.1]));
+        assert!(
+            rel(walked["cost"].as_f64().unwrap(), best) < 1e-9,
+            "({c}, {r})"
+        );
+    }
+    // Climbing weighs 2 and descending 0.5: the two directions really differ here.
+    let differ = from_sources
+        .iter()
+        .zip(&to_sources)
+        .filter(|(a, b)| rel(**a, **b) > 1e-3)
+        .count();
+    assert!(differ >= 3, "from {from_sources:?}, to {to_sources:?}");
+    let text = walk_back(toward.path().join("back.tif"), &dem)
+        .args(["--from", "5,5"])
+        .args(MODEL)
+        .output()
+        .unwrap();
+    assert_exit(&text, 0);
+    let text = String::from_utf8_lossy(&text.stdout);
+    let (sc, sr) = nearest_of[0];
+    assert!(
+        text.contains(&format!("from (5, 5) to source ({sc}, {sr})")),
+        "{text}"
+    );
+}
+
+#[test]
+fn rasters_say_which_way_their_costs_run() {
+    let (away, toward) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    run_cost(away.path(), &[]);
+    run_cost(toward.path(), &["--toward"]);
+    let travel = |dir: &Path, name: &str| {
+        let items = lstar_io::gdal_metadata::read(&dir.join(name)).unwrap();
+        let item = |key: &str| items.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
+        assert_eq!(item("LSTAR_COST_UNIT").as_deref(), Some("cost"), "{name}");
+        item("LSTAR_TRAVEL").unwrap()
+    };
+    for name in ["cost.tif", "back.tif", "alloc.tif"] {
+        assert_eq!(travel(away.path(), name), "from_source");
+        assert_eq!(travel(toward.path(), name), "to_source");
+    }
+    // A backlink raster whose travel item is neither value is refused, naming it.
+    let links = read(&toward.path().join("back.tif"));
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let codes: Vec<u8> = links
+        .data()
+        .iter()
+        .map(|&v| if v.is_nan() { 255 } else { v as u8 })
+        .collect();
+    let odd = Raster::new(W, H, codes)
+        .unwrap()
+        .with_geotransform(links.geotransform)
+        .unwrap();
+    let options = lstar_io::geotiff_write::GeoTiffOptions {
+        nodata: Some(255.0),
+        metadata: vec![("LSTAR_TRAVEL".to_owned(), "sideways".to_owned())],
+        ..Default::default()
+    };
+    let odd_path = toward.path().join("odd.tif");
+    lstar_io::geotiff_write::write_geotiff(&odd_path, &odd, &options).unwrap();
+    let out = walk_back(&odd_path, &dem(toward.path()))
+        .args(["--from", "5,5"])
+        .output()
+        .unwrap();
+    assert_exit(&out, 2);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("odd.tif: metadata LSTAR_TRAVEL=sideways: expected"),
+        "{stderr}"
+    );
+    // GDAL reads the same items.
+    if gdal_or_skip() {
+        let info = gdalinfo(&toward.path().join("cost.tif"), false);
+        assert_eq!(info["metadata"][""]["LSTAR_TRAVEL"], "to_source");
+        assert_eq!(info["metadata"][""]["LSTAR_COST_UNIT"], "cost");
+    }
+}
+
 #[test]
 fn max_cost_and_targets_stop_early() {
     let dir = tempfile::tempdir().unwrap();
@@ -680,7 +823,7 @@ const BAD_INPUT: &[(&str, &str)] = &[
     ),
     (
         "cost DEM --from 1,1 --max-memory 0.00001 --out OUT",
-        "fits about",
+        "KiB, more than --max-memory 0.00001 GiB (which fits about",
     ),
     (
         "cost DEM --sources BAD_CSV --out OUT",

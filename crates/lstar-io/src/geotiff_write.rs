@@ -6,6 +6,7 @@
 //!   CRS, `PixelIsPoint` kept as read), else made from the raster's EPSG code.
 //! - `GDAL_NODATA` (tag 42113) from [`GeoTiffOptions::nodata`]; NaN cells of a float raster are
 //!   written as that value.
+//! - `GDAL_METADATA` (tag 42112) from [`GeoTiffOptions::metadata`], when given.
 //! - DEFLATE (Adobe code 8, as GDAL writes it) per chunk, after the floating-point predictor
 //!   (TIFF tag 317 = 3) for float samples, at zlib level [`DEFAULT_LEVEL`] ([`Predictor`] and
 //!   [`GeoTiffOptions::level`] choose others); chunks compressed in parallel on the rayon pool,
@@ -285,6 +286,9 @@ pub struct GeoTiffOptions {
     pub predictor: Predictor,
     /// Strips or tiles.
     pub chunking: Chunking,
+    /// Dataset metadata items (key, value), written as `GDAL_METADATA` (tag 42112) when any
+    /// are given; see [`crate::gdal_metadata`].
+    pub metadata: Vec<(String, String)>,
 }
 
 impl Default for GeoTiffOptions {
@@ -296,6 +300,7 @@ impl Default for GeoTiffOptions {
             level: DEFAULT_LEVEL,
             predictor: Predictor::Auto,
             chunking: Chunking::Auto,
+            metadata: Vec::new(),
         }
     }
 }
@@ -469,6 +474,14 @@ fn write_image<W: Write + Seek, T: Sample, K: TiffKind>(
     if let Some(nd) = nodata {
         dir.write_tag(Tag::GdalNodata, nodata_text(nd).as_str())
             .map_err(e)?;
+    }
+    if !options.metadata.is_empty() {
+        let xml = crate::gdal_metadata::to_xml(&options.metadata);
+        dir.write_tag(
+            Tag::Unknown(crate::gdal_metadata::GDAL_METADATA_TAG),
+            xml.as_str(),
+        )
+        .map_err(e)?;
     }
     dir.finish().map_err(e)
 }

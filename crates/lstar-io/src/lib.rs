@@ -58,6 +58,7 @@ pub mod barriers;
 mod error;
 pub mod export;
 mod format;
+pub mod gdal_metadata;
 pub mod geotiff;
 pub mod geotiff_write;
 pub mod hgt;

@@ -23,11 +23,13 @@ pub trait Prepared: Send + Sync {
     fn unit(&self) -> CostUnit;
     /// The search's name.
     fn algorithm(&self) -> &'static str;
-    /// As [`CostSurface::compute`] on this terrain.
+    /// As [`CostSurface::compute`] on this terrain, or [`CostSurface::compute_toward`] if
+    /// `toward`.
     fn surface(
         &self,
         sources: &[(i64, i64)],
         field: &CostField,
+        toward: bool,
     ) -> Result<CostSurface, SurfaceError>;
     /// The node of an inside cell.
     fn node(&self, col: usize, row: usize) -> Option<NodeId>;
@@ -63,8 +65,13 @@ impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
         &self,
         sources: &[(i64, i64)],
         field: &CostField,
+        toward: bool,
     ) -> Result<CostSurface, SurfaceError> {
-        CostSurface::compute(self.space(), sources, field)
+        if toward {
+            CostSurface::compute_toward(self.space(), sources, field)
+        } else {
+            CostSurface::compute(self.space(), sources, field)
+        }
     }
 
     fn node(&self, col: usize, row: usize) -> Option<NodeId> {

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use lstar_io::{write_geotiff, GeoTiffOptions};
+use lstar_io::{gdal_metadata, write_geotiff, GeoTiffOptions};
 use lstar_terrain::{CostSurface, Crs, GeoTransform, Raster};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -39,7 +39,14 @@ impl Surface {
         self.grid(py, self.field.allocation())
     }
 
-    /// The least-cost path from the nearest source to `(col, row)`, as `(N, 2)` int64 cells.
+    /// Whether the costs are of travelling to the sources (`toward=True`) rather than from them.
+    #[getter]
+    fn toward(&self) -> bool {
+        self.field.is_toward()
+    }
+
+    /// The least-cost path between `(col, row)` and its nearest source, as `(N, 2)` int64 cells
+    /// in travel order: from the source, or to it on a `toward` surface.
     fn path_from<'py>(
         &self,
         py: Python<'py>,
@@ -59,7 +66,8 @@ impl Surface {
     }
 
     /// Writes the cost (float64, unreachable = nodata) as a GeoTIFF with the DEM's
-    /// georeferencing, atomically.
+    /// georeferencing and the metadata item `LSTAR_TRAVEL` (`from_source` or `to_source`),
+    /// atomically.
     fn to_geotiff(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         let cost: Vec<f64> = self
             .field
@@ -73,7 +81,12 @@ impl Surface {
             .map_err(|e| errors::value("surface", e))?
             .with_crs(self.crs.clone());
         raster.nodata = Some(-1.0);
-        py.detach(|| write_geotiff(&path, &raster, &GeoTiffOptions::default()))
+        let travel = gdal_metadata::travel_name(self.field.is_toward());
+        let options = GeoTiffOptions {
+            metadata: vec![(gdal_metadata::TRAVEL_KEY.to_owned(), travel.to_owned())],
+            ..GeoTiffOptions::default()
+        };
+        py.detach(|| write_geotiff(&path, &raster, &options))
             .map_err(|e| errors::io(&e))
     }
 }

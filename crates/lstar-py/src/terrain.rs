@@ -179,15 +179,17 @@ impl Terrain {
         self.to_python(py, &planned)
     }
 
-    /// The accumulated cost from the `(N, 2)` int64 `sources` (col, row), to exhaustion, up to
-    /// `max_cost`, or until every cell of `targets` is settled; the GIL released.
-    #[pyo3(signature = (sources, max_cost=None, targets=None))]
+    /// The accumulated cost from the `(N, 2)` int64 `sources` (col, row), or of travelling to
+    /// them if `toward`, to exhaustion, up to `max_cost`, or until every cell of `targets` is
+    /// settled; the GIL released.
+    #[pyo3(signature = (sources, max_cost=None, targets=None, toward=false))]
     fn cost_surface(
         &self,
         py: Python<'_>,
         sources: PyReadonlyArray2<'_, i64>,
         max_cost: Option<f64>,
         targets: Option<PyReadonlyArray2<'_, i64>>,
+        toward: bool,
     ) -> PyResult<Surface> {
         let cells = rows_of(&sources, "sources")?;
         let mut field = CostField::new().with_cancel(Arc::clone(&self.cancel));
@@ -214,8 +216,10 @@ impl Terrain {
             field = field.with_targets(&nodes);
         }
         let _call = self.enter();
-        let surface = interrupt::run(py, &self.cancel, || self.planner.surface(&cells, &field))?
-            .map_err(|e| errors::value("sources", e))?;
+        let surface = interrupt::run(py, &self.cancel, || {
+            self.planner.surface(&cells, &field, toward)
+        })?
+        .map_err(|e| errors::value("sources", e))?;
         let raster = self.planner.raster();
         Ok(Surface {
             field: surface,

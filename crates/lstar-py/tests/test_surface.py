@@ -38,6 +38,35 @@ def test_surface_equals_single_pair_plans(jdem):
         assert cost[r, c] == 0 and back[r, c] == 0 and alloc[r, c] == i + 1
 
 
+def test_toward_surface_equals_plans_to_the_nearest_source(jdem):
+    sources = [(20, 30), (300, 250), (150, 100)]
+    options = {"max_slope": 0.3, "uphill_weight": 2.0}
+    toward = lstar.cost_surface(jdem, sources, toward=True, **options)
+    away = lstar.cost_surface(jdem, sources, **options)
+    assert toward.toward and not away.toward
+    terrain = lstar.Terrain(jdem, **options)
+    rng = np.random.default_rng(3)
+    compared = differ = 0
+    while compared < 25:
+        c, r = int(rng.integers(0, 403)), int(rng.integers(0, 344))
+        if np.isnan(jdem.array[r, c]):
+            continue
+        compared += 1
+        best = min(terrain.plan((c, r), s).cost for s in sources)
+        cost = toward.cost[r, c]
+        if math.isinf(best):
+            assert math.isinf(cost) and toward.allocation[r, c] == 0
+            continue
+        assert math.isclose(cost, best, rel_tol=1e-9), (c, r)
+        source = sources[toward.allocation[r, c] - 1]
+        assert math.isclose(terrain.plan((c, r), source).cost, best, rel_tol=1e-9)
+        path = toward.path_from((c, r))
+        assert tuple(path[0]) == (c, r) and tuple(path[-1]) == source
+        differ += not math.isclose(away.cost[r, c], cost, rel_tol=1e-6)
+    # Climbing weighs 2 and descending 1: the two directions differ on this terrain.
+    assert differ >= 10
+
+
 def test_max_cost_and_targets(jdem):
     full = lstar.cost_surface(jdem, [(200, 170)]).cost
     limited = lstar.cost_surface(jdem, [(200, 170)], max_cost=5000.0).cost

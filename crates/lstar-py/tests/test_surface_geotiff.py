@@ -106,3 +106,12 @@ def test_to_geotiff_reads_back_identically(rio, dem_file, surface, tmp_path):
     assert profile["dtype"] == "float64" and profile["nodata"] == -1.0
     expected = np.where(np.isfinite(surface.cost), surface.cost, -1.0)
     np.testing.assert_array_equal(values, expected)
+
+
+def test_to_geotiff_says_which_way_the_costs_run(rio, dem_file, surface, tmp_path):
+    toward = lstar.cost_surface(lstar.read(dem_file), SOURCES, toward=True)
+    for surf, travel in [(surface, "from_source"), (toward, "to_source")]:
+        out = tmp_path / f"{travel}.tif"
+        surf.to_geotiff(out)
+        with rio.open(out) as src:
+            assert src.tags()["LSTAR_TRAVEL"] == travel

@@ -13,7 +13,7 @@
 //!   keeps for one source without `--backlinks`) or `codes` (the parents as one-byte move
 //!   codes, no sources: what `lstar cost --backlinks` keeps for one source), or `reverse` (the
 //!   cost alone over reversed moves: the cost of reaching the source from every cell, what
-//!   `CostSurface::compute_to` and `lstar corridor` search).
+//!   `CostSurface::compute_toward` and `lstar corridor` search).
 //!
 //! - `sources`: how many sources (default 1): one at (size/3, size/2), or `k` at
 //!   ((7919·i) mod size, (104729·i) mod size) for i < k, the 100-source list of

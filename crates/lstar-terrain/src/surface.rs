@@ -13,6 +13,11 @@
 //! The cell a code points back to is `(col − dcol, row − drow)`. The table does not depend on
 //! the neighbourhood, so a backlink raster can be walked without knowing it.
 //!
+//! On a surface of travel *to* the sources ([`CostSurface::compute_toward`]) the search runs
+//! over reversed moves, so a code is the move from the cell's successor into it: the cell it
+//! points back to is the next one on the way to the destination, and walking the codes from a
+//! cell follows its path in travel order.
+//!
 //! The search writes these codes itself ([`lstar_core::MoveCodes`], one byte per cell) when
 //! the raster is at least 5 cells wide, so that every move has its own id difference; narrower
 //! rasters keep the parents' ids and convert them.
@@ -91,6 +96,7 @@ pub struct CostSurface {
     height: usize,
     field: Field,
     sources: Vec<NodeId>,
+    toward: bool,
 }
 
 /// Checks sources given as `(col, row)` (signed, so that negatives can be reported) and turns
@@ -171,23 +177,43 @@ impl CostSurface {
         Ok(Self::from_field(space, field, nodes))
     }
 
-    /// The cost to reach `target` from every cell, over reversed moves: what direction-dependent
-    /// models (climbing ≠ descending) need for "cost to B". Backlinks then point to the next
-    /// cell towards the target, and [`CostSurface::walk`] returns the path in travel order
-    /// reversed (from the target back to the cell).
+    /// The cost of travelling from every cell to the nearest of `destinations` (checked as
+    /// sources), over reversed moves: what direction-dependent models (climbing ≠ descending)
+    /// need for "cost to reach B", `ArcGIS`'s *travel to source*. The backlink of a cell then
+    /// points to the next cell on its way to a destination, the allocation names the
+    /// destination reached, and [`CostSurface::walk`] returns the path in travel order, from
+    /// the cell to its destination.
+    ///
+    /// # Example
+    /// ```
+    /// use lstar_core::CostField;
+    /// use lstar_terrain::{CostModel, CostSurface, Neighbourhood, Raster, TerrainSpace};
+    ///
+    /// // A ramp rising eastwards, climbing weighs 2: reaching the top costs more than leaving it.
+    /// let dem = Raster::new(3, 1, vec![0.0f32, 0.5, 1.0]).unwrap();
+    /// let model = CostModel::slope_rule().with_up_weight(2.0).unwrap();
+    /// let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model).unwrap();
+    /// let to_top = CostSurface::compute_toward(&space, &[(2, 0)], &CostField::new()).unwrap();
+    /// let from_top = CostSurface::compute(&space, &[(2, 0)], &CostField::new()).unwrap();
+    /// assert_eq!(to_top.cost()[0], 4.0); // two moves of length 1 climbing 0.5: 2·(1 + 2·0.5)
+    /// assert_eq!(from_top.cost()[0], 2.0);
+    /// assert_eq!(to_top.walk(0, 0).unwrap(), vec![(0, 0), (1, 0), (2, 0)]);
+    /// ```
     ///
     /// # Errors
     /// As [`CostSurface::compute`].
-    pub fn compute_to<C: MoveCost>(
+    pub fn compute_toward<C: MoveCost>(
         space: &TerrainSpace<'_, C>,
-        target: (i64, i64),
+        destinations: &[(i64, i64)],
         search: &CostField,
     ) -> Result<Self, SurfaceError> {
-        let nodes = source_nodes(space, &[target])?;
+        let nodes = source_nodes(space, destinations)?;
         let field = links_as_codes(search, space.width())
             .run(&Reversed(space), &nodes)
             .map_err(SurfaceError::Search)?;
-        Ok(Self::from_field(space, field, nodes))
+        let mut surface = Self::from_field(space, field, nodes);
+        surface.toward = true;
+        Ok(surface)
     }
 
     fn from_field<C: MoveCost>(
@@ -200,7 +226,14 @@ impl CostSurface {
             height: space.height(),
             field,
             sources,
+            toward: false,
         }
+    }
+
+    /// Whether the costs are of travelling to the sources ([`CostSurface::compute_toward`])
+    /// rather than from them.
+    pub fn is_toward(&self) -> bool {
+        self.toward
     }
 
     /// Raster width.
@@ -331,12 +364,18 @@ impl CostSurface {
         self.field.per_source(self.sources.len())
     }
 
-    /// The path from the source to `(col, row)`, following the backlinks of this surface.
+    /// The least-cost path of `(col, row)`, following the backlinks of this surface, in travel
+    /// order: from its source to the cell, or, on a surface made with
+    /// [`CostSurface::compute_toward`], from the cell to its destination.
     ///
     /// # Errors
     /// As [`walk_backlinks`].
     pub fn walk(&self, col: usize, row: usize) -> Result<Vec<(usize, usize)>, SurfaceError> {
-        walk_backlinks(&self.backlink_codes(), self.width, self.height, col, row)
+        let mut cells = walk_backlinks(&self.backlink_codes(), self.width, self.height, col, row)?;
+        if self.toward {
+            cells.reverse();
+        }
+        Ok(cells)
     }
 }
 
@@ -465,7 +504,7 @@ impl Corridor {
     ) -> Result<Self, SurfaceError> {
         let search = search.clone().with_sources(false).with_parents(false);
         let from_a = CostSurface::compute(space, &[a], &search)?;
-        let to_b = CostSurface::compute_to(space, b, &search)?;
+        let to_b = CostSurface::compute_toward(space, &[b], &search)?;
         let b_node = to_b.sources[0] as usize;
         let optimum = from_a.cost()[b_node];
         let excess = from_a

@@ -241,7 +241,7 @@ proptest! {
         let cells = free_cells(&space, &mut rng, 1);
         prop_assume!(!cells.is_empty());
         let b = node_of(&space, cells[0]);
-        let to_b = CostSurface::compute_to(&space, cells[0], &CostField::new()).unwrap();
+        let to_b = CostSurface::compute_toward(&space, &cells[..1], &CostField::new()).unwrap();
         for _ in 0..12 {
             let u = NodeId::try_from(rng.below(space.len())).unwrap();
             if !space.is_free_node(u) {
@@ -253,6 +253,51 @@ proptest! {
                 Some(c) => prop_assert!(rel(got, c) <= TOL, "{} → b: field {} single {}", u, got, c),
                 None => prop_assert!(got.is_infinite(), "{} → b unreachable but field {}", u, got),
             }
+        }
+    }
+
+    #[test]
+    fn cost_toward_many_equals_the_nearest_single_pair_search(seed in any::<u64>(), k in 1usize..5, nb in 0usize..3) {
+        let mut rng = Rng(seed);
+        let space = random_space(&mut rng, 2..24, neighbourhood(nb));
+        let cells = free_cells(&space, &mut rng, k);
+        prop_assume!(!cells.is_empty());
+        let ends: Vec<NodeId> = cells.iter().map(|&c| node_of(&space, c)).collect();
+        let toward = CostSurface::compute_toward(&space, &cells, &CostField::new()).unwrap();
+        let allocation = toward.allocation();
+        let lstar = LStar::default();
+        for _ in 0..10 {
+            let u = NodeId::try_from(rng.below(space.len())).unwrap();
+            if !space.is_free_node(u) {
+                continue;
+            }
+            let to_each: Vec<f64> = ends
+                .iter()
+                .map(|&d| lstar.search(&space, u, d).unwrap().cost().unwrap_or(f64::INFINITY))
+                .collect();
+            let want = to_each.iter().copied().fold(f64::INFINITY, f64::min);
+            let got = toward.cost()[u as usize];
+            prop_assert!((got.is_infinite() && want.is_infinite()) || rel(got, want) <= TOL, "{} → nearest: field {} single {}", u, got, want);
+            if want.is_infinite() {
+                prop_assert_eq!(allocation[u as usize], 0);
+                continue;
+            }
+            // The allocation names a destination as near as the nearest.
+            let named = allocation[u as usize] as usize;
+            prop_assert!(named >= 1 && rel(to_each[named - 1], want) <= TOL, "{} allocated to {} at {:?}", u, named, to_each);
+            // The walk runs from u to that destination, and its moves, priced forward, sum to the cost.
+            let (c, r) = space.cell(u);
+            let path = toward.walk(c, r).unwrap();
+            prop_assert_eq!(path[0], (c, r));
+            let last = path[path.len() - 1];
+            prop_assert_eq!(node_of(&space, (i64::try_from(last.0).unwrap(), i64::try_from(last.1).unwrap())), ends[named - 1]);
+            let mut sum = 0.0;
+            for pair in path.windows(2) {
+                let a = space.node(pair[0].0, pair[0].1).unwrap();
+                let b = space.node(pair[1].0, pair[1].1).unwrap();
+                sum += space.move_cost(a, b).expect("an accepted move");
+            }
+            prop_assert!(rel(sum, got) <= TOL, "path from {} sums to {} not {}", u, sum, got);
         }
     }
 
@@ -313,16 +358,21 @@ fn up_and_down_differ_on_a_slope() {
     // A ramp rising eastwards: reaching the top costs more than coming down from it.
     let dem = Raster::new(6, 1, (0..6).map(|i| 0.5 * i as f32).collect()).unwrap();
     let space = TerrainSpace::new(&dem, Neighbourhood::Eight, model()).unwrap();
-    let to_top = CostSurface::compute_to(&space, (5, 0), &CostField::new()).unwrap();
+    let to_top = CostSurface::compute_toward(&space, &[(5, 0)], &CostField::new()).unwrap();
     let from_top = CostSurface::compute(&space, &[(5, 0)], &CostField::new()).unwrap();
     // Five unit moves climbing 0.5 each: 5·(1 + 2·0.5) = 10; descending: 5·(1 + 0.5·0.5) = 6.25.
     assert_eq!(to_top.cost()[0], 10.0);
     assert_eq!(from_top.cost()[0], 6.25);
     let single = LStar::default().search(&space, 0, 5).unwrap();
     assert_eq!(single.cost(), Some(10.0));
-    // Reversed backlinks point towards the target: the walk runs from the target to the cell.
+    // Reversed backlinks point towards the target: the walk runs in travel order, up the ramp.
+    assert!(to_top.is_toward() && !from_top.is_toward());
     assert_eq!(
         to_top.walk(0, 0).unwrap(),
+        (0..6).map(|c| (c, 0)).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        from_top.walk(0, 0).unwrap(),
         (0..6).rev().map(|c| (c, 0)).collect::<Vec<_>>()
     );
 }

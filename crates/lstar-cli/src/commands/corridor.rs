@@ -177,7 +177,11 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
             .with_context(|| file.display().to_string())?;
         pending.push(Pending::Bytes(file.clone(), bytes));
     }
-    if !write_all(&pending, &args.dem)? {
+    let metadata = [
+        ("LSTAR_PRODUCT".to_owned(), "corridor".to_owned()),
+        ("LSTAR_COST_UNIT".to_owned(), unit.clone()),
+    ];
+    if !write_all(&pending, &args.dem, &metadata)? {
         eprintln!("lstar: interrupted; nothing written");
         return Ok(Exit::Interrupted);
     }

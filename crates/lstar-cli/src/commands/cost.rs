@@ -8,7 +8,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
 use lstar_core::{CostField, FieldOutcome, FieldQueue, NodeId, Space};
-use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions, Sample};
+use lstar_io::gdal_metadata::{travel_name, TRAVEL_KEY};
+use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions};
 use lstar_io::isochrones::{check_levels, isochrones, Isochrones};
 use lstar_io::render::surface::{surface_png, SurfaceInput, SurfacePoint, SOURCE};
 use lstar_io::render::DEFAULT_SIZE;
@@ -247,12 +248,24 @@ pub fn check_memory_per_cell(cells: usize, per_cell: f64, budget_gib: f64) -> Re
         let side = (budget / per_cell).sqrt() as u64;
         bail!(
             "the raster has {cells} cells; at {per_cell:.2} bytes per cell the cost surface needs \
-             {:.1} GiB, more than --max-memory {budget_gib} GiB (which fits about {side} x {side} \
+             {}, more than --max-memory {budget_gib} GiB (which fits about {side} x {side} \
              cells); raise --max-memory or crop the DEM",
-            need / f64::from(1u32 << 30)
+            size_text(need)
         );
     }
     Ok(())
+}
+
+/// A size in bytes as GiB, MiB or KiB, whichever shows it with a leading digit.
+fn size_text(bytes: f64) -> String {
+    let mut size = bytes / 1024.0;
+    for unit in ["KiB", "MiB"] {
+        if size < 1024.0 {
+            return format!("{size:.1} {unit}");
+        }
+        size /= 1024.0;
+    }
+    format!("{size:.1} GiB")
 }
 
 /// Checks the flags that need no input file.
@@ -313,12 +326,13 @@ fn check_paths(args: &SurfaceArgs) -> Result<()> {
     crate::output::check_outputs(&inputs, &outputs)
 }
 
-/// Runs a field search with a progress bar of settled cells over the free cells.
+/// Runs a field search from `sources` (towards them if `toward`) with a progress bar of
+/// settled cells over the free cells.
 fn settle<C: MoveCost>(
     space: &TerrainSpace<'_, C>,
     sources: &[NodeId],
     search: CostField,
-    quiet: bool,
+    (toward, quiet): (bool, bool),
 ) -> Result<(CostSurface, f64)> {
     let bar = progress::bar(0, "settled", quiet);
     if !bar.is_hidden() {
@@ -351,7 +365,11 @@ fn settle<C: MoveCost>(
         })
         .collect();
     let t = Instant::now();
-    let result = CostSurface::compute(space, &cells, &search);
+    let result = if toward {
+        CostSurface::compute_toward(space, &cells, &search)
+    } else {
+        CostSurface::compute(space, &cells, &search)
+    };
     let ms = t.elapsed().as_secs_f64() * 1e3;
     done.store(true, Ordering::Relaxed);
     let _ = ticker.join();
@@ -395,36 +413,37 @@ impl Pending {
         }
     }
 
-    fn write(&self, like: &Path) -> Result<()> {
-        fn tif<T: Sample>(p: &Path, r: &Raster<T>, nodata: Option<f64>, like: &Path) -> Result<()> {
-            let options = GeoTiffOptions {
+    fn write(&self, like: &Path, metadata: &[(String, String)]) -> Result<()> {
+        let tif = |nodata: Option<f64>| -> Result<GeoTiffOptions> {
+            Ok(GeoTiffOptions {
                 nodata,
+                metadata: metadata.to_vec(),
                 ..GeoTiffOptions::like(like)?
-            };
-            Ok(write_geotiff(p, r, &options)?)
-        }
+            })
+        };
         match self {
-            Self::F64(p, r, nd) => tif(p, r, *nd, like),
-            Self::F32(p, r, nd) => tif(p, r, *nd, like),
-            Self::U8(p, r, nd) => tif(p, r, *nd, like),
-            Self::U32(p, r, nd) => tif(p, r, *nd, like),
+            Self::F64(p, r, nd) => Ok(write_geotiff(p, r, &tif(*nd)?)?),
+            Self::F32(p, r, nd) => Ok(write_geotiff(p, r, &tif(*nd)?)?),
+            Self::U8(p, r, nd) => Ok(write_geotiff(p, r, &tif(*nd)?)?),
+            Self::U32(p, r, nd) => Ok(write_geotiff(p, r, &tif(*nd)?)?),
             Self::Bytes(p, bytes) => write_atomic(p, bytes),
         }
     }
 }
 
-/// Writes every pending output (GeoKeys copied from `like`), unless Ctrl-C comes first; after
-/// Ctrl-C, removes those already written. Returns whether all were written.
+/// Writes every pending output (GeoKeys copied from `like`, `metadata` in each GeoTIFF),
+/// unless Ctrl-C comes first; after Ctrl-C, removes those already written. Returns whether all
+/// were written.
 ///
 /// # Errors
 /// A file that cannot be written (those written before it are removed).
-pub fn write_all(pending: &[Pending], like: &Path) -> Result<bool> {
+pub fn write_all(pending: &[Pending], like: &Path, metadata: &[(String, String)]) -> Result<bool> {
     let mut written: Vec<&Path> = Vec::new();
     for item in pending {
         if interrupt::interrupted() {
             break;
         }
-        if let Err(e) = item.write(like) {
+        if let Err(e) = item.write(like, metadata) {
             for p in &written {
                 let _ = std::fs::remove_file(p);
             }
@@ -604,7 +623,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         if let Some(c) = args.max_cost {
             search = search.with_max_cost(c).context("--max-cost")?;
         }
-        let (mut surface, search_ms) = settle(&space, &nodes, search, cli.quiet)?;
+        let (mut surface, search_ms) = settle(&space, &nodes, search, (args.toward, cli.quiet))?;
         if surface.field().outcome == FieldOutcome::Cancelled || interrupt::interrupted() {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
@@ -624,16 +643,26 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             pending.push(Pending::Bytes(file.clone(), bytes));
         }
         let t = Instant::now();
-        if !write_all(&pending, &args.dem)? {
+        if !write_all(&pending, &args.dem, &surface_metadata(args.toward, unit))? {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
         }
+        report["travel"] = json!(travel_name(args.toward));
         report["read_ms"] = json!(read_ms);
         report["terrain_ms"] = json!(terrain_ms);
         report["write_ms"] = json!(t.elapsed().as_secs_f64() * 1e3);
         print_report(args, &report, nodes.len(), search_ms);
         Ok(Exit::Ok)
     }
+}
+
+/// The GDAL metadata of the rasters of `lstar cost`: which way the costs run
+/// ([`TRAVEL_KEY`], which `lstar path` reads back) and their unit.
+fn surface_metadata(toward: bool, unit: &str) -> Vec<(String, String)> {
+    vec![
+        (TRAVEL_KEY.to_owned(), travel_name(toward).to_owned()),
+        ("LSTAR_COST_UNIT".to_owned(), unit.to_owned()),
+    ]
 }
 
 /// Prints the report as JSON, or as text with the cost of each `--to` target (or that it was
@@ -644,9 +673,10 @@ fn print_report(args: &SurfaceArgs, report: &Value, sources: usize, search_ms: f
         return;
     }
     crate::output::outln!(
-        "{}: {} cells reached from {} sources, max cost {:.3}, search {:.1} ms",
+        "{}: {} cells {} {} sources, max cost {:.3}, search {:.1} ms",
         args.dem.display(),
         report["reachable_cells"],
+        if args.toward { "reach" } else { "reached from" },
         sources,
         report["max_cost"].as_f64().unwrap_or(0.0),
         search_ms

@@ -1,5 +1,6 @@
-//! `lstar path`: the least-cost path from a cell back to its source, walking the backlinks of
-//! `lstar cost` (GRASS r.path), written as the GeoJSON `plan` writes.
+//! `lstar path`: the least-cost path between a cell and its source, walking the backlinks of
+//! `lstar cost` (GRASS r.path), in travel order (from the source, or to it for backlinks of
+//! `cost --toward`, which their GDAL metadata says), written as the GeoJSON `plan` writes.
 
 use std::path::Path;
 
@@ -17,6 +18,7 @@ use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
 use crate::output::write_atomic;
+use lstar_io::gdal_metadata::{travel_name, TRAVEL_KEY};
 
 /// Checks that `links` is a backlink raster of `lstar cost` aligned with `dem`, and returns its
 /// codes.
@@ -100,9 +102,14 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     let links = lstar_io::read_raster(&args.backlinks, &read)?;
     let codes = backlink_codes(&links, &dem, &name)?;
     drop(links);
+    let toward = travels_toward(&args.backlinks, &name)?;
     let (c, r) = from_cell(args, &dem)?;
-    let cells = walk_backlinks(&codes, dem.width(), dem.height(), c, r)
+    let mut cells = walk_backlinks(&codes, dem.width(), dem.height(), c, r)
         .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    if toward {
+        // The links of `cost --toward` lead on to the source: travel order is the walk's own.
+        cells.reverse();
+    }
     if cells.len() == 1 && codes[r * dem.width() + c] != 0 {
         bail!("{name}: cell ({c}, {r}) was not reached");
     }
@@ -123,8 +130,30 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     if let Some(file) = &args.geojson {
         write_geojson(file, &metrics, &dem, unit)?;
     }
-    print_path(&metrics, &cells, (c, r), args.common.json);
+    print_path(&metrics, &cells, (c, r), (toward, args.common.json));
     Ok(Exit::Ok)
+}
+
+/// Whether the backlinks were made by `cost --toward`, from the GeoTIFF's GDAL metadata (other
+/// formats, and GeoTIFFs without the item, are taken as made from the sources).
+///
+/// # Errors
+/// An unreadable TIFF, or a travel item that is neither value `lstar cost` writes.
+fn travels_toward(path: &Path, name: &str) -> Result<bool> {
+    if lstar_io::Format::from_path(path) != Some(lstar_io::Format::GeoTiff) {
+        return Ok(false);
+    }
+    let items = lstar_io::gdal_metadata::read(path)?;
+    match items.iter().find(|(k, _)| k == TRAVEL_KEY) {
+        None => Ok(false),
+        Some((_, v)) if v == travel_name(false) => Ok(false),
+        Some((_, v)) if v == travel_name(true) => Ok(true),
+        Some((_, v)) => bail!(
+            "{name}: metadata {TRAVEL_KEY}={v}: expected {} or {}",
+            travel_name(false),
+            travel_name(true)
+        ),
+    }
 }
 
 /// The cell `--from` or `--from-xy` names, inside `dem`.
@@ -167,15 +196,26 @@ fn write_geojson(
     Ok(())
 }
 
-/// Prints the path from `(c, r)` back to its source, as JSON or one line of text.
-fn print_path(metrics: &PathMetrics, cells: &[(usize, usize)], (c, r): (usize, usize), json: bool) {
-    let source = cells[0];
+/// Prints the path between `(c, r)` and its source (in travel order), as JSON or one line of
+/// text.
+fn print_path(
+    metrics: &PathMetrics,
+    cells: &[(usize, usize)],
+    (c, r): (usize, usize),
+    (toward, json): (bool, bool),
+) {
+    let source = if toward {
+        cells[cells.len() - 1]
+    } else {
+        cells[0]
+    };
     if json {
         crate::output::outln!(
             "{}",
             json!({
                 "from": [c, r],
                 "source": [source.0, source.1],
+                "travel": travel_name(toward),
                 "cost": metrics.cost,
                 "length": metrics.planar_length,
                 "surface_length": metrics.surface_length,
@@ -185,6 +225,15 @@ fn print_path(metrics: &PathMetrics, cells: &[(usize, usize)], (c, r): (usize, u
                 "steps": cells.len(),
                 "path": cells.iter().map(|&(c, r)| [c, r]).collect::<Vec<_>>(),
             })
+        );
+    } else if toward {
+        crate::output::outln!(
+            "path of {} cells from ({c}, {r}) to source ({}, {}): cost {:.3}, length {:.1}",
+            cells.len(),
+            source.0,
+            source.1,
+            metrics.cost,
+            metrics.planar_length
         );
     } else {
         crate::output::outln!(

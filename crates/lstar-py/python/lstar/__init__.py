@@ -204,12 +204,15 @@ class Terrain:
         *,
         max_cost: Optional[float] = None,
         targets: Optional[Iterable[Cell]] = None,
+        toward: bool = False,
     ) -> Surface:
-        """The accumulated cost from ``sources`` (see :func:`cost_surface`)."""
+        """The accumulated cost from ``sources``, or to them if ``toward`` (see
+        :func:`cost_surface`)."""
         return self._terrain.cost_surface(
             _cells(sources, "sources"),
             max_cost,
             None if targets is None else _cells(targets, "targets"),
+            bool(toward),
         )
 
     def check_pairs(self, pairs: Iterable[Tuple[Cell, Cell]]) -> None:
@@ -298,6 +301,7 @@ def cost_surface(
     *,
     max_cost: Optional[float] = None,
     targets: Optional[Iterable[Cell]] = None,
+    toward: bool = False,
     transform: Any = None,
     cell_size: Union[float, Tuple[float, float], None] = None,
     geographic: Optional[bool] = None,
@@ -306,15 +310,18 @@ def cost_surface(
     """The accumulated-cost surface from ``sources`` (``(col, row)`` cells), one search.
 
     Searches to exhaustion, or up to ``max_cost`` (nothing beyond it is settled), or until every
-    cell of ``targets`` is settled. The :class:`Surface` has ``.cost`` (float64, inf where
-    unreachable), ``.backlinks`` (uint8: 0 at a source, 255 unreachable, else the move into the
-    cell), ``.allocation`` (uint32: 1-based source number, 0 unreachable),
-    ``.path_from((col, row))`` (the cells from the nearest source) and ``.to_geotiff(path)``.
-    Sources outside the raster, on obstacles or repeated raise ``ValueError``.
+    cell of ``targets`` is settled. With ``toward=True`` the cost is that of travelling from
+    each cell to its nearest source (over reversed moves: climbing and descending keep their own
+    costs), as "time to reach the hut" needs. The :class:`Surface` has ``.cost`` (float64, inf
+    where unreachable), ``.backlinks`` (uint8: 0 at a source, 255 unreachable, else the move
+    into the cell; reversed for ``toward``), ``.allocation`` (uint32: 1-based source number, 0
+    unreachable), ``.path_from((col, row))`` (the cells between the nearest source and the
+    cell, in travel order), ``.toward`` and ``.to_geotiff(path)``. Sources outside the raster,
+    on obstacles or repeated raise ``ValueError``.
     """
     return Terrain(
         dem, transform=transform, cell_size=cell_size, geographic=geographic, **options
-    ).cost_surface(sources, max_cost=max_cost, targets=targets)
+    ).cost_surface(sources, max_cost=max_cost, targets=targets, toward=toward)
 
 
 for _documented in (plan, plan_many, cost_surface, Terrain):

@@ -73,6 +73,7 @@ class Terrain:
         *,
         max_cost: Optional[float] = None,
         targets: Optional[Iterable[Cell]] = None,
+        toward: bool = False,
     ) -> Surface: ...
     def check_pairs(self, pairs: Union[Iterable[Pair], npt.NDArray[np.integer]]) -> None: ...
     def plan_many(
@@ -112,6 +113,7 @@ def cost_surface(
     *,
     max_cost: Optional[float] = None,
     targets: Optional[Iterable[Cell]] = None,
+    toward: bool = False,
     transform: Optional[Transform] = None,
     cell_size: Optional[CellSize] = None,
     geographic: Optional[bool] = None,
