@@ -170,7 +170,7 @@ pub struct DemoArgs {
     pub search: SearchArgs,
 }
 
-/// The start of a path (`path`: the cell to walk back from): `--from C,R` or `--from-xy X,Y`.
+/// The start of a path: `--from C,R` or `--from-xy X,Y`.
 #[derive(Debug, Args)]
 pub struct StartArgs {
     /// Start cell as COL,ROW.
@@ -444,10 +444,18 @@ pub struct PathArgs {
     /// The DEM the backlinks were computed on (for heights, costs and georeferencing).
     #[arg(long, value_name = "DEM")]
     pub dem: PathBuf,
-    /// The cell to walk back from.
-    #[command(flatten)]
-    pub start: StartArgs,
-    /// Write the path as a GeoJSON Feature (the properties `plan` writes).
+    /// A cell to walk from, as COL,ROW (repeatable: one path per cell, from one search).
+    #[arg(long, value_name = "C,R")]
+    pub from: Vec<String>,
+    /// A cell to walk from, in map coordinates X,Y (repeatable).
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub from_xy: Vec<String>,
+    /// A file of cells to walk from: CSV of col,row (or x,y under an x,y header) or GeoJSON
+    /// points, as `cost --sources` reads.
+    #[arg(long, value_name = "FILE")]
+    pub points: Option<PathBuf>,
+    /// Write the path as a GeoJSON Feature with the properties `plan` writes (several paths: a
+    /// FeatureCollection, one Feature per cell in the order given).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
     /// The cost model the backlinks were computed with, and `--json`.

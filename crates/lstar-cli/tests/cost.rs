@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command as Process;
 
-use gdal_support::{band_f64 as gdal_band, gdal_or_skip, gdalinfo};
+use gdal_support::{band_f64 as gdal_band, gdal_or_skip, gdalinfo, ogrinfo_summary, summary_field};
 use lstar_core::LStar;
 use lstar_io::ReadOptions;
 use lstar_terrain::{CostModel, Neighbourhood, Raster, TerrainSpace};
@@ -299,6 +299,102 @@ fn path_from_backlinks_costs_the_surface_value() {
             .output()
             .unwrap();
         assert!(rel(json(&plan.stdout)["cost"].as_f64().unwrap(), walked) < 1e-9);
+    }
+}
+
+#[test]
+fn path_walks_many_cells_from_one_search() {
+    let dir = tempfile::tempdir().unwrap();
+    run_cost(dir.path(), &[]);
+    let dem = dem(dir.path());
+    std::fs::write(dir.path().join("points.csv"), "col,row\n30,20\n0,29\n").unwrap();
+    // The centre of cell (35, 25) in map coordinates (origin 500000, 4000900; 30 m cells).
+    let (x, y) = (500_000.0 + 35.5 * 30.0, 4_000_900.0 - 25.5 * 30.0);
+    let many = dir.path().join("many.geojson");
+    let out = walk_back(dir.path().join("back.tif"), &dem)
+        .args(["--from", "10,10", "--from-xy", &format!("{x},{y}")])
+        .arg("--points")
+        .arg(dir.path().join("points.csv"))
+        .args(MODEL)
+        .arg("--geojson")
+        .arg(&many)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    let report = json(&out.stdout);
+    let paths = report["paths"].as_array().unwrap();
+    let collection = json(&std::fs::read(&many).unwrap());
+    assert_eq!(collection["type"], "FeatureCollection");
+    let features = collection["features"].as_array().unwrap();
+    let cells = [(10, 10), (35, 25), (30, 20), (0, 29)];
+    assert_eq!((paths.len(), features.len()), (cells.len(), cells.len()));
+    for (i, (c, r)) in cells.into_iter().enumerate() {
+        // Each path is the one a walk from that cell alone gives.
+        let single = dir.path().join(format!("one{i}.geojson"));
+        let alone = walk_to_geojson(dir.path(), &dem, &format!("{c},{r}"), &single);
+        assert_eq!(paths[i], alone, "({c}, {r})");
+        assert_eq!(alone["from"], serde_json::json!([c, r]));
+        let feature = json(&std::fs::read(&single).unwrap());
+        assert_eq!(feature["type"], "Feature");
+        assert_eq!(features[i], feature, "({c}, {r})");
+        assert_eq!(feature["properties"]["from"], serde_json::json!([c, r]));
+        assert_eq!(feature["properties"]["source"], alone["source"]);
+        assert_eq!(feature["properties"]["travel"], "from_source");
+    }
+    let text = walk_back(dir.path().join("back.tif"), &dem)
+        .args(["--from", "10,10", "--from", "0,29"])
+        .args(MODEL)
+        .output()
+        .unwrap();
+    assert_exit(&text, 0);
+    assert_eq!(String::from_utf8_lossy(&text.stdout).lines().count(), 2);
+}
+
+#[test]
+fn path_refuses_a_bad_cell_among_many() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let out = lstar_on("cost", &dem)
+        .args(["--from", "1,1", "--max-cost", "100", "--quiet"])
+        .arg("--out")
+        .arg(dir.path().join("c.tif"))
+        .arg("--backlinks")
+        .arg(dir.path().join("b.tif"))
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    std::fs::write(dir.path().join("bad.csv"), "col,row\n2,2\n2;3\n").unwrap();
+    let links = dir.path().join("b.tif");
+    let (links, dem) = (links.to_str().unwrap(), dem.to_str().unwrap());
+    let bad = dir.path().join("bad.csv");
+    let geojson = dir.path().join("p.geojson");
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["--from", "2,2", "--from", "39,29"],
+            "--from 39,29: backlinks: cell (39, 29) was not reached",
+        ),
+        (
+            &["--from", "2,2", "--from", "40,2"],
+            "--from 40,2: (40, 2) is outside the 40 x 30 raster",
+        ),
+        (&["--points", bad.to_str().unwrap()], "bad.csv line 3"),
+        (
+            &[],
+            "give the cells to walk from with --from C,R, --from-xy X,Y or --points FILE",
+        ),
+    ];
+    for (flags, needle) in cases {
+        let mut args = vec![
+            "path",
+            links,
+            "--dem",
+            dem,
+            "--geojson",
+            geojson.to_str().unwrap(),
+        ];
+        args.extend_from_slice(flags);
+        refused(dir.path(), &args, needle);
     }
 }
 
@@ -1203,6 +1299,20 @@ fn gdal_opens_the_path_geojson() {
     let first = &line[line.find('(').unwrap() + 1..];
     let lon: f64 = first.split_whitespace().next().unwrap().parse().unwrap();
     assert!((-120.0..-114.0).contains(&lon), "{line}");
+    // Several cells: one layer of as many features, with the `from` of each.
+    let many = dir.path().join("many.geojson");
+    let out = walk_back(dir.path().join("back.tif"), &dem)
+        .args(["--from", "35,25", "--from", "10,10", "--from", "0,29"])
+        .args(MODEL)
+        .arg("--geojson")
+        .arg(&many)
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    let summary = ogrinfo_summary(&many);
+    assert_eq!(summary_field(&summary, "Feature Count:"), "3", "{summary}");
+    assert!(summary.contains("Geometry: 3D Line String"), "{summary}");
+    assert!(summary.contains("from: "), "{summary}");
 }
 
 /// A 5000 × 5000 DEM (a gentle slope, 10 m cells) as GeoTIFF: large enough that `lstar cost`

@@ -567,15 +567,29 @@ fn unreachable_goal_exits_1_with_a_no_path_message() {
 fn unwritable_output_is_an_error_naming_it() {
     let dir = tempdir();
     let f = wall_map(dir.path());
-    // Under /proc nothing can be created, even by root.
+    // Under /proc nothing can be created, even by root: the write itself fails.
     for flag in ["--geojson", "--csv", "--png", "--svg"] {
-        let out = format!("/proc/no-such-dir/out{}", flag.trim_start_matches('-'));
+        let out = format!("/proc/out{}", flag.trim_start_matches('-'));
         let r = plan_between(&f, "0,0", "1,1", &[flag, &out]);
         assert_eq!(r.code, 2, "{flag}: {}", r.stderr);
         assert!(
             r.stderr.starts_with("lstar: error: ")
                 && r.stderr
                     .contains(&format!("cannot write {out}: No such file or directory")),
+            "{flag}: {}",
+            r.stderr
+        );
+    }
+    // A missing folder is refused before the search.
+    for flag in ["--geojson", "--csv", "--png", "--svg"] {
+        let out = format!("/proc/no-such-dir/out{}", flag.trim_start_matches('-'));
+        let r = plan_between(&f, "0,0", "1,1", &[flag, &out]);
+        assert_eq!(r.code, 2, "{flag}: {}", r.stderr);
+        assert!(
+            r.stderr.starts_with("lstar: error: ")
+                && r.stderr.contains(&format!(
+                    "{flag} {out}: the folder /proc/no-such-dir does not exist"
+                )),
             "{flag}: {}",
             r.stderr
         );

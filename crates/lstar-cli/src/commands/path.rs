@@ -1,6 +1,7 @@
-//! `lstar path`: the least-cost path between a cell and its source, walking the backlinks of
-//! `lstar cost` (GRASS r.path), in travel order (from the source, or to it for backlinks of
-//! `cost --toward`, which their GDAL metadata says), written as the GeoJSON `plan` writes.
+//! `lstar path`: the least-cost path between each given cell and its source, walking the
+//! backlinks of `lstar cost` (GRASS r.path; one search, paths to any number of cells), in
+//! travel order (from the source, or to it for backlinks of `cost --toward`, which their GDAL
+//! metadata says), written as the GeoJSON `plan` writes.
 
 use std::path::Path;
 
@@ -9,13 +10,12 @@ use lstar_io::export::{to_geojson, GeoJsonOptions, SearchLabel};
 use lstar_io::ReadOptions;
 use lstar_terrain::functions::CostVisitor;
 use lstar_terrain::{walk_backlinks, MoveCost, PathMetrics, Raster, BACKLINK_NONE};
-use serde_json::json;
+use serde_json::{json, Value};
 
 use crate::cli::{Cli, PathArgs};
-use crate::commands::cost::cell_of_point;
-use crate::commands::cost::{apply_flags, flag_inputs, space_with};
+use crate::commands::cost::{apply_flags, flag_inputs, gather_sources, space_with, Source};
 use crate::commands::plan::load;
-use crate::config::{parse_pair, ModelConfig};
+use crate::config::ModelConfig;
 use crate::exit::Exit;
 use crate::output::write_atomic;
 use lstar_io::gdal_metadata::{travel_name, TRAVEL_KEY};
@@ -78,19 +78,29 @@ pub fn backlink_codes(links: &Raster<f32>, dem: &Raster<f32>, name: &str) -> Res
     Ok(codes)
 }
 
+/// One walked path: the cell it was asked for and its cells in travel order.
+struct Walked {
+    from: (usize, usize),
+    cells: Vec<(usize, usize)>,
+}
+
+impl Walked {
+    /// The source the path leads from, or on `--toward` backlinks, to.
+    fn source(&self, toward: bool) -> (usize, usize) {
+        if toward {
+            self.cells[self.cells.len() - 1]
+        } else {
+            self.cells[0]
+        }
+    }
+}
+
 /// Runs `lstar path`.
 ///
 /// # Errors
 /// Bad flags, unreadable or mismatched rasters, a cell not reached.
 pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
-    if let Some(file) = &args.geojson {
-        let mut inputs = vec![
-            ("the DEM", args.dem.as_path()),
-            ("the backlinks", args.backlinks.as_path()),
-        ];
-        inputs.extend(flag_inputs(&args.common));
-        crate::output::check_outputs(&inputs, &[("--geojson", file)])?;
-    }
+    check_paths(args)?;
     let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let dem = load(&args.dem, &model, cli.quiet)?;
     apply_flags(&args.common, &dem, &mut model, cli.quiet)?;
@@ -103,15 +113,22 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     let codes = backlink_codes(&links, &dem, &name)?;
     drop(links);
     let toward = travels_toward(&args.backlinks, &name)?;
-    let (c, r) = from_cell(args, &dem)?;
-    let mut cells = walk_backlinks(&codes, dem.width(), dem.height(), c, r)
-        .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
-    if toward {
-        // The links of `cost --toward` lead on to the source: travel order is the walk's own.
-        cells.reverse();
-    }
-    if cells.len() == 1 && codes[r * dem.width() + c] != 0 {
-        bail!("{name}: cell ({c}, {r}) was not reached");
+    let mut walked = Vec::new();
+    for (from, origin) in start_cells(args, &dem)? {
+        let mut cells = walk_backlinks(&codes, dem.width(), dem.height(), from.0, from.1)
+            .map_err(|e| anyhow::anyhow!("{name}: {origin}: {e}"))?;
+        if cells.len() == 1 && codes[from.1 * dem.width() + from.0] != 0 {
+            bail!(
+                "{name}: {origin}: cell ({}, {}) was not reached",
+                from.0,
+                from.1
+            );
+        }
+        if toward {
+            // The walk lists the cells from the source; on `--toward` links travel runs to it.
+            cells.reverse();
+        }
+        walked.push(Walked { from, cells });
     }
     let function = args.common.cost.resolve(&model.model)?;
     let unit = function.unit().symbol();
@@ -119,7 +136,7 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
         .with_cost(Measure {
             dem: &dem,
             model: &model,
-            cells: &cells,
+            walked: &walked,
         })
         .with_context(|| {
             format!(
@@ -128,10 +145,24 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
             )
         })?;
     if let Some(file) = &args.geojson {
-        write_geojson(file, &metrics, &dem, unit)?;
+        write_geojson(file, (&walked, &metrics), &dem, (unit, toward))?;
     }
-    print_path(&metrics, &cells, (c, r), (toward, args.common.json));
+    print_paths(&walked, &metrics, (toward, args.common.json));
     Ok(Exit::Ok)
+}
+
+/// Refuses a `--geojson` on an input, before any work.
+fn check_paths(args: &PathArgs) -> Result<()> {
+    let Some(file) = &args.geojson else {
+        return Ok(());
+    };
+    let mut inputs = vec![
+        ("the DEM", args.dem.as_path()),
+        ("the backlinks", args.backlinks.as_path()),
+    ];
+    inputs.extend(args.points.as_deref().map(|p| ("--points", p)));
+    inputs.extend(flag_inputs(&args.common));
+    crate::output::check_outputs(&inputs, &[("--geojson", file)])
 }
 
 /// Whether the backlinks were made by `cost --toward`, from the GeoTIFF's GDAL metadata (other
@@ -156,32 +187,43 @@ fn travels_toward(path: &Path, name: &str) -> Result<bool> {
     }
 }
 
-/// The cell `--from` or `--from-xy` names, inside `dem`.
-fn from_cell(args: &PathArgs, dem: &Raster<f32>) -> Result<(usize, usize)> {
-    let (col, row) = match (&args.start.from, &args.start.from_xy) {
-        (Some(text), _) => parse_pair::<i64>("--from", text)?,
-        (None, Some(text)) => {
-            let (x, y): (f64, f64) = parse_pair("--from-xy", text)?;
-            cell_of_point(dem, &format!("--from-xy {text}"), x, y)?
-        }
-        (None, None) => bail!("give the cell with --from C,R or --from-xy X,Y"),
-    };
-    let (Ok(c), Ok(r)) = (usize::try_from(col), usize::try_from(row)) else {
-        bail!(
-            "--from ({col}, {row}) is outside the {} x {} raster",
-            dem.width(),
-            dem.height()
-        );
-    };
-    Ok((c, r))
+/// The cells of `--from`, `--from-xy` and `--points`, in that order, inside `dem`, each with
+/// where it was given.
+///
+/// # Errors
+/// None given, a flag or line that does not hold a point, or a cell outside the raster.
+fn start_cells(args: &PathArgs, dem: &Raster<f32>) -> Result<Vec<((usize, usize), String)>> {
+    let given = gather_sources(dem, &args.from, &args.from_xy, args.points.as_deref())?;
+    if given.is_empty() {
+        bail!("give the cells to walk from with --from C,R, --from-xy X,Y or --points FILE");
+    }
+    given
+        .into_iter()
+        .map(
+            |Source {
+                 cell: (col, row),
+                 origin,
+             }| {
+                match (usize::try_from(col), usize::try_from(row)) {
+                    (Ok(c), Ok(r)) if c < dem.width() && r < dem.height() => Ok(((c, r), origin)),
+                    _ => bail!(
+                        "{origin}: ({col}, {row}) is outside the {} x {} raster",
+                        dem.width(),
+                        dem.height()
+                    ),
+                }
+            },
+        )
+        .collect()
 }
 
-/// Writes the walked path to `file` as the GeoJSON `plan` writes.
+/// Writes the walked paths to `file` as the GeoJSON `plan` writes, with `from`, `source` and
+/// `travel` among the properties: one Feature, or a FeatureCollection of several.
 fn write_geojson(
     file: &Path,
-    metrics: &PathMetrics,
+    (walked, metrics): (&[Walked], &[PathMetrics]),
     dem: &Raster<f32>,
-    unit: &'static str,
+    (unit, toward): (&'static str, bool),
 ) -> Result<()> {
     let label = SearchLabel {
         algorithm: "backlinks",
@@ -191,77 +233,96 @@ fn write_geojson(
         cost_unit: Some(unit),
         ..GeoJsonOptions::default()
     };
-    let text = to_geojson(metrics, &dem.crs, &label, &options).map_err(|e| e.with_path(file))?;
-    write_atomic(file, text.as_bytes())?;
+    let mut features = Vec::with_capacity(walked.len());
+    for (path, metrics) in walked.iter().zip(metrics) {
+        let text =
+            to_geojson(metrics, &dem.crs, &label, &options).map_err(|e| e.with_path(file))?;
+        let mut feature: Value = serde_json::from_str(&text)?;
+        if let Some(props) = feature["properties"].as_object_mut() {
+            let source = path.source(toward);
+            props.insert("from".into(), json!([path.from.0, path.from.1]));
+            props.insert("source".into(), json!([source.0, source.1]));
+            props.insert("travel".into(), json!(travel_name(toward)));
+        }
+        features.push(feature);
+    }
+    let value = match <[Value; 1]>::try_from(features) {
+        Ok([one]) => one,
+        Err(many) => json!({ "type": "FeatureCollection", "features": many }),
+    };
+    write_atomic(file, serde_json::to_string(&value)?.as_bytes())?;
     Ok(())
 }
 
-/// Prints the path between `(c, r)` and its source (in travel order), as JSON or one line of
-/// text.
-fn print_path(
-    metrics: &PathMetrics,
-    cells: &[(usize, usize)],
-    (c, r): (usize, usize),
-    (toward, json): (bool, bool),
-) {
-    let source = if toward {
-        cells[cells.len() - 1]
-    } else {
-        cells[0]
-    };
+/// Prints the paths (each in travel order) as JSON (one object, or `{"paths": [...]}` for
+/// several) or one line of text each.
+fn print_paths(walked: &[Walked], metrics: &[PathMetrics], (toward, json): (bool, bool)) {
     if json {
-        crate::output::outln!(
-            "{}",
-            json!({
-                "from": [c, r],
-                "source": [source.0, source.1],
-                "travel": travel_name(toward),
-                "cost": metrics.cost,
-                "length": metrics.planar_length,
-                "surface_length": metrics.surface_length,
-                "ascent": metrics.ascent,
-                "descent": metrics.descent,
-                "max_slope": metrics.max_slope,
-                "steps": cells.len(),
-                "path": cells.iter().map(|&(c, r)| [c, r]).collect::<Vec<_>>(),
-            })
-        );
-    } else if toward {
-        crate::output::outln!(
-            "path of {} cells from ({c}, {r}) to source ({}, {}): cost {:.3}, length {:.1}",
-            cells.len(),
-            source.0,
-            source.1,
-            metrics.cost,
-            metrics.planar_length
-        );
-    } else {
-        crate::output::outln!(
-            "path of {} cells from source ({}, {}) to ({c}, {r}): cost {:.3}, length {:.1}",
-            cells.len(),
-            source.0,
-            source.1,
-            metrics.cost,
-            metrics.planar_length
-        );
+        let reports: Vec<Value> = walked
+            .iter()
+            .zip(metrics)
+            .map(|(path, m)| path_report(path, m, toward))
+            .collect();
+        let value = match <[Value; 1]>::try_from(reports) {
+            Ok([one]) => one,
+            Err(many) => json!({ "paths": many }),
+        };
+        crate::output::outln!("{value}");
+        return;
+    }
+    for (path, m) in walked.iter().zip(metrics) {
+        let ((c, r), (sc, sr)) = (path.from, path.source(toward));
+        let (n, cost, length) = (path.cells.len(), m.cost, m.planar_length);
+        if toward {
+            crate::output::outln!(
+                "path of {n} cells from ({c}, {r}) to source ({sc}, {sr}): cost {cost:.3}, length {length:.1}"
+            );
+        } else {
+            crate::output::outln!(
+                "path of {n} cells from source ({sc}, {sr}) to ({c}, {r}): cost {cost:.3}, length {length:.1}"
+            );
+        }
     }
 }
 
-/// Measures a path of cells under the chosen cost function.
+/// The JSON report of one path.
+fn path_report(path: &Walked, metrics: &PathMetrics, toward: bool) -> Value {
+    let source = path.source(toward);
+    json!({
+        "from": [path.from.0, path.from.1],
+        "source": [source.0, source.1],
+        "travel": travel_name(toward),
+        "cost": metrics.cost,
+        "length": metrics.planar_length,
+        "surface_length": metrics.surface_length,
+        "ascent": metrics.ascent,
+        "descent": metrics.descent,
+        "max_slope": metrics.max_slope,
+        "steps": path.cells.len(),
+        "path": path.cells.iter().map(|&(c, r)| [c, r]).collect::<Vec<_>>(),
+    })
+}
+
+/// Measures walked paths under the chosen cost function, on one terrain.
 struct Measure<'a> {
     dem: &'a Raster<f32>,
     model: &'a ModelConfig,
-    cells: &'a [(usize, usize)],
+    walked: &'a [Walked],
 }
 
-impl CostVisitor<Result<PathMetrics>> for Measure<'_> {
-    fn visit<C: MoveCost + 'static>(self, cost: C) -> Result<PathMetrics> {
+impl CostVisitor<Result<Vec<PathMetrics>>> for Measure<'_> {
+    fn visit<C: MoveCost + 'static>(self, cost: C) -> Result<Vec<PathMetrics>> {
         let space = space_with(self.dem, self.model, cost)?;
-        let nodes: Vec<u32> = self
-            .cells
+        self.walked
             .iter()
-            .map(|&(c, r)| space.node(c, r).context("cell inside the raster"))
-            .collect::<Result<_>>()?;
-        Ok(PathMetrics::compute(&space, &nodes)?)
+            .map(|path| {
+                let nodes: Vec<u32> = path
+                    .cells
+                    .iter()
+                    .map(|&(c, r)| space.node(c, r).context("cell inside the raster"))
+                    .collect::<Result<_>>()?;
+                Ok(PathMetrics::compute(&space, &nodes)?)
+            })
+            .collect()
     }
 }
