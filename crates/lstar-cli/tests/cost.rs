@@ -962,6 +962,10 @@ const BAD_INPUT: &[(&str, &str)] = &[
         "more than --max-memory 24 GiB (which fits about 25905 x 25905 cells)",
     ),
     (
+        "corridor DEM --from 4,2 --to-xy 500135,4000825 --out OUT",
+        "--from 4,2 and --to-xy 500135,4000825 are the same cell (4, 2): a corridor needs two different ends",
+    ),
+    (
         "corridor DEM --from 1,1 --to 2,2 --within 0 --out OUT",
         "--within 0: expected a percentage > 0",
     ),

@@ -214,13 +214,25 @@ fn load_within_memory(args: &CorridorArgs, cli: &Cli) -> Result<(ModelConfig, Ra
     Ok((model, dem))
 }
 
-/// The two ends, `--from`/`--from-xy` and `--to`/`--to-xy`.
+/// The two ends, `--from`/`--from-xy` and `--to`/`--to-xy`, in different cells.
+///
+/// # Errors
+/// An end that is not a point inside the raster, or both in one cell (the corridor of a
+/// zero-cost trip is that cell alone).
 fn ends(dem: &Raster<f32>, args: &CorridorArgs) -> Result<[Source; 2]> {
     let (start, goal) = (&args.start, &args.goal);
-    Ok([
-        end(dem, "--from", start.from.as_ref(), start.from_xy.as_ref())?,
-        end(dem, "--to", goal.to.as_ref(), goal.to_xy.as_ref())?,
-    ])
+    let a = end(dem, "--from", start.from.as_ref(), start.from_xy.as_ref())?;
+    let b = end(dem, "--to", goal.to.as_ref(), goal.to_xy.as_ref())?;
+    if a.cell == b.cell {
+        bail!(
+            "{} and {} are the same cell ({}, {}): a corridor needs two different ends",
+            a.origin,
+            b.origin,
+            a.cell.0,
+            a.cell.1
+        );
+    }
+    Ok([a, b])
 }
 
 /// Prints the optimum and, with `--within`, how many cells are `within` it, as JSON or text.
