@@ -733,8 +733,17 @@ fn picture(
         unit,
         levels: (!args.levels.is_empty()).then_some(&args.levels[..]),
         points,
-        title: "lstar cost: accumulated cost",
-        caption: "Accumulated cost",
+        // Travel to the sources is not travel from them: the picture says which it shows.
+        title: if args.toward {
+            "lstar cost --toward: cost of reaching the sources"
+        } else {
+            "lstar cost: accumulated cost"
+        },
+        caption: if args.toward {
+            "Cost to reach a source"
+        } else {
+            "Accumulated cost"
+        },
         lines: &lines,
     };
     Ok(surface_png(&input, args.png_size.unwrap_or(DEFAULT_SIZE))?)
