@@ -493,7 +493,15 @@ fn toward_costs_equal_plans_to_the_nearest_source() {
 fn rasters_say_which_way_their_costs_run() {
     let (away, toward) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     run_cost(away.path(), &[]);
-    run_cost(toward.path(), &["--toward"]);
+    let iso = toward.path().join("iso.geojson");
+    let iso_flags = ["--isochrones", iso.to_str().unwrap(), "--levels", "300,600"];
+    run_cost(toward.path(), &[&["--toward"][..], &iso_flags].concat());
+    let lines = json(&std::fs::read(&iso).unwrap());
+    let features = lines["features"].as_array().unwrap();
+    assert!(!features.is_empty());
+    assert!(features
+        .iter()
+        .all(|f| f["properties"]["travel"] == "to_source"));
     let travel = |dir: &Path, name: &str| {
         let items = lstar_io::gdal_metadata::read(&dir.join(name)).unwrap();
         let item = |key: &str| items.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
@@ -651,7 +659,8 @@ fn isochrones_and_sources_file() {
     assert_eq!(features[1]["properties"]["level"], 600.0);
     assert!(features
         .iter()
-        .all(|f| f["properties"]["cost_unit"] == "cost"));
+        .all(|f| f["properties"]["cost_unit"] == "cost"
+            && f["properties"]["travel"] == "from_source"));
     // Vertices lie inside the raster's extent.
     for f in features {
         for line in f["geometry"]["coordinates"].as_array().unwrap() {

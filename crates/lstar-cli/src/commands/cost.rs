@@ -804,8 +804,9 @@ pub fn space_with<'r, C: MoveCost>(
     )?)
 }
 
-/// Writes `cost_unit` into the properties of every feature of an isochrone collection.
-fn label_unit(collection: &mut Value, unit: &str) {
+/// Writes `cost_unit` and `travel` into the properties of every feature of an isochrone
+/// collection.
+fn label_unit(collection: &mut Value, unit: &str, toward: bool) {
     let features = collection
         .get_mut("features")
         .and_then(Value::as_array_mut)
@@ -813,6 +814,7 @@ fn label_unit(collection: &mut Value, unit: &str) {
         .flatten();
     for properties in features.filter_map(|f| f.get_mut("properties")?.as_object_mut()) {
         properties.insert("cost_unit".into(), Value::from(unit));
+        properties.insert("travel".into(), Value::from(travel_name(toward)));
     }
 }
 
@@ -847,7 +849,7 @@ fn outputs(
         };
         let mut value = isochrones(dem, surface.cost(), &args.levels, kind)
             .with_context(|| file.display().to_string())?;
-        label_unit(&mut value, unit);
+        label_unit(&mut value, unit, args.toward);
         let mut text = serde_json::to_string(&value)?;
         text.push('\n');
         pending.push(Pending::Bytes(file.clone(), text.into_bytes()));
