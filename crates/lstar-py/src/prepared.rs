@@ -4,7 +4,7 @@
 use lstar::{Builder, Config, Endpoint, Error, Plan, Planner, Raster, Scratch};
 use lstar_core::{CostField, NodeId};
 use lstar_terrain::functions::{CostFunction, CostVisitor};
-use lstar_terrain::{CostSurface, CostUnit, MoveCost, SurfaceError};
+use lstar_terrain::{CostSurface, CostUnit, MoveCost, PathMetrics, SurfaceError, TerrainError};
 
 /// A planner with its cost function erased.
 pub trait Prepared: Send + Sync {
@@ -33,6 +33,12 @@ pub trait Prepared: Send + Sync {
     ) -> Result<CostSurface, SurfaceError>;
     /// The node of an inside cell.
     fn node(&self, col: usize, row: usize) -> Option<NodeId>;
+    /// As [`PathMetrics::compute`] on this terrain, for the path through `cells`.
+    ///
+    /// # Errors
+    /// A cell outside the raster or on an obstacle, or two consecutive cells that are not an
+    /// accepted move, as text.
+    fn measure(&self, cells: &[(usize, usize)]) -> Result<PathMetrics, String>;
 }
 
 impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
@@ -76,6 +82,33 @@ impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
 
     fn node(&self, col: usize, row: usize) -> Option<NodeId> {
         self.space().node(col, row)
+    }
+
+    fn measure(&self, cells: &[(usize, usize)]) -> Result<PathMetrics, String> {
+        let space = self.space();
+        let nodes = cells
+            .iter()
+            .enumerate()
+            .map(|(i, &(c, r))| {
+                space
+                    .node(c, r)
+                    .filter(|&n| space.is_free_node(n))
+                    .ok_or_else(|| {
+                        format!("cell {i} ({c}, {r}) is outside the raster or an obstacle")
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        PathMetrics::compute(space, &nodes).map_err(|e| match e {
+            // Name the cells: node ids mean nothing to the caller.
+            TerrainError::InvalidPath { index, .. } if index > 0 && index < cells.len() => {
+                let ((c0, r0), (c1, r1)) = (cells[index - 1], cells[index]);
+                format!(
+                    "cells {} ({c0}, {r0}) and {index} ({c1}, {r1}) are not a move this cost model accepts",
+                    index - 1
+                )
+            }
+            other => other.to_string(),
+        })
     }
 }
 

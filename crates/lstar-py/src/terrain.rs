@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use lstar::{CellProblem, Config, Endpoint, Limit, Limits, Outcome, Plan, Scratch, Stats};
-use lstar_terrain::{Crs, GeoTransform, Raster, TerrainOptions};
+use lstar_terrain::{Crs, GeoTransform, PathMetrics, Raster, TerrainOptions};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -228,6 +228,47 @@ impl Terrain {
         })
     }
 
+    /// The measures of the path through the `(N, 2)` int64 `cells` (col, row), in order, under
+    /// this terrain's cost model (a walked `Surface.path_from`, or a route from elsewhere): the
+    /// tuple `plan` returns, with algorithm "measured" and no expansions.
+    fn route_along<'py>(
+        &self,
+        py: Python<'py>,
+        cells: PyReadonlyArray2<'_, i64>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let rows = rows_of(&cells, "cells")?;
+        if rows.is_empty() {
+            return Err(errors::value(
+                "cells",
+                "expected at least one (col, row) cell",
+            ));
+        }
+        let (width, height) = (
+            self.planner.raster().width(),
+            self.planner.raster().height(),
+        );
+        let cells = rows
+            .iter()
+            .enumerate()
+            .map(
+                |(i, &(c, r))| match (usize::try_from(c), usize::try_from(r)) {
+                    (Ok(c), Ok(r)) if c < width && r < height => Ok((c, r)),
+                    _ => Err(errors::value(
+                        "cells",
+                        format!("cell {i} ({c}, {r}) is outside the {width} x {height} raster"),
+                    )),
+                },
+            )
+            .collect::<PyResult<Vec<_>>>()?;
+        let path = self
+            .planner
+            .measure(&cells)
+            .map_err(|e| errors::value("cells", e))?;
+        let stats = stats_dict(py, &Stats::default(), 0.0)?;
+        stats.set_item("algorithm", "measured")?;
+        route_tuple(py, "found", Some(&path), stats)
+    }
+
     /// Checks every row `(c0, r0, c1, r1)` of `pairs` as `plan_many` does, without searching.
     fn check_pairs(&self, pairs: PyReadonlyArray2<'_, i64>) -> PyResult<()> {
         self.pair_cells(&pairs).map(drop)
@@ -410,29 +451,39 @@ impl Terrain {
             Outcome::LimitReached(Limit::Expansions) => "max_expansions",
             Outcome::LimitReached(Limit::Cancelled) => "cancelled",
         };
-        let steps = plan.metrics.as_ref().map_or(&[][..], |m| &m.steps[..]);
-        let n = steps.len();
-        #[allow(clippy::cast_possible_wrap)]
-        let cells: Vec<i64> = steps
-            .iter()
-            .flat_map(|s| [s.col as i64, s.row as i64])
-            .collect();
-        let xy: Vec<f64> = steps.iter().flat_map(|s| [s.x, s.y]).collect();
-        let cells = PyArray1::from_vec(py, cells).reshape([n, 2])?;
-        let xy = PyArray1::from_vec(py, xy).reshape([n, 2])?;
-        let metrics = PyDict::new(py);
-        if let Some(m) = &plan.metrics {
-            metrics.set_item("length", m.planar_length)?;
-            metrics.set_item("surface_length", m.surface_length)?;
-            metrics.set_item("ascent", m.ascent)?;
-            metrics.set_item("descent", m.descent)?;
-            metrics.set_item("max_slope", m.max_slope)?;
-        }
-        let cost = plan.metrics.as_ref().map(|m| m.cost);
         let stats = stats_dict(py, &plan.stats, planned.search_ms)?;
         stats.set_item("algorithm", self.planner.algorithm())?;
-        (outcome, cost, cells, xy, metrics, stats).into_pyobject(py)
+        route_tuple(py, outcome, plan.metrics.as_ref(), stats)
     }
+}
+
+/// The tuple `Terrain.plan` returns: outcome, cost, cells, map coordinates, measures, stats.
+fn route_tuple<'py>(
+    py: Python<'py>,
+    outcome: &str,
+    path: Option<&PathMetrics>,
+    stats: Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let steps = path.map_or(&[][..], |m| &m.steps[..]);
+    let n = steps.len();
+    #[allow(clippy::cast_possible_wrap)]
+    let cells: Vec<i64> = steps
+        .iter()
+        .flat_map(|s| [s.col as i64, s.row as i64])
+        .collect();
+    let xy: Vec<f64> = steps.iter().flat_map(|s| [s.x, s.y]).collect();
+    let cells = PyArray1::from_vec(py, cells).reshape([n, 2])?;
+    let xy = PyArray1::from_vec(py, xy).reshape([n, 2])?;
+    let metrics = PyDict::new(py);
+    if let Some(m) = path {
+        metrics.set_item("length", m.planar_length)?;
+        metrics.set_item("surface_length", m.surface_length)?;
+        metrics.set_item("ascent", m.ascent)?;
+        metrics.set_item("descent", m.descent)?;
+        metrics.set_item("max_slope", m.max_slope)?;
+    }
+    let cost = path.map(|m| m.cost);
+    (outcome, cost, cells, xy, metrics, stats).into_pyobject(py)
 }
 
 /// The `(col, row)` rows of an `(N, 2)` array.

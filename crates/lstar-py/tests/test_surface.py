@@ -67,6 +67,34 @@ def test_toward_surface_equals_plans_to_the_nearest_source(jdem):
     assert differ >= 10
 
 
+def test_route_along_a_walked_path_costs_the_surface(jdem):
+    options = {"max_slope": 0.3, "uphill_weight": 2.0}
+    terrain = lstar.Terrain(jdem, **options)
+    compared = 0
+    for toward in (False, True):
+        surface = terrain.cost_surface([(20, 30), (300, 250)], toward=toward)
+        for c, r in [(100, 100), (390, 330), (5, 300), (250, 20)]:
+            if not np.isfinite(surface.cost[r, c]):
+                continue
+            walked = surface.path_from((c, r))
+            route = terrain.route_along(walked)
+            assert route.found and route.stats["algorithm"] == "measured"
+            assert math.isclose(route.cost, surface.cost[r, c], rel_tol=1e-9), (c, r, toward)
+            np.testing.assert_array_equal(route.cells, walked)
+            start, end = tuple(walked[0]), tuple(walked[-1])
+            assert math.isclose(terrain.plan(start, end).cost, route.cost, rel_tol=1e-9)
+            assert route.__geo_interface__["geometry"]["type"] == "LineString"
+            assert route.metrics["length"] > 0 and route.xy.shape == walked.shape
+            compared += 1
+    assert compared >= 6
+    with pytest.raises(ValueError, match=r"cells 0 \(0, 0\) and 1 \(5, 5\) are not a move"):
+        terrain.route_along([(0, 0), (5, 5)])
+    with pytest.raises(ValueError, match="outside the 403 x 344 raster"):
+        terrain.route_along([(999, 0)])
+    with pytest.raises(ValueError, match="at least one"):
+        terrain.route_along([])
+
+
 def test_max_cost_and_targets(jdem):
     full = lstar.cost_surface(jdem, [(200, 170)]).cost
     limited = lstar.cost_surface(jdem, [(200, 170)], max_cost=5000.0).cost

@@ -215,6 +215,14 @@ class Terrain:
             bool(toward),
         )
 
+    def route_along(self, cells: Any) -> Route:
+        """The :class:`Route` through ``cells`` (``(col, row)`` in order, e.g. a
+        ``Surface.path_from`` walk), measured under this terrain's cost model: its cost, lengths,
+        climb, map coordinates and GeoJSON. Raises ``ValueError`` for a cell outside the raster
+        or on an obstacle, or two consecutive cells that are not a move the model accepts."""
+        raw = self._terrain.route_along(_cells(cells, "cells"))
+        return Route(raw, self._terrain.cost_unit, self.raster.crs)
+
     def check_pairs(self, pairs: Iterable[Tuple[Cell, Cell]]) -> None:
         """Raises ``ValueError`` naming the first pair whose start or goal is outside the
         raster or on an obstacle, as :meth:`plan_many` would, without searching."""
