@@ -380,7 +380,9 @@ pub struct SurfaceArgs {
     /// A source in map coordinates X,Y (repeatable).
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub from_xy: Vec<String>,
-    /// Sources from a file: CSV of col,row (or x,y under an `x,y` header), or GeoJSON points.
+    /// Sources from a file: CSV of col,row (or x,y under an `x,y` header), GeoJSON points, or
+    /// a raster on the DEM's grid whose cells other than 0 and nodata are sources (then
+    /// `--allocation` writes their values, as zones).
     #[arg(long, value_name = "FILE")]
     pub sources: Option<PathBuf>,
     /// The accumulated-cost GeoTIFF to write (nodata -1 where not reached).
@@ -389,7 +391,8 @@ pub struct SurfaceArgs {
     /// Also write the backlinks (u8: 0 source, 1-16 the move taken, 255 not reached).
     #[arg(long, value_name = "B.tif")]
     pub backlinks: Option<PathBuf>,
-    /// Also write the allocation (u32: 1-based source number, 0 not reached).
+    /// Also write the allocation (u32: 1-based source number, or the source cell's value for a
+    /// raster of sources; 0 not reached).
     #[arg(long, value_name = "A.tif")]
     pub allocation: Option<PathBuf>,
     /// Accumulate the cost of travelling from each cell to its nearest source (over reversed

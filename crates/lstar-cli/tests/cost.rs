@@ -398,6 +398,161 @@ fn path_refuses_a_bad_cell_among_many() {
     }
 }
 
+/// Writes `values` (row-major, on the DEM's grid) as a GeoTIFF with the DEM's georeferencing
+/// shifted by `shift` map units east.
+fn sources_raster(dir: &Path, name: &str, values: Vec<f32>, shift: f64) -> PathBuf {
+    let mut gt = read(&dem(dir)).geotransform;
+    gt.origin_x += shift;
+    let raster = Raster::new(W, H, values)
+        .unwrap()
+        .with_geotransform(gt)
+        .unwrap();
+    let path = dir.join(name);
+    let options = lstar_io::geotiff_write::GeoTiffOptions {
+        nodata: Some(-9999.0),
+        ..Default::default()
+    };
+    lstar_io::geotiff_write::write_geotiff(&path, &raster, &options).unwrap();
+    path
+}
+
+#[test]
+fn a_raster_of_sources_allocates_its_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    // Zone 7 at (1, 1) and (2, 1), zone 3 at (37, 2), nodata at (20, 27): not a source.
+    let mut values = vec![0.0f32; W * H];
+    for (c, r, v) in [(1, 1, 7.0), (2, 1, 7.0), (37, 2, 3.0), (20, 27, -9999.0)] {
+        values[r * W + c] = v;
+    }
+    let zones = sources_raster(dir.path(), "zones.tif", values, 0.0);
+    let run = |flags: &[&str], out: &str, alloc: &str| {
+        let out_path = dir.path().join(out);
+        let result = lstar_on("cost", &dem)
+            .args(flags)
+            .args(MODEL)
+            .arg("--out")
+            .arg(&out_path)
+            .arg("--allocation")
+            .arg(dir.path().join(alloc))
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert_exit(&result, 0);
+        (
+            read(&out_path),
+            read(&dir.path().join(alloc)),
+            json(&result.stdout),
+        )
+    };
+    let (cost, alloc, report) = run(&["--sources", zones.to_str().unwrap()], "z.tif", "za.tif");
+    let cells = ["--from", "1,1", "--from", "2,1", "--from", "37,2"];
+    let (cost_ref, alloc_ref, _) = run(&cells, "c.tif", "ca.tif");
+    assert_eq!(report["per_source"].as_array().unwrap().len(), 3);
+    // The same search as from the three cells; the allocation holds zones, not numbers.
+    assert_eq!(cost.data().len(), cost_ref.data().len());
+    for (i, (a, b)) in cost.data().iter().zip(cost_ref.data()).enumerate() {
+        assert!(
+            a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+            "cell {i}"
+        );
+    }
+    let zone_of = |n: f32| match n {
+        n if n.is_nan() => f32::NAN,
+        1.0 | 2.0 => 7.0,
+        3.0 => 3.0,
+        other => panic!("source number {other}"),
+    };
+    let mut seen = BTreeSet::new();
+    for (i, (&z, &n)) in alloc.data().iter().zip(alloc_ref.data()).enumerate() {
+        let want = zone_of(n);
+        assert!(
+            z.to_bits() == want.to_bits() || (z.is_nan() && want.is_nan()),
+            "cell {i}: {z} {n}"
+        );
+        if !z.is_nan() {
+            seen.insert(z as u32);
+        }
+    }
+    assert_eq!(seen, BTreeSet::from([3, 7]));
+}
+
+#[test]
+fn bad_rasters_of_sources_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let one_at = |v: f32| {
+        let mut values = vec![0.0f32; W * H];
+        values[W + 1] = v;
+        values
+    };
+    let half = sources_raster(dir.path(), "half.tif", one_at(0.5), 0.0);
+    let shifted = sources_raster(dir.path(), "shifted.tif", one_at(1.0), 30.0);
+    let empty = sources_raster(dir.path(), "empty.tif", vec![0.0; W * H], 0.0);
+    let good = sources_raster(dir.path(), "good.tif", one_at(4.0), 0.0);
+    let small = dir.path().join("small.npy");
+    std::fs::write(
+        &small,
+        lstar_io::npy::to_npy(&Raster::new(2, 2, vec![1.0f32; 4]).unwrap()),
+    )
+    .unwrap();
+    let out = dir.path().join("o.tif");
+    let alloc = dir.path().join("a.tif");
+    let name = |p: &Path| p.to_str().unwrap().to_owned();
+    let cases: [(Vec<String>, String); 5] = [
+        (
+            vec![
+                "--sources".into(),
+                name(&half),
+                "--allocation".into(),
+                name(&alloc),
+            ],
+            format!(
+                "{} cell (1, 1): value 0.5 is not a whole number from 1 to 4294967295",
+                name(&half)
+            ),
+        ),
+        (
+            vec![
+                "--sources".into(),
+                name(&good),
+                "--from".into(),
+                "5,5".into(),
+                "--allocation".into(),
+                name(&alloc),
+            ],
+            "--from 5,5: --allocation writes the values of a raster of sources".into(),
+        ),
+        (
+            vec!["--sources".into(), name(&shifted)],
+            "differs from the DEM's".into(),
+        ),
+        (
+            vec!["--sources".into(), name(&empty)],
+            "no cell holds a source".into(),
+        ),
+        (
+            vec!["--sources".into(), name(&small)],
+            "2 x 2 cells, but the DEM has 40 x 30: a raster of sources must be on the DEM's grid"
+                .into(),
+        ),
+    ];
+    for (flags, needle) in cases {
+        let mut args = vec!["cost".to_owned(), name(&dem), "--out".into(), name(&out)];
+        args.extend(flags);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        refused(dir.path(), &args, &needle);
+    }
+    // Without --allocation a value that is no zone is still a source.
+    let run = lstar_on("cost", &dem)
+        .args(["--sources", &name(&half), "--quiet"])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_exit(&run, 0);
+}
+
 /// Cells whose costs the `--toward` tests compare with `plan`.
 const TRAVELLERS: [(usize, usize); 5] = [(5, 5), (30, 20), (12, 28), (0, 29), (36, 8)];
 

@@ -34,6 +34,7 @@ fn end(
         (Some(text), _) => Ok(Source {
             cell: parse_pair(flag, text)?,
             origin: format!("{flag} {text}"),
+            value: None,
         }),
         (None, Some(text)) => {
             let (x, y): (f64, f64) = parse_pair(&format!("{flag}-xy"), text)?;
@@ -41,6 +42,7 @@ fn end(
             Ok(Source {
                 cell: crate::commands::cost::cell_of_point(raster, &origin, x, y)?,
                 origin,
+                value: None,
             })
         }
         (None, None) => bail!("give {flag} C,R or {flag}-xy X,Y"),

@@ -37,6 +37,9 @@ pub struct Source {
     pub cell: (i64, i64),
     /// Where it came from: `--from 3,4`, `sources.csv line 5`, …
     pub origin: String,
+    /// Its cell's value in a raster of sources (the zone `--allocation` writes), if it came
+    /// from one.
+    pub value: Option<f64>,
 }
 
 /// A map point as the cell containing it, or an error naming `origin` and the raster's extent.
@@ -75,6 +78,7 @@ pub fn gather_sources(
         out.push(Source {
             cell: parse_pair("--from", text)?,
             origin: format!("--from {text}"),
+            value: None,
         });
     }
     for text in points {
@@ -83,6 +87,7 @@ pub fn gather_sources(
         out.push(Source {
             cell: cell_of_point(raster, &origin, x, y)?,
             origin,
+            value: None,
         });
     }
     if let Some(file) = file {
@@ -604,6 +609,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             sources,
             read_ms,
         } = self;
+        let zones = allocation_zones(args, sources)?;
         let t = Instant::now();
         let space = space_with(raster, model, cost)?;
         let terrain_ms = t.elapsed().as_secs_f64() * 1e3;
@@ -630,7 +636,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         }
         let mut report = summary(&surface, search_ms, &targets, &space);
         let unit = space.cost_function().unit().symbol();
-        let mut pending = outputs(args, raster, &mut surface, unit)?;
+        let mut pending = outputs(args, raster, &mut surface, (unit, zones.as_deref()))?;
         if let Some(file) = &args.png {
             let bytes = picture(
                 args,
@@ -654,6 +660,40 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         print_report(args, &report, nodes.len(), search_ms);
         Ok(Exit::Ok)
     }
+}
+
+/// The zone of each source for `--allocation` when the sources come from a raster: its cell's
+/// value, as GRASS r.cost, WhiteboxTools and ArcGIS allocate (`None`: source numbers).
+///
+/// # Errors
+/// Raster sources mixed with others, or a value that is not a whole number from 1 to
+/// `u32::MAX`, naming the source.
+fn allocation_zones(args: &SurfaceArgs, sources: &[Source]) -> Result<Option<Vec<u32>>> {
+    if args.allocation.is_none() || sources.iter().all(|s| s.value.is_none()) {
+        return Ok(None);
+    }
+    let zone = |s: &Source| -> Result<u32> {
+        let Some(v) = s.value else {
+            bail!(
+                "{}: --allocation writes the values of a raster of sources, so other sources \
+                 cannot join them",
+                s.origin
+            );
+        };
+        if v.fract() == 0.0 && (1.0..=f64::from(u32::MAX)).contains(&v) {
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let zone = v as u32;
+            Ok(zone)
+        } else {
+            bail!(
+                "{}: value {v} is not a whole number from 1 to {}, so --allocation cannot \
+                 write it as the zone",
+                s.origin,
+                u32::MAX
+            )
+        }
+    };
+    sources.iter().map(zone).collect::<Result<_>>().map(Some)
 }
 
 /// The GDAL metadata of the rasters of `lstar cost`: which way the costs run
@@ -824,7 +864,7 @@ fn outputs(
     args: &SurfaceArgs,
     dem: &Raster<f32>,
     surface: &mut CostSurface,
-    unit: &str,
+    (unit, zones): (&str, Option<&[u32]>),
 ) -> Result<Vec<Pending>> {
     let mut pending = Vec::new();
     if let Some(file) = &args.backlinks {
@@ -835,9 +875,15 @@ fn outputs(
     }
     drop(surface.take_parents());
     if let Some(file) = &args.allocation {
+        let mut allocation = surface.take_allocation();
+        if let Some(zones) = zones {
+            for a in allocation.iter_mut().filter(|a| **a > 0) {
+                *a = zones[*a as usize - 1];
+            }
+        }
         pending.push(Pending::U32(
             file.clone(),
-            aligned(dem, surface.take_allocation())?,
+            aligned(dem, allocation)?,
             Some(0.0),
         ));
     }

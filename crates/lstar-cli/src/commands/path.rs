@@ -203,6 +203,7 @@ fn start_cells(args: &PathArgs, dem: &Raster<f32>) -> Result<Vec<((usize, usize)
             |Source {
                  cell: (col, row),
                  origin,
+                 ..
              }| {
                 match (usize::try_from(col), usize::try_from(row)) {
                     (Ok(c), Ok(r)) if c < dem.width() && r < dem.height() => Ok(((c, r), origin)),

@@ -1,14 +1,17 @@
-//! Source files of `lstar cost --sources`: CSV of cells or map points, or GeoJSON points.
+//! Source files of `lstar cost --sources`: CSV of cells or map points, GeoJSON points, or a
+//! raster of source cells.
 //!
 //! CSV: one source per line, the first two comma-separated fields. An optional header names
 //! them `col,row` (cells, the default) or `x,y` (map coordinates); blank lines and lines
 //! starting with `#` are skipped. GeoJSON (`.geojson`, `.json`): every Point and MultiPoint of
-//! a FeatureCollection, Feature or bare geometry, in the DEM's map coordinates.
+//! a FeatureCollection, Feature or bare geometry, in the DEM's map coordinates. A raster (any
+//! format the DEM may have, by its extension) on the DEM's grid: every cell whose value is
+//! neither 0 nor nodata, in row-major order, with its value (GRASS r.cost's `start_raster`).
 
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use lstar_terrain::Raster;
+use lstar_terrain::{GeoTransform, Raster};
 use serde_json::Value;
 
 use crate::commands::cost::{cell_of_point, Source};
@@ -18,6 +21,9 @@ use crate::commands::cost::{cell_of_point, Source};
 /// # Errors
 /// An unreadable file, or the first bad line or feature, named with what was expected.
 pub fn read_sources(file: &Path, raster: &Raster<f32>) -> Result<Vec<Source>> {
+    if lstar_io::Format::from_path(file).is_some() {
+        return raster_sources(file, raster);
+    }
     let text = std::fs::read_to_string(file)
         .with_context(|| format!("cannot read --sources {}", file.display()))?;
     // Spreadsheets often save CSV with a byte-order mark; it is not part of the first field.
@@ -33,6 +39,55 @@ pub fn read_sources(file: &Path, raster: &Raster<f32>) -> Result<Vec<Source>> {
     };
     if sources.is_empty() {
         bail!("--sources {}: the file holds no source", file.display());
+    }
+    Ok(sources)
+}
+
+/// The cells of a raster of sources on the DEM's grid whose value is neither 0 nor nodata.
+///
+/// # Errors
+/// An unreadable raster, one of another size or georeferencing, or one without a source cell.
+fn raster_sources(file: &Path, dem: &Raster<f32>) -> Result<Vec<Source>> {
+    let name = file.display();
+    let cells = lstar_io::read_raster(file, &lstar_io::ReadOptions::default())
+        .with_context(|| format!("--sources {name}"))?;
+    if (cells.width(), cells.height()) != (dem.width(), dem.height()) {
+        bail!(
+            "--sources {name}: {} x {} cells, but the DEM has {} x {}: a raster of sources must \
+             be on the DEM's grid",
+            cells.width(),
+            cells.height(),
+            dem.width(),
+            dem.height()
+        );
+    }
+    let unreferenced = GeoTransform::default();
+    if cells.geotransform != dem.geotransform && cells.geotransform != unreferenced {
+        bail!(
+            "--sources {name}: its georeferencing {:?} differs from the DEM's {:?}: a raster of \
+             sources must be on the DEM's grid",
+            cells.geotransform.to_gdal(),
+            dem.geotransform.to_gdal()
+        );
+    }
+    let width = cells.width();
+    let sources: Vec<Source> = cells
+        .data()
+        .iter()
+        .enumerate()
+        .filter(|&(_, &v)| v != 0.0 && !v.is_nan())
+        .map(|(i, &v)| {
+            let (c, r) = (i % width, i / width);
+            Source {
+                #[allow(clippy::cast_possible_wrap)]
+                cell: (c as i64, r as i64),
+                origin: format!("{name} cell ({c}, {r})"),
+                value: Some(f64::from(v)),
+            }
+        })
+        .collect();
+    if sources.is_empty() {
+        bail!("--sources {name}: no cell holds a source (a value other than 0 and nodata)");
     }
     Ok(sources)
 }
@@ -77,7 +132,11 @@ fn csv_sources(file: &Path, text: &str, raster: &Raster<f32>) -> Result<Vec<Sour
             };
             (c, r)
         };
-        out.push(Source { cell, origin });
+        out.push(Source {
+            cell,
+            origin,
+            value: None,
+        });
     }
     Ok(out)
 }
@@ -119,6 +178,7 @@ fn geojson_sources(file: &Path, text: &str, raster: &Raster<f32>) -> Result<Vec<
             out.push(Source {
                 cell: cell_of_point(raster, &origin, x, y)?,
                 origin: origin.clone(),
+                value: None,
             });
         }
     }
