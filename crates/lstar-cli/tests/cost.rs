@@ -499,7 +499,18 @@ fn bad_rasters_of_sources_are_refused() {
     let out = dir.path().join("o.tif");
     let alloc = dir.path().join("a.tif");
     let name = |p: &Path| p.to_str().unwrap().to_owned();
-    let cases: [(Vec<String>, String); 5] = [
+    let everywhere = sources_raster(dir.path(), "all.tif", vec![1.0; W * H], 0.0);
+    let cases: [(Vec<String>, String); 6] = [
+        // 1200 sources of some 60 bytes each: more than the 53.7 kB the heights and search fit in.
+        (
+            vec![
+                "--sources".into(),
+                name(&everywhere),
+                "--max-memory".into(),
+                "0.00005".into(),
+            ],
+            "more than --max-memory 0.00005 GiB".into(),
+        ),
         (
             vec![
                 "--sources".into(),
@@ -507,10 +518,9 @@ fn bad_rasters_of_sources_are_refused() {
                 "--allocation".into(),
                 name(&alloc),
             ],
-            format!(
-                "{} cell (1, 1): value 0.5 is not a whole number from 1 to 4294967295",
-                name(&half)
-            ),
+            "cell (1, 1) of the raster of sources: value 0.5 is not a whole number from 1 to \
+             4294967295"
+                .into(),
         ),
         (
             vec![
@@ -543,6 +553,14 @@ fn bad_rasters_of_sources_are_refused() {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         refused(dir.path(), &args, &needle);
     }
+    // The same budget holds the search from one source: the sources made the difference.
+    let one = lstar_on("cost", &dem)
+        .args(["--from", "1,1", "--max-memory", "0.00005", "--quiet"])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_exit(&one, 0);
     // Without --allocation a value that is no zone is still a source.
     let run = lstar_on("cost", &dem)
         .args(["--sources", &name(&half), "--quiet"])

@@ -35,12 +35,30 @@ pub const COST_NODATA: f64 = -1.0;
 pub struct Source {
     /// Column and row (signed, so that a cell left of the raster can be reported).
     pub cell: (i64, i64),
-    /// Where it came from: `--from 3,4`, `sources.csv line 5`, …
+    /// Where it came from: `--from 3,4`, `sources.csv line 5`, …; empty for a cell of a
+    /// raster of sources, which may hold millions (see [`Source::label`]).
     pub origin: String,
     /// Its cell's value in a raster of sources (the zone `--allocation` writes), if it came
     /// from one.
     pub value: Option<f64>,
 }
+
+impl Source {
+    /// Where the source was given, for messages: its flag or line, or its cell of the raster.
+    #[must_use]
+    pub fn label(&self) -> std::borrow::Cow<'_, str> {
+        if self.origin.is_empty() {
+            let (c, r) = self.cell;
+            format!("cell ({c}, {r}) of the raster of sources").into()
+        } else {
+            self.origin.as_str().into()
+        }
+    }
+}
+
+/// Memory per source while `cost` runs: the source and its node and zone.
+#[allow(clippy::cast_precision_loss)]
+const BYTES_PER_SOURCE: f64 = (std::mem::size_of::<Source>() + 8) as f64;
 
 /// A map point as the cell containing it, or an error naming `origin` and the raster's extent.
 ///
@@ -110,7 +128,7 @@ pub fn source_nodes<C: MoveCost>(
 
 /// An error about sources, naming where each offending one was given.
 pub fn explain(err: &SurfaceError, sources: &[Source]) -> anyhow::Error {
-    let origin = |n: usize| sources.get(n - 1).map_or("?", |s| s.origin.as_str());
+    let origin = |n: usize| sources.get(n - 1).map_or("?".into(), Source::label);
     match err {
         SurfaceError::NoSource => {
             anyhow::anyhow!("no source given: use --from C,R, --from-xy X,Y or --sources FILE")
@@ -577,6 +595,11 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
         .with_context(|| args.dem.display().to_string())?;
     apply_flags(&args.common, &raster, &mut model, cli.quiet)?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
+    // A raster of sources may make many: they count against the budget too.
+    #[allow(clippy::cast_precision_loss)]
+    let with_sources = per_cell + sources.len() as f64 * BYTES_PER_SOURCE / raster.len() as f64;
+    check_memory_per_cell(raster.len(), with_sources, args.max_memory)
+        .with_context(|| args.dem.display().to_string())?;
     let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
         args,
@@ -677,7 +700,7 @@ fn allocation_zones(args: &SurfaceArgs, sources: &[Source]) -> Result<Option<Vec
             bail!(
                 "{}: --allocation writes the values of a raster of sources, so other sources \
                  cannot join them",
-                s.origin
+                s.label()
             );
         };
         if v.fract() == 0.0 && (1.0..=f64::from(u32::MAX)).contains(&v) {
@@ -688,7 +711,7 @@ fn allocation_zones(args: &SurfaceArgs, sources: &[Source]) -> Result<Option<Vec
             bail!(
                 "{}: value {v} is not a whole number from 1 to {}, so --allocation cannot \
                  write it as the zone",
-                s.origin,
+                s.label(),
                 u32::MAX
             )
         }

@@ -13,7 +13,7 @@ use lstar_terrain::{walk_backlinks, MoveCost, PathMetrics, Raster, BACKLINK_NONE
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, PathArgs};
-use crate::commands::cost::{apply_flags, flag_inputs, gather_sources, space_with, Source};
+use crate::commands::cost::{apply_flags, flag_inputs, gather_sources, space_with};
 use crate::commands::plan::load;
 use crate::config::ModelConfig;
 use crate::exit::Exit;
@@ -199,22 +199,18 @@ fn start_cells(args: &PathArgs, dem: &Raster<f32>) -> Result<Vec<((usize, usize)
     }
     given
         .into_iter()
-        .map(
-            |Source {
-                 cell: (col, row),
-                 origin,
-                 ..
-             }| {
-                match (usize::try_from(col), usize::try_from(row)) {
-                    (Ok(c), Ok(r)) if c < dem.width() && r < dem.height() => Ok(((c, r), origin)),
-                    _ => bail!(
-                        "{origin}: ({col}, {row}) is outside the {} x {} raster",
-                        dem.width(),
-                        dem.height()
-                    ),
-                }
-            },
-        )
+        .map(|source| {
+            let (col, row) = source.cell;
+            let origin = source.label().into_owned();
+            match (usize::try_from(col), usize::try_from(row)) {
+                (Ok(c), Ok(r)) if c < dem.width() && r < dem.height() => Ok(((c, r), origin)),
+                _ => bail!(
+                    "{origin}: ({col}, {row}) is outside the {} x {} raster",
+                    dem.width(),
+                    dem.height()
+                ),
+            }
+        })
         .collect()
 }
 

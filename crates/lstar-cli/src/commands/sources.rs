@@ -81,7 +81,7 @@ fn raster_sources(file: &Path, dem: &Raster<f32>) -> Result<Vec<Source>> {
             Source {
                 #[allow(clippy::cast_possible_wrap)]
                 cell: (c as i64, r as i64),
-                origin: format!("{name} cell ({c}, {r})"),
+                origin: String::new(),
                 value: Some(f64::from(v)),
             }
         })
