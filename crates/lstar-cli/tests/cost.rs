@@ -477,98 +477,91 @@ fn a_raster_of_sources_allocates_its_values() {
     assert_eq!(seen, BTreeSet::from([3, 7]));
 }
 
-#[test]
-fn bad_rasters_of_sources_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let dem = dem(dir.path());
+/// Rasters of sources `cost` refuses (words naming files of [`bad_source_files`]), with what
+/// each refusal says.
+const BAD_SOURCES: [(&str, &str); 6] = [
+    // 1200 sources of some 60 bytes each: more than the 53.7 kB the heights and search fit in.
+    (
+        "--sources ALL --max-memory 0.00005",
+        "more than --max-memory 0.00005 GiB",
+    ),
+    (
+        "--sources HALF --allocation ALLOC",
+        "cell (1, 1) of the raster of sources: value 0.5 is not a whole number from 1 to 4294967295",
+    ),
+    (
+        "--sources GOOD --from 5,5 --allocation ALLOC",
+        "--from 5,5: --allocation writes the values of a raster of sources",
+    ),
+    ("--sources SHIFTED", "differs from the DEM's"),
+    ("--sources EMPTY", "no cell holds a source"),
+    (
+        "--sources SMALL",
+        "2 x 2 cells, but the DEM has 40 x 30: a raster of sources must be on the DEM's grid",
+    ),
+];
+
+/// Writes the DEM and the rasters of [`BAD_SOURCES`] into `dir`, named by their placeholder.
+fn bad_source_files(dir: &Path) -> BTreeMap<&'static str, String> {
     let one_at = |v: f32| {
         let mut values = vec![0.0f32; W * H];
         values[W + 1] = v;
         values
     };
-    let half = sources_raster(dir.path(), "half.tif", one_at(0.5), 0.0);
-    let shifted = sources_raster(dir.path(), "shifted.tif", one_at(1.0), 30.0);
-    let empty = sources_raster(dir.path(), "empty.tif", vec![0.0; W * H], 0.0);
-    let good = sources_raster(dir.path(), "good.tif", one_at(4.0), 0.0);
-    let small = dir.path().join("small.npy");
-    std::fs::write(
-        &small,
-        lstar_io::npy::to_npy(&Raster::new(2, 2, vec![1.0f32; 4]).unwrap()),
-    )
-    .unwrap();
-    let out = dir.path().join("o.tif");
-    let alloc = dir.path().join("a.tif");
-    let name = |p: &Path| p.to_str().unwrap().to_owned();
-    let everywhere = sources_raster(dir.path(), "all.tif", vec![1.0; W * H], 0.0);
-    let cases: [(Vec<String>, String); 6] = [
-        // 1200 sources of some 60 bytes each: more than the 53.7 kB the heights and search fit in.
+    let small = dir.join("small.npy");
+    let tiny = Raster::new(2, 2, vec![1.0f32; 4]).unwrap();
+    std::fs::write(&small, lstar_io::npy::to_npy(&tiny)).unwrap();
+    let rasters = [
+        ("DEM", dem(dir)),
+        ("HALF", sources_raster(dir, "half.tif", one_at(0.5), 0.0)),
         (
-            vec![
-                "--sources".into(),
-                name(&everywhere),
-                "--max-memory".into(),
-                "0.00005".into(),
-            ],
-            "more than --max-memory 0.00005 GiB".into(),
+            "SHIFTED",
+            sources_raster(dir, "shifted.tif", one_at(1.0), 30.0),
         ),
         (
-            vec![
-                "--sources".into(),
-                name(&half),
-                "--allocation".into(),
-                name(&alloc),
-            ],
-            "cell (1, 1) of the raster of sources: value 0.5 is not a whole number from 1 to \
-             4294967295"
-                .into(),
+            "EMPTY",
+            sources_raster(dir, "empty.tif", vec![0.0; W * H], 0.0),
         ),
-        (
-            vec![
-                "--sources".into(),
-                name(&good),
-                "--from".into(),
-                "5,5".into(),
-                "--allocation".into(),
-                name(&alloc),
-            ],
-            "--from 5,5: --allocation writes the values of a raster of sources".into(),
-        ),
-        (
-            vec!["--sources".into(), name(&shifted)],
-            "differs from the DEM's".into(),
-        ),
-        (
-            vec!["--sources".into(), name(&empty)],
-            "no cell holds a source".into(),
-        ),
-        (
-            vec!["--sources".into(), name(&small)],
-            "2 x 2 cells, but the DEM has 40 x 30: a raster of sources must be on the DEM's grid"
-                .into(),
-        ),
+        ("GOOD", sources_raster(dir, "good.tif", one_at(4.0), 0.0)),
+        ("ALL", sources_raster(dir, "all.tif", vec![1.0; W * H], 0.0)),
+        ("SMALL", small),
+        ("OUT", dir.join("o.tif")),
+        ("ALLOC", dir.join("a.tif")),
     ];
-    for (flags, needle) in cases {
-        let mut args = vec!["cost".to_owned(), name(&dem), "--out".into(), name(&out)];
-        args.extend(flags);
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        refused(dir.path(), &args, &needle);
+    rasters
+        .into_iter()
+        .map(|(key, path)| (key, path.to_str().unwrap().to_owned()))
+        .collect()
+}
+
+#[test]
+fn bad_rasters_of_sources_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = bad_source_files(dir.path());
+    for (words, needle) in BAD_SOURCES {
+        let mut args = vec!["cost", &files["DEM"], "--out", &files["OUT"]];
+        args.extend(
+            words
+                .split(' ')
+                .map(|w| files.get(w).map_or(w, String::as_str)),
+        );
+        refused(dir.path(), &args, needle);
     }
-    // The same budget holds the search from one source: the sources made the difference.
-    let one = lstar_on("cost", &dem)
-        .args(["--from", "1,1", "--max-memory", "0.00005", "--quiet"])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_exit(&one, 0);
-    // Without --allocation a value that is no zone is still a source.
-    let run = lstar_on("cost", &dem)
-        .args(["--sources", &name(&half), "--quiet"])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_exit(&run, 0);
+    let dem = Path::new(&files["DEM"]);
+    // The same budget holds the search from one source: the sources made the difference; and
+    // without --allocation a value that is no zone is still a source.
+    let runs: [&[&str]; 2] = [
+        &["--from", "1,1", "--max-memory", "0.00005"],
+        &["--sources", &files["HALF"]],
+    ];
+    for flags in runs {
+        let run = lstar_on("cost", dem)
+            .args(flags)
+            .args(["--quiet", "--out", &files["OUT"]])
+            .output()
+            .unwrap();
+        assert_exit(&run, 0);
+    }
 }
 
 /// Cells whose costs the `--toward` tests compare with `plan`.
