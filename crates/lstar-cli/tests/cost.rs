@@ -351,21 +351,28 @@ fn path_walks_many_cells_from_one_search() {
     assert_eq!(String::from_utf8_lossy(&text.stdout).lines().count(), 2);
 }
 
+/// The backlinks `dir/b.tif` (and cost `dir/c.tif`) of a search from (1, 1) stopped at cost
+/// 100, which leaves the far cells unreached.
+fn limited_backlinks(dir: &Path, dem: &Path) -> PathBuf {
+    let links = dir.join("b.tif");
+    let out = lstar_on("cost", dem)
+        .args(["--from", "1,1", "--max-cost", "100", "--quiet"])
+        .arg("--out")
+        .arg(dir.join("c.tif"))
+        .arg("--backlinks")
+        .arg(&links)
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    links
+}
+
 #[test]
 fn path_refuses_a_bad_cell_among_many() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
-    let out = lstar_on("cost", &dem)
-        .args(["--from", "1,1", "--max-cost", "100", "--quiet"])
-        .arg("--out")
-        .arg(dir.path().join("c.tif"))
-        .arg("--backlinks")
-        .arg(dir.path().join("b.tif"))
-        .output()
-        .unwrap();
-    assert_exit(&out, 0);
+    let links = limited_backlinks(dir.path(), &dem);
     std::fs::write(dir.path().join("bad.csv"), "col,row\n2,2\n2;3\n").unwrap();
-    let links = dir.path().join("b.tif");
     let (links, dem) = (links.to_str().unwrap(), dem.to_str().unwrap());
     let bad = dir.path().join("bad.csv");
     let geojson = dir.path().join("p.geojson");
@@ -1313,16 +1320,7 @@ fn unreachable_cell_and_no_corridor() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
     // A cost limit leaves far cells unreached: walking from one is an error naming it.
-    let out = lstar_on("cost", &dem)
-        .args(["--from", "1,1", "--max-cost", "100"])
-        .arg("--out")
-        .arg(dir.path().join("c.tif"))
-        .arg("--backlinks")
-        .arg(dir.path().join("b.tif"))
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(0));
-    let out = walk_back(dir.path().join("b.tif"), &dem)
+    let out = walk_back(limited_backlinks(dir.path(), &dem), &dem)
         .args(["--from", "39,29"])
         .output()
         .unwrap();
