@@ -37,6 +37,27 @@ pub fn travel_name(toward: bool) -> &'static str {
     }
 }
 
+/// The item of a cost raster naming the unit of its costs (`s`, `J`, `cost`, …).
+pub const UNIT_KEY: &str = "LSTAR_COST_UNIT";
+
+/// The items of an accumulated-cost raster: which way its costs run ([`TRAVEL_KEY`]) and
+/// their unit ([`UNIT_KEY`]).
+///
+/// ```
+/// use lstar_io::gdal_metadata::surface_items;
+///
+/// let items = surface_items(true, "s");
+/// assert_eq!(items[0], ("LSTAR_TRAVEL".to_owned(), "to_source".to_owned()));
+/// assert_eq!(items[1], ("LSTAR_COST_UNIT".to_owned(), "s".to_owned()));
+/// ```
+#[must_use]
+pub fn surface_items(toward: bool, unit: &str) -> Vec<(String, String)> {
+    vec![
+        (TRAVEL_KEY.to_owned(), travel_name(toward).to_owned()),
+        (UNIT_KEY.to_owned(), unit.to_owned()),
+    ]
+}
+
 /// The XML of dataset-level `items`, as GDAL writes it.
 #[must_use]
 pub fn to_xml(items: &[(String, String)]) -> String {

@@ -16,6 +16,8 @@ pub struct Surface {
     pub(crate) field: CostSurface,
     pub(crate) geotransform: GeoTransform,
     pub(crate) crs: Crs,
+    /// The unit of the costs, as `Terrain.cost_unit` names it.
+    pub(crate) unit: &'static str,
 }
 
 #[pymethods]
@@ -45,6 +47,12 @@ impl Surface {
         self.field.is_toward()
     }
 
+    /// The unit of the costs: "s" for walking times, "J" for energies, "cost" otherwise.
+    #[getter]
+    fn unit(&self) -> &'static str {
+        self.unit
+    }
+
     /// The least-cost path between `(col, row)` and its nearest source, as `(N, 2)` int64 cells
     /// in travel order: from the source, or to it on a `toward` surface.
     fn path_from<'py>(
@@ -66,8 +74,8 @@ impl Surface {
     }
 
     /// Writes the cost (float64, unreachable = nodata) as a GeoTIFF with the DEM's
-    /// georeferencing and the metadata item `LSTAR_TRAVEL` (`from_source` or `to_source`),
-    /// atomically.
+    /// georeferencing and the metadata items `LSTAR_TRAVEL` (`from_source` or `to_source`) and
+    /// `LSTAR_COST_UNIT`, as `lstar cost` writes them, atomically.
     fn to_geotiff(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         let cost: Vec<f64> = self
             .field
@@ -81,9 +89,8 @@ impl Surface {
             .map_err(|e| errors::value("surface", e))?
             .with_crs(self.crs.clone());
         raster.nodata = Some(-1.0);
-        let travel = gdal_metadata::travel_name(self.field.is_toward());
         let options = GeoTiffOptions {
-            metadata: vec![(gdal_metadata::TRAVEL_KEY.to_owned(), travel.to_owned())],
+            metadata: gdal_metadata::surface_items(self.field.is_toward(), self.unit),
             ..GeoTiffOptions::default()
         };
         py.detach(|| write_geotiff(&path, &raster, &options))

@@ -225,6 +225,7 @@ impl Terrain {
             field: surface,
             geotransform: raster.geotransform,
             crs: raster.crs.clone(),
+            unit: self.planner.unit().symbol(),
         })
     }
 

@@ -115,3 +115,14 @@ def test_to_geotiff_says_which_way_the_costs_run(rio, dem_file, surface, tmp_pat
         surf.to_geotiff(out)
         with rio.open(out) as src:
             assert src.tags()["LSTAR_TRAVEL"] == travel
+            assert src.tags()["LSTAR_COST_UNIT"] == surf.unit == "cost"
+
+
+def test_to_geotiff_names_the_unit_of_the_costs(rio, dem_file, tmp_path):
+    timed = lstar.cost_surface(lstar.read(dem_file), SOURCES[:1], cost="tobler", max_cost=600.0)
+    assert timed.unit == "s"
+    out = tmp_path / "tobler.tif"
+    timed.to_geotiff(out)
+    with rio.open(out) as src:
+        assert src.tags()["LSTAR_COST_UNIT"] == "s"
+        assert src.tags()["LSTAR_TRAVEL"] == "from_source"

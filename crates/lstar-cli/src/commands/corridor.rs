@@ -4,6 +4,7 @@
 
 use anyhow::{bail, Context, Result};
 use lstar_core::CostField;
+use lstar_io::gdal_metadata;
 use lstar_io::render::surface::{surface_png, SurfaceInput, SurfacePoint, SOURCE, TARGET};
 use lstar_io::render::DEFAULT_SIZE;
 use lstar_terrain::functions::CostVisitor;
@@ -13,10 +14,9 @@ use serde_json::json;
 use crate::cli::{Cli, CorridorArgs};
 use crate::commands::cost::space_with;
 use crate::commands::cost::{
-    aligned, apply_flags, cells_within, check_max_memory, check_memory_per_cell, cost_output,
-    flag_bytes_per_cell, flag_inputs, memory_refusal, write_all, Pending, Source,
+    aligned, check_max_memory, cost_output, flag_bytes_per_cell, flag_inputs, load_within_memory,
+    write_all, Pending, Source,
 };
-use crate::commands::plan::load;
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
 
@@ -131,7 +131,9 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     let mut inputs = vec![("the DEM", args.dem.as_path())];
     inputs.extend(flag_inputs(&args.common));
     crate::output::check_outputs(&inputs, &outputs)?;
-    let (model, dem) = load_within_memory(args, cli)?;
+    check_max_memory(args.max_memory)?;
+    let per_cell = CORRIDOR_BYTES_PER_CELL + flag_bytes_per_cell(&args.common);
+    let (model, dem) = load_within_memory(&args.dem, &args.common, per_cell, args.max_memory, cli)?;
     let ends = ends(&dem, args)?;
     let resolved = args.common.cost.resolve(&model.model)?;
     let unit = resolved.unit().symbol().to_owned();
@@ -181,7 +183,7 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     }
     let metadata = [
         ("LSTAR_PRODUCT".to_owned(), "corridor".to_owned()),
-        ("LSTAR_COST_UNIT".to_owned(), unit.clone()),
+        (gdal_metadata::UNIT_KEY.to_owned(), unit.clone()),
     ];
     if !write_all(&pending, &args.dem, &metadata)? {
         eprintln!("lstar: interrupted; nothing written");
@@ -194,28 +196,6 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
 
 /// The model and the DEM, refused (from its header when it can be) if the run would not fit
 /// `--max-memory`.
-fn load_within_memory(args: &CorridorArgs, cli: &Cli) -> Result<(ModelConfig, Raster<f32>)> {
-    check_max_memory(args.max_memory)?;
-    let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
-    // As in `cost`: the reader refuses a header claiming more cells than the memory holds,
-    // before the heights are allocated.
-    let per_cell = CORRIDOR_BYTES_PER_CELL + flag_bytes_per_cell(&args.common);
-    let fit = cells_within(per_cell, args.max_memory);
-    let capped = fit < model.read.max_cells;
-    model.read.max_cells = model.read.max_cells.min(fit);
-    let dem = load(&args.dem, &model, cli.quiet).map_err(|e| {
-        if capped {
-            memory_refusal(e, &args.dem, per_cell, args.max_memory)
-        } else {
-            e
-        }
-    })?;
-    check_memory_per_cell(dem.len(), per_cell, args.max_memory)
-        .with_context(|| args.dem.display().to_string())?;
-    apply_flags(&args.common, &dem, &mut model, cli.quiet)?;
-    Ok((model, dem))
-}
-
 /// The two ends, `--from`/`--from-xy` and `--to`/`--to-xy`, in different cells.
 ///
 /// # Errors

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
 use lstar_core::{CostField, FieldOutcome, FieldQueue, NodeId, Space};
-use lstar_io::gdal_metadata::{travel_name, TRAVEL_KEY};
+use lstar_io::gdal_metadata::{surface_items, travel_name};
 use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions};
 use lstar_io::isochrones::{check_levels, isochrones, Isochrones};
 use lstar_io::render::surface::{surface_png, SurfaceInput, SurfacePoint, SOURCE};
@@ -220,6 +220,37 @@ pub fn model_files<'a>(
         .into_iter()
         .filter_map(|(f, p)| Some((f, p.as_deref()?)))
         .collect()
+}
+
+/// Reads `dem` within `--max-memory` at `per_cell` bytes per cell, and applies the barrier
+/// and friction flags to the model: what `cost` and `corridor` do before they search.
+///
+/// # Errors
+/// An unreadable DEM or flag file, or a raster larger than the budget, told as the memory
+/// error it is (the reader refuses a header claiming too many cells before the heights are
+/// allocated).
+pub fn load_within_memory(
+    dem: &Path,
+    common: &SurfaceModelArgs,
+    per_cell: f64,
+    max_memory: f64,
+    cli: &Cli,
+) -> Result<(ModelConfig, Raster<f32>)> {
+    let mut model = ModelConfig::from_args(&common.model, cli.max_cells)?;
+    let fit = cells_within(per_cell, max_memory);
+    let capped = fit < model.read.max_cells;
+    model.read.max_cells = model.read.max_cells.min(fit);
+    let raster = load(dem, &model, cli.quiet).map_err(|e| {
+        if capped {
+            memory_refusal(e, dem, per_cell, max_memory)
+        } else {
+            e
+        }
+    })?;
+    check_memory_per_cell(raster.len(), per_cell, max_memory)
+        .with_context(|| dem.display().to_string())?;
+    apply_flags(common, &raster, &mut model, cli.quiet)?;
+    Ok((model, raster))
 }
 
 /// How many cells fit `budget_gib` GiB at `per_cell` bytes each.
@@ -574,26 +605,12 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     // From here on Ctrl-C sets the flag (and exits 130) rather than killing the process.
     interrupt::flag();
     check_flags(args)?;
-    let mut model = ModelConfig::from_args(&args.common.model, cli.max_cells)?;
     let keeps_sources = args.allocation.is_some() || args.common.json;
-    // The reader refuses a header claiming more cells than the memory holds, before the
-    // heights are allocated.
     let per_cell = bytes_per_cell(keeps_sources) + flag_bytes_per_cell(&args.common);
-    let fit = cells_within(per_cell, args.max_memory);
-    let capped = fit < model.read.max_cells;
-    model.read.max_cells = model.read.max_cells.min(fit);
     let t = Instant::now();
-    let raster = load(&args.dem, &model, cli.quiet).map_err(|e| {
-        if capped {
-            memory_refusal(e, &args.dem, per_cell, args.max_memory)
-        } else {
-            e
-        }
-    })?;
+    let (model, raster) =
+        load_within_memory(&args.dem, &args.common, per_cell, args.max_memory, cli)?;
     let read_ms = t.elapsed().as_secs_f64() * 1e3;
-    check_memory_per_cell(raster.len(), per_cell, args.max_memory)
-        .with_context(|| args.dem.display().to_string())?;
-    apply_flags(&args.common, &raster, &mut model, cli.quiet)?;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
     // A raster of sources may make many: they count against the budget too.
     #[allow(clippy::cast_precision_loss)]
@@ -672,7 +689,7 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             pending.push(Pending::Bytes(file.clone(), bytes));
         }
         let t = Instant::now();
-        if !write_all(&pending, &args.dem, &surface_metadata(args.toward, unit))? {
+        if !write_all(&pending, &args.dem, &surface_items(args.toward, unit))? {
             eprintln!("lstar: interrupted; nothing written");
             return Ok(Exit::Interrupted);
         }
@@ -717,15 +734,6 @@ fn allocation_zones(args: &SurfaceArgs, sources: &[Source]) -> Result<Option<Vec
         }
     };
     sources.iter().map(zone).collect::<Result<_>>().map(Some)
-}
-
-/// The GDAL metadata of the rasters of `lstar cost`: which way the costs run
-/// ([`TRAVEL_KEY`], which `lstar path` reads back) and their unit.
-fn surface_metadata(toward: bool, unit: &str) -> Vec<(String, String)> {
-    vec![
-        (TRAVEL_KEY.to_owned(), travel_name(toward).to_owned()),
-        ("LSTAR_COST_UNIT".to_owned(), unit.to_owned()),
-    ]
 }
 
 /// Prints the report as JSON, or as text with the cost of each `--to` target (or that it was

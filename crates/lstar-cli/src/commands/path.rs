@@ -117,13 +117,6 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     for (from, origin) in start_cells(args, &dem)? {
         let mut cells = walk_backlinks(&codes, dem.width(), dem.height(), from.0, from.1)
             .map_err(|e| anyhow::anyhow!("{name}: {origin}: {e}"))?;
-        if cells.len() == 1 && codes[from.1 * dem.width() + from.0] != 0 {
-            bail!(
-                "{name}: {origin}: cell ({}, {}) was not reached",
-                from.0,
-                from.1
-            );
-        }
         if toward {
             // The walk lists the cells from the source; on `--toward` links travel runs to it.
             cells.reverse();

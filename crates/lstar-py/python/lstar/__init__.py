@@ -324,7 +324,8 @@ def cost_surface(
     where unreachable), ``.backlinks`` (uint8: 0 at a source, 255 unreachable, else the move
     into the cell; reversed for ``toward``), ``.allocation`` (uint32: 1-based source number, 0
     unreachable), ``.path_from((col, row))`` (the cells between the nearest source and the
-    cell, in travel order), ``.toward`` and ``.to_geotiff(path)``. Sources outside the raster,
+    cell, in travel order), ``.toward``, ``.unit`` (as a :class:`Route`'s ``cost_unit``) and
+    ``.to_geotiff(path)``. Sources outside the raster,
     on obstacles or repeated raise ``ValueError``.
     """
     return Terrain(
