@@ -382,7 +382,8 @@ pub struct SurfaceArgs {
     pub from_xy: Vec<String>,
     /// Sources from a file: CSV of col,row (or x,y under an `x,y` header), GeoJSON points, or
     /// a raster on the DEM's grid whose cells other than 0 and nodata are sources (then
-    /// `--allocation` writes their values, as zones).
+    /// `--allocation` writes their values, as zones; its cells on obstacles are skipped with a
+    /// warning).
     #[arg(long, value_name = "FILE")]
     pub sources: Option<PathBuf>,
     /// The accumulated-cost GeoTIFF to write (nodata -1 where not reached).

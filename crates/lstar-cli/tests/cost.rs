@@ -427,9 +427,11 @@ fn sources_raster(dir: &Path, name: &str, values: Vec<f32>, shift: f64) -> PathB
 fn a_raster_of_sources_allocates_its_values() {
     let dir = tempfile::tempdir().unwrap();
     let dem = dem(dir.path());
-    // Zone 7 at (1, 1) and (2, 1), zone 3 at (37, 2), nodata at (20, 27): not a source.
+    // Zone 7 at (1, 1) and (2, 1), zone 3 at (37, 2), nodata at (20, 27): not a source. Zone 5
+    // lies on two holes of the DEM, (5, 0) and (3, 3): skipped with a warning.
     let mut values = vec![0.0f32; W * H];
-    for (c, r, v) in [(1, 1, 7.0), (2, 1, 7.0), (37, 2, 3.0), (20, 27, -9999.0)] {
+    let cells = [(1, 1, 7.0), (2, 1, 7.0), (37, 2, 3.0), (20, 27, -9999.0)];
+    for (c, r, v) in cells.into_iter().chain([(3, 3, 5.0), (5, 0, 5.0)]) {
         values[r * W + c] = v;
     }
     let zones = sources_raster(dir.path(), "zones.tif", values, 0.0);
@@ -450,12 +452,18 @@ fn a_raster_of_sources_allocates_its_values() {
             read(&out_path),
             read(&dir.path().join(alloc)),
             json(&result.stdout),
+            String::from_utf8_lossy(&result.stderr).into_owned(),
         )
     };
-    let (cost, alloc, report) = run(&["--sources", zones.to_str().unwrap()], "z.tif", "za.tif");
+    let (cost, alloc, report, warned) =
+        run(&["--sources", zones.to_str().unwrap()], "z.tif", "za.tif");
     let cells = ["--from", "1,1", "--from", "2,1", "--from", "37,2"];
-    let (cost_ref, alloc_ref, _) = run(&cells, "c.tif", "ca.tif");
+    let (cost_ref, alloc_ref, _, quiet) = run(&cells, "c.tif", "ca.tif");
     assert_eq!(report["per_source"].as_array().unwrap().len(), 3);
+    let warning = "2 of its 5 source cells are obstacles (nodata, masked or a barrier) and start \
+                   nothing; the first at cell (5, 0)";
+    assert!(warned.contains(warning), "{warned}");
+    assert!(!quiet.contains("warning"), "{quiet}");
     // The same search as from the three cells; the allocation holds zones, not numbers.
     assert_eq!(cost.data().len(), cost_ref.data().len());
     for (i, (a, b)) in cost.data().iter().zip(cost_ref.data()).enumerate() {
@@ -486,7 +494,11 @@ fn a_raster_of_sources_allocates_its_values() {
 
 /// Rasters of sources `cost` refuses (words naming files of [`bad_source_files`]), with what
 /// each refusal says.
-const BAD_SOURCES: [(&str, &str); 6] = [
+const BAD_SOURCES: [(&str, &str); 7] = [
+    (
+        "--sources HOLES",
+        "all its 2 source cells are obstacles (nodata, masked or a barrier), the first at cell (5, 0)",
+    ),
     // 1200 sources of some 60 bytes each: more than the 53.7 kB the heights and search fit in.
     (
         "--sources ALL --max-memory 0.00005",
@@ -515,6 +527,9 @@ fn bad_source_files(dir: &Path) -> BTreeMap<&'static str, String> {
         values[W + 1] = v;
         values
     };
+    // Two holes of the DEM (`height`).
+    let mut holes = vec![0.0f32; W * H];
+    (holes[5], holes[3 * W + 3]) = (1.0, 1.0);
     let small = dir.join("small.npy");
     let tiny = Raster::new(2, 2, vec![1.0f32; 4]).unwrap();
     std::fs::write(&small, lstar_io::npy::to_npy(&tiny)).unwrap();
@@ -530,6 +545,7 @@ fn bad_source_files(dir: &Path) -> BTreeMap<&'static str, String> {
             sources_raster(dir, "empty.tif", vec![0.0; W * H], 0.0),
         ),
         ("GOOD", sources_raster(dir, "good.tif", one_at(4.0), 0.0)),
+        ("HOLES", sources_raster(dir, "holes.tif", holes, 0.0)),
         ("ALL", sources_raster(dir, "all.tif", vec![1.0; W * H], 0.0)),
         ("SMALL", small),
         ("OUT", dir.join("o.tif")),

@@ -623,7 +623,7 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
         cli,
         raster: &raster,
         model: &model,
-        sources: &sources,
+        sources,
         read_ms,
     })
 }
@@ -634,7 +634,7 @@ struct Run<'a> {
     cli: &'a Cli,
     raster: &'a Raster<f32>,
     model: &'a ModelConfig,
-    sources: &'a [Source],
+    sources: Vec<Source>,
     /// Time to read the DEM, for `--json`.
     read_ms: f64,
 }
@@ -649,12 +649,14 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
             sources,
             read_ms,
         } = self;
-        let zones = allocation_zones(args, sources)?;
         let t = Instant::now();
         let space = space_with(raster, model, cost)?;
         let terrain_ms = t.elapsed().as_secs_f64() * 1e3;
+        let mut sources = sources;
+        drop_blocked_raster_cells(&space, &mut sources, args, cli.quiet)?;
+        let zones = allocation_zones(args, &sources)?;
         let allocation = args.allocation.is_some();
-        let nodes = source_nodes(&space, sources)?;
+        let nodes = source_nodes(&space, &sources)?;
         let targets = target_nodes(args, raster, &space)?;
         // Only what an output needs is kept: with one source every reached cell is its own, and
         // the parents only make the backlinks.
@@ -700,6 +702,48 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
         print_report(args, &report, nodes.len(), search_ms);
         Ok(Exit::Ok)
     }
+}
+
+/// Drops the cells of a raster of sources that are obstacles (nodata, masked or a barrier),
+/// with a warning naming how many and the first: a road network burnt into a raster often
+/// crosses a hole or a barrier, and such a cell starts no path. Sources given one by one (flags,
+/// CSV, GeoJSON) are left for [`source_nodes`] to refuse, as their user named each.
+///
+/// # Errors
+/// Every cell of the raster of sources is an obstacle.
+fn drop_blocked_raster_cells<C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
+    sources: &mut Vec<Source>,
+    args: &SurfaceArgs,
+    quiet: bool,
+) -> Result<()> {
+    let blocked = |s: &Source| {
+        let cell = usize::try_from(s.cell.0)
+            .ok()
+            .zip(usize::try_from(s.cell.1).ok());
+        let node = cell.and_then(|(c, r)| space.node(c, r));
+        s.value.is_some() && node.is_some_and(|n| !space.is_free_node(n))
+    };
+    let Some(first) = sources.iter().find(|s| blocked(s)).map(|s| s.cell) else {
+        return Ok(());
+    };
+    let before = sources.len();
+    sources.retain(|s| !blocked(s));
+    let skipped = before - sources.len();
+    // Only `--sources` gives cells values, so it is set here.
+    let file = args.sources.as_deref().unwrap_or(Path::new("")).display();
+    let what = "obstacles (nodata, masked or a barrier)";
+    let at = format!("the first at cell ({}, {})", first.0, first.1);
+    if sources.is_empty() {
+        bail!("--sources {file}: all its {skipped} source cells are {what}, {at}");
+    }
+    if !quiet {
+        eprintln!(
+            "lstar: warning: --sources {file}: {skipped} of its {before} source cells are {what} \
+             and start nothing; {at}"
+        );
+    }
+    Ok(())
 }
 
 /// The zone of each source for `--allocation` when the sources come from a raster: its cell's
