@@ -76,15 +76,16 @@ pub(crate) fn contour_field(cost: &[f64], top: f64) -> Vec<f64> {
         .collect()
 }
 
-/// The isochrones of `cost` (one value per cell of `raster`, row-major; `+∞` or NaN where not
+/// The isochrones of `cost` (one value per cell of `raster`, whose grid and CRS alone are read;
+/// row-major; `+∞` or NaN where not
 /// reached) at `levels`, as a FeatureCollection with a `crs` member when the EPSG code is
 /// known. Each feature has the property `level` (lines), or `min` and `max` (bands).
 ///
 /// # Errors
 /// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for bad levels or a cost raster
 /// of the wrong size.
-pub fn isochrones(
-    raster: &Raster<f32>,
+pub fn isochrones<T>(
+    raster: &Raster<T>,
     cost: &[f64],
     levels: &[f64],
     kind: Isochrones,
@@ -137,6 +138,30 @@ pub fn isochrones(
         }
     };
     Ok(collection(features, &raster.crs))
+}
+
+/// Adds to every feature of an isochrone `collection` the unit of its costs (`cost_unit`)
+/// and which way they run (`travel`: `from_source` or `to_source`).
+///
+/// ```
+/// use lstar_io::isochrones::label;
+/// use serde_json::json;
+///
+/// let mut lines = json!({"type": "FeatureCollection", "features": [{"properties": {"level": 60.0}}]});
+/// label(&mut lines, "s", "to_source");
+/// assert_eq!(lines["features"][0]["properties"]["cost_unit"], "s");
+/// assert_eq!(lines["features"][0]["properties"]["travel"], "to_source");
+/// ```
+pub fn label(collection: &mut Value, unit: &str, travel: &str) {
+    let features = collection
+        .get_mut("features")
+        .and_then(Value::as_array_mut)
+        .into_iter()
+        .flatten();
+    for properties in features.filter_map(|f| f.get_mut("properties")?.as_object_mut()) {
+        properties.insert("cost_unit".into(), Value::from(unit));
+        properties.insert("travel".into(), Value::from(travel));
+    }
 }
 
 fn feature(geometry: Value, properties: Value) -> Value {

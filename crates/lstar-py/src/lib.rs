@@ -11,6 +11,7 @@
 #![allow(clippy::needless_pass_by_value, clippy::doc_markdown)]
 
 mod cells;
+mod corridor;
 mod errors;
 mod interrupt;
 mod options;
@@ -27,6 +28,7 @@ fn _lstar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read::read, m)?)?;
     m.add_class::<terrain::Terrain>()?;
     m.add_class::<surface::Surface>()?;
+    m.add_class::<corridor::Corridor>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -4,7 +4,9 @@
 use lstar::{Builder, Config, Endpoint, Error, Plan, Planner, Raster, Scratch};
 use lstar_core::{CostField, NodeId};
 use lstar_terrain::functions::{CostFunction, CostVisitor};
-use lstar_terrain::{CostSurface, CostUnit, MoveCost, PathMetrics, SurfaceError, TerrainError};
+use lstar_terrain::{
+    Corridor, CostSurface, CostUnit, MoveCost, PathMetrics, SurfaceError, TerrainError,
+};
 
 /// A planner with its cost function erased.
 pub trait Prepared: Send + Sync {
@@ -31,6 +33,13 @@ pub trait Prepared: Send + Sync {
         field: &CostField,
         toward: bool,
     ) -> Result<CostSurface, SurfaceError>;
+    /// As [`Corridor::compute`] on this terrain.
+    fn corridor(
+        &self,
+        a: (i64, i64),
+        b: (i64, i64),
+        field: &CostField,
+    ) -> Result<Corridor, SurfaceError>;
     /// The node of an inside cell.
     fn node(&self, col: usize, row: usize) -> Option<NodeId>;
     /// As [`PathMetrics::compute`] on this terrain, for the path through `cells`.
@@ -78,6 +87,15 @@ impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
         } else {
             CostSurface::compute(self.space(), sources, field)
         }
+    }
+
+    fn corridor(
+        &self,
+        a: (i64, i64),
+        b: (i64, i64),
+        field: &CostField,
+    ) -> Result<Corridor, SurfaceError> {
+        Corridor::compute(self.space(), a, b, field)
     }
 
     fn node(&self, col: usize, row: usize) -> Option<NodeId> {

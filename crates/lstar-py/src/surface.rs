@@ -1,8 +1,9 @@
 //! `lstar._lstar.Surface`: an accumulated-cost surface from many sources, its backlinks and
 //! allocation, paths walked back from any cell, and GeoTIFF output.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use lstar_io::isochrones::{self, Isochrones};
 use lstar_io::{gdal_metadata, write_geotiff, GeoTiffOptions};
 use lstar_terrain::{CostSurface, Crs, GeoTransform, Raster};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
@@ -77,28 +78,85 @@ impl Surface {
     /// georeferencing and the metadata items `LSTAR_TRAVEL` (`from_source` or `to_source`) and
     /// `LSTAR_COST_UNIT`, as `lstar cost` writes them, atomically.
     fn to_geotiff(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        let cost: Vec<f64> = self
-            .field
-            .cost()
-            .iter()
-            .map(|&c| if c.is_finite() { c } else { f64::NAN })
-            .collect();
-        let mut raster = Raster::new(self.field.width(), self.field.height(), cost)
-            .map_err(|e| errors::value("surface", e))?
-            .with_geotransform(self.geotransform)
-            .map_err(|e| errors::value("surface", e))?
-            .with_crs(self.crs.clone());
-        raster.nodata = Some(-1.0);
-        let options = GeoTiffOptions {
-            metadata: gdal_metadata::surface_items(self.field.is_toward(), self.unit),
-            ..GeoTiffOptions::default()
+        let metadata = gdal_metadata::surface_items(self.field.is_toward(), self.unit);
+        let grid = self.grid_of();
+        write_costs(py, &path, grid, self.field.cost(), metadata)
+    }
+
+    /// The isochrones of the cost at `levels` (finite, > 0, increasing) as a GeoJSON
+    /// FeatureCollection (dict) in the DEM's map coordinates: one MultiLineString per level
+    /// (property `level`), or with `bands` one MultiPolygon per band (`min`, `max`); each with
+    /// `cost_unit` and `travel`, as `lstar cost --isochrones` writes them.
+    #[pyo3(signature = (levels, bands=false))]
+    fn isochrones<'py>(
+        &self,
+        py: Python<'py>,
+        levels: Vec<f64>,
+        bands: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let kind = if bands {
+            Isochrones::Bands
+        } else {
+            Isochrones::Lines
         };
-        py.detach(|| write_geotiff(&path, &raster, &options))
-            .map_err(|e| errors::io(&e))
+        let (width, height, geotransform, crs) = self.grid_of();
+        // Only the grid and CRS of the raster are read: cells of `()` take no memory.
+        let grid = Raster::new(width, height, vec![(); width * height])
+            .and_then(|r| r.with_geotransform(geotransform))
+            .map_err(|e| errors::value("surface", e))?
+            .with_crs(crs.clone());
+        let text = py
+            .detach(|| {
+                let mut lines = isochrones::isochrones(&grid, self.field.cost(), &levels, kind)?;
+                let travel = gdal_metadata::travel_name(self.field.is_toward());
+                isochrones::label(&mut lines, self.unit, travel);
+                Ok::<_, lstar_io::IoError>(lines.to_string())
+            })
+            .map_err(|e| match e.kind() {
+                // The message without the `<bytes>` of a file that is not there.
+                lstar_io::IoErrorKind::InvalidInput { what } => errors::value("levels", what),
+                _ => errors::value("levels", e),
+            })?;
+        py.import("json")?.call_method1("loads", (text,))
     }
 }
 
+/// A raster's size, georeferencing and CRS.
+pub(crate) type Grid<'a> = (usize, usize, GeoTransform, &'a Crs);
+
+/// Writes `values` (a float64 band, `+∞` as nodata −1) on `grid` as a GeoTIFF with `metadata`,
+/// atomically, the GIL released.
+pub(crate) fn write_costs(
+    py: Python<'_>,
+    path: &Path,
+    (width, height, geotransform, crs): Grid<'_>,
+    values: &[f64],
+    metadata: Vec<(String, String)>,
+) -> PyResult<()> {
+    let values: Vec<f64> = values
+        .iter()
+        .map(|&c| if c.is_finite() { c } else { f64::NAN })
+        .collect();
+    let mut raster = Raster::new(width, height, values)
+        .map_err(|e| errors::value("surface", e))?
+        .with_geotransform(geotransform)
+        .map_err(|e| errors::value("surface", e))?
+        .with_crs(crs.clone());
+    raster.nodata = Some(-1.0);
+    let options = GeoTiffOptions {
+        metadata,
+        ..GeoTiffOptions::default()
+    };
+    py.detach(|| write_geotiff(path, &raster, &options))
+        .map_err(|e| errors::io(&e))
+}
+
 impl Surface {
+    fn grid_of(&self) -> Grid<'_> {
+        let (w, h) = (self.field.width(), self.field.height());
+        (w, h, self.geotransform, &self.crs)
+    }
+
     fn grid<'py, T: numpy::Element>(
         &self,
         py: Python<'py>,

@@ -14,6 +14,7 @@ use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
 
 use crate::cells::NumpyCells;
+use crate::corridor::Corridor;
 use crate::errors;
 use crate::interrupt;
 use crate::options::Options;
@@ -223,6 +224,35 @@ impl Terrain {
         let raster = self.planner.raster();
         Ok(Surface {
             field: surface,
+            geotransform: raster.geotransform,
+            crs: raster.crs.clone(),
+            unit: self.planner.unit().symbol(),
+        })
+    }
+
+    /// The corridor between `a` and `b` (col, row): per cell the extra cost of the best route
+    /// from `a` to `b` through it, from a search forward from `a` and one over reversed moves
+    /// from `b`; the GIL released.
+    fn corridor(&self, py: Python<'_>, a: (i64, i64), b: (i64, i64)) -> PyResult<Corridor> {
+        let ends = [("a", Endpoint::Start, a), ("b", Endpoint::Goal, b)];
+        for (name, endpoint, cell) in ends {
+            self.cell(endpoint, cell)
+                .map_err(|e| errors::value(name, e))?;
+        }
+        if a == b {
+            return Err(errors::value(
+                "a, b",
+                format!("both are the cell {a:?}: a corridor needs two different ends"),
+            ));
+        }
+        let field = CostField::new().with_cancel(Arc::clone(&self.cancel));
+        let _call = self.enter();
+        let corridor = interrupt::run(py, &self.cancel, || self.planner.corridor(a, b, &field))?
+            .map_err(|e| errors::value("corridor", e))?;
+        let raster = self.planner.raster();
+        Ok(Corridor {
+            computed: corridor,
+            shape: (raster.width(), raster.height()),
             geotransform: raster.geotransform,
             crs: raster.crs.clone(),
             unit: self.planner.unit().symbol(),

@@ -126,3 +126,17 @@ def test_to_geotiff_names_the_unit_of_the_costs(rio, dem_file, tmp_path):
     with rio.open(out) as src:
         assert src.tags()["LSTAR_COST_UNIT"] == "s"
         assert src.tags()["LSTAR_TRAVEL"] == "from_source"
+
+
+def test_corridor_geotiff_reads_back_identically(rio, dem_file, tmp_path):
+    corridor = lstar.corridor(lstar.read(dem_file), SOURCES[0], SOURCES[1], cost="tobler")
+    out = tmp_path / "corridor.tif"
+    corridor.to_geotiff(out)
+    values, profile, *_ = read_band(rio, out)
+    check_georeferencing(rio, out, dem_file)
+    assert profile["dtype"] == "float64" and profile["nodata"] == -1.0
+    expected = np.where(np.isfinite(corridor.excess), corridor.excess, -1.0)
+    np.testing.assert_array_equal(values, expected)
+    with rio.open(out) as src:
+        assert src.tags()["LSTAR_PRODUCT"] == "corridor"
+        assert src.tags()["LSTAR_COST_UNIT"] == corridor.unit == "s"

@@ -523,12 +523,17 @@ impl Corridor {
         Ok(Self { excess, optimum })
     }
 
-    /// The cells whose best route through them costs at most `percent` % more than the optimum.
+    /// The cells whose best route through them costs at most `percent` % more than the optimum
+    /// (none when `b` cannot be reached).
     pub fn within(&self, percent: f64) -> Vec<bool> {
         let slack = self.optimum * percent / 100.0;
         // A relative tolerance so that cells on optimal paths never drop out by rounding.
         let tol = 1e-9 * self.optimum;
-        self.excess.iter().map(|&e| e <= slack + tol).collect()
+        // Without a route the excess is +∞ everywhere, and so is the slack.
+        self.excess
+            .iter()
+            .map(|&e| e.is_finite() && e <= slack + tol)
+            .collect()
     }
 }
 

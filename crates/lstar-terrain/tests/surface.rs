@@ -312,9 +312,14 @@ proptest! {
         let lstar = LStar::default();
         let opt = lstar.search(&space, a, b).unwrap().cost();
         prop_assert_eq!(opt.is_some(), corridor.optimum.is_finite());
-        let Some(opt) = opt else { return Ok(()); };
-        prop_assert!(rel(opt, corridor.optimum) <= TOL);
         let mask = corridor.within(10.0);
+        let Some(opt) = opt else {
+            // No route from a to b passes anywhere: no cell is within any percentage.
+            prop_assert!(corridor.excess.iter().all(|e| e.is_infinite()));
+            prop_assert!(!mask.iter().any(|&m| m));
+            return Ok(());
+        };
+        prop_assert!(rel(opt, corridor.optimum) <= TOL);
         for _ in 0..10 {
             let u = NodeId::try_from(rng.below(space.len())).unwrap();
             let via = lstar.search(&space, a, u).unwrap().cost()

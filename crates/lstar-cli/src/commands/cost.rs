@@ -10,7 +10,7 @@ use anyhow::{bail, Context, Result};
 use lstar_core::{CostField, FieldOutcome, FieldQueue, NodeId, Space};
 use lstar_io::gdal_metadata::{surface_items, travel_name};
 use lstar_io::geotiff_write::{write_geotiff, GeoTiffOptions};
-use lstar_io::isochrones::{check_levels, isochrones, Isochrones};
+use lstar_io::isochrones::{check_levels, isochrones, label, Isochrones};
 use lstar_io::render::surface::{surface_png, SurfaceInput, SurfacePoint, SOURCE};
 use lstar_io::render::DEFAULT_SIZE;
 use lstar_terrain::functions::CostVisitor;
@@ -919,20 +919,6 @@ pub fn space_with<'r, C: MoveCost>(
     )?)
 }
 
-/// Writes `cost_unit` and `travel` into the properties of every feature of an isochrone
-/// collection.
-fn label_unit(collection: &mut Value, unit: &str, toward: bool) {
-    let features = collection
-        .get_mut("features")
-        .and_then(Value::as_array_mut)
-        .into_iter()
-        .flatten();
-    for properties in features.filter_map(|f| f.get_mut("properties")?.as_object_mut()) {
-        properties.insert("cost_unit".into(), Value::from(unit));
-        properties.insert("travel".into(), Value::from(travel_name(toward)));
-    }
-}
-
 /// Prepares every requested output in memory, moving the search's arrays into them (the
 /// backlink codes and the costs are written as the search left them, not copied).
 fn outputs(
@@ -970,7 +956,7 @@ fn outputs(
         };
         let mut value = isochrones(dem, surface.cost(), &args.levels, kind)
             .with_context(|| file.display().to_string())?;
-        label_unit(&mut value, unit, args.toward);
+        label(&mut value, unit, travel_name(args.toward));
         let mut text = serde_json::to_string(&value)?;
         text.push('\n');
         pending.push(Pending::Bytes(file.clone(), text.into_bytes()));

@@ -30,14 +30,14 @@ from typing import Any, Iterable, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._lstar import Surface
+from ._lstar import Corridor, Surface
 from ._lstar import Terrain as _Terrain
 from ._lstar import __version__
 from ._lstar import read as _read
 
 __all__ = [
-    "Raster", "Route", "Surface", "Terrain", "read", "plan", "plan_many", "cost_surface",
-    "__version__",
+    "Corridor", "Raster", "Route", "Surface", "Terrain", "read", "plan", "plan_many",
+    "cost_surface", "corridor", "__version__",
 ]
 
 Cell = Tuple[int, int]
@@ -215,6 +215,10 @@ class Terrain:
             bool(toward),
         )
 
+    def corridor(self, a: Cell, b: Cell) -> Corridor:
+        """The corridor between ``a`` and ``b`` (see :func:`corridor`)."""
+        return self._terrain.corridor(_cell(a, "a"), _cell(b, "b"))
+
     def route_along(self, cells: Any) -> Route:
         """The :class:`Route` through ``cells`` (``(col, row)`` in order, e.g. a
         ``Surface.path_from`` walk), measured under this terrain's cost model: its cost, lengths,
@@ -324,8 +328,8 @@ def cost_surface(
     where unreachable), ``.backlinks`` (uint8: 0 at a source, 255 unreachable, else the move
     into the cell; reversed for ``toward``), ``.allocation`` (uint32: 1-based source number, 0
     unreachable), ``.path_from((col, row))`` (the cells between the nearest source and the
-    cell, in travel order), ``.toward``, ``.unit`` (as a :class:`Route`'s ``cost_unit``) and
-    ``.to_geotiff(path)``. Sources outside the raster,
+    cell, in travel order), ``.toward``, ``.unit`` (as a :class:`Route`'s ``cost_unit``),
+    ``.isochrones(levels, bands=False)`` (GeoJSON dict) and ``.to_geotiff(path)``. Sources outside the raster,
     on obstacles or repeated raise ``ValueError``.
     """
     return Terrain(
@@ -333,7 +337,32 @@ def cost_surface(
     ).cost_surface(sources, max_cost=max_cost, targets=targets, toward=toward)
 
 
-for _documented in (plan, plan_many, cost_surface, Terrain):
+def corridor(
+    dem: Union[Raster, np.ndarray],
+    a: Cell,
+    b: Cell,
+    *,
+    transform: Any = None,
+    cell_size: Union[float, Tuple[float, float], None] = None,
+    geographic: Optional[bool] = None,
+    **options: Any,
+) -> Corridor:
+    """The corridor between cells ``a`` and ``b`` (``(col, row)``), as ``lstar corridor``.
+
+    Per cell, how much more the best route from ``a`` to ``b`` through it costs than the
+    least-cost route, from one search forward from ``a`` and one over reversed moves from ``b``
+    (climbing and descending keep their own costs). The :class:`Corridor` has ``.excess``
+    (float64, 0 on least-cost routes, inf where no route passes), ``.optimum``, ``.unit``,
+    ``.within(percent)`` (bool: the cells within ``percent`` % of the optimum) and
+    ``.to_geotiff(path)``. Ends outside the raster, on obstacles or in one cell raise
+    ``ValueError``; ``b`` not reachable from ``a`` gives ``optimum == inf``.
+    """
+    return Terrain(
+        dem, transform=transform, cell_size=cell_size, geographic=geographic, **options
+    ).corridor(a, b)
+
+
+for _documented in (plan, plan_many, cost_surface, corridor, Terrain):
     _documented.__doc__ = inspect.cleandoc(_documented.__doc__ or "") + "\n" + OPTIONS_DOC
 
 

@@ -53,6 +53,7 @@ class Route:
     def to_geojson(self) -> str: ...
 
 from ._lstar import PlanOptions
+from ._lstar import Corridor as Corridor
 from ._lstar import Surface as Surface
 
 class Terrain:
@@ -75,6 +76,7 @@ class Terrain:
         targets: Optional[Iterable[Cell]] = None,
         toward: bool = False,
     ) -> Surface: ...
+    def corridor(self, a: Cell, b: Cell) -> Corridor: ...
     def route_along(self, cells: Union[Iterable[Cell], npt.NDArray[np.integer]]) -> Route: ...
     def check_pairs(self, pairs: Union[Iterable[Pair], npt.NDArray[np.integer]]) -> None: ...
     def plan_many(
@@ -120,6 +122,16 @@ def cost_surface(
     geographic: Optional[bool] = None,
     **options: Unpack[PlanOptions],
 ) -> Surface: ...
+def corridor(
+    dem: Dem,
+    a: Cell,
+    b: Cell,
+    *,
+    transform: Optional[Transform] = None,
+    cell_size: Optional[CellSize] = None,
+    geographic: Optional[bool] = None,
+    **options: Unpack[PlanOptions],
+) -> Corridor: ...
 def as_raster(
     dem: Dem,
     *,
