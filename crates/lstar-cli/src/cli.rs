@@ -432,9 +432,10 @@ pub struct SurfaceArgs {
     /// The open list.
     #[arg(long, value_enum, default_value_t = QueueArg::Buckets)]
     pub queue: QueueArg,
-    /// Refuse rasters whose run would need more memory than this, in GiB.
-    #[arg(long, default_value_t = 24.0, value_name = "GIB")]
-    pub max_memory: f64,
+    /// Refuse rasters whose run would need more memory than this, in GiB [default: this
+    /// machine's memory, or its container's limit; 24 where neither can be read].
+    #[arg(long, value_name = "GIB")]
+    pub max_memory: Option<f64>,
     /// The terrain, the cost model and function, and `--json`.
     #[command(flatten)]
     pub common: SurfaceModelArgs,
@@ -493,9 +494,10 @@ pub struct CorridorArgs {
     /// Long side of the PNG picture in pixels [default: 1200].
     #[arg(long, value_name = "PX", requires = "png", value_parser = clap::value_parser!(u32).range(240..=16384))]
     pub png_size: Option<u32>,
-    /// Refuse rasters whose run would need more memory than this, in GiB.
-    #[arg(long, default_value_t = 24.0, value_name = "GIB")]
-    pub max_memory: f64,
+    /// Refuse rasters whose run would need more memory than this, in GiB [default: this
+    /// machine's memory, or its container's limit; 24 where neither can be read].
+    #[arg(long, value_name = "GIB")]
+    pub max_memory: Option<f64>,
     /// The terrain, the cost model and function, and `--json`.
     #[command(flatten)]
     pub common: SurfaceModelArgs,

@@ -23,6 +23,7 @@ pub mod flags;
 pub mod friction_args;
 pub mod generate;
 pub mod interrupt;
+pub mod memory;
 pub mod output;
 pub mod progress;
 

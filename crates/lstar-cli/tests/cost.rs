@@ -1128,27 +1128,28 @@ const BAD_INPUT: &[(&str, &str)] = &[
         "far.csv line 2: source 2 (99, 2) is outside",
     ),
     // A header claiming 50,000² cells, more than 24 GiB holds: refused from the header, with
-    // the size that fits, before the heights are read or allocated.
+    // the size that fits, before the heights are read or allocated. (The default budget is the
+    // machine's memory: `the_default_budget_is_the_machines_memory`.)
     (
-        "cost HUGE --quiet --max-cells 10000000000 --from 1,1 --out OUT",
+        "cost HUGE --quiet --max-cells 10000000000 --from 1,1 --out OUT --max-memory 24",
         "more than --max-memory 24 GiB (which fits about 41276 x 41276 cells)",
     ),
     (
-        "cost HUGE --json --max-cells 10000000000 --from 1,1 --out OUT",
+        "cost HUGE --json --max-cells 10000000000 --from 1,1 --out OUT --max-memory 24",
         "more than --max-memory 24 GiB (which fits about 36707 x 36707 cells)",
     ),
     // Friction adds 8 bytes per cell (its raster and the space's copy), a barrier 1 (the
     // mask): refused from the header, before the friction or barrier file is read.
     (
-        "cost HUGE --quiet --max-cells 10000000000 --friction NOWHERE --from 1,1 --out OUT",
+        "cost HUGE --quiet --max-cells 10000000000 --friction NOWHERE --from 1,1 --out OUT --max-memory 24",
         "at 23.12 bytes per cell the cost surface needs",
     ),
     (
-        "cost HUGE --quiet --max-cells 10000000000 --friction NOWHERE --from 1,1 --out OUT",
+        "cost HUGE --quiet --max-cells 10000000000 --friction NOWHERE --from 1,1 --out OUT --max-memory 24",
         "(which fits about 33382 x 33382 cells)",
     ),
     (
-        "corridor HUGE --quiet --max-cells 10000000000 --barriers NOWHERE --from 1,1 --to 2,2 --out OUT",
+        "corridor HUGE --quiet --max-cells 10000000000 --barriers NOWHERE --from 1,1 --to 2,2 --out OUT --max-memory 24",
         "more than --max-memory 24 GiB (which fits about 25574 x 25574 cells)",
     ),
     (
@@ -1156,7 +1157,7 @@ const BAD_INPUT: &[(&str, &str)] = &[
         "--max-memory NaN: expected a size in GiB > 0",
     ),
     (
-        "corridor HUGE --quiet --max-cells 10000000000 --from 1,1 --to 2,2 --out OUT",
+        "corridor HUGE --quiet --max-cells 10000000000 --from 1,1 --to 2,2 --out OUT --max-memory 24",
         "more than --max-memory 24 GiB (which fits about 25905 x 25905 cells)",
     ),
     (
@@ -1626,4 +1627,44 @@ fn one_source_without_backlinks_gives_the_same_products() {
             .all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
         assert!(same, "{a} and {b} differ");
     }
+}
+
+/// `MemTotal` of `/proc/meminfo` in GiB (Linux).
+fn machine_memory_gib() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / f64::from(1u32 << 20))
+}
+
+#[test]
+fn the_default_budget_is_the_machines_memory() {
+    let dir = tempfile::tempdir().unwrap();
+    let huge = dir.path().join("huge.asc");
+    std::fs::write(
+        &huge,
+        "ncols 50000\nnrows 50000\nxllcorner 0\nyllcorner 0\ncellsize 1\n0 0\n",
+    )
+    .unwrap();
+    let out = lstar_on("cost", &huge)
+        .args(["--quiet", "--max-cells", "10000000000", "--from", "1,1"])
+        .arg("--out")
+        .arg(dir.path().join("o.tif"))
+        .output()
+        .unwrap();
+    assert_exit(&out, 2);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let budget: f64 = stderr
+        .split("more than --max-memory ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no budget named: {stderr}"));
+    // The machine's memory (or a container's lower limit), rounded down to a tenth of a GiB.
+    match machine_memory_gib() {
+        Some(total) => assert!(budget > 0.0 && budget <= total, "{budget} of {total} GiB"),
+        None => assert!((budget - 24.0).abs() < 1e-9, "{budget}"),
+    }
+    let tenths = budget * 10.0;
+    assert!((tenths - tenths.round()).abs() < 1e-6, "{budget}");
 }

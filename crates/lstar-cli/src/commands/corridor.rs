@@ -14,8 +14,8 @@ use serde_json::json;
 use crate::cli::{Cli, CorridorArgs};
 use crate::commands::cost::space_with;
 use crate::commands::cost::{
-    aligned, check_max_memory, cost_output, flag_bytes_per_cell, flag_inputs, load_within_memory,
-    write_all, Pending, Source,
+    aligned, cost_output, flag_bytes_per_cell, flag_inputs, load_within_memory, write_all, Pending,
+    Source,
 };
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
@@ -131,9 +131,9 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     let mut inputs = vec![("the DEM", args.dem.as_path())];
     inputs.extend(flag_inputs(&args.common));
     crate::output::check_outputs(&inputs, &outputs)?;
-    check_max_memory(args.max_memory)?;
+    let budget = crate::memory::budget_gib(args.max_memory)?;
     let per_cell = CORRIDOR_BYTES_PER_CELL + flag_bytes_per_cell(&args.common);
-    let (model, dem) = load_within_memory(&args.dem, &args.common, per_cell, args.max_memory, cli)?;
+    let (model, dem) = load_within_memory(&args.dem, &args.common, per_cell, budget, cli)?;
     let ends = ends(&dem, args)?;
     let resolved = args.common.cost.resolve(&model.model)?;
     let unit = resolved.unit().symbol().to_owned();

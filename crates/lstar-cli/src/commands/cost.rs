@@ -345,19 +345,7 @@ fn check_flags(args: &SurfaceArgs) -> Result<()> {
             other => other.into(),
         })?;
     }
-    check_max_memory(args.max_memory)?;
     check_paths(args)
-}
-
-/// Refuses a `--max-memory` that is not a finite size > 0 (NaN would turn the check off).
-///
-/// # Errors
-/// The value, with what was expected.
-pub fn check_max_memory(gib: f64) -> Result<()> {
-    if !(gib.is_finite() && gib > 0.0) {
-        bail!("--max-memory {gib}: expected a size in GiB > 0");
-    }
-    Ok(())
 }
 
 /// Refuses outputs on an input or on each other, or in a missing folder, before the search.
@@ -605,17 +593,17 @@ pub fn run(args: &SurfaceArgs, cli: &Cli) -> Result<Exit> {
     // From here on Ctrl-C sets the flag (and exits 130) rather than killing the process.
     interrupt::flag();
     check_flags(args)?;
+    let budget = crate::memory::budget_gib(args.max_memory)?;
     let keeps_sources = args.allocation.is_some() || args.common.json;
     let per_cell = bytes_per_cell(keeps_sources) + flag_bytes_per_cell(&args.common);
     let t = Instant::now();
-    let (model, raster) =
-        load_within_memory(&args.dem, &args.common, per_cell, args.max_memory, cli)?;
+    let (model, raster) = load_within_memory(&args.dem, &args.common, per_cell, budget, cli)?;
     let read_ms = t.elapsed().as_secs_f64() * 1e3;
     let sources = gather_sources(&raster, &args.from, &args.from_xy, args.sources.as_deref())?;
     // A raster of sources may make many: they count against the budget too.
     #[allow(clippy::cast_precision_loss)]
     let with_sources = per_cell + sources.len() as f64 * BYTES_PER_SOURCE / raster.len() as f64;
-    check_memory_per_cell(raster.len(), with_sources, args.max_memory)
+    check_memory_per_cell(raster.len(), with_sources, budget)
         .with_context(|| args.dem.display().to_string())?;
     let cost = args.common.cost.resolve(&model.model)?;
     cost.with_cost(Run {
