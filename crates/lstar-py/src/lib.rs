@@ -17,6 +17,7 @@ mod interrupt;
 mod options;
 mod prepared;
 mod read;
+mod replan;
 mod surface;
 mod terrain;
 
@@ -29,6 +30,7 @@ fn _lstar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<terrain::Terrain>()?;
     m.add_class::<surface::Surface>()?;
     m.add_class::<corridor::Corridor>()?;
+    m.add_class::<replan::Replanner>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

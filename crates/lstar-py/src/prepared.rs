@@ -5,7 +5,8 @@ use lstar::{Builder, Config, Endpoint, Error, Plan, Planner, Raster, Scratch};
 use lstar_core::{CostField, NodeId};
 use lstar_terrain::functions::{CostFunction, CostVisitor};
 use lstar_terrain::{
-    Corridor, CostSurface, CostUnit, MoveCost, PathMetrics, SurfaceError, TerrainError,
+    CellChange, Corridor, CostSurface, CostUnit, MoveCost, PathMetrics, ReplanError, ReplanStep,
+    Replanner, SurfaceError, TerrainError,
 };
 
 /// A planner with its cost function erased.
@@ -40,6 +41,15 @@ pub trait Prepared: Send + Sync {
         b: (i64, i64),
         field: &CostField,
     ) -> Result<Corridor, SurfaceError>;
+    /// A D\* Lite replanner from `start` to `goal` on a copy of this terrain.
+    ///
+    /// # Errors
+    /// As [`Replanner::new`].
+    fn replanner(
+        &self,
+        start: (usize, usize),
+        goal: (usize, usize),
+    ) -> Result<Box<dyn Replanning>, ReplanError>;
     /// The node of an inside cell.
     fn node(&self, col: usize, row: usize) -> Option<NodeId>;
     /// As [`PathMetrics::compute`] on this terrain, for the path through `cells`.
@@ -98,6 +108,16 @@ impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
         Corridor::compute(self.space(), a, b, field)
     }
 
+    fn replanner(
+        &self,
+        start: (usize, usize),
+        goal: (usize, usize),
+    ) -> Result<Box<dyn Replanning>, ReplanError> {
+        // The replanner changes its terrain: a copy, so that this one stays as it is.
+        let planner = Replanner::new(self.space().clone(), start, goal)?;
+        Ok(Box::new(planner))
+    }
+
     fn node(&self, col: usize, row: usize) -> Option<NodeId> {
         self.space().node(col, row)
     }
@@ -127,6 +147,42 @@ impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
             }
             other => other.to_string(),
         })
+    }
+}
+
+/// A [`Replanner`] with its cost function erased.
+pub trait Replanning: Send {
+    /// As [`Replanner::update_cells`].
+    ///
+    /// # Errors
+    /// As [`Replanner::update_cells`].
+    fn update(&mut self, changes: &[CellChange]) -> Result<usize, ReplanError>;
+    /// As [`Replanner::move_start`].
+    ///
+    /// # Errors
+    /// As [`Replanner::move_start`].
+    fn move_start(&mut self, cell: (usize, usize)) -> Result<(), ReplanError>;
+    /// As [`Replanner::replan`], the path measured on the terrain as it is now.
+    fn replan(&mut self) -> (ReplanStep, Option<PathMetrics>);
+}
+
+impl<C: MoveCost + 'static> Replanning for Replanner<'static, C> {
+    fn update(&mut self, changes: &[CellChange]) -> Result<usize, ReplanError> {
+        self.update_cells(changes)
+    }
+
+    fn move_start(&mut self, cell: (usize, usize)) -> Result<(), ReplanError> {
+        Replanner::move_start(self, cell)
+    }
+
+    fn replan(&mut self) -> (ReplanStep, Option<PathMetrics>) {
+        let step = Replanner::replan(self);
+        // The replanner's own path on its own space: every move is one the space accepts.
+        let metrics = step
+            .path
+            .as_ref()
+            .and_then(|nodes| PathMetrics::compute(self.space(), nodes).ok());
+        (step, metrics)
     }
 }
 

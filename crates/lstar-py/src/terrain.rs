@@ -19,6 +19,7 @@ use crate::errors;
 use crate::interrupt;
 use crate::options::Options;
 use crate::prepared::{self, Prepared};
+use crate::replan::Replanner;
 use crate::surface::Surface;
 use lstar_core::CostField;
 
@@ -259,6 +260,26 @@ impl Terrain {
         })
     }
 
+    /// A replanner from `start` to `goal` (col, row) on its own copy of this terrain (D* Lite;
+    /// the cost model of this terrain, its search set aside).
+    fn replanner(&self, start: (i64, i64), goal: (i64, i64)) -> PyResult<Replanner> {
+        let from = self
+            .cell(Endpoint::Start, start)
+            .map_err(|e| errors::value("start", e))?;
+        let to = self
+            .cell(Endpoint::Goal, goal)
+            .map_err(|e| errors::value("goal", e))?;
+        let inner = self
+            .planner
+            .replanner(from, to)
+            .map_err(|e| errors::value("replanner", e))?;
+        let raster = self.planner.raster();
+        Ok(Replanner {
+            inner: Mutex::new(inner),
+            shape: (raster.width(), raster.height()),
+        })
+    }
+
     /// The measures of the path through the `(N, 2)` int64 `cells` (col, row), in order, under
     /// this terrain's cost model (a walked `Surface.path_from`, or a route from elsewhere): the
     /// tuple `plan` returns, with algorithm "measured" and no expansions.
@@ -489,7 +510,7 @@ impl Terrain {
 }
 
 /// The tuple `Terrain.plan` returns: outcome, cost, cells, map coordinates, measures, stats.
-fn route_tuple<'py>(
+pub(crate) fn route_tuple<'py>(
     py: Python<'py>,
     outcome: &str,
     path: Option<&PathMetrics>,
@@ -518,7 +539,7 @@ fn route_tuple<'py>(
 }
 
 /// The `(col, row)` rows of an `(N, 2)` array.
-fn rows_of(array: &PyReadonlyArray2<'_, i64>, what: &str) -> PyResult<Vec<(i64, i64)>> {
+pub(crate) fn rows_of(array: &PyReadonlyArray2<'_, i64>, what: &str) -> PyResult<Vec<(i64, i64)>> {
     let view = array.as_array();
     if view.ncols() != 2 {
         return Err(errors::value(what, "expected (col, row) cells"));
@@ -527,7 +548,11 @@ fn rows_of(array: &PyReadonlyArray2<'_, i64>, what: &str) -> PyResult<Vec<(i64, 
 }
 
 /// Every counter of the search, by the names of `lstar plan --json`'s `stats`.
-fn stats_dict<'py>(py: Python<'py>, s: &Stats, search_ms: f64) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn stats_dict<'py>(
+    py: Python<'py>,
+    s: &Stats,
+    search_ms: f64,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (name, value) in [
         ("expansions", s.expansions),

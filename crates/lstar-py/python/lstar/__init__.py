@@ -36,8 +36,8 @@ from ._lstar import __version__
 from ._lstar import read as _read
 
 __all__ = [
-    "Corridor", "Raster", "Route", "Surface", "Terrain", "read", "plan", "plan_many",
-    "cost_surface", "corridor", "__version__",
+    "Corridor", "Raster", "Replanner", "Route", "Surface", "Terrain", "read", "plan",
+    "plan_many", "cost_surface", "corridor", "__version__",
 ]
 
 Cell = Tuple[int, int]
@@ -170,6 +170,44 @@ class Route:
         return json.dumps(self.__geo_interface__)
 
 
+class Replanner:
+    """A goal and a moving start on a terrain that changes as a robot discovers it, replanned
+    with D* Lite (exact: each route costs what a fresh search on the changed terrain gives).
+
+    Made by :meth:`Terrain.replanner`, on its own copy of the terrain. ::
+
+        robot = lstar.Terrain(dem, max_slope=0.5).replanner((10, 20), (300, 240))
+        route = robot.replan()
+        robot.set_blocked([(120, 80), (121, 80)])        # seen by the robot's sensors
+        robot.move_start(tuple(route.cells[5]))
+        route = robot.replan()                          # route.stats["fresh"]: from scratch?
+    """
+
+    def __init__(self, raw: Any, cost_unit: str, crs: Union[int, str, None]) -> None:
+        self._raw, self._unit, self._crs = raw, cost_unit, crs
+
+    def set_heights(self, cells: Any, heights: Any) -> int:
+        """Sets the heights of ``cells`` (``(col, row)`` each); NaN makes a cell an obstacle.
+        Returns how many cells' moves changed; raises ``ValueError`` (nothing changed) for a
+        cell outside the raster or a count of heights that differs."""
+        values = np.ascontiguousarray(np.asarray(heights, dtype=np.float64).reshape(-1))
+        return self._raw.set_heights(_cells(cells, "cells"), values)
+
+    def set_blocked(self, cells: Any, blocked: bool = True) -> int:
+        """Blocks ``cells``, or frees them with ``blocked=False`` (a nodata cell stays an
+        obstacle). Returns how many cells' moves changed."""
+        return self._raw.set_blocked(_cells(cells, "cells"), bool(blocked))
+
+    def move_start(self, cell: Cell) -> None:
+        """Moves the start to ``cell`` as the robot advances."""
+        self._raw.move_start(_cell(cell, "cell"))
+
+    def replan(self) -> Route:
+        """The least-cost route from the current start to the goal on the terrain as it is now
+        (``found == False`` when the goal became unreachable)."""
+        return Route(self._raw.replan(), self._unit, self._crs)
+
+
 class Terrain:
     """A DEM prepared once for many searches (move masks, cost model, search).
 
@@ -218,6 +256,14 @@ class Terrain:
     def corridor(self, a: Cell, b: Cell) -> Corridor:
         """The corridor between ``a`` and ``b`` (see :func:`corridor`)."""
         return self._terrain.corridor(_cell(a, "a"), _cell(b, "b"))
+
+    def replanner(self, start: Cell, goal: Cell) -> Replanner:
+        """A :class:`Replanner` from ``start`` to ``goal`` under this terrain's cost model, on
+        its own copy of the terrain (changes to it leave this one as it is). Raises
+        ``ValueError`` for an end outside the raster or on an obstacle; a terrain with a
+        roughness term cannot change (``ValueError`` at the first change)."""
+        raw = self._terrain.replanner(_cell(start, "start"), _cell(goal, "goal"))
+        return Replanner(raw, self._terrain.cost_unit, self.raster.crs)
 
     def route_along(self, cells: Any) -> Route:
         """The :class:`Route` through ``cells`` (``(col, row)`` in order, e.g. a
