@@ -455,8 +455,9 @@ pub struct PathArgs {
     /// A cell to walk from, in map coordinates X,Y (repeatable).
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub from_xy: Vec<String>,
-    /// A file of cells to walk from: CSV of col,row (or x,y under an x,y header) or GeoJSON
-    /// points, as `cost --sources` reads.
+    /// A file of cells to walk from, as `cost --sources` reads: CSV of col,row (or x,y under an
+    /// x,y header), GeoJSON points, or a raster whose marked cells (other than 0 and nodata)
+    /// are walked from, skipping with a warning those the backlinks did not reach.
     #[arg(long, value_name = "FILE")]
     pub points: Option<PathBuf>,
     /// Write the path as a GeoJSON Feature with the properties `plan` writes (several paths: a

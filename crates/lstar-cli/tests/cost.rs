@@ -1668,3 +1668,52 @@ fn the_default_budget_is_the_machines_memory() {
     let tenths = budget * 10.0;
     assert!((tenths - tenths.round()).abs() < 1e-6, "{budget}");
 }
+
+#[test]
+fn path_skips_the_unreached_cells_of_a_raster_of_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let dem = dem(dir.path());
+    let links = limited_backlinks(dir.path(), &dem);
+    // (2, 2) is reached; (3, 3) is a hole of the DEM and (39, 29) lies beyond the cost limit.
+    let mut marks = vec![0.0f32; W * H];
+    for (c, r) in [(2, 2), (3, 3), (39, 29)] {
+        marks[r * W + c] = 1.0;
+    }
+    let points = sources_raster(dir.path(), "points.tif", marks, 0.0);
+    let out = walk_back(links.clone(), &dem)
+        .arg("--points")
+        .arg(&points)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_exit(&out, 0);
+    let alone = walk_back(links.clone(), &dem)
+        .args(["--from", "2,2", "--json"])
+        .output()
+        .unwrap();
+    assert_exit(&alone, 0);
+    // One path is left: the report of one walk.
+    assert_eq!(json(&out.stdout), json(&alone.stdout));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("2 of its 3 marked cells were not reached (obstacles, or beyond --max-cost) and have no path; the first at cell (3, 3)"),
+        "{stderr}"
+    );
+    // With no marked cell reached there is nothing to write.
+    let mut far = vec![0.0f32; W * H];
+    far[29 * W + 39] = 1.0;
+    let far = sources_raster(dir.path(), "far.tif", far, 0.0);
+    let geojson = dir.path().join("p.geojson");
+    let out = walk_back(links, &dem)
+        .arg("--points")
+        .arg(&far)
+        .arg("--geojson")
+        .arg(&geojson)
+        .output()
+        .unwrap();
+    assert_exit(&out, 2);
+    assert!(String::from_utf8_lossy(&out.stderr).contains(
+        "none of its 1 marked cells was reached by the backlinks, the first at cell (39, 29)"
+    ));
+    assert!(!geojson.exists());
+}

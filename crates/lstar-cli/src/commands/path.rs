@@ -114,7 +114,9 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
     drop(links);
     let toward = travels_toward(&args.backlinks, &name)?;
     let mut walked = Vec::new();
-    for (from, origin) in start_cells(args, &dem)? {
+    let starts = start_cells(args, &dem)?;
+    let starts = without_unreached_marks(starts, &codes, dem.width(), args, cli.quiet)?;
+    for (from, origin, _) in starts {
         let mut cells = walk_backlinks(&codes, dem.width(), dem.height(), from.0, from.1)
             .map_err(|e| anyhow::anyhow!("{name}: {origin}: {e}"))?;
         if toward {
@@ -185,7 +187,7 @@ fn travels_toward(path: &Path, name: &str) -> Result<bool> {
 ///
 /// # Errors
 /// None given, a flag or line that does not hold a point, or a cell outside the raster.
-fn start_cells(args: &PathArgs, dem: &Raster<f32>) -> Result<Vec<((usize, usize), String)>> {
+fn start_cells(args: &PathArgs, dem: &Raster<f32>) -> Result<Vec<Start>> {
     let given = gather_sources(dem, &args.from, &args.from_xy, args.points.as_deref())?;
     if given.is_empty() {
         bail!("give the cells to walk from with --from C,R, --from-xy X,Y or --points FILE");
@@ -195,8 +197,11 @@ fn start_cells(args: &PathArgs, dem: &Raster<f32>) -> Result<Vec<((usize, usize)
         .map(|source| {
             let (col, row) = source.cell;
             let origin = source.label().into_owned();
+            let marked = source.value.is_some();
             match (usize::try_from(col), usize::try_from(row)) {
-                (Ok(c), Ok(r)) if c < dem.width() && r < dem.height() => Ok(((c, r), origin)),
+                (Ok(c), Ok(r)) if c < dem.width() && r < dem.height() => {
+                    Ok(((c, r), origin, marked))
+                }
                 _ => bail!(
                     "{origin}: ({col}, {row}) is outside the {} x {} raster",
                     dem.width(),
@@ -205,6 +210,45 @@ fn start_cells(args: &PathArgs, dem: &Raster<f32>) -> Result<Vec<((usize, usize)
             }
         })
         .collect()
+}
+
+/// A cell to walk from: the cell, where it was given, and whether it is a marked cell of a
+/// raster of points.
+type Start = ((usize, usize), String, bool);
+
+/// Drops the marked cells of a raster of points that the backlinks did not reach (obstacles, or
+/// beyond `--max-cost`), with a warning naming how many and the first: a raster of points marks
+/// many cells at once, and those have no path. Cells given one by one stay errors.
+///
+/// # Errors
+/// None of the marked cells was reached.
+fn without_unreached_marks(
+    starts: Vec<Start>,
+    codes: &[u8],
+    width: usize,
+    args: &PathArgs,
+    quiet: bool,
+) -> Result<Vec<Start>> {
+    let unreached = |s: &Start| s.2 && codes[s.0 .1 * width + s.0 .0] == BACKLINK_NONE;
+    let Some(first) = starts.iter().find(|s| unreached(s)).map(|s| s.0) else {
+        return Ok(starts);
+    };
+    let before = starts.len();
+    let kept: Vec<Start> = starts.into_iter().filter(|s| !unreached(s)).collect();
+    let skipped = before - kept.len();
+    // Only `--points` marks cells, so it is set here.
+    let file = args.points.as_deref().unwrap_or(Path::new("")).display();
+    let at = format!("the first at cell ({}, {})", first.0, first.1);
+    if kept.is_empty() {
+        bail!("--points {file}: none of its {skipped} marked cells was reached by the backlinks, {at}");
+    }
+    if !quiet {
+        eprintln!(
+            "lstar: warning: --points {file}: {skipped} of its {before} marked cells were not \
+             reached (obstacles, or beyond --max-cost) and have no path; {at}"
+        );
+    }
+    Ok(kept)
 }
 
 /// Writes the walked paths to `file` as the GeoJSON `plan` writes, with `from`, `source` and
