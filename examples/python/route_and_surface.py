@@ -5,8 +5,9 @@ Run:  LSTAR_DATA=/path/to/data python examples/python/route_and_surface.py [OUT.
 Needs the `lstar` package (pip install ./crates/lstar-py), numpy and matplotlib. It reads
 swisstopo's DHM25 200 m DEM (EPSG:2056), plans one route under the founding paper's slope limit
 and a stricter one, fans out 24 routes from one village with plan_many, computes the
-accumulated-cost surface from that village, and draws it all over a hillshade (cost contours in
-black) with the elevation profile of the main route.
+accumulated-cost surface from that village and the 5 % corridor of the main route, and draws it
+all over a hillshade (cost contours in black, the corridor in orange) with the elevation profile
+of the main route.
 """
 
 # %% Setup: headless plotting, the DEM
@@ -49,7 +50,12 @@ surface = lstar.cost_surface(dem, [(180, 155)], max_slope=0.5)
 reachable = np.isfinite(surface.cost)
 print(f"surface: {reachable.sum()} cells reachable, max cost {surface.cost[reachable].max():.0f}")
 
-# %% Plot: hillshade, routes, cost surface, profile
+# %% The corridor of the main route: cells whose best route through them costs <= 5 % more
+corridor = lstar.corridor(dem, start, goal)
+near = corridor.within(5.0)
+print(f"corridor: {near.sum()} cells within 5 % of the optimum {corridor.optimum:.0f}")
+
+# %% Plot: hillshade, routes, cost surface, corridor, profile
 z = np.nan_to_num(dem.array, nan=np.nanmin(dem.array))
 gy, gx = np.gradient(z, dem.cell_size[1], dem.cell_size[0])
 shade = 0.5 + 0.5 * (-gx - gy) / np.sqrt(1 + gx**2 + gy**2)
@@ -62,6 +68,7 @@ ax.imshow(dem.array, cmap="terrain", alpha=0.45, extent=extent)
 levels = np.linspace(0, np.nanpercentile(surface.cost[reachable], 95), 9)[1:]
 ax.contour(np.where(reachable, surface.cost, np.nan), levels=levels, extent=extent,
            origin="upper", colors="black", linewidths=0.6, alpha=0.7)
+ax.imshow(np.where(near, 1.0, np.nan), cmap="autumn", alpha=0.35, extent=extent)
 for route in fan:
     if route.found:
         ax.plot(route.xy[:, 0], route.xy[:, 1], color="white", lw=0.8, alpha=0.8)

@@ -16,5 +16,6 @@ def test_route_and_surface_example(data, tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     assert "fan: " in proc.stdout and "surface: " in proc.stdout and f"wrote {out}" in proc.stdout
+    assert "corridor: " in proc.stdout and " cells within 5 % of the optimum " in proc.stdout
     png = out.read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 50_000  # a real picture, not a blank
