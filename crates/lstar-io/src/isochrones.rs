@@ -76,10 +76,10 @@ pub(crate) fn contour_field(cost: &[f64], top: f64) -> Vec<f64> {
         .collect()
 }
 
-/// The isochrones of `cost` (one value per cell of `raster`, whose grid and CRS alone are read;
-/// row-major; `+∞` or NaN where not
+/// The isochrones of `cost` (one value per cell of `raster`, row-major; `+∞` or NaN where not
 /// reached) at `levels`, as a FeatureCollection with a `crs` member when the EPSG code is
-/// known. Each feature has the property `level` (lines), or `min` and `max` (bands).
+/// known. Each feature has the property `level` (lines), or `min` and `max` (bands). Only the
+/// grid and CRS of `raster` are read, so any cell type serves.
 ///
 /// # Errors
 /// [`IoErrorKind::InvalidInput`](crate::IoErrorKind::InvalidInput) for bad levels or a cost raster

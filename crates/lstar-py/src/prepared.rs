@@ -163,7 +163,10 @@ pub trait Replanning: Send {
     /// As [`Replanner::move_start`].
     fn move_start(&mut self, cell: (usize, usize)) -> Result<(), ReplanError>;
     /// As [`Replanner::replan`], the path measured on the terrain as it is now.
-    fn replan(&mut self) -> (ReplanStep, Option<PathMetrics>);
+    ///
+    /// # Errors
+    /// The path does not follow accepted moves of the terrain (a defect, never expected).
+    fn replan(&mut self) -> Result<(ReplanStep, Option<PathMetrics>), TerrainError>;
 }
 
 impl<C: MoveCost + 'static> Replanning for Replanner<'static, C> {
@@ -175,14 +178,14 @@ impl<C: MoveCost + 'static> Replanning for Replanner<'static, C> {
         Replanner::move_start(self, cell)
     }
 
-    fn replan(&mut self) -> (ReplanStep, Option<PathMetrics>) {
+    fn replan(&mut self) -> Result<(ReplanStep, Option<PathMetrics>), TerrainError> {
         let step = Replanner::replan(self);
-        // The replanner's own path on its own space: every move is one the space accepts.
         let metrics = step
             .path
             .as_ref()
-            .and_then(|nodes| PathMetrics::compute(self.space(), nodes).ok());
-        (step, metrics)
+            .map(|nodes| PathMetrics::compute(self.space(), nodes))
+            .transpose()?;
+        Ok((step, metrics))
     }
 }
 

@@ -87,7 +87,9 @@ impl Replanner {
     /// replan searched from scratch) among the stats.
     fn replan<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let t = Instant::now();
-        let (step, metrics) = py.detach(|| self.with(|r| r.replan()))?;
+        let (step, metrics) = py
+            .detach(|| self.with(|r| r.replan()))?
+            .map_err(|e| PyRuntimeError::new_err(format!("lstar: internal error: {e}")))?;
         let stats = stats_dict(py, &step.stats, t.elapsed().as_secs_f64() * 1e3)?;
         stats.set_item("algorithm", "dstar_lite")?;
         stats.set_item("fresh", step.fresh)?;

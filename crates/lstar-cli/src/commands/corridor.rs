@@ -194,8 +194,6 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     Ok(Exit::Ok)
 }
 
-/// The model and the DEM, refused (from its header when it can be) if the run would not fit
-/// `--max-memory`.
 /// The two ends, `--from`/`--from-xy` and `--to`/`--to-xy`, in different cells.
 ///
 /// # Errors
