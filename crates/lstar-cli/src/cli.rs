@@ -460,8 +460,8 @@ pub struct PathArgs {
     /// are walked from, skipping with a warning those the backlinks did not reach.
     #[arg(long, value_name = "FILE")]
     pub points: Option<PathBuf>,
-    /// Write the path as a GeoJSON Feature with the properties `plan` writes (several paths: a
-    /// FeatureCollection, one Feature per cell in the order given).
+    /// Write the path as a GeoJSON Feature with the properties `plan` writes (several paths, or
+    /// any from `--points`: a FeatureCollection, one Feature per cell in the order given).
     #[arg(long, value_name = "F")]
     pub geojson: Option<PathBuf>,
     /// The cost model the backlinks were computed with, and `--json`.

@@ -1680,20 +1680,31 @@ fn path_skips_the_unreached_cells_of_a_raster_of_points() {
         marks[r * W + c] = 1.0;
     }
     let points = sources_raster(dir.path(), "points.tif", marks, 0.0);
+    let routes = dir.path().join("routes.geojson");
     let out = walk_back(links.clone(), &dem)
         .arg("--points")
         .arg(&points)
+        .arg("--geojson")
+        .arg(&routes)
         .arg("--json")
         .output()
         .unwrap();
     assert_exit(&out, 0);
+    let collection = json(&std::fs::read(&routes).unwrap());
+    assert_eq!(collection["type"], "FeatureCollection");
+    let features = collection["features"].as_array().unwrap();
+    assert_eq!(features.len(), 1);
+    assert_eq!(features[0]["properties"]["from"], serde_json::json!([2, 2]));
     let alone = walk_back(links.clone(), &dem)
         .args(["--from", "2,2", "--json"])
         .output()
         .unwrap();
     assert_exit(&alone, 0);
-    // One path is left: the report of one walk.
-    assert_eq!(json(&out.stdout), json(&alone.stdout));
+    // One path is left, still in a collection: a file of points asks for one.
+    assert_eq!(
+        json(&out.stdout),
+        serde_json::json!({"paths": [json(&alone.stdout)]})
+    );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         stderr.contains("2 of its 3 marked cells were not reached (obstacles, or beyond --max-cost) and have no path; the first at cell (3, 3)"),

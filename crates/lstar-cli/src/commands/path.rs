@@ -139,10 +139,12 @@ pub fn run(args: &PathArgs, cli: &Cli) -> Result<Exit> {
                  they made with other model flags?)"
             )
         })?;
+    // A file of points gives a collection even when one path is left: its reader expects one.
+    let collection = args.points.is_some() || walked.len() > 1;
     if let Some(file) = &args.geojson {
-        write_geojson(file, (&walked, &metrics), &dem, (unit, toward))?;
+        write_geojson(file, (&walked, &metrics), &dem, (unit, toward, collection))?;
     }
-    print_paths(&walked, &metrics, (toward, args.common.json));
+    print_paths(&walked, &metrics, (toward, args.common.json, collection));
     Ok(Exit::Ok)
 }
 
@@ -252,12 +254,12 @@ fn without_unreached_marks(
 }
 
 /// Writes the walked paths to `file` as the GeoJSON `plan` writes, with `from`, `source` and
-/// `travel` among the properties: one Feature, or a FeatureCollection of several.
+/// `travel` among the properties: one Feature, or a FeatureCollection if `collection`.
 fn write_geojson(
     file: &Path,
     (walked, metrics): (&[Walked], &[PathMetrics]),
     dem: &Raster<f32>,
-    (unit, toward): (&'static str, bool),
+    (unit, toward, collection): (&'static str, bool, bool),
 ) -> Result<()> {
     let label = SearchLabel {
         algorithm: "backlinks",
@@ -281,16 +283,21 @@ fn write_geojson(
         features.push(feature);
     }
     let value = match <[Value; 1]>::try_from(features) {
-        Ok([one]) => one,
+        Ok([one]) if !collection => one,
+        Ok(one) => json!({ "type": "FeatureCollection", "features": one }),
         Err(many) => json!({ "type": "FeatureCollection", "features": many }),
     };
     write_atomic(file, serde_json::to_string(&value)?.as_bytes())?;
     Ok(())
 }
 
-/// Prints the paths (each in travel order) as JSON (one object, or `{"paths": [...]}` for
-/// several) or one line of text each.
-fn print_paths(walked: &[Walked], metrics: &[PathMetrics], (toward, json): (bool, bool)) {
+/// Prints the paths (each in travel order) as JSON (one object, or `{"paths": [...]}` if
+/// `collection`) or one line of text each.
+fn print_paths(
+    walked: &[Walked],
+    metrics: &[PathMetrics],
+    (toward, json, collection): (bool, bool, bool),
+) {
     if json {
         let reports: Vec<Value> = walked
             .iter()
@@ -298,7 +305,8 @@ fn print_paths(walked: &[Walked], metrics: &[PathMetrics], (toward, json): (bool
             .map(|(path, m)| path_report(path, m, toward))
             .collect();
         let value = match <[Value; 1]>::try_from(reports) {
-            Ok([one]) => one,
+            Ok([one]) if !collection => one,
+            Ok(one) => json!({ "paths": one }),
             Err(many) => json!({ "paths": many }),
         };
         crate::output::outln!("{value}");
