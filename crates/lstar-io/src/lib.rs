@@ -63,6 +63,7 @@ pub mod geotiff;
 pub mod geotiff_write;
 pub mod hgt;
 pub mod isochrones;
+pub mod memory;
 pub mod movingai;
 pub mod npy;
 pub mod pngheight;

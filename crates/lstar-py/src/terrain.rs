@@ -6,9 +6,9 @@ use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use lstar::{CellProblem, Config, Endpoint, Limit, Limits, Outcome, Plan, Scratch, Stats};
-use lstar_terrain::{Crs, GeoTransform, PathMetrics, Raster, TerrainOptions};
+use lstar_terrain::{bytes_per_cell, Crs, GeoTransform, PathMetrics, Raster, TerrainOptions};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
@@ -184,7 +184,7 @@ impl Terrain {
     /// The accumulated cost from the `(N, 2)` int64 `sources` (col, row), or of travelling to
     /// them if `toward`, to exhaustion, up to `max_cost`, or until every cell of `targets` is
     /// settled; the GIL released.
-    #[pyo3(signature = (sources, max_cost=None, targets=None, toward=false))]
+    #[pyo3(signature = (sources, max_cost=None, targets=None, toward=false, max_memory=None))]
     fn cost_surface(
         &self,
         py: Python<'_>,
@@ -192,8 +192,10 @@ impl Terrain {
         max_cost: Option<f64>,
         targets: Option<PyReadonlyArray2<'_, i64>>,
         toward: bool,
+        max_memory: Option<f64>,
     ) -> PyResult<Surface> {
         let cells = rows_of(&sources, "sources")?;
+        self.check_memory("cost_surface", bytes_per_cell(true), max_memory)?;
         let mut field = CostField::new().with_cancel(Arc::clone(&self.cancel));
         if let Some(limit) = max_cost {
             field = field
@@ -234,7 +236,14 @@ impl Terrain {
     /// The corridor between `a` and `b` (col, row): per cell the extra cost of the best route
     /// from `a` to `b` through it, from a search forward from `a` and one over reversed moves
     /// from `b`; the GIL released.
-    fn corridor(&self, py: Python<'_>, a: (i64, i64), b: (i64, i64)) -> PyResult<Corridor> {
+    #[pyo3(signature = (a, b, max_memory=None))]
+    fn corridor(
+        &self,
+        py: Python<'_>,
+        a: (i64, i64),
+        b: (i64, i64),
+        max_memory: Option<f64>,
+    ) -> PyResult<Corridor> {
         let ends = [("a", Endpoint::Start, a), ("b", Endpoint::Goal, b)];
         for (name, endpoint, cell) in ends {
             self.cell(endpoint, cell)
@@ -246,6 +255,11 @@ impl Terrain {
                 format!("both are the cell {a:?}: a corridor needs two different ends"),
             ));
         }
+        self.check_memory(
+            "corridor",
+            lstar_terrain::Corridor::BYTES_PER_CELL,
+            max_memory,
+        )?;
         let field = CostField::new().with_cancel(Arc::clone(&self.cancel));
         let _call = self.enter();
         let corridor = interrupt::run(py, &self.cancel, || self.planner.corridor(a, b, &field))?
@@ -395,6 +409,33 @@ impl Drop for Call<'_> {
 impl Terrain {
     /// Most scratches kept: one per thread of a batch is what is ever reused.
     const KEPT_SCRATCHES: usize = 16;
+
+    /// Refuses a product of `per_cell` bytes per cell of this raster beyond `max_memory` GiB
+    /// (default: the machine's memory) with `MemoryError`, before it allocates: a failed
+    /// allocation would abort the Python process.
+    fn check_memory(&self, what: &str, per_cell: f64, max_memory: Option<f64>) -> PyResult<()> {
+        let budget = match max_memory {
+            Some(gib) if gib.is_finite() && gib > 0.0 => gib,
+            Some(gib) => {
+                return Err(errors::value(
+                    "max_memory",
+                    format!("{gib}: expected a size in GiB > 0"),
+                ))
+            }
+            None => lstar_io::memory::default_budget_gib(),
+        };
+        let raster = self.planner.raster();
+        let cells = raster.width() * raster.height();
+        match lstar_io::memory::shortfall(cells, per_cell, budget) {
+            None => Ok(()),
+            Some(short) => Err(PyMemoryError::new_err(format!(
+                "{what}: the raster has {cells} cells; at {per_cell:.2} bytes per cell it needs \
+                 {}, more than max_memory {budget} GiB (which fits about {side} x {side} cells)",
+                short.need_text(),
+                side = short.side
+            ))),
+        }
+    }
 
     fn enter(&self) -> Call<'_> {
         if self.active.fetch_add(1, Ordering::AcqRel) == 0 {

@@ -113,3 +113,17 @@ def test_bad_isochrone_levels(jdem):
         surface.isochrones([200.0, 100.0])
     with pytest.raises(ValueError, match="levels: isochrone level 1 = -1"):
         surface.isochrones([-1.0])
+
+
+def test_a_run_beyond_max_memory_is_refused_before_it_allocates(jdem):
+    cells = jdem.array.size  # 403 x 344
+    with pytest.raises(MemoryError, match=rf"cost_surface: the raster has {cells} cells; at 19.12 "
+                       r"bytes per cell it needs 2.5 MiB, more than max_memory 0.001 GiB"):
+        lstar.cost_surface(jdem, [A], max_memory=0.001)
+    with pytest.raises(MemoryError, match=r"corridor: .* at 38.40 bytes per cell it needs 5.1 MiB"):
+        lstar.corridor(jdem, A, B, max_memory=0.001)
+    with pytest.raises(ValueError, match="max_memory: NaN: expected a size in GiB > 0"):
+        lstar.cost_surface(jdem, [A], max_memory=float("nan"))
+    # The same budget with room to spare runs, and by default the machine's memory is the budget.
+    assert lstar.cost_surface(jdem, [A], max_memory=0.01).cost[A[1], A[0]] == 0.0
+    assert lstar.corridor(jdem, A, B, max_memory=0.01).optimum > 0.0

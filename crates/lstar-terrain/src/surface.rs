@@ -478,6 +478,10 @@ pub struct Corridor {
 }
 
 impl Corridor {
+    /// Bytes per cell a corridor holds at its peak, at most: heights and moves (6.1), two
+    /// fields of cost and parent (24), the excess (8).
+    pub const BYTES_PER_CELL: f64 = 38.4;
+
     /// Searches forward from `a` and over reversed moves from `b`, so direction-dependent
     /// models get the true cost of each half.
     ///

@@ -20,10 +20,6 @@ use crate::commands::cost::{
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
 
-/// Bytes per cell of a corridor run: heights and moves (6.1), two fields of cost and parent
-/// (24), the excess (8).
-const CORRIDOR_BYTES_PER_CELL: f64 = 38.4;
-
 fn end(
     raster: &Raster<f32>,
     flag: &str,
@@ -132,7 +128,7 @@ pub fn run(args: &CorridorArgs, cli: &Cli) -> Result<Exit> {
     inputs.extend(flag_inputs(&args.common));
     crate::output::check_outputs(&inputs, &outputs)?;
     let budget = crate::memory::budget_gib(args.max_memory)?;
-    let per_cell = CORRIDOR_BYTES_PER_CELL + flag_bytes_per_cell(&args.common);
+    let per_cell = Corridor::BYTES_PER_CELL + flag_bytes_per_cell(&args.common);
     let (model, dem) = load_within_memory(&args.dem, &args.common, per_cell, budget, cli)?;
     let ends = ends(&dem, args)?;
     let resolved = args.common.cost.resolve(&model.model)?;

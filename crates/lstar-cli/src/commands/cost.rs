@@ -294,32 +294,16 @@ pub fn memory_refusal(
 /// # Errors
 /// The raster is too large, with the size that fits.
 pub fn check_memory_per_cell(cells: usize, per_cell: f64, budget_gib: f64) -> Result<()> {
-    let budget = budget_gib * f64::from(1u32 << 30);
-    #[allow(clippy::cast_precision_loss)]
-    let need = cells as f64 * per_cell;
-    if need > budget {
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let side = (budget / per_cell).sqrt() as u64;
+    if let Some(short) = lstar_io::memory::shortfall(cells, per_cell, budget_gib) {
         bail!(
             "the raster has {cells} cells; at {per_cell:.2} bytes per cell the cost surface needs \
              {}, more than --max-memory {budget_gib} GiB (which fits about {side} x {side} \
              cells); raise --max-memory or crop the DEM",
-            size_text(need)
+            short.need_text(),
+            side = short.side
         );
     }
     Ok(())
-}
-
-/// A size in bytes as GiB, MiB or KiB, whichever shows it with a leading digit.
-fn size_text(bytes: f64) -> String {
-    let mut size = bytes / 1024.0;
-    for unit in ["KiB", "MiB"] {
-        if size < 1024.0 {
-            return format!("{size:.1} {unit}");
-        }
-        size /= 1024.0;
-    }
-    format!("{size:.1} GiB")
 }
 
 /// Checks the flags that need no input file.

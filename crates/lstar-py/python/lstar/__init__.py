@@ -243,6 +243,7 @@ class Terrain:
         max_cost: Optional[float] = None,
         targets: Optional[Iterable[Cell]] = None,
         toward: bool = False,
+        max_memory: Optional[float] = None,
     ) -> Surface:
         """The accumulated cost from ``sources``, or to them if ``toward`` (see
         :func:`cost_surface`)."""
@@ -251,11 +252,12 @@ class Terrain:
             max_cost,
             None if targets is None else _cells(targets, "targets"),
             bool(toward),
+            max_memory,
         )
 
-    def corridor(self, a: Cell, b: Cell) -> Corridor:
+    def corridor(self, a: Cell, b: Cell, *, max_memory: Optional[float] = None) -> Corridor:
         """The corridor between ``a`` and ``b`` (see :func:`corridor`)."""
-        return self._terrain.corridor(_cell(a, "a"), _cell(b, "b"))
+        return self._terrain.corridor(_cell(a, "a"), _cell(b, "b"), max_memory)
 
     def replanner(self, start: Cell, goal: Cell) -> Replanner:
         """A :class:`Replanner` from ``start`` to ``goal`` under this terrain's cost model, on
@@ -360,6 +362,7 @@ def cost_surface(
     max_cost: Optional[float] = None,
     targets: Optional[Iterable[Cell]] = None,
     toward: bool = False,
+    max_memory: Optional[float] = None,
     transform: Any = None,
     cell_size: Union[float, Tuple[float, float], None] = None,
     geographic: Optional[bool] = None,
@@ -376,11 +379,15 @@ def cost_surface(
     unreachable), ``.path_from((col, row))`` (the cells between the nearest source and the
     cell, in travel order), ``.toward``, ``.unit`` (as a :class:`Route`'s ``cost_unit``),
     ``.isochrones(levels, bands=False)`` (GeoJSON dict) and ``.to_geotiff(path)``. Sources outside the raster,
-    on obstacles or repeated raise ``ValueError``.
+    on obstacles or repeated raise ``ValueError``. A raster whose surface would need more than
+    ``max_memory`` GiB (default: the machine's memory) raises ``MemoryError`` before anything
+    is allocated.
     """
     return Terrain(
         dem, transform=transform, cell_size=cell_size, geographic=geographic, **options
-    ).cost_surface(sources, max_cost=max_cost, targets=targets, toward=toward)
+    ).cost_surface(
+        sources, max_cost=max_cost, targets=targets, toward=toward, max_memory=max_memory
+    )
 
 
 def corridor(
@@ -388,6 +395,7 @@ def corridor(
     a: Cell,
     b: Cell,
     *,
+    max_memory: Optional[float] = None,
     transform: Any = None,
     cell_size: Union[float, Tuple[float, float], None] = None,
     geographic: Optional[bool] = None,
@@ -401,11 +409,12 @@ def corridor(
     (float64, 0 on least-cost routes, inf where no route passes), ``.optimum``, ``.unit``,
     ``.within(percent)`` (bool: the cells within ``percent`` % of the optimum) and
     ``.to_geotiff(path)``. Ends outside the raster, on obstacles or in one cell raise
-    ``ValueError``; ``b`` not reachable from ``a`` gives ``optimum == inf``.
+    ``ValueError``; ``b`` not reachable from ``a`` gives ``optimum == inf``. ``max_memory`` is as
+    in :func:`cost_surface`.
     """
     return Terrain(
         dem, transform=transform, cell_size=cell_size, geographic=geographic, **options
-    ).corridor(a, b)
+    ).corridor(a, b, max_memory=max_memory)
 
 
 for _documented in (plan, plan_many, cost_surface, corridor, Terrain):

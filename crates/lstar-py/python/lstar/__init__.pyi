@@ -87,8 +87,9 @@ class Terrain:
         max_cost: Optional[float] = None,
         targets: Optional[Iterable[Cell]] = None,
         toward: bool = False,
+        max_memory: Optional[float] = None,
     ) -> Surface: ...
-    def corridor(self, a: Cell, b: Cell) -> Corridor: ...
+    def corridor(self, a: Cell, b: Cell, *, max_memory: Optional[float] = None) -> Corridor: ...
     def replanner(self, start: Cell, goal: Cell) -> Replanner: ...
     def route_along(self, cells: Union[Iterable[Cell], npt.NDArray[np.integer]]) -> Route: ...
     def check_pairs(self, pairs: Union[Iterable[Pair], npt.NDArray[np.integer]]) -> None: ...
@@ -130,6 +131,7 @@ def cost_surface(
     max_cost: Optional[float] = None,
     targets: Optional[Iterable[Cell]] = None,
     toward: bool = False,
+    max_memory: Optional[float] = None,
     transform: Optional[Transform] = None,
     cell_size: Optional[CellSize] = None,
     geographic: Optional[bool] = None,
@@ -140,6 +142,7 @@ def corridor(
     a: Cell,
     b: Cell,
     *,
+    max_memory: Optional[float] = None,
     transform: Optional[Transform] = None,
     cell_size: Optional[CellSize] = None,
     geographic: Optional[bool] = None,
