@@ -1629,14 +1629,6 @@ fn one_source_without_backlinks_gives_the_same_products() {
     }
 }
 
-/// `MemTotal` of `/proc/meminfo` in GiB (Linux).
-fn machine_memory_gib() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib / f64::from(1u32 << 20))
-}
-
 #[test]
 fn the_default_budget_is_the_machines_memory() {
     let dir = tempfile::tempdir().unwrap();
@@ -1660,13 +1652,13 @@ fn the_default_budget_is_the_machines_memory() {
         .and_then(|rest| rest.split(' ').next())
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("no budget named: {stderr}"));
-    // The machine's memory (or a container's lower limit), rounded down to a tenth of a GiB.
-    match machine_memory_gib() {
-        Some(total) => assert!(budget > 0.0 && budget <= total, "{budget} of {total} GiB"),
-        None => assert!((budget - 24.0).abs() < 1e-9, "{budget}"),
+    // The machine's memory (or a container's lower limit) in tenths of a GiB, as lstar-io
+    // reads it (its own tests check that reading).
+    let default = lstar_io::memory::default_budget_gib();
+    assert_eq!(budget.to_bits(), default.to_bits(), "{stderr}");
+    if let Some(machine) = lstar_io::memory::machine_gib() {
+        assert!(budget <= machine, "{budget} of {machine} GiB");
     }
-    let tenths = budget * 10.0;
-    assert!((tenths - tenths.round()).abs() < 1e-6, "{budget}");
 }
 
 #[test]

@@ -696,12 +696,10 @@ fn drop_blocked_raster_cells<C: MoveCost>(
         let node = cell.and_then(|(c, r)| space.node(c, r));
         s.value.is_some() && node.is_some_and(|n| !space.is_free_node(n))
     };
-    let Some(first) = sources.iter().find(|s| blocked(s)).map(|s| s.cell) else {
+    let before = sources.len();
+    let Some((skipped, first)) = drop_where(sources, |s| blocked(s).then_some(s.cell)) else {
         return Ok(());
     };
-    let before = sources.len();
-    sources.retain(|s| !blocked(s));
-    let skipped = before - sources.len();
     // Only `--sources` gives cells values, so it is set here.
     let file = args.sources.as_deref().unwrap_or(Path::new("")).display();
     let what = "obstacles (nodata, masked or a barrier)";
@@ -716,6 +714,24 @@ fn drop_blocked_raster_cells<C: MoveCost>(
         );
     }
     Ok(())
+}
+
+/// Removes, in one pass, the items for which `unwanted` gives a key; how many went and the
+/// first one's key (`None`: none went).
+pub fn drop_where<T, K>(
+    items: &mut Vec<T>,
+    unwanted: impl Fn(&T) -> Option<K>,
+) -> Option<(usize, K)> {
+    let (mut dropped, mut first) = (0, None);
+    items.retain(|item| match unwanted(item) {
+        Some(key) => {
+            dropped += 1;
+            first.get_or_insert(key);
+            false
+        }
+        None => true,
+    });
+    first.map(|key| (dropped, key))
 }
 
 /// The zone of each source for `--allocation` when the sources come from a raster: its cell's

@@ -13,7 +13,7 @@ use lstar_terrain::{walk_backlinks, MoveCost, PathMetrics, Raster, BACKLINK_NONE
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, PathArgs};
-use crate::commands::cost::{apply_flags, flag_inputs, gather_sources, space_with};
+use crate::commands::cost::{apply_flags, drop_where, flag_inputs, gather_sources, space_with};
 use crate::commands::plan::load;
 use crate::config::ModelConfig;
 use crate::exit::Exit;
@@ -225,19 +225,17 @@ type Start = ((usize, usize), String, bool);
 /// # Errors
 /// None of the marked cells was reached.
 fn without_unreached_marks(
-    starts: Vec<Start>,
+    mut kept: Vec<Start>,
     codes: &[u8],
     width: usize,
     args: &PathArgs,
     quiet: bool,
 ) -> Result<Vec<Start>> {
     let unreached = |s: &Start| s.2 && codes[s.0 .1 * width + s.0 .0] == BACKLINK_NONE;
-    let Some(first) = starts.iter().find(|s| unreached(s)).map(|s| s.0) else {
-        return Ok(starts);
+    let before = kept.len();
+    let Some((skipped, first)) = drop_where(&mut kept, |s| unreached(s).then_some(s.0)) else {
+        return Ok(kept);
     };
-    let before = starts.len();
-    let kept: Vec<Start> = starts.into_iter().filter(|s| !unreached(s)).collect();
-    let skipped = before - kept.len();
     // Only `--points` marks cells, so it is set here.
     let file = args.points.as_deref().unwrap_or(Path::new("")).display();
     let at = format!("the first at cell ({}, {})", first.0, first.1);
