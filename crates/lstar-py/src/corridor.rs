@@ -4,22 +4,17 @@
 use std::path::PathBuf;
 
 use lstar_io::gdal_metadata;
-use lstar_terrain::{Crs, GeoTransform};
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::PyArray2;
 use pyo3::prelude::*;
 
 use crate::errors;
-use crate::surface::write_costs;
+use crate::surface::Aligned;
 
 /// A corridor aligned with its DEM.
 #[pyclass(module = "lstar._lstar", frozen)]
 pub struct Corridor {
     pub(crate) computed: lstar_terrain::Corridor,
-    pub(crate) shape: (usize, usize),
-    pub(crate) geotransform: GeoTransform,
-    pub(crate) crs: Crs,
-    /// The unit of the costs, as `Route.cost_unit` names it.
-    pub(crate) unit: &'static str,
+    pub(crate) aligned: Aligned,
 }
 
 #[pymethods]
@@ -28,7 +23,7 @@ impl Corridor {
     /// least-cost routes, inf where no route from A to B passes.
     #[getter]
     fn excess<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        self.grid(py, self.computed.excess.clone())
+        self.aligned.array(py, self.computed.excess.clone())
     }
 
     /// The least cost from A to B.
@@ -40,7 +35,7 @@ impl Corridor {
     /// The unit of the costs.
     #[getter]
     fn unit(&self) -> &'static str {
-        self.unit
+        self.aligned.unit
     }
 
     /// The cells whose best route costs at most `percent` % more than the optimum, bool
@@ -52,7 +47,7 @@ impl Corridor {
                 format!("{percent}: expected a percentage > 0"),
             ));
         }
-        self.grid(py, self.computed.within(percent))
+        self.aligned.array(py, self.computed.within(percent))
     }
 
     /// Writes the excess (float64, inf as nodata -1) as a GeoTIFF with the DEM's
@@ -61,21 +56,12 @@ impl Corridor {
     fn to_geotiff(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         let metadata = vec![
             ("LSTAR_PRODUCT".to_owned(), "corridor".to_owned()),
-            (gdal_metadata::UNIT_KEY.to_owned(), self.unit.to_owned()),
+            (
+                gdal_metadata::UNIT_KEY.to_owned(),
+                self.aligned.unit.to_owned(),
+            ),
         ];
-        let (width, height) = self.shape;
-        let grid = (width, height, self.geotransform, &self.crs);
-        write_costs(py, &path, grid, &self.computed.excess, metadata)
-    }
-}
-
-impl Corridor {
-    fn grid<'py, T: numpy::Element>(
-        &self,
-        py: Python<'py>,
-        cells: Vec<T>,
-    ) -> PyResult<Bound<'py, PyArray2<T>>> {
-        let (width, height) = self.shape;
-        PyArray1::from_vec(py, cells).reshape([height, width])
+        self.aligned
+            .write(py, &path, &self.computed.excess, metadata)
     }
 }

@@ -12,7 +12,7 @@ use pyo3::types::PyTuple;
 
 use crate::errors;
 use crate::prepared::Replanning;
-use crate::terrain::{route_tuple, rows_of, stats_dict};
+use crate::terrain::{cells_inside, inside, route_tuple, stats_dict};
 
 /// A replanner over its own copy of a terrain.
 #[pyclass(module = "lstar._lstar", frozen)]
@@ -120,21 +120,11 @@ impl Replanner {
     /// `(col, row)` inside the raster, or why not.
     fn cell(&self, (c, r): (i64, i64)) -> Result<(usize, usize), String> {
         let (w, h) = self.shape;
-        match (usize::try_from(c), usize::try_from(r)) {
-            (Ok(col), Ok(row)) if col < w && row < h => Ok((col, row)),
-            _ => Err(format!("cell ({c}, {r}) is outside the {w} x {h} raster")),
-        }
+        inside((c, r), self.shape)
+            .ok_or_else(|| format!("cell ({c}, {r}) is outside the {w} x {h} raster"))
     }
 
-    /// The rows of an `(N, 2)` array as cells inside the raster, naming the first one outside.
     fn cells(&self, cells: &PyReadonlyArray2<'_, i64>) -> PyResult<Vec<(usize, usize)>> {
-        rows_of(cells, "cells")?
-            .into_iter()
-            .enumerate()
-            .map(|(i, cell)| {
-                self.cell(cell)
-                    .map_err(|e| errors::value("cells", format!("{i}: {e}")))
-            })
-            .collect()
+        cells_inside(cells, "cells", self.shape)
     }
 }

@@ -15,10 +15,7 @@ use crate::errors;
 #[pyclass(module = "lstar._lstar", frozen)]
 pub struct Surface {
     pub(crate) field: CostSurface,
-    pub(crate) geotransform: GeoTransform,
-    pub(crate) crs: Crs,
-    /// The unit of the costs, as `Terrain.cost_unit` names it.
-    pub(crate) unit: &'static str,
+    pub(crate) aligned: Aligned,
 }
 
 #[pymethods]
@@ -26,20 +23,20 @@ impl Surface {
     /// Accumulated cost, float64 `(rows, cols)`, inf where unreachable (or beyond max_cost).
     #[getter]
     fn cost<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        self.grid(py, self.field.cost().to_vec())
+        self.aligned.array(py, self.field.cost().to_vec())
     }
 
     /// The move into each cell, uint8: 0 at a source, 255 unreachable, else 1 + the direction
     /// index of the neighbourhood's offset table.
     #[getter]
     fn backlinks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u8>>> {
-        self.grid(py, self.field.backlinks())
+        self.aligned.array(py, self.field.backlinks())
     }
 
     /// The 1-based number of the source each cell is reached from, uint32 (0: unreachable).
     #[getter]
     fn allocation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u32>>> {
-        self.grid(py, self.field.allocation())
+        self.aligned.array(py, self.field.allocation())
     }
 
     /// Whether the costs are of travelling to the sources (`toward=True`) rather than from them.
@@ -51,7 +48,7 @@ impl Surface {
     /// The unit of the costs: "s" for walking times, "J" for energies, "cost" otherwise.
     #[getter]
     fn unit(&self) -> &'static str {
-        self.unit
+        self.aligned.unit
     }
 
     /// The least-cost path between `(col, row)` and its nearest source, as `(N, 2)` int64 cells
@@ -78,9 +75,8 @@ impl Surface {
     /// georeferencing and the metadata items `LSTAR_TRAVEL` (`from_source` or `to_source`) and
     /// `LSTAR_COST_UNIT`, as `lstar cost` writes them, atomically.
     fn to_geotiff(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        let metadata = gdal_metadata::surface_items(self.field.is_toward(), self.unit);
-        let grid = self.grid_of();
-        write_costs(py, &path, grid, self.field.cost(), metadata)
+        let metadata = gdal_metadata::surface_items(self.field.is_toward(), self.aligned.unit);
+        self.aligned.write(py, &path, self.field.cost(), metadata)
     }
 
     /// The isochrones of the cost at `levels` (finite, > 0, increasing) as a GeoJSON
@@ -99,17 +95,14 @@ impl Surface {
         } else {
             Isochrones::Lines
         };
-        let (width, height, geotransform, crs) = self.grid_of();
-        // Only the grid and CRS of the raster are read: cells of `()` take no memory.
-        let grid = Raster::new(width, height, vec![(); width * height])
-            .and_then(|r| r.with_geotransform(geotransform))
-            .map_err(|e| errors::value("surface", e))?
-            .with_crs(crs.clone());
+        let grid = self
+            .aligned
+            .raster(vec![(); self.aligned.width * self.aligned.height])?;
         let text = py
             .detach(|| {
                 let mut lines = isochrones::isochrones(&grid, self.field.cost(), &levels, kind)?;
                 let travel = gdal_metadata::travel_name(self.field.is_toward());
-                isochrones::label(&mut lines, self.unit, travel);
+                isochrones::label(&mut lines, self.aligned.unit, travel);
                 Ok::<_, lstar_io::IoError>(lines.to_string())
             })
             .map_err(|e| match e.kind() {
@@ -121,47 +114,65 @@ impl Surface {
     }
 }
 
-/// A raster's size, georeferencing and CRS.
-pub(crate) type Grid<'a> = (usize, usize, GeoTransform, &'a Crs);
-
-/// Writes `values` (a float64 band, `+∞` as nodata −1) on `grid` as a GeoTIFF with `metadata`,
-/// atomically, the GIL released.
-pub(crate) fn write_costs(
-    py: Python<'_>,
-    path: &Path,
-    (width, height, geotransform, crs): Grid<'_>,
-    values: &[f64],
-    metadata: Vec<(String, String)>,
-) -> PyResult<()> {
-    let values: Vec<f64> = values
-        .iter()
-        .map(|&c| if c.is_finite() { c } else { f64::NAN })
-        .collect();
-    let mut raster = Raster::new(width, height, values)
-        .map_err(|e| errors::value("surface", e))?
-        .with_geotransform(geotransform)
-        .map_err(|e| errors::value("surface", e))?
-        .with_crs(crs.clone());
-    raster.nodata = Some(-1.0);
-    let options = GeoTiffOptions {
-        metadata,
-        ..GeoTiffOptions::default()
-    };
-    py.detach(|| write_geotiff(path, &raster, &options))
-        .map_err(|e| errors::io(&e))
+/// Where a product lies and what its costs are in: the DEM's grid, georeferencing and CRS,
+/// and the unit of the costs (as `Terrain.cost_unit` names it).
+pub(crate) struct Aligned {
+    pub(crate) width: usize,
+    pub(crate) height: usize,
+    pub(crate) geotransform: GeoTransform,
+    pub(crate) crs: Crs,
+    pub(crate) unit: &'static str,
 }
 
-impl Surface {
-    fn grid_of(&self) -> Grid<'_> {
-        let (w, h) = (self.field.width(), self.field.height());
-        (w, h, self.geotransform, &self.crs)
+impl Aligned {
+    /// The grid of `dem`, with costs in `unit`.
+    pub(crate) fn of(dem: &Raster<f32>, unit: &'static str) -> Self {
+        Self {
+            width: dem.width(),
+            height: dem.height(),
+            geotransform: dem.geotransform,
+            crs: dem.crs.clone(),
+            unit,
+        }
     }
 
-    fn grid<'py, T: numpy::Element>(
+    /// `cells` (row-major) as a `(rows, cols)` array.
+    pub(crate) fn array<'py, T: numpy::Element>(
         &self,
         py: Python<'py>,
         cells: Vec<T>,
     ) -> PyResult<Bound<'py, PyArray2<T>>> {
-        PyArray1::from_vec(py, cells).reshape([self.field.height(), self.field.width()])
+        PyArray1::from_vec(py, cells).reshape([self.height, self.width])
+    }
+
+    /// `values` (row-major) as a raster on this grid.
+    fn raster<T>(&self, values: Vec<T>) -> PyResult<Raster<T>> {
+        Ok(Raster::new(self.width, self.height, values)
+            .and_then(|r| r.with_geotransform(self.geotransform))
+            .map_err(|e| errors::value("surface", e))?
+            .with_crs(self.crs.clone()))
+    }
+
+    /// Writes `values` (a float64 band, `+∞` as nodata −1) as a GeoTIFF on this grid with
+    /// `metadata`, atomically, the GIL released.
+    pub(crate) fn write(
+        &self,
+        py: Python<'_>,
+        path: &Path,
+        values: &[f64],
+        metadata: Vec<(String, String)>,
+    ) -> PyResult<()> {
+        let finite = values
+            .iter()
+            .map(|&c| if c.is_finite() { c } else { f64::NAN })
+            .collect();
+        let mut raster = self.raster(finite)?;
+        raster.nodata = Some(-1.0);
+        let options = GeoTiffOptions {
+            metadata,
+            ..GeoTiffOptions::default()
+        };
+        py.detach(|| write_geotiff(path, &raster, &options))
+            .map_err(|e| errors::io(&e))
     }
 }

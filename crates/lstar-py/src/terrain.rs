@@ -20,7 +20,7 @@ use crate::interrupt;
 use crate::options::Options;
 use crate::prepared::{self, Prepared};
 use crate::replan::Replanner;
-use crate::surface::Surface;
+use crate::surface::{Aligned, Surface};
 use lstar_core::CostField;
 
 /// A terrain prepared once for many searches: the elevation array (shared, not copied), the
@@ -224,12 +224,9 @@ impl Terrain {
             self.planner.surface(&cells, &field, toward)
         })?
         .map_err(|e| errors::value("sources", e))?;
-        let raster = self.planner.raster();
         Ok(Surface {
             field: surface,
-            geotransform: raster.geotransform,
-            crs: raster.crs.clone(),
-            unit: self.planner.unit().symbol(),
+            aligned: Aligned::of(self.planner.raster(), self.planner.unit().symbol()),
         })
     }
 
@@ -264,13 +261,9 @@ impl Terrain {
         let _call = self.enter();
         let corridor = interrupt::run(py, &self.cancel, || self.planner.corridor(a, b, &field))?
             .map_err(|e| errors::value("corridor", e))?;
-        let raster = self.planner.raster();
         Ok(Corridor {
             computed: corridor,
-            shape: (raster.width(), raster.height()),
-            geotransform: raster.geotransform,
-            crs: raster.crs.clone(),
-            unit: self.planner.unit().symbol(),
+            aligned: Aligned::of(self.planner.raster(), self.planner.unit().symbol()),
         })
     }
 
@@ -302,30 +295,14 @@ impl Terrain {
         py: Python<'py>,
         cells: PyReadonlyArray2<'_, i64>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let rows = rows_of(&cells, "cells")?;
-        if rows.is_empty() {
+        let raster = self.planner.raster();
+        let cells = cells_inside(&cells, "cells", (raster.width(), raster.height()))?;
+        if cells.is_empty() {
             return Err(errors::value(
                 "cells",
                 "expected at least one (col, row) cell",
             ));
         }
-        let (width, height) = (
-            self.planner.raster().width(),
-            self.planner.raster().height(),
-        );
-        let cells = rows
-            .iter()
-            .enumerate()
-            .map(
-                |(i, &(c, r))| match (usize::try_from(c), usize::try_from(r)) {
-                    (Ok(c), Ok(r)) if c < width && r < height => Ok((c, r)),
-                    _ => Err(errors::value(
-                        "cells",
-                        format!("cell {i} ({c}, {r}) is outside the {width} x {height} raster"),
-                    )),
-                },
-            )
-            .collect::<PyResult<Vec<_>>>()?;
         let path = self
             .planner
             .measure(&cells)
@@ -586,6 +563,36 @@ pub(crate) fn rows_of(array: &PyReadonlyArray2<'_, i64>, what: &str) -> PyResult
         return Err(errors::value(what, "expected (col, row) cells"));
     }
     Ok(view.rows().into_iter().map(|r| (r[0], r[1])).collect())
+}
+
+/// `(c, r)` as a cell of a raster of `(width, height)` cells, if inside it.
+pub(crate) fn inside(
+    (c, r): (i64, i64),
+    (width, height): (usize, usize),
+) -> Option<(usize, usize)> {
+    let (c, r) = (usize::try_from(c).ok()?, usize::try_from(r).ok()?);
+    (c < width && r < height).then_some((c, r))
+}
+
+/// The rows of an `(N, 2)` array as cells inside a raster of `shape`, naming the first outside.
+pub(crate) fn cells_inside(
+    array: &PyReadonlyArray2<'_, i64>,
+    what: &str,
+    shape: (usize, usize),
+) -> PyResult<Vec<(usize, usize)>> {
+    rows_of(array, what)?
+        .into_iter()
+        .enumerate()
+        .map(|(i, (c, r))| {
+            inside((c, r), shape).ok_or_else(|| {
+                let (w, h) = shape;
+                errors::value(
+                    what,
+                    format!("cell {i} ({c}, {r}) is outside the {w} x {h} raster"),
+                )
+            })
+        })
+        .collect()
 }
 
 /// Every counter of the search, by the names of `lstar plan --json`'s `stats`.

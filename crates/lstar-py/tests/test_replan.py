@@ -102,7 +102,7 @@ def test_bad_replanner_input(jdem):
     robot = terrain.replanner(A, B)
     with pytest.raises(ValueError, match="heights: 1 heights for 2 cells"):
         robot.set_heights([(1, 1), (2, 2)], [3.0])
-    with pytest.raises(ValueError, match=r"cells: 1: cell \(9999, 0\) is outside"):
+    with pytest.raises(ValueError, match=r"cells: cell 1 \(9999, 0\) is outside"):
         robot.set_blocked([(1, 1), (9999, 0)])
     robot.set_blocked([(21, 30)])
     with pytest.raises(ValueError, match="cell"):
