@@ -668,11 +668,7 @@ impl CostField {
             // are then never computed (about half of all moves lead to a node settled before,
             // and many others to one already within a move's least cost of `g_node`).
             let bar = g_node + least;
-            let open_above = |next: NodeId| {
-                counts.generated += 1;
-                cells.get(next as usize).is_some_and(|g| bar < g.get())
-            };
-            space.for_each_successor_if(node, open_above, |next, cost| {
+            let tested = space.for_each_successor_above(node, cells, bar, |next, cost| {
                 debug_assert!(
                     cost >= dg_min || dg_min.is_nan(),
                     "move {node} -> {next} costs {cost} < dg_min"
@@ -693,6 +689,7 @@ impl CostField {
                     open.push(next, g_next);
                 }
             });
+            counts.generated += u64::from(tested);
         }
     }
 

@@ -1,6 +1,8 @@
 //! Searching over reversed edges: "the cost to reach `b` from every node" is a search from `b`
 //! whose steps `v → u` cost what the move `u → v` costs.
 
+use core::cell::Cell;
+
 use crate::space::{NodeId, Space};
 
 /// A space that can also list the edges entering a node.
@@ -54,6 +56,27 @@ pub trait ReverseSpace: Space {
             }
         });
     }
+
+    /// The reverse twin of [`Space::for_each_successor_above`]: `visit(predecessor, cost)` for
+    /// the edges entering `node` whose predecessor's entry of `costs` is above `bar`; returns
+    /// how many predecessors were tested. The default asks
+    /// [`for_each_predecessor_if`](ReverseSpace::for_each_predecessor_if).
+    #[inline]
+    fn for_each_predecessor_above<F: FnMut(NodeId, f64)>(
+        &self,
+        node: NodeId,
+        costs: &[Cell<f64>],
+        bar: f64,
+        visit: F,
+    ) -> u32 {
+        let mut tested = 0;
+        let above = |prev: NodeId| {
+            tested += 1;
+            costs.get(prev as usize).is_some_and(|g| bar < g.get())
+        };
+        self.for_each_predecessor_if(node, above, visit);
+        tested
+    }
 }
 
 impl<S: ReverseSpace + ?Sized> ReverseSpace for &S {
@@ -67,6 +90,16 @@ impl<S: ReverseSpace + ?Sized> ReverseSpace for &S {
         F: FnMut(NodeId, f64),
     {
         (**self).for_each_predecessor_if(node, wanted, visit);
+    }
+    #[inline]
+    fn for_each_predecessor_above<F: FnMut(NodeId, f64)>(
+        &self,
+        node: NodeId,
+        costs: &[Cell<f64>],
+        bar: f64,
+        visit: F,
+    ) -> u32 {
+        (**self).for_each_predecessor_above(node, costs, bar, visit)
     }
 }
 
@@ -90,6 +123,16 @@ impl<S: ReverseSpace> Space for Reversed<S> {
         F: FnMut(NodeId, f64),
     {
         self.0.for_each_predecessor_if(node, wanted, visit);
+    }
+    #[inline]
+    fn for_each_successor_above<F: FnMut(NodeId, f64)>(
+        &self,
+        node: NodeId,
+        costs: &[Cell<f64>],
+        bar: f64,
+        visit: F,
+    ) -> u32 {
+        self.0.for_each_predecessor_above(node, costs, bar, visit)
     }
     /// The original space's hint: for a neighbourhood closed under reversal (every grid here),
     /// the cells a node's predecessors lie in are those its successors lie in.
@@ -126,5 +169,14 @@ where
         F: FnMut(NodeId, f64),
     {
         self.0.for_each_successor_if(node, wanted, visit);
+    }
+    fn for_each_predecessor_above<F: FnMut(NodeId, f64)>(
+        &self,
+        node: NodeId,
+        costs: &[Cell<f64>],
+        bar: f64,
+        visit: F,
+    ) -> u32 {
+        self.0.for_each_successor_above(node, costs, bar, visit)
     }
 }

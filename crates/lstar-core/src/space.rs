@@ -1,5 +1,7 @@
 //! The graph abstraction every search runs on.
 
+use core::cell::Cell;
+
 /// A node id: a dense index in `0..space.len()`.
 pub type NodeId = u32;
 
@@ -76,6 +78,46 @@ pub trait Space {
                 visit(next, cost);
             }
         });
+    }
+
+    /// Calls `visit(successor, edge_cost)` for the edges leaving `node` whose successor's entry
+    /// of `costs` is above `bar` (an id beyond `costs` is not), with the costs
+    /// [`for_each_successor`](Space::for_each_successor) reports, and returns how many
+    /// successors were tested: the cost field's loop, which skips every successor it cannot
+    /// improve. `visit` may lower the entries of `costs` it is called for.
+    ///
+    /// The default asks [`for_each_successor_if`](Space::for_each_successor_if) one successor
+    /// at a time. Override it when the test is cheaper for all successors at once (a grid reads
+    /// its neighbours' costs without a branch); the calls of `visit` must stay the same, in the
+    /// same order.
+    ///
+    /// # Example
+    /// ```
+    /// use std::cell::Cell;
+    /// use lstar_core::{CsrGraph, Space};
+    ///
+    /// let graph = CsrGraph::from_edges(3, &[(0, 1, 1.0), (0, 2, 2.0)]).unwrap();
+    /// let mut costs = [0.0, 0.5, f64::INFINITY];
+    /// let costs = Cell::from_mut(&mut costs[..]).as_slice_of_cells();
+    /// let mut seen = Vec::new();
+    /// let tested = graph.for_each_successor_above(0, costs, 1.0, |next, cost| seen.push((next, cost)));
+    /// assert_eq!((tested, seen), (2, vec![(2, 2.0)])); // node 1's 0.5 is not above 1
+    /// ```
+    #[inline]
+    fn for_each_successor_above<F: FnMut(NodeId, f64)>(
+        &self,
+        node: NodeId,
+        costs: &[Cell<f64>],
+        bar: f64,
+        visit: F,
+    ) -> u32 {
+        let mut tested = 0;
+        let above = |next: NodeId| {
+            tested += 1;
+            costs.get(next as usize).is_some_and(|g| bar < g.get())
+        };
+        self.for_each_successor_if(node, above, visit);
+        tested
     }
 
     /// An admissible, consistent estimate of the cost from `node` to `goal`. Zero is always valid.
@@ -188,6 +230,16 @@ impl<S: Space + ?Sized> Space for &S {
         F: FnMut(NodeId, f64),
     {
         (**self).for_each_successor_if(node, wanted, visit);
+    }
+    #[inline]
+    fn for_each_successor_above<F: FnMut(NodeId, f64)>(
+        &self,
+        node: NodeId,
+        costs: &[Cell<f64>],
+        bar: f64,
+        visit: F,
+    ) -> u32 {
+        (**self).for_each_successor_above(node, costs, bar, visit)
     }
     fn heuristic(&self, node: NodeId, goal: NodeId) -> f64 {
         (**self).heuristic(node, goal)

@@ -3,6 +3,7 @@
 #![allow(clippy::many_single_char_names)] // grid arithmetic: (c, r), (a, b, d), z
 
 use std::borrow::Cow;
+use std::cell::Cell;
 
 use lstar_core::{NodeId, Space};
 
@@ -586,14 +587,68 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
 
     #[allow(clippy::inline_always)] // the hot loop of every search
     #[inline(always)]
-    fn expand<W, F>(&self, node: NodeId, mut wanted: W, mut visit: F)
+    fn expand<W, F>(&self, node: NodeId, wanted: W, visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        // Widened once: the loop's bit tricks then need no 16-bit tests or zero extensions.
+        let bits = u32::from(self.moves[node as usize]);
+        self.expand_moves(node, bits, wanted, visit);
+    }
+
+    /// Bit `d` set: the cost of the `d`-th neighbour of cell `i` (the cell move `d` leads to,
+    /// or with `BACK` the cell it comes from) is above `bar`, for the `K`
+    /// neighbours of the neighbourhood, tested without a branch; `None` when a neighbour's id
+    /// (a wrapped one included) may fall outside `costs`. A bit of a move leaving the raster is
+    /// meaningless: the move mask has it clear.
+    #[allow(clippy::inline_always)] // the hot loop of the cost field
+    #[inline(always)]
+    pub(crate) fn costs_above<const K: usize, const BACK: bool>(
+        &self,
+        costs: &[Cell<f64>],
+        i: usize,
+        bar: f64,
+    ) -> Option<u32> {
+        // The largest |offset| of the first K moves: one row and one column, or two rows and one
+        // column with the knight moves.
+        let reach = if K > 8 {
+            2 * self.width + 1
+        } else {
+            self.width + 1
+        };
+        if i < reach || i + reach >= costs.len() {
+            return None;
+        }
+        // The offsets from the constant table and the width (not `self.offsets`), so that each
+        // neighbour is one load at a fixed displacement from the cell's row.
+        #[allow(clippy::cast_possible_wrap)] // the width is below u32::MAX
+        let w = self.width as isize;
+        let mut above = 0;
+        for (d, &(dc, dr)) in OFFSETS[..K].iter().enumerate() {
+            let forward = dr as isize * w + dc as isize;
+            debug_assert_eq!(forward, self.offsets[d]);
+            let offset = if BACK { -forward } else { forward };
+            let j = i.wrapping_add_signed(offset);
+            debug_assert!(offset.unsigned_abs() <= reach && j < costs.len());
+            // SAFETY: `|offset| ≤ reach` for the first K moves and `reach ≤ i < len − reach`,
+            // so `j` is inside `costs`.
+            let g = unsafe { costs.get_unchecked(j) }.get();
+            above |= u32::from(bar < g) << d;
+        }
+        Some(above)
+    }
+
+    /// Prices and visits the moves of `bits` from `node` whose cell `wanted` accepts, in
+    /// direction order.
+    #[allow(clippy::inline_always)] // the hot loop of every search
+    #[inline(always)]
+    fn expand_moves<W, F>(&self, node: NodeId, mut bits: u32, mut wanted: W, mut visit: F)
     where
         W: FnMut(NodeId) -> bool,
         F: FnMut(NodeId, f64),
     {
         let i = node as usize;
-        // Widened once: the loop's bit tricks then need no 16-bit tests or zero extensions.
-        let mut bits = u32::from(self.moves[i]);
         if bits == 0 {
             return;
         }
@@ -601,10 +656,8 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         let z = self.raster.data();
         debug_assert_eq!(self.moves.len(), z.len(), "one move mask per height");
         debug_assert!(self.rough.is_empty() || self.rough.len() == z.len());
-        // SAFETY (here and for `z[j]`, `rough[j]` below): `moves.len() == z.len()` (both one
-        // entry per cell, and neither changes after construction), so the indexing of
-        // `moves[i]` above proved `i < z.len()`.
-        let z0 = f64::from(unsafe { *z.get_unchecked(i) });
+        // Every bit of `bits` is one of `moves[i]`'s, so `j < z.len()` below (see its SAFETY).
+        let z0 = f64::from(z[i]);
         let base = if self.uniform {
             0
         } else {
@@ -700,6 +753,24 @@ fn aligned(
     }
 }
 
+/// The number of moves in a mask: `count_ones` by a table of bytes, which the baseline x86-64
+/// target (no `popcnt`) otherwise computes in 15 instructions.
+#[inline]
+pub(crate) fn moves_in(bits: u32) -> u32 {
+    const ONES: [u8; 256] = {
+        let mut ones = [0; 256];
+        ones[1] = 1;
+        let mut b = 2;
+        while b < 256 {
+            ones[b] = ones[b / 2] + ones[b % 2];
+            b += 1;
+        }
+        ones
+    };
+    debug_assert!(bits >> 16 == 0, "a mask of 16 moves");
+    u32::from(ONES[bits as usize & 255]) + u32::from(ONES[bits as usize >> 8 & 255])
+}
+
 impl<C: MoveCost> Space for TerrainSpace<'_, C> {
     fn len(&self) -> usize {
         self.moves.len()
@@ -718,6 +789,36 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
         F: FnMut(NodeId, f64),
     {
         self.expand(node, wanted, visit);
+    }
+
+    /// The neighbours' costs are compared with `bar` all at once, without a branch, unless the
+    /// neighbourhood of `node` reaches beyond the ids of `costs` (the first and last rows).
+    #[inline]
+    fn for_each_successor_above<F: FnMut(NodeId, f64)>(
+        &self,
+        node: NodeId,
+        costs: &[Cell<f64>],
+        bar: f64,
+        visit: F,
+    ) -> u32 {
+        let i = node as usize;
+        let Some(&moves) = self.moves.get(i) else {
+            return 0;
+        };
+        let bits = u32::from(moves);
+        let above = match self.neighbourhood {
+            Neighbourhood::Four => self.costs_above::<4, false>(costs, i, bar),
+            Neighbourhood::Eight => self.costs_above::<8, false>(costs, i, bar),
+            Neighbourhood::Sixteen => self.costs_above::<16, false>(costs, i, bar),
+        };
+        // One call of `expand_moves`, so that `visit` has one call site and is inlined.
+        let (wanted, asked) = match above {
+            Some(above) => (bits & above, false),
+            None => (bits, true),
+        };
+        let ask = |next: NodeId| !asked || costs.get(next as usize).is_some_and(|g| bar < g.get());
+        self.expand_moves(node, wanted, ask, visit);
+        moves_in(bits)
     }
 
     #[inline]
@@ -792,6 +893,13 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn moves_in_is_count_ones() {
+        for bits in 0..1u32 << 16 {
+            assert_eq!(moves_in(bits), bits.count_ones(), "{bits:#b}");
+        }
+    }
 
     #[test]
     fn fast_div_matches_division() {

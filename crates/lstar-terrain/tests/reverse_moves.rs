@@ -1,7 +1,8 @@
 //! The moves into a cell (`ReverseSpace`, what reversed cost fields search) against
 //! `TerrainSpace::move_cost` taken over every pair of cells: the same predecessors with the same
 //! cost bits, on random DEMs with every part of a move's price switched on in turn (geographic
-//! lengths, roughness, friction, non-linear cost functions, 4/8/16 neighbours).
+//! lengths, roughness, friction, non-linear cost functions, 4/8/16 neighbours); and the cost
+//! field's test of all neighbours at once against asking them one at a time, both ways.
 
 use std::borrow::Cow;
 
@@ -99,6 +100,53 @@ fn check<C: MoveCost>(space: &TerrainSpace<'_, C>, rng: &mut Rng) -> Result<(), 
             .filter(|&(u, _)| keep[u as usize])
             .collect();
         prop_assert_eq!(asked, kept, "moves into {} asked first", v);
+    }
+    check_above(space, rng)
+}
+
+/// The cost field's test of all neighbours at once (`for_each_*_above`) makes the calls that
+/// asking one neighbour at a time (`for_each_*_if` with `bar < cost`) makes, in the same order,
+/// and counts every neighbour asked.
+fn check_above<C: MoveCost>(
+    space: &TerrainSpace<'_, C>,
+    rng: &mut Rng,
+) -> Result<(), TestCaseError> {
+    let n = NodeId::try_from(space.len()).unwrap();
+    // Settled (negative), open, equal to the bar, and unseen costs.
+    let mut costs: Vec<f64> = (0..n)
+        .map(|_| match rng.below(4) {
+            0 => -rng.unit(),
+            1 => 1.0,
+            2 => f64::INFINITY,
+            _ => rng.unit() * 2.0,
+        })
+        .collect();
+    let costs = std::cell::Cell::from_mut(&mut costs[..]).as_slice_of_cells();
+    let bar = 1.0;
+    let above = |u: NodeId| bar < costs[u as usize].get();
+    for v in 0..n {
+        let (mut asked, mut want) = (0, Vec::new());
+        let wanted = |u| {
+            asked += 1;
+            above(u)
+        };
+        space.for_each_successor_if(v, wanted, |u, c| want.push((u, c.to_bits())));
+        let mut got = Vec::new();
+        let tested =
+            space.for_each_successor_above(v, costs, bar, |u, c| got.push((u, c.to_bits())));
+        prop_assert_eq!(&got, &want, "moves from {}", v);
+        prop_assert_eq!(tested, asked, "moves from {} tested", v);
+        let (mut asked, mut want) = (0, Vec::new());
+        let wanted = |u| {
+            asked += 1;
+            above(u)
+        };
+        space.for_each_predecessor_if(v, wanted, |u, c| want.push((u, c.to_bits())));
+        let mut got = Vec::new();
+        let tested =
+            space.for_each_predecessor_above(v, costs, bar, |u, c| got.push((u, c.to_bits())));
+        prop_assert_eq!(&got, &want, "moves into {}", v);
+        prop_assert_eq!(tested, asked, "moves into {} tested", v);
     }
     Ok(())
 }

@@ -1,10 +1,13 @@
 //! The edges entering a cell, for searches over reversed moves ("the cost to reach B from every
 //! cell" under direction-dependent costs such as climbing against descending).
 
+use std::cell::Cell;
+
 use lstar_core::{NodeId, ReverseSpace};
 
 use super::TerrainSpace;
 use crate::move_cost::MoveCost;
+use crate::neighbourhood::{Neighbourhood, OFFSETS};
 
 impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     /// Every accepted move `u → node`, with the cost [`TerrainSpace::move_cost`] gives it (the
@@ -32,54 +35,149 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     }
 
     /// Asks `wanted` before the move's cost is computed (the reversed field search skips the
-    /// predecessors it cannot improve, most of them). What every move into `node` shares (its
-    /// height, the cost function's linear weights, the roughness of the cell entered) is read
-    /// once; each cost takes the operations of [`TerrainSpace::move_cost`], so the same bits.
+    /// predecessors it cannot improve, most of them).
     #[inline]
-    fn for_each_predecessor_if<W, F>(&self, node: NodeId, mut wanted: W, mut visit: F)
+    fn for_each_predecessor_if<W, F>(&self, node: NodeId, wanted: W, visit: F)
+    where
+        W: FnMut(NodeId) -> bool,
+        F: FnMut(NodeId, f64),
+    {
+        let entering = self.entering(node);
+        self.visit_entering(node, entering, wanted, visit);
+    }
+
+    /// The predecessors' costs are compared with `bar` all at once, without a branch, unless
+    /// the neighbourhood of `node` reaches beyond the ids of `costs` (the first and last rows).
+    #[inline]
+    fn for_each_predecessor_above<F: FnMut(NodeId, f64)>(
+        &self,
+        node: NodeId,
+        costs: &[Cell<f64>],
+        bar: f64,
+        visit: F,
+    ) -> u32 {
+        let i = node as usize;
+        let (above, entering) = match self.neighbourhood {
+            Neighbourhood::Four => (
+                self.costs_above::<4, true>(costs, i, bar),
+                self.entering_inside::<4>(i),
+            ),
+            Neighbourhood::Eight => (
+                self.costs_above::<8, true>(costs, i, bar),
+                self.entering_inside::<8>(i),
+            ),
+            Neighbourhood::Sixteen => (
+                self.costs_above::<16, true>(costs, i, bar),
+                self.entering_inside::<16>(i),
+            ),
+        };
+        let entering = entering.unwrap_or_else(|| self.entering(node));
+        // One call of `visit_entering`, so that `visit` has one call site and is inlined.
+        let (wanted, asked) = match above {
+            Some(above) => (entering & above, false),
+            None => (entering, true),
+        };
+        let ask = |prev: NodeId| !asked || costs.get(prev as usize).is_some_and(|g| bar < g.get());
+        self.visit_entering(node, wanted, ask, visit);
+        super::moves_in(entering)
+    }
+}
+
+impl<C: MoveCost> TerrainSpace<'_, C> {
+    /// [`entering`](Self::entering) without a branch, for the `K` moves of the neighbourhood;
+    /// `None` when a predecessor's id (a wrapped one included) may fall outside the raster.
+    #[allow(clippy::inline_always)] // the hot loop of the reversed cost field
+    #[inline(always)]
+    fn entering_inside<const K: usize>(&self, i: usize) -> Option<u32> {
+        let reach = if K > 8 {
+            2 * self.width + 1
+        } else {
+            self.width + 1
+        };
+        if i < reach || i + reach >= self.moves.len() {
+            return None;
+        }
+        #[allow(clippy::cast_possible_wrap)] // the width is below u32::MAX
+        let w = self.width as isize;
+        let mut entering = 0;
+        for (d, &(dc, dr)) in OFFSETS[..K].iter().enumerate() {
+            let forward = dr as isize * w + dc as isize;
+            debug_assert_eq!(forward, self.offsets[d]);
+            let u = i.wrapping_add_signed(-forward);
+            // SAFETY: `|forward| ≤ reach` for the first K moves and `reach ≤ i < len − reach`,
+            // so `u` is inside the move masks.
+            let moves = u32::from(*unsafe { self.moves.get_unchecked(u) });
+            entering |= moves & 1 << d;
+        }
+        Some(entering)
+    }
+
+    /// Bit `d` set: the move `d` of the cell `node − offset(d)` is accepted (so that cell is
+    /// inside the raster, and the move lands on `node`).
+    #[inline]
+    fn entering(&self, node: NodeId) -> u32 {
+        let mut entering = 0;
+        for d in 0..self.neighbourhood.len() {
+            // In 32 bits, as the forward expansion: ids are below u32::MAX, so `prev` and the
+            // index `u` are one register with no truncation between them.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let u = node.wrapping_sub(self.offsets[d] as NodeId) as usize;
+            // A wrapped `u` beyond the raster has no move.
+            let moves = self.moves.get(u).map_or(0, |&m| u32::from(m));
+            entering |= moves & 1 << d;
+        }
+        entering
+    }
+
+    /// Prices and visits the moves `d` of `entering` into `node` whose first cell `wanted`
+    /// accepts, in direction order. What every move into `node` shares (its height, the cost
+    /// function's linear weights, the roughness of the cell entered) is read once; each cost
+    /// takes the operations of [`TerrainSpace::move_cost`], so the same bits.
+    #[allow(clippy::inline_always)] // the hot loop of the reversed cost field
+    #[inline(always)]
+    fn visit_entering<W, F>(&self, node: NodeId, mut entering: u32, mut wanted: W, mut visit: F)
     where
         W: FnMut(NodeId) -> bool,
         F: FnMut(NodeId, f64),
     {
         let v = node as usize;
-        let len = self.moves.len();
         let z = self.raster.data();
         // No move enters a cell beyond the raster.
         let Some(&zv) = z.get(v) else {
             return;
         };
-        debug_assert_eq!(len, z.len(), "one move mask per height");
+        debug_assert_eq!(self.moves.len(), z.len(), "one move mask per height");
         let zv = f64::from(zv);
         let weights = self.cost.linear_weights().map(|(up, down)| [-down, up]);
         // The roughness term of the cell entered, the same for every move into it.
         let rough = self.rough.get(v).map(|&r| 1.0 + self.k * f64::from(r));
         let fric = self.fric.is_on();
-        for d in 0..self.neighbourhood.len() {
-            // In 32 bits, as the forward expansion: ids are below u32::MAX, so `prev` and the
-            // index `u` are one register with no truncation between them.
+        while entering != 0 {
+            let d = entering.trailing_zeros() as usize & 15;
+            entering &= entering - 1;
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             let prev = node.wrapping_sub(self.offsets[d] as NodeId);
-            let u = prev as usize;
-            // Bit `d` of `u` set means the move `d` from `u` stays inside the raster and lands
-            // on `u + offset`, which is `node`; a wrapped `u` beyond the raster fails `u < len`.
-            if u < len && self.moves[u] >> d & 1 == 1 && wanted(prev) {
-                // SAFETY: `u < len == z.len()` (one move mask per height, fixed at construction).
-                let zu = f64::from(unsafe { *z.get_unchecked(u) });
-                let dh = self.vs * (zv - zu);
-                let ds = self.ds_of(prev, d);
-                let mut cost = match weights {
-                    Some(w) => ds + w[usize::from(dh >= 0.0)] * dh,
-                    None => self.cost.cost(ds, dh),
-                };
-                if let Some(factor) = rough {
-                    cost *= factor;
-                }
-                if fric {
-                    cost = self.fric.apply(cost, ds, u, v);
-                }
-                debug_assert_eq!(cost.to_bits(), self.cost_of(u, d, v).to_bits());
-                visit(prev, cost);
+            if !wanted(prev) {
+                continue;
             }
+            let u = prev as usize;
+            // Bit `d` of `entering` says that the move `d` of `u` is accepted, so `u` is inside
+            // the raster (one height per move mask).
+            let zu = f64::from(z[u]);
+            let dh = self.vs * (zv - zu);
+            let ds = self.ds_of(prev, d);
+            let mut cost = match weights {
+                Some(w) => ds + w[usize::from(dh >= 0.0)] * dh,
+                None => self.cost.cost(ds, dh),
+            };
+            if let Some(factor) = rough {
+                cost *= factor;
+            }
+            if fric {
+                cost = self.fric.apply(cost, ds, u, v);
+            }
+            debug_assert_eq!(cost.to_bits(), self.cost_of(u, d, v).to_bits());
+            visit(prev, cost);
         }
     }
 }
