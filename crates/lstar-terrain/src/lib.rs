@@ -50,6 +50,8 @@
 //! - [`TerrainSpace`] decides every move once (bounds, obstacles, [`Corners`], slope rule) and
 //!   keeps a 16-bit mask per cell, so a search only computes costs.
 //! - [`PathMetrics`], [`reachable`] and [`TerrainInfo`] serve the writers and `lstar info`.
+//! - [`source_raster`] reads the sources and zones of a raster of sources (r.cost's
+//!   `start_raster`) for the command line and the Python package alike.
 #![deny(missing_docs)]
 #![warn(clippy::pedantic)]
 #![allow(clippy::module_name_repetitions, clippy::must_use_candidate)]
@@ -65,6 +67,7 @@ mod neighbourhood;
 mod overflow;
 mod raster;
 mod replan;
+pub mod source_raster;
 mod space;
 mod surface;
 

@@ -113,6 +113,8 @@ pub fn source_nodes<C: MoveCost>(
     }
     let (width, height) = (space.width(), space.height());
     let mut nodes: Vec<NodeId> = Vec::with_capacity(cells.len());
+    // The first number of each node, so that a raster of many sources is checked in one pass.
+    let mut seen = std::collections::HashMap::with_capacity(cells.len());
     for (i, &(col, row)) in cells.iter().enumerate() {
         let number = i + 1;
         let inside = usize::try_from(col).ok().zip(usize::try_from(row).ok());
@@ -133,14 +135,15 @@ pub fn source_nodes<C: MoveCost>(
                 row: r,
             });
         }
-        if let Some(first) = nodes.iter().position(|&n| n == node) {
+        if let Some(&first) = seen.get(&node) {
             return Err(SurfaceError::Duplicate {
-                first: first + 1,
+                first,
                 second: number,
                 col: c,
                 row: r,
             });
         }
+        seen.insert(node, number);
         nodes.push(node);
     }
     Ok(nodes)

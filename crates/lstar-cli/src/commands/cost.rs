@@ -14,6 +14,7 @@ use lstar_io::isochrones::{check_levels, isochrones, label, Isochrones};
 use lstar_io::render::surface::{surface_png, SurfaceInput, SurfacePoint, SOURCE};
 use lstar_io::render::DEFAULT_SIZE;
 use lstar_terrain::functions::CostVisitor;
+use lstar_terrain::source_raster::{drop_blocked, relabel, zone_of, ZONE_EXPECTED};
 use lstar_terrain::{bytes_per_cell, CostSurface, MoveCost, Raster, SurfaceError, TerrainSpace};
 use serde_json::{json, Value};
 
@@ -677,9 +678,8 @@ impl CostVisitor<Result<Exit>> for Run<'_> {
 }
 
 /// Drops the cells of a raster of sources that are obstacles (nodata, masked or a barrier),
-/// with a warning naming how many and the first: a road network burnt into a raster often
-/// crosses a hole or a barrier, and such a cell starts no path. Sources given one by one (flags,
-/// CSV, GeoJSON) are left for [`source_nodes`] to refuse, as their user named each.
+/// with a warning naming how many and the first (see [`drop_blocked`]). Sources given one by one
+/// (flags, CSV, GeoJSON) are left for [`source_nodes`] to refuse, as their user named each.
 ///
 /// # Errors
 /// Every cell of the raster of sources is an obstacle.
@@ -689,49 +689,26 @@ fn drop_blocked_raster_cells<C: MoveCost>(
     args: &SurfaceArgs,
     quiet: bool,
 ) -> Result<()> {
-    let blocked = |s: &Source| {
-        let cell = usize::try_from(s.cell.0)
-            .ok()
-            .zip(usize::try_from(s.cell.1).ok());
-        let node = cell.and_then(|(c, r)| space.node(c, r));
-        s.value.is_some() && node.is_some_and(|n| !space.is_free_node(n))
+    let from_raster = |s: &Source| {
+        s.value?;
+        Some((
+            usize::try_from(s.cell.0).ok()?,
+            usize::try_from(s.cell.1).ok()?,
+        ))
     };
-    let before = sources.len();
-    let Some((skipped, first)) = drop_where(sources, |s| blocked(s).then_some(s.cell)) else {
+    let of = sources.iter().filter(|s| s.value.is_some()).count();
+    let Some(skipped) = drop_blocked(space, sources, of, from_raster) else {
         return Ok(());
     };
     // Only `--sources` gives cells values, so it is set here.
     let file = args.sources.as_deref().unwrap_or(Path::new("")).display();
-    let what = "obstacles (nodata, masked or a barrier)";
-    let at = format!("the first at cell ({}, {})", first.0, first.1);
-    if sources.is_empty() {
-        bail!("--sources {file}: all its {skipped} source cells are {what}, {at}");
+    if skipped.all() {
+        bail!("--sources {file}: {skipped}");
     }
     if !quiet {
-        eprintln!(
-            "lstar: warning: --sources {file}: {skipped} of its {before} source cells are {what} \
-             and start nothing; {at}"
-        );
+        eprintln!("lstar: warning: --sources {file}: {skipped}");
     }
     Ok(())
-}
-
-/// Removes, in one pass, the items for which `unwanted` gives a key; how many went and the
-/// first one's key (`None`: none went).
-pub fn drop_where<T, K>(
-    items: &mut Vec<T>,
-    unwanted: impl Fn(&T) -> Option<K>,
-) -> Option<(usize, K)> {
-    let (mut dropped, mut first) = (0, None);
-    items.retain(|item| match unwanted(item) {
-        Some(key) => {
-            dropped += 1;
-            first.get_or_insert(key);
-            false
-        }
-        None => true,
-    });
-    first.map(|key| (dropped, key))
 }
 
 /// The zone of each source for `--allocation` when the sources come from a raster: its cell's
@@ -752,18 +729,13 @@ fn allocation_zones(args: &SurfaceArgs, sources: &[Source]) -> Result<Option<Vec
                 s.label()
             );
         };
-        if v.fract() == 0.0 && (1.0..=f64::from(u32::MAX)).contains(&v) {
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            let zone = v as u32;
-            Ok(zone)
-        } else {
-            bail!(
-                "{}: value {v} is not a whole number from 1 to {}, so --allocation cannot \
-                 write it as the zone",
-                s.label(),
-                u32::MAX
+        zone_of(v).with_context(|| {
+            format!(
+                "{}: value {v} is not {ZONE_EXPECTED}, so --allocation cannot write it as the \
+                 zone",
+                s.label()
             )
-        }
+        })
     };
     sources.iter().map(zone).collect::<Result<_>>().map(Some)
 }
@@ -926,9 +898,7 @@ fn outputs(
     if let Some(file) = &args.allocation {
         let mut allocation = surface.take_allocation();
         if let Some(zones) = zones {
-            for a in allocation.iter_mut().filter(|a| **a > 0) {
-                *a = zones[*a as usize - 1];
-            }
+            relabel(&mut allocation, zones);
         }
         pending.push(Pending::U32(
             file.clone(),

@@ -9,11 +9,12 @@ use anyhow::{bail, Context, Result};
 use lstar_io::export::{to_geojson, GeoJsonOptions, SearchLabel};
 use lstar_io::ReadOptions;
 use lstar_terrain::functions::CostVisitor;
+use lstar_terrain::source_raster::drop_where;
 use lstar_terrain::{walk_backlinks, MoveCost, PathMetrics, Raster, BACKLINK_NONE};
 use serde_json::{json, Value};
 
 use crate::cli::{Cli, PathArgs};
-use crate::commands::cost::{apply_flags, drop_where, flag_inputs, gather_sources, space_with};
+use crate::commands::cost::{apply_flags, flag_inputs, gather_sources, space_with};
 use crate::commands::plan::load;
 use crate::config::ModelConfig;
 use crate::exit::Exit;

@@ -11,6 +11,7 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
+use lstar_terrain::source_raster::marked_cells;
 use lstar_terrain::{GeoTransform, Raster};
 use serde_json::Value;
 
@@ -70,20 +71,14 @@ fn raster_sources(file: &Path, dem: &Raster<f32>) -> Result<Vec<Source>> {
             dem.geotransform.to_gdal()
         );
     }
-    let width = cells.width();
-    let sources: Vec<Source> = cells
-        .data()
-        .iter()
-        .enumerate()
-        .filter(|&(_, &v)| v != 0.0 && !v.is_nan())
-        .map(|(i, &v)| {
-            let (c, r) = (i % width, i / width);
-            Source {
-                #[allow(clippy::cast_possible_wrap)]
-                cell: (c as i64, r as i64),
-                origin: String::new(),
-                value: Some(f64::from(v)),
-            }
+    let marked = marked_cells(cells.data().iter().map(|&v| f64::from(v)), cells.width());
+    let sources: Vec<Source> = marked
+        .into_iter()
+        .map(|m| Source {
+            #[allow(clippy::cast_possible_wrap)]
+            cell: (m.cell.0 as i64, m.cell.1 as i64),
+            origin: String::new(),
+            value: Some(m.value),
         })
         .collect();
     if sources.is_empty() {
