@@ -4,6 +4,7 @@
 use lstar::{Builder, Config, Endpoint, Error, Plan, Planner, Raster, Scratch};
 use lstar_core::{CostField, NodeId};
 use lstar_terrain::functions::{CostFunction, CostVisitor};
+use lstar_terrain::source_raster::{drop_blocked, MarkedCell, Skipped};
 use lstar_terrain::{
     CellChange, Corridor, CostSurface, CostUnit, MoveCost, PathMetrics, ReplanError, ReplanStep,
     Replanner, SurfaceError, TerrainError,
@@ -34,6 +35,8 @@ pub trait Prepared: Send + Sync {
         field: &CostField,
         toward: bool,
     ) -> Result<CostSurface, SurfaceError>;
+    /// As [`drop_blocked`] on this terrain, for the cells of a raster of sources.
+    fn drop_blocked(&self, cells: &mut Vec<MarkedCell>, of: usize) -> Option<Skipped>;
     /// As [`Corridor::compute`] on this terrain.
     fn corridor(
         &self,
@@ -97,6 +100,10 @@ impl<C: MoveCost + 'static> Prepared for Planner<'static, C> {
         } else {
             CostSurface::compute(self.space(), sources, field)
         }
+    }
+
+    fn drop_blocked(&self, cells: &mut Vec<MarkedCell>, of: usize) -> Option<Skipped> {
+        drop_blocked(self.space(), cells, of, |m| Some(m.cell))
     }
 
     fn corridor(

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use lstar_io::isochrones::{self, Isochrones};
 use lstar_io::{gdal_metadata, write_geotiff, GeoTiffOptions};
+use lstar_terrain::source_raster::relabel;
 use lstar_terrain::{CostSurface, Crs, GeoTransform, Raster};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -16,6 +17,9 @@ use crate::errors;
 pub struct Surface {
     pub(crate) field: CostSurface,
     pub(crate) aligned: Aligned,
+    /// With a raster of sources, the zone (cell value) of each source in order, or why one
+    /// value is no zone; `None` for sources given as cells.
+    pub(crate) zones: Option<Result<Vec<u32>, String>>,
 }
 
 #[pymethods]
@@ -33,10 +37,47 @@ impl Surface {
         self.aligned.array(py, self.field.backlinks())
     }
 
-    /// The 1-based number of the source each cell is reached from, uint32 (0: unreachable).
+    /// The 1-based number of the source each cell is reached from, uint32 (0: unreachable):
+    /// the row of `sources` plus one.
     #[getter]
     fn allocation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u32>>> {
         self.aligned.array(py, self.field.allocation())
+    }
+
+    /// What `lstar cost --allocation` writes, uint32 (0: unreachable): with a raster of
+    /// sources the value (zone) of the source each cell is reached from, else the source's
+    /// 1-based number, as `allocation`.
+    ///
+    /// Raises `ValueError` naming `sources` if a value of the raster is not a whole number
+    /// from 1 to 4294967295.
+    #[getter]
+    fn zones<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u32>>> {
+        let mut allocation = self.field.allocation();
+        match &self.zones {
+            None => {}
+            Some(Ok(zones)) => relabel(&mut allocation, zones),
+            Some(Err(why)) => return Err(errors::value("sources", why)),
+        }
+        self.aligned.array(py, allocation)
+    }
+
+    /// The sources as `(N, 2)` int64 `(col, row)` cells, numbered from 1 in this order by
+    /// `allocation`: as given, or a raster's source cells off obstacles in row-major order.
+    #[getter]
+    fn sources<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        let width = self.aligned.width;
+        #[allow(clippy::cast_possible_wrap)]
+        let flat: Vec<i64> = self
+            .field
+            .sources()
+            .iter()
+            .flat_map(|&n| {
+                let n = n as usize;
+                [(n % width) as i64, (n / width) as i64]
+            })
+            .collect();
+        let n = flat.len() / 2;
+        PyArray1::from_vec(py, flat).reshape([n, 2])
     }
 
     /// Whether the costs are of travelling to the sources (`toward=True`) rather than from them.

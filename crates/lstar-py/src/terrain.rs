@@ -6,6 +6,7 @@ use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use lstar::{CellProblem, Config, Endpoint, Limit, Limits, Outcome, Plan, Scratch, Stats};
+use lstar_terrain::source_raster::{marked_cells, zone_of, MarkedCell, Skipped, ZONE_EXPECTED};
 use lstar_terrain::{bytes_per_cell, Crs, GeoTransform, PathMetrics, Raster, TerrainOptions};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyMemoryError, PyValueError};
@@ -39,6 +40,34 @@ pub struct Terrain {
 
 /// A `(col, row)` cell.
 type Cell = (usize, usize);
+
+/// Bytes per source of a raster of sources while the surface is made: its marked cell, its
+/// signed cell and zone, and its node in the checks.
+const SOURCE_BYTES: usize = std::mem::size_of::<MarkedCell>() + 16 + 4 + 4 + 16;
+
+/// What bounds a cost-surface search, and which way it runs.
+struct SurfaceSearch<'py> {
+    max_cost: Option<f64>,
+    targets: Option<PyReadonlyArray2<'py, i64>>,
+    toward: bool,
+}
+
+/// The zone of each source of a raster, or why the first that is none is not, as the CLI's
+/// `--allocation` says it.
+fn zones_of(marked: &[MarkedCell]) -> Result<Vec<u32>, String> {
+    marked
+        .iter()
+        .map(|m| {
+            zone_of(m.value).ok_or_else(|| {
+                let ((c, r), v) = (m.cell, m.value);
+                format!(
+                    "cell ({c}, {r}) of the raster of sources: value {v} is not {ZONE_EXPECTED}, \
+                     so it cannot be a zone"
+                )
+            })
+        })
+        .collect()
+}
 
 /// One search's result, before it is turned into Python objects.
 struct Planned {
@@ -196,38 +225,57 @@ impl Terrain {
     ) -> PyResult<Surface> {
         let cells = rows_of(&sources, "sources")?;
         self.check_memory("cost_surface", bytes_per_cell(true), max_memory)?;
-        let mut field = CostField::new().with_cancel(Arc::clone(&self.cancel));
-        if let Some(limit) = max_cost {
-            field = field
-                .with_max_cost(limit)
-                .map_err(|e| errors::value(&format!("max_cost {limit}"), e))?;
+        let search = SurfaceSearch {
+            max_cost,
+            targets,
+            toward,
+        };
+        self.surface(py, &cells, &search, None)
+    }
+
+    /// As `cost_surface` from every cell of the float64 `(rows, cols)` raster of sources
+    /// `values` other than 0 and NaN (nodata), each cell's value its zone, as `lstar cost
+    /// --sources R.tif`. Cells on obstacles are dropped; returns the surface and the warning
+    /// naming them (None: none was).
+    #[pyo3(signature = (values, max_cost=None, targets=None, toward=false, max_memory=None))]
+    fn cost_surface_raster(
+        &self,
+        py: Python<'_>,
+        values: PyReadonlyArray2<'_, f64>,
+        max_cost: Option<f64>,
+        targets: Option<PyReadonlyArray2<'_, i64>>,
+        toward: bool,
+        max_memory: Option<f64>,
+    ) -> PyResult<(Surface, Option<String>)> {
+        let mut marked = self.marked_cells(&values)?;
+        // Each source's cell, zone and node count against the budget too, as in the CLI.
+        let raster = self.planner.raster();
+        #[allow(clippy::cast_precision_loss)]
+        let per_source = (marked.len() * SOURCE_BYTES) as f64 / raster.len().max(1) as f64;
+        self.check_memory(
+            "cost_surface",
+            bytes_per_cell(true) + per_source,
+            max_memory,
+        )?;
+        let of = marked.len();
+        let skipped = self.planner.drop_blocked(&mut marked, of);
+        if let Some(skipped) = skipped.filter(Skipped::all) {
+            return Err(errors::value("sources", skipped));
         }
-        if let Some(targets) = targets {
-            let nodes = rows_of(&targets, "targets")?
-                .iter()
-                .enumerate()
-                .map(|(i, &(c, r))| {
-                    let cell = usize::try_from(c).ok().zip(usize::try_from(r).ok());
-                    cell.and_then(|(c, r)| self.planner.node(c, r))
-                        .ok_or_else(|| {
-                            errors::value(
-                                &format!("targets[{i}]"),
-                                format!("cell ({c}, {r}) is outside the raster"),
-                            )
-                        })
-                })
-                .collect::<PyResult<Vec<_>>>()?;
-            field = field.with_targets(&nodes);
-        }
-        let _call = self.enter();
-        let surface = interrupt::run(py, &self.cancel, || {
-            self.planner.surface(&cells, &field, toward)
-        })?
-        .map_err(|e| errors::value("sources", e))?;
-        Ok(Surface {
-            field: surface,
-            aligned: Aligned::of(self.planner.raster(), self.planner.unit().symbol()),
-        })
+        #[allow(clippy::cast_possible_wrap)]
+        let cells: Vec<(i64, i64)> = marked
+            .iter()
+            .map(|m| (m.cell.0 as i64, m.cell.1 as i64))
+            .collect();
+        let zones = zones_of(&marked);
+        drop(marked);
+        let search = SurfaceSearch {
+            max_cost,
+            targets,
+            toward,
+        };
+        let surface = self.surface(py, &cells, &search, Some(zones))?;
+        Ok((surface, skipped.map(|s| s.to_string())))
     }
 
     /// The corridor between `a` and `b` (col, row): per cell the extra cost of the best route
@@ -386,6 +434,79 @@ impl Drop for Call<'_> {
 impl Terrain {
     /// Most scratches kept: one per thread of a batch is what is ever reused.
     const KEPT_SCRATCHES: usize = 16;
+
+    /// The source cells of a raster of sources on this terrain's grid.
+    ///
+    /// # Errors
+    /// `ValueError` naming `sources` for another shape, or no source cell.
+    fn marked_cells(&self, values: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<MarkedCell>> {
+        let raster = self.planner.raster();
+        let (rows, cols) = (raster.height(), raster.width());
+        let view = values.as_array();
+        if view.dim() != (rows, cols) {
+            let (r, c) = view.dim();
+            return Err(errors::value(
+                "sources",
+                format!(
+                    "a raster of sources of shape ({r}, {c}), but the DEM has shape ({rows}, \
+                     {cols}): it must be on the DEM's grid"
+                ),
+            ));
+        }
+        let marked = marked_cells(view.iter().copied(), cols);
+        if marked.is_empty() {
+            return Err(errors::value(
+                "sources",
+                "no cell of the raster of sources holds a source (a value other than 0, False \
+                 and NaN)",
+            ));
+        }
+        Ok(marked)
+    }
+
+    /// The surface from `cells` with `search`'s limits and targets, the GIL released; `zones`
+    /// are the zones of a raster's sources (or why one is no zone).
+    fn surface(
+        &self,
+        py: Python<'_>,
+        cells: &[(i64, i64)],
+        search: &SurfaceSearch<'_>,
+        zones: Option<Result<Vec<u32>, String>>,
+    ) -> PyResult<Surface> {
+        let mut field = CostField::new().with_cancel(Arc::clone(&self.cancel));
+        if let Some(limit) = search.max_cost {
+            field = field
+                .with_max_cost(limit)
+                .map_err(|e| errors::value(&format!("max_cost {limit}"), e))?;
+        }
+        if let Some(targets) = &search.targets {
+            let nodes = rows_of(targets, "targets")?
+                .iter()
+                .enumerate()
+                .map(|(i, &(c, r))| {
+                    let cell = usize::try_from(c).ok().zip(usize::try_from(r).ok());
+                    cell.and_then(|(c, r)| self.planner.node(c, r))
+                        .ok_or_else(|| {
+                            errors::value(
+                                &format!("targets[{i}]"),
+                                format!("cell ({c}, {r}) is outside the raster"),
+                            )
+                        })
+                })
+                .collect::<PyResult<Vec<_>>>()?;
+            field = field.with_targets(&nodes);
+        }
+        let (toward, _call) = (search.toward, self.enter());
+        let surface = interrupt::run(py, &self.cancel, || {
+            self.planner.surface(cells, &field, toward)
+        })?
+        .map_err(|e| errors::value("sources", e))?;
+        Ok(Surface {
+            field: surface,
+            aligned: Aligned::of(self.planner.raster(), self.planner.unit().symbol()),
+            zones,
+        })
+    }
 
     /// Refuses a product of `per_cell` bytes per cell of this raster beyond `max_memory` GiB
     /// (default: the machine's memory) with `MemoryError`, before it allocates: a failed

@@ -26,6 +26,7 @@ from __future__ import annotations
 import inspect
 import json
 import math
+import warnings
 from typing import Any, Iterable, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -36,8 +37,8 @@ from ._lstar import __version__
 from ._lstar import read as _read
 
 __all__ = [
-    "Corridor", "Raster", "Replanner", "Route", "Surface", "Terrain", "read", "plan",
-    "plan_many", "cost_surface", "corridor", "__version__",
+    "Corridor", "Raster", "Replanner", "Route", "SourcesSkippedWarning", "Surface", "Terrain",
+    "read", "plan", "plan_many", "cost_surface", "corridor", "__version__",
 ]
 
 Cell = Tuple[int, int]
@@ -60,6 +61,12 @@ Cost model and search keywords (those of ``lstar plan``):
 - ``w``, ``df``, ``approximate``: the L* parameters (see the command line's ``--w``).
 - ``max_expansions``: stop a search after this many expansions (the route is then not found).
 """
+
+
+class SourcesSkippedWarning(UserWarning):
+    """Cells of a raster of sources (``source_raster=True``) lie on obstacles and start
+    nothing; the message says how many and names the first, as ``lstar cost --sources R.tif``
+    warns."""
 
 
 class Raster:
@@ -238,21 +245,19 @@ class Terrain:
 
     def cost_surface(
         self,
-        sources: Iterable[Cell],
+        sources: Any,
         *,
+        source_raster: bool = False,
         max_cost: Optional[float] = None,
         targets: Optional[Iterable[Cell]] = None,
         toward: bool = False,
         max_memory: Optional[float] = None,
     ) -> Surface:
-        """The accumulated cost from ``sources``, or to them if ``toward`` (see
-        :func:`cost_surface`)."""
-        return self._terrain.cost_surface(
-            _cells(sources, "sources"),
-            max_cost,
-            None if targets is None else _cells(targets, "targets"),
-            bool(toward),
-            max_memory,
+        """The accumulated cost from ``sources`` (``(col, row)`` cells, or with
+        ``source_raster=True`` a raster of sources on this DEM's grid), or to them if
+        ``toward`` (see :func:`cost_surface`)."""
+        return _surface(
+            self, sources, source_raster, (max_cost, targets, toward, max_memory), stacklevel=3
         )
 
     def corridor(self, a: Cell, b: Cell, *, max_memory: Optional[float] = None) -> Corridor:
@@ -357,8 +362,9 @@ def plan_many(
 
 def cost_surface(
     dem: Union[Raster, np.ndarray],
-    sources: Iterable[Cell],
+    sources: Any,
     *,
+    source_raster: bool = False,
     max_cost: Optional[float] = None,
     targets: Optional[Iterable[Cell]] = None,
     toward: bool = False,
@@ -368,26 +374,100 @@ def cost_surface(
     geographic: Optional[bool] = None,
     **options: Any,
 ) -> Surface:
-    """The accumulated-cost surface from ``sources`` (``(col, row)`` cells), one search.
+    """The accumulated-cost surface from ``sources``, one search.
+
+    ``sources`` are ``(col, row)`` cells (a sequence of pairs or an ``(N, 2)`` integer array);
+    with ``source_raster=True`` it is instead a raster of sources, as ``lstar cost --sources
+    R.tif`` and r.cost's ``start_raster`` take: a 2-D array of the DEM's shape ``(rows, cols)``,
+    bool or integer zones (or float, NaN read as nodata; a masked array's masked cells are
+    nodata), whose every cell other than 0, False and nodata is a source. Only the keyword makes
+    an array a raster, so an ``(N, 2)`` array is never mistaken for one (or the reverse) when
+    the DEM is 2 cells wide. Source cells on obstacles are skipped with a
+    :class:`SourcesSkippedWarning` naming how many and the first; a raster whose source cells
+    are all obstacles, that holds none, has another shape or a dtype other than bool, integer
+    or float raises ``ValueError`` naming ``sources``.
 
     Searches to exhaustion, or up to ``max_cost`` (nothing beyond it is settled), or until every
     cell of ``targets`` is settled. With ``toward=True`` the cost is that of travelling from
     each cell to its nearest source (over reversed moves: climbing and descending keep their own
     costs), as "time to reach the hut" needs. The :class:`Surface` has ``.cost`` (float64, inf
     where unreachable), ``.backlinks`` (uint8: 0 at a source, 255 unreachable, else the move
-    into the cell; reversed for ``toward``), ``.allocation`` (uint32: 1-based source number, 0
-    unreachable), ``.path_from((col, row))`` (the cells between the nearest source and the
-    cell, in travel order), ``.toward``, ``.unit`` (as a :class:`Route`'s ``cost_unit``),
-    ``.isochrones(levels, bands=False)`` (GeoJSON dict) and ``.to_geotiff(path)``. Sources outside the raster,
-    on obstacles or repeated raise ``ValueError``. A raster whose surface would need more than
-    ``max_memory`` GiB (default: the machine's memory) raises ``MemoryError`` before anything
-    is allocated.
+    into the cell; reversed for ``toward``), ``.allocation`` (uint32: the 1-based number of the
+    nearest source, a row of ``.sources`` (the source cells in that order, a raster's in
+    row-major order); 0 unreachable), ``.zones`` (uint32: what ``lstar cost --allocation``
+    writes, the nearest source's value for a raster of sources, else as ``.allocation``;
+    ``ValueError`` if that value is not a whole number from 1 to 4294967295),
+    ``.path_from((col, row))`` (the cells between the nearest source and the cell, in travel
+    order), ``.toward``, ``.unit`` (as a :class:`Route`'s ``cost_unit``),
+    ``.isochrones(levels, bands=False)`` (GeoJSON dict) and ``.to_geotiff(path)``. Sources given
+    as cells outside the raster, on obstacles or repeated raise ``ValueError``. A raster whose
+    surface would need more than ``max_memory`` GiB (default: the machine's memory) raises
+    ``MemoryError`` before anything is allocated.
     """
-    return Terrain(
+    terrain = Terrain(
         dem, transform=transform, cell_size=cell_size, geographic=geographic, **options
-    ).cost_surface(
-        sources, max_cost=max_cost, targets=targets, toward=toward, max_memory=max_memory
     )
+    return _surface(
+        terrain, sources, source_raster, (max_cost, targets, toward, max_memory), stacklevel=3
+    )
+
+
+def _surface(
+    terrain: Terrain, sources: Any, source_raster: bool, search: tuple, stacklevel: int
+) -> Surface:
+    """:meth:`Terrain.cost_surface`, warning at the caller's line (``stacklevel``)."""
+    max_cost, targets, toward, max_memory = search
+    targets = None if targets is None else _cells(targets, "targets")
+    if not source_raster:
+        _refuse_raster(sources, terrain.raster.shape)
+        return terrain._terrain.cost_surface(
+            _cells(sources, "sources"), max_cost, targets, bool(toward), max_memory
+        )
+    values = _source_values(sources)
+    surface, skipped = terrain._terrain.cost_surface_raster(
+        values, max_cost, targets, bool(toward), max_memory
+    )
+    if skipped is not None:
+        warnings.warn(f"sources: {skipped}", SourcesSkippedWarning, stacklevel=stacklevel)
+    return surface
+
+
+def _source_values(sources: Any) -> np.ndarray:
+    """A raster of sources as C-contiguous float64 (exact for every uint32 zone), NaN where it
+    has nodata (a masked array's masked cells)."""
+    if isinstance(sources, np.ma.MaskedArray):
+        if sources.dtype.kind not in "biuf":
+            raise ValueError(_dtype_refusal(sources.dtype))
+        sources = np.ma.filled(sources.astype(np.float64), np.nan)
+    array = np.asarray(sources)
+    if array.dtype.kind not in "biuf":
+        raise ValueError(_dtype_refusal(array.dtype))
+    if array.ndim != 2:
+        raise ValueError(
+            "sources: a raster of sources must be a 2-D array (rows, cols) of the DEM's shape, "
+            f"got {array.ndim} dimensions"
+        )
+    return np.ascontiguousarray(array, dtype=np.float64)
+
+
+def _dtype_refusal(dtype: Any) -> str:
+    return (
+        "sources: a raster of sources must be bool, integer zones (0: no source) or float "
+        f"(NaN: nodata), got dtype {dtype}"
+    )
+
+
+def _refuse_raster(sources: Any, shape: Tuple[int, int]) -> None:
+    """Refuses, with the keyword that reads it, an array that can only be a raster of sources
+    (bool, or of the DEM's shape and not (N, 2)), rather than reading its rows as cells."""
+    if not isinstance(sources, np.ndarray) or sources.ndim != 2:
+        return
+    if sources.dtype.kind == "b" or (sources.shape == tuple(shape) and sources.shape[1] != 2):
+        raise ValueError(
+            f"sources: an array of shape {sources.shape} and dtype {sources.dtype} is read as a "
+            "raster of sources only with source_raster=True; as cells it must be (N, 2) "
+            "integers (col, row)"
+        )
 
 
 def corridor(

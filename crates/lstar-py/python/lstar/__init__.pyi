@@ -17,6 +17,11 @@ Pair = Tuple[Cell, Cell]
 Transform = Union[Sequence[float], Any]  # GDAL order, or an affine.Affine
 CellSize = Union[float, Tuple[float, float]]
 Dem = Union["Raster", npt.NDArray[Any]]
+# `(col, row)` cells; with `source_raster=True` only, a 2-D bool, integer (zones, 0: none) or
+# float (NaN: nodata) array of the DEM's shape (rows, cols), every other cell a source.
+Sources = Union[Iterable[Cell], npt.NDArray[Any]]
+
+class SourcesSkippedWarning(UserWarning): ...
 
 class Raster:
     array: npt.NDArray[np.float32]
@@ -82,8 +87,9 @@ class Terrain:
     def plan(self, start: Cell, goal: Cell) -> Route: ...
     def cost_surface(
         self,
-        sources: Iterable[Cell],
+        sources: Sources,
         *,
+        source_raster: bool = False,
         max_cost: Optional[float] = None,
         targets: Optional[Iterable[Cell]] = None,
         toward: bool = False,
@@ -126,8 +132,9 @@ def plan_many(
 ) -> list[Route]: ...
 def cost_surface(
     dem: Dem,
-    sources: Iterable[Cell],
+    sources: Sources,
     *,
+    source_raster: bool = False,
     max_cost: Optional[float] = None,
     targets: Optional[Iterable[Cell]] = None,
     toward: bool = False,
