@@ -598,10 +598,9 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
     }
 
     /// Bit `d` set: the cost of the `d`-th neighbour of cell `i` (the cell move `d` leads to,
-    /// or with `BACK` the cell it comes from) is above `bar`, for the `K`
-    /// neighbours of the neighbourhood, tested without a branch; `None` when a neighbour's id
-    /// (a wrapped one included) may fall outside `costs`. A bit of a move leaving the raster is
-    /// meaningless: the move mask has it clear.
+    /// or with `BACK` the cell it comes from) is above `bar`, for the `K` neighbours of the
+    /// neighbourhood, tested without a branch. A bit of a move leaving the raster is
+    /// meaningless (the move mask has it clear), and clear when its id is beyond `costs`.
     #[allow(clippy::inline_always)] // the hot loop of the cost field
     #[inline(always)]
     pub(crate) fn costs_above<const K: usize, const BACK: bool>(
@@ -609,34 +608,26 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         costs: &[Cell<f64>],
         i: usize,
         bar: f64,
-    ) -> Option<u32> {
-        // The largest |offset| of the first K moves: one row and one column, or two rows and one
-        // column with the knight moves.
-        let reach = if K > 8 {
-            2 * self.width + 1
-        } else {
-            self.width + 1
-        };
+    ) -> u32 {
+        let above = |g: f64| bar < g;
+        let reach = neighbour_reach::<K>(self.width);
         if i < reach || i + reach >= costs.len() {
-            return None;
+            // The first and last rows: a neighbour's id may fall outside.
+            let offsets = neighbour_offsets::<K, BACK>(self.width);
+            return bits_of(
+                offsets,
+                |_, j| costs.get(j).is_some_and(|g| above(g.get())),
+                i,
+            );
         }
-        // The offsets from the constant table and the width (not `self.offsets`), so that each
-        // neighbour is one load at a fixed displacement from the cell's row.
-        #[allow(clippy::cast_possible_wrap)] // the width is below u32::MAX
-        let w = self.width as isize;
-        let mut above = 0;
-        for (d, &(dc, dr)) in OFFSETS[..K].iter().enumerate() {
-            let forward = dr as isize * w + dc as isize;
-            debug_assert_eq!(forward, self.offsets[d]);
-            let offset = if BACK { -forward } else { forward };
-            let j = i.wrapping_add_signed(offset);
-            debug_assert!(offset.unsigned_abs() <= reach && j < costs.len());
-            // SAFETY: `|offset| ≤ reach` for the first K moves and `reach ≤ i < len − reach`,
-            // so `j` is inside `costs`.
-            let g = unsafe { costs.get_unchecked(j) }.get();
-            above |= u32::from(bar < g) << d;
-        }
-        Some(above)
+        // SAFETY: `|offset| ≤ reach` for the first K moves (`neighbour_reach`) and
+        // `reach ≤ i < len − reach`, so every `j` is inside `costs`.
+        let offsets = neighbour_offsets::<K, BACK>(self.width);
+        bits_of(
+            offsets,
+            |_, j| above(unsafe { costs.get_unchecked(j) }.get()),
+            i,
+        )
     }
 
     /// Prices and visits the moves of `bits` from `node` whose cell `wanted` accepts, in
@@ -753,6 +744,52 @@ fn aligned(
     }
 }
 
+/// The largest `|offset|` of the first `K` moves on a raster `width` cells wide: one row and
+/// one column, or two rows and one column with the knight moves.
+#[inline]
+pub(crate) const fn neighbour_reach<const K: usize>(width: usize) -> usize {
+    if K > 8 {
+        2 * width + 1
+    } else {
+        width + 1
+    }
+}
+
+/// The id offsets of the first `K` moves (negated with `BACK`: where each move comes from),
+/// from the constant table and the width rather than a stored table, so that the compiler sees
+/// each as a fixed displacement from the cell's row.
+#[allow(clippy::inline_always)] // the hot loops
+#[inline(always)]
+pub(crate) fn neighbour_offsets<const K: usize, const BACK: bool>(width: usize) -> [isize; K] {
+    #[allow(clippy::cast_possible_wrap)] // the width is below u32::MAX
+    let w = width as isize;
+    core::array::from_fn(|d| {
+        let (dc, dr) = OFFSETS[d];
+        let forward = dr as isize * w + dc as isize;
+        if BACK {
+            -forward
+        } else {
+            forward
+        }
+    })
+}
+
+/// Bit `d` set: `test(d, i + offsets[d])`, for every `d`, without a branch (the `test` must
+/// have none either).
+#[allow(clippy::inline_always)] // the hot loops
+#[inline(always)]
+pub(crate) fn bits_of<const K: usize>(
+    offsets: [isize; K],
+    test: impl Fn(usize, usize) -> bool,
+    i: usize,
+) -> u32 {
+    let mut bits = 0;
+    for (d, offset) in offsets.into_iter().enumerate() {
+        bits |= u32::from(test(d, i.wrapping_add_signed(offset))) << d;
+    }
+    bits
+}
+
 /// The number of moves in a mask: `count_ones` by a table of bytes, which the baseline x86-64
 /// target (no `popcnt`) otherwise computes in 15 instructions.
 #[inline]
@@ -811,13 +848,7 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
             Neighbourhood::Eight => self.costs_above::<8, false>(costs, i, bar),
             Neighbourhood::Sixteen => self.costs_above::<16, false>(costs, i, bar),
         };
-        // One call of `expand_moves`, so that `visit` has one call site and is inlined.
-        let (wanted, asked) = match above {
-            Some(above) => (bits & above, false),
-            None => (bits, true),
-        };
-        let ask = |next: NodeId| !asked || costs.get(next as usize).is_some_and(|g| bar < g.get());
-        self.expand_moves(node, wanted, ask, visit);
+        self.expand_moves(node, bits & above, |_| true, visit);
         moves_in(bits)
     }
 

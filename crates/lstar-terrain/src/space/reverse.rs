@@ -5,9 +5,9 @@ use std::cell::Cell;
 
 use lstar_core::{NodeId, ReverseSpace};
 
-use super::TerrainSpace;
+use super::{bits_of, neighbour_offsets, neighbour_reach, TerrainSpace};
 use crate::move_cost::MoveCost;
-use crate::neighbourhood::{Neighbourhood, OFFSETS};
+use crate::neighbourhood::Neighbourhood;
 
 impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
     /// Every accepted move `u → node`, with the cost [`TerrainSpace::move_cost`] gives it (the
@@ -57,76 +57,55 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
         visit: F,
     ) -> u32 {
         let i = node as usize;
-        let (above, entering) = match self.neighbourhood {
-            Neighbourhood::Four => (
-                self.costs_above::<4, true>(costs, i, bar),
-                self.entering_inside::<4>(i),
-            ),
-            Neighbourhood::Eight => (
-                self.costs_above::<8, true>(costs, i, bar),
-                self.entering_inside::<8>(i),
-            ),
-            Neighbourhood::Sixteen => (
-                self.costs_above::<16, true>(costs, i, bar),
-                self.entering_inside::<16>(i),
-            ),
+        let above = match self.neighbourhood {
+            Neighbourhood::Four => self.costs_above::<4, true>(costs, i, bar),
+            Neighbourhood::Eight => self.costs_above::<8, true>(costs, i, bar),
+            Neighbourhood::Sixteen => self.costs_above::<16, true>(costs, i, bar),
         };
-        let entering = entering.unwrap_or_else(|| self.entering(node));
-        // One call of `visit_entering`, so that `visit` has one call site and is inlined.
-        let (wanted, asked) = match above {
-            Some(above) => (entering & above, false),
-            None => (entering, true),
-        };
-        let ask = |prev: NodeId| !asked || costs.get(prev as usize).is_some_and(|g| bar < g.get());
-        self.visit_entering(node, wanted, ask, visit);
+        let entering = self.entering(node);
+        self.visit_entering(node, entering & above, |_| true, visit);
         super::moves_in(entering)
     }
 }
 
 impl<C: MoveCost> TerrainSpace<'_, C> {
-    /// [`entering`](Self::entering) without a branch, for the `K` moves of the neighbourhood;
-    /// `None` when a predecessor's id (a wrapped one included) may fall outside the raster.
-    #[allow(clippy::inline_always)] // the hot loop of the reversed cost field
-    #[inline(always)]
-    fn entering_inside<const K: usize>(&self, i: usize) -> Option<u32> {
-        let reach = if K > 8 {
-            2 * self.width + 1
-        } else {
-            self.width + 1
-        };
-        if i < reach || i + reach >= self.moves.len() {
-            return None;
-        }
-        #[allow(clippy::cast_possible_wrap)] // the width is below u32::MAX
-        let w = self.width as isize;
-        let mut entering = 0;
-        for (d, &(dc, dr)) in OFFSETS[..K].iter().enumerate() {
-            let forward = dr as isize * w + dc as isize;
-            debug_assert_eq!(forward, self.offsets[d]);
-            let u = i.wrapping_add_signed(-forward);
-            // SAFETY: `|forward| ≤ reach` for the first K moves and `reach ≤ i < len − reach`,
-            // so `u` is inside the move masks.
-            let moves = u32::from(*unsafe { self.moves.get_unchecked(u) });
-            entering |= moves & 1 << d;
-        }
-        Some(entering)
-    }
-
     /// Bit `d` set: the move `d` of the cell `node − offset(d)` is accepted (so that cell is
     /// inside the raster, and the move lands on `node`).
-    #[inline]
+    #[allow(clippy::inline_always)] // the hot loop of the reversed cost field
+    #[inline(always)]
     fn entering(&self, node: NodeId) -> u32 {
-        let mut entering = 0;
-        for d in 0..self.neighbourhood.len() {
-            // In 32 bits, as the forward expansion: ids are below u32::MAX, so `prev` and the
-            // index `u` are one register with no truncation between them.
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            let u = node.wrapping_sub(self.offsets[d] as NodeId) as usize;
-            // A wrapped `u` beyond the raster has no move.
-            let moves = self.moves.get(u).map_or(0, |&m| u32::from(m));
-            entering |= moves & 1 << d;
+        let i = node as usize;
+        match self.neighbourhood {
+            Neighbourhood::Four => self.entering_k::<4>(i),
+            Neighbourhood::Eight => self.entering_k::<8>(i),
+            Neighbourhood::Sixteen => self.entering_k::<16>(i),
         }
-        entering
+    }
+
+    /// [`entering`](Self::entering) for the `K` moves of the neighbourhood, without a branch.
+    #[allow(clippy::inline_always)] // the hot loop of the reversed cost field
+    #[inline(always)]
+    fn entering_k<const K: usize>(&self, i: usize) -> u32 {
+        let offsets = neighbour_offsets::<K, true>(self.width);
+        let moves = &self.moves;
+        // Bit `d` of the cell the move `d` would come from.
+        let enters = |d: usize, mask: u16| mask >> d & 1 == 1;
+        let reach = neighbour_reach::<K>(self.width);
+        if i < reach || i + reach >= moves.len() {
+            // The first and last rows: beyond the raster, where a wrapped id lands too, no move.
+            return bits_of(
+                offsets,
+                |d, u| enters(d, moves.get(u).copied().unwrap_or(0)),
+                i,
+            );
+        }
+        // SAFETY: `|offset| ≤ reach` for the first K moves (`neighbour_reach`) and
+        // `reach ≤ i < len − reach`, so every `u` is inside the move masks.
+        bits_of(
+            offsets,
+            |d, u| enters(d, *unsafe { moves.get_unchecked(u) }),
+            i,
+        )
     }
 
     /// Prices and visits the moves `d` of `entering` into `node` whose first cell `wanted`
