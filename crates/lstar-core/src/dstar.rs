@@ -25,6 +25,15 @@
 //! `rhs` and the queue from them: the state D\* Lite's invariants ask for, from which its loop
 //! has (almost) nothing left to do.
 //!
+//! # Cancelling
+//! With a cancel flag ([`with_cancel`](DStarLite::with_cancel)), a replan reads it when it
+//! starts and every 1,024 expansions, and returns [`DStarError::Cancelled`] once it is set.
+//! Stopping between two expansions is safe: each expansion leaves the invariants holding
+//! (`rhs` is the least `c + g` over the successors, the queue holds exactly the nodes with
+//! `g ≠ rhs`, its keys are lower bounds), so the work done is kept and the next replan goes on
+//! from it. A search from scratch cancelled midway is forgotten instead, and the next replan
+//! starts it again: its bucket queue is not kept, and D\* Lite's own loop would finish it slower.
+//!
 //! # Memory
 //! 20 bytes per node (`g`, `rhs` as `f64`, a heap position as `u32`), plus 24 bytes per node in
 //! the priority queue (its key and id). Nothing else grows with the number of replans. A search
@@ -35,8 +44,10 @@ mod seed;
 
 pub use seed::FreshSearch;
 
+use alloc::sync::Arc;
 use alloc::vec;
 use alloc::vec::Vec;
+use core::sync::atomic::{AtomicBool, Ordering};
 
 use crate::reverse::ReverseSpace;
 use crate::space::{NodeId, Space};
@@ -47,6 +58,9 @@ use crate::stats::Stats;
 struct Key(f64, f64);
 
 const NOT_QUEUED: u32 = u32::MAX;
+
+/// Expansions (and settlements of a search from scratch) between two reads of the cancel flag.
+const CANCEL_POLL: u32 = 1024;
 
 /// Relative slack of the stopping test. Along a straight move on even terrain the heuristic
 /// equals the cost, so a node's key can tie with the start's; a rounding error (in the
@@ -184,7 +198,8 @@ impl KeyHeap {
     }
 }
 
-/// Why a [`DStarLite`] call was refused. The planner is unchanged after an error.
+/// Why a [`DStarLite`] call was refused or stopped. The planner is unchanged after an error,
+/// except after [`Cancelled`](DStarError::Cancelled), which keeps the work done.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum DStarError {
@@ -202,6 +217,10 @@ pub enum DStarError {
         /// Nodes of the space passed now.
         got: usize,
     },
+    /// The cancel flag ([`DStarLite::with_cancel`]) was set: the replan stopped between two
+    /// expansions. The planner stays consistent; once the flag is cleared, the next replan
+    /// goes on and gives the exact answer.
+    Cancelled,
 }
 
 impl core::fmt::Display for DStarError {
@@ -214,6 +233,7 @@ impl core::fmt::Display for DStarError {
                 f,
                 "the planner was built for {expected} nodes but the space has {got}"
             ),
+            Self::Cancelled => write!(f, "the replan was cancelled"),
         }
     }
 }
@@ -305,6 +325,9 @@ pub struct DStarLite {
     fresh: FreshSearch,
     /// A bucket-queue search from scratch is due at the next replan (nothing is known).
     seed_due: bool,
+    /// Read when a replan starts and every `poll` expansions.
+    cancel: Option<Arc<AtomicBool>>,
+    poll: u32,
 }
 
 impl DStarLite {
@@ -335,6 +358,8 @@ impl DStarLite {
             buf: Vec::new(),
             fresh: FreshSearch::default(),
             seed_due: false,
+            cancel: None,
+            poll: CANCEL_POLL,
         };
         planner.start_over(space);
         Ok(planner)
@@ -352,6 +377,66 @@ impl DStarLite {
     /// How searches from scratch are done.
     pub fn fresh_search(&self) -> FreshSearch {
         self.fresh
+    }
+
+    /// The same planner, whose replans stop with [`DStarError::Cancelled`] soon after `flag`
+    /// is set (it is read when a replan starts and every 1,024 expansions). Clear the flag and
+    /// replan to go on: the answer is exact.
+    ///
+    /// # Example
+    /// ```
+    /// use std::sync::atomic::{AtomicBool, Ordering};
+    /// use std::sync::Arc;
+    /// use lstar_core::{DStarError, DStarLite, NodeId, ReverseSpace, Space};
+    ///
+    /// /// 0 → 1 → … → 9, each edge costing 1.
+    /// struct Line;
+    /// impl Space for Line {
+    ///     fn len(&self) -> usize { 10 }
+    ///     fn for_each_successor<F: FnMut(NodeId, f64)>(&self, u: NodeId, mut visit: F) {
+    ///         if u < 9 { visit(u + 1, 1.0); }
+    ///     }
+    ///     fn heuristic(&self, _: NodeId, _: NodeId) -> f64 { 0.0 }
+    ///     fn dg_min(&self) -> f64 { 1.0 }
+    /// }
+    /// impl ReverseSpace for Line {
+    ///     fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, v: NodeId, mut visit: F) {
+    ///         if v > 0 { visit(v - 1, 1.0); }
+    ///     }
+    /// }
+    ///
+    /// let flag = Arc::new(AtomicBool::new(false));
+    /// let mut planner = DStarLite::new(&Line, 0, 9).unwrap().with_cancel(Arc::clone(&flag));
+    /// flag.store(true, Ordering::Relaxed); // Ctrl-C, from another thread
+    /// assert_eq!(planner.replan(&Line), Err(DStarError::Cancelled));
+    /// flag.store(false, Ordering::Relaxed);
+    /// assert_eq!(planner.replan(&Line).unwrap().cost, Some(9.0));
+    /// ```
+    #[must_use]
+    pub fn with_cancel(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.cancel = Some(flag);
+        self
+    }
+
+    /// Replaces the cancel flag (`None`: replans are never cancelled); see
+    /// [`with_cancel`](DStarLite::with_cancel).
+    pub fn set_cancel(&mut self, flag: Option<Arc<AtomicBool>>) {
+        self.cancel = flag;
+    }
+
+    /// Reads the cancel flag every `every` expansions (at least 1) instead of 1,024: for tests
+    /// that cancel at a given expansion.
+    #[doc(hidden)]
+    #[must_use]
+    pub fn with_cancel_poll(mut self, every: u32) -> Self {
+        self.poll = every.max(1);
+        self
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
     }
 
     /// Queues the goal (D\* Lite's own start), or marks a bucket-queue search due.
@@ -468,14 +553,26 @@ impl DStarLite {
     /// Repairs the costs to goal until the start's is exact and returns it.
     ///
     /// # Errors
-    /// [`DStarError::SpaceChanged`] if `space` is not the size the planner was built for.
+    /// [`DStarError::SpaceChanged`] if `space` is not the size the planner was built for;
+    /// [`DStarError::Cancelled`] if the cancel flag is set (the work done is kept, and counted
+    /// in the stats of the next replan that finishes).
     pub fn replan<S: ReverseSpace>(&mut self, space: &S) -> Result<Replan, DStarError> {
         self.check(space, None)?;
-        let mut stats = core::mem::take(&mut self.stats);
-        if self.seed_due {
-            self.seed(space, &mut stats);
+        if self.cancelled() {
+            return Err(DStarError::Cancelled);
         }
-        self.compute(space, &mut stats);
+        let mut stats = core::mem::take(&mut self.stats);
+        let mut searched = Ok(());
+        if self.seed_due {
+            searched = self.seed(space, &mut stats);
+        }
+        if searched.is_ok() {
+            searched = self.compute(space, &mut stats);
+        }
+        if let Err(e) = searched {
+            self.stats = stats;
+            return Err(e);
+        }
         // The loop may stop with the start overconsistent: its rhs is the answer.
         let g = self.rhs[self.start as usize];
         Ok(Replan {
@@ -539,11 +636,21 @@ impl DStarLite {
         stats.peak_open = stats.peak_open.max(self.heap.len() as u64);
     }
 
-    fn compute<S: ReverseSpace>(&mut self, space: &S, stats: &mut Stats) {
+    /// D\* Lite's loop, until the start is consistent and no queued key comes before its.
+    /// Cancelled between two expansions, where the invariants hold.
+    fn compute<S: ReverseSpace>(&mut self, space: &S, stats: &mut Stats) -> Result<(), DStarError> {
         let s = self.start as usize;
+        let mut poll = self.poll;
         while let Some((k_old, u)) = self.heap.top() {
             if !(before(k_old, self.key(space, self.start)) || self.rhs[s] > self.g[s]) {
                 break;
+            }
+            poll -= 1;
+            if poll == 0 {
+                poll = self.poll;
+                if self.cancelled() {
+                    return Err(DStarError::Cancelled);
+                }
             }
             let k_new = self.key(space, u);
             let i = u as usize;
@@ -575,6 +682,7 @@ impl DStarLite {
                 self.raise(space, u, stats);
             }
         }
+        Ok(())
     }
 
     /// The underconsistent case: `g(u)` was too low; forget it and recompute the `rhs` of the

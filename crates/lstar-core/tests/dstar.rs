@@ -2,9 +2,13 @@
 //! and freed cells, start moves along the current path and restarts from scratch; every replan
 //! is compared with a textbook Dijkstra, with a fresh L* search on the changed grid and with a
 //! D* Lite that searches from scratch with its own loop, for every way of searching from scratch.
+//! Replans cancelled at random expansions, then resumed, give the same answers.
 
 #[path = "../../../testing/dijkstra.rs"]
 mod dijkstra;
+
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
 
 use dijkstra::dijkstra_cost;
 use lstar_core::{DStarError, DStarLite, FreshSearch, LStar, NodeId, ReverseSpace, Space};
@@ -212,37 +216,38 @@ fn run(
         .with_fresh_search(&grid, FreshSearch::Keyed);
     check(&grid, &mut planner, &mut plain)?;
     for op in ops {
-        match op {
-            Op::Set(i, c) => set(&mut grid, &mut [&mut planner, &mut plain], i % len, c),
-            Op::BlockOnPath(k) => {
-                if let Some(path) = planner.path(&grid) {
-                    if k + 1 < path.len() {
-                        set(
-                            &mut grid,
-                            &mut [&mut planner, &mut plain],
-                            path[k] as usize,
-                            None,
-                        );
-                    }
-                }
-            }
-            Op::Advance(k) => {
-                if let Some(path) = planner.path(&grid) {
-                    let next = path[k.min(path.len() - 1)];
-                    planner.move_start(&grid, next).unwrap();
-                    plain.move_start(&grid, next).unwrap();
-                }
-            }
-            Op::Jump(i) => {
-                let node = (i % len) as NodeId;
-                planner.move_start(&grid, node).unwrap();
-                plain.move_start(&grid, node).unwrap();
-            }
-            Op::Reset => planner.reset(&grid),
-        }
+        apply(op, &mut grid, &mut planner, &mut plain);
         check(&grid, &mut planner, &mut plain)?;
     }
     Ok(())
+}
+
+/// Applies `op` to the grid and both planners (the path is `planner`'s).
+fn apply(op: Op, grid: &mut Grid, planner: &mut DStarLite, plain: &mut DStarLite) {
+    let len = grid.len();
+    match op {
+        Op::Set(i, c) => set(grid, &mut [planner, plain], i % len, c),
+        Op::BlockOnPath(k) => {
+            if let Some(path) = planner.path(grid) {
+                if k + 1 < path.len() {
+                    set(grid, &mut [planner, plain], path[k] as usize, None);
+                }
+            }
+        }
+        Op::Advance(k) => {
+            if let Some(path) = planner.path(grid) {
+                let next = path[k.min(path.len() - 1)];
+                planner.move_start(grid, next).unwrap();
+                plain.move_start(grid, next).unwrap();
+            }
+        }
+        Op::Jump(i) => {
+            let node = (i % len) as NodeId;
+            planner.move_start(grid, node).unwrap();
+            plain.move_start(grid, node).unwrap();
+        }
+        Op::Reset => planner.reset(grid),
+    }
 }
 
 fn grid() -> impl Strategy<Value = Grid> {
@@ -410,4 +415,221 @@ fn an_unreachable_goal_is_an_answer_and_replanning_recovers() {
     planner.notify(&grid, &grid.neighbours(4)).unwrap();
     let cost = planner.replan(&grid).unwrap().cost.unwrap();
     assert!((cost - 2.0 * std::f64::consts::SQRT_2).abs() < 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cancelling
+
+/// The grid, setting `flag` at the `k`-th call for a node's predecessors: within an expansion
+/// of D* Lite's loop, a settlement of a search from scratch or a raise, so that the planner
+/// sees the flag at its next read, anywhere in a replan.
+struct Tripwire<'g> {
+    grid: &'g Grid,
+    left: AtomicU64,
+    flag: &'g AtomicBool,
+}
+
+impl<'g> Tripwire<'g> {
+    fn new(grid: &'g Grid, k: u64, flag: &'g AtomicBool) -> Self {
+        if k == 0 {
+            flag.store(true, Ordering::Relaxed);
+        }
+        Self {
+            grid,
+            left: AtomicU64::new(k),
+            flag,
+        }
+    }
+}
+
+impl Space for Tripwire<'_> {
+    fn len(&self) -> usize {
+        self.grid.len()
+    }
+    fn for_each_successor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
+        self.grid.for_each_successor(node, visit);
+    }
+    fn heuristic(&self, a: NodeId, b: NodeId) -> f64 {
+        self.grid.heuristic(a, b)
+    }
+    fn dg_min(&self) -> f64 {
+        self.grid.dg_min()
+    }
+    fn dg_max(&self) -> Option<f64> {
+        self.grid.dg_max()
+    }
+}
+
+impl ReverseSpace for Tripwire<'_> {
+    fn for_each_predecessor<F: FnMut(NodeId, f64)>(&self, node: NodeId, visit: F) {
+        if self.left.load(Ordering::Relaxed) == 1 {
+            self.flag.store(true, Ordering::Relaxed);
+        }
+        let left = self.left.load(Ordering::Relaxed);
+        self.left.store(left.saturating_sub(1), Ordering::Relaxed);
+        self.grid.for_each_predecessor(node, visit);
+    }
+}
+
+/// Replans with the flag set at each of the calls `trips` in turn, until a replan finishes
+/// (it must then be exact), clearing the flag after each. Returns how many were cancelled.
+fn interrupted(
+    grid: &Grid,
+    planner: &mut DStarLite,
+    flag: &AtomicBool,
+    trips: &[u64],
+) -> Result<usize, TestCaseError> {
+    let mut cancelled = 0;
+    for &k in trips {
+        let outcome = planner.replan(&Tripwire::new(grid, k, flag));
+        let was_set = flag.swap(false, Ordering::Relaxed);
+        match outcome {
+            Err(DStarError::Cancelled) => {
+                prop_assert!(was_set, "cancelled without the flag");
+                cancelled += 1;
+            }
+            Ok(done) => {
+                let want = dijkstra_cost(grid, planner.start(), planner.goal());
+                match (done.cost, want) {
+                    (None, None) => {}
+                    (Some(a), Some(b)) => prop_assert!((a - b).abs() <= TOL * b.max(1.0)),
+                    other => prop_assert!(false, "reachability differs: {other:?}"),
+                }
+                break;
+            }
+            Err(e) => prop_assert!(false, "{e}"),
+        }
+    }
+    Ok(cancelled)
+}
+
+/// A planner with the cancel flag, read every `poll` expansions, and a twin without.
+fn cancellable(
+    grid: &Grid,
+    (start, goal): (NodeId, NodeId),
+    how: FreshSearch,
+    flag: &Arc<AtomicBool>,
+    poll: u32,
+) -> (DStarLite, DStarLite) {
+    let planner = DStarLite::new(grid, start, goal)
+        .unwrap()
+        .with_fresh_search(grid, how)
+        .with_cancel(Arc::clone(flag))
+        .with_cancel_poll(poll);
+    let plain = DStarLite::new(grid, start, goal)
+        .unwrap()
+        .with_fresh_search(grid, FreshSearch::Keyed);
+    (planner, plain)
+}
+
+/// One step of a cancelled drive: a change, replans cancelled at `trips`, and whether to
+/// finish the replan (and check it) before the next change.
+type CancelStep = (Op, Vec<u64>, bool);
+
+fn run_cancelled(
+    mut grid: Grid,
+    ends: (usize, usize),
+    first: Vec<u64>,
+    steps: Vec<CancelStep>,
+    (how, poll): (FreshSearch, u32),
+) -> Result<(), TestCaseError> {
+    let len = grid.len();
+    let ends = ((ends.0 % len) as NodeId, (ends.1 % len) as NodeId);
+    let flag = Arc::new(AtomicBool::new(false));
+    let (mut planner, mut plain) = cancellable(&grid, ends, how, &flag, poll);
+    interrupted(&grid, &mut planner, &flag, &first)?;
+    check(&grid, &mut planner, &mut plain)?;
+    for (op, trips, finish) in steps {
+        // After a cancelled replan the path may be stale: still a valid choice of cells.
+        apply(op, &mut grid, &mut planner, &mut plain);
+        interrupted(&grid, &mut planner, &flag, &trips)?;
+        if finish {
+            check(&grid, &mut planner, &mut plain)?;
+        }
+    }
+    check(&grid, &mut planner, &mut plain)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(600))]
+
+    /// Cancel after k expansions (k random, one to three times in a row), clear, replan: the
+    /// cost a fresh search gives; and so again after further changes, moves and resets, made
+    /// on a planner whose last replan was cancelled or not.
+    #[test]
+    fn cancelled_replans_resume_exactly(
+        grid in grid(),
+        ends in (any::<usize>(), any::<usize>()),
+        first in prop::collection::vec(0u64..150, 0..4),
+        steps in prop::collection::vec(
+            (op(), prop::collection::vec(0u64..80, 0..4), any::<bool>()), 0..12),
+        how in fresh_search(),
+        poll in 1u32..6,
+    ) {
+        run_cancelled(grid, ends, first, steps, (how, poll))?;
+    }
+}
+
+/// Every cancel point of a first plan and of a repair, one at a time, for every way of
+/// searching from scratch: the resumed replan equals Dijkstra.
+#[test]
+fn a_replan_cancelled_at_any_expansion_resumes_exactly() {
+    let mut grid = Grid {
+        w: 14,
+        h: 11,
+        cost: (0..154)
+            .map(|i: u32| (i % 11 != 5).then(|| 1.0 + f64::from(i * 7 % 9)))
+            .collect(),
+        min_cost: 1.0,
+        heuristic: true,
+    };
+    let flag = Arc::new(AtomicBool::new(false));
+    let mut total = 0;
+    for how in [
+        FreshSearch::Keyed,
+        FreshSearch::ToStart,
+        FreshSearch::Exhaustive,
+    ] {
+        for k in 0..400 {
+            grid.cost[80] = Some(1.0);
+            let (mut planner, mut plain) = cancellable(&grid, (2, 150), how, &flag, 1);
+            let cancelled = interrupted(&grid, &mut planner, &flag, &[k]).unwrap();
+            check(&grid, &mut planner, &mut plain).unwrap();
+            // A wall on the path: the repair raises and lowers nodes.
+            let path = planner.path(&grid).unwrap();
+            let on = path[path.len() / 2] as usize;
+            set(&mut grid, &mut [&mut planner, &mut plain], on, None);
+            let repair = interrupted(&grid, &mut planner, &flag, &[k]).unwrap();
+            check(&grid, &mut planner, &mut plain).unwrap();
+            grid.cost[on] = Some(1.0 + (on as u32 * 7 % 9) as f64);
+            total += cancelled + repair;
+            if cancelled + repair == 0 {
+                break;
+            }
+        }
+    }
+    assert!(total > 100, "only {total} replans were cancelled");
+}
+
+#[test]
+fn a_flag_set_before_the_replan_cancels_it_at_once_and_changes_nothing() {
+    let grid = Grid {
+        w: 6,
+        h: 6,
+        cost: vec![Some(1.0); 36],
+        min_cost: 1.0,
+        heuristic: true,
+    };
+    let flag = Arc::new(AtomicBool::new(true));
+    let mut planner = DStarLite::new(&grid, 0, 35)
+        .unwrap()
+        .with_cancel(Arc::clone(&flag));
+    assert_eq!(planner.replan(&grid), Err(DStarError::Cancelled));
+    assert_eq!(planner.queued(), 0);
+    flag.store(false, Ordering::Relaxed);
+    let done = planner.replan(&grid).unwrap();
+    assert!((done.cost.unwrap() - 5.0 * std::f64::consts::SQRT_2).abs() < 1e-12);
+    planner.set_cancel(None);
+    flag.store(true, Ordering::Relaxed);
+    assert!(planner.replan(&grid).is_ok());
 }

@@ -12,6 +12,7 @@
 //! any such node are queued with their keys, and D\* Lite's loop does the rest.
 
 use alloc::vec::Vec;
+use core::sync::atomic::Ordering;
 
 use crate::queue::{BucketQueue, OpenList};
 use crate::reverse::ReverseSpace;
@@ -19,7 +20,7 @@ use crate::search::LStar;
 use crate::space::NodeId;
 use crate::stats::Stats;
 
-use super::DStarLite;
+use super::{DStarError, DStarLite};
 
 /// How [`DStarLite`] searches from scratch (its first replan and each one after
 /// [`reset`](DStarLite::reset)). Every way gives the same costs; they differ in speed and in
@@ -38,13 +39,25 @@ pub enum FreshSearch {
     Exhaustive,
 }
 
-/// Nodes settled and edges looked at, or `None` if the bucket ring overflowed.
-type Settled = Option<(u64, u64)>;
+/// How the bucket search from scratch ended.
+enum Settled {
+    /// Nodes settled and edges looked at.
+    Done(u64, u64),
+    /// The bucket ring overflowed.
+    Overflowed,
+    /// The cancel flag was set.
+    Cancelled,
+}
 
 impl DStarLite {
     /// Runs the search from scratch due at this replan: the bucket search when the space's
-    /// `dg_min` allows one, else D\* Lite's own loop.
-    pub(super) fn seed<S: ReverseSpace>(&mut self, space: &S, stats: &mut Stats) {
+    /// `dg_min` allows one, else D\* Lite's own loop (which [`compute`](DStarLite::compute)
+    /// runs). A cancelled bucket search is forgotten: the next replan starts it again.
+    pub(super) fn seed<S: ReverseSpace>(
+        &mut self,
+        space: &S,
+        stats: &mut Stats,
+    ) -> Result<(), DStarError> {
         self.seed_due = false;
         let lstar = LStar::default();
         let width = match self.fresh {
@@ -54,21 +67,30 @@ impl DStarLite {
         if let Some(width) = width {
             let mut touched = core::mem::take(&mut self.buf);
             touched.clear();
-            if let Some((settled, generated)) = self.settle(space, lstar, width, &mut touched) {
+            let settled = self.settle(space, lstar, width, &mut touched);
+            if let Settled::Done(settled, generated) = settled {
                 stats.expansions += settled;
                 stats.generated += generated;
                 self.queue_inconsistent(space, &touched, stats);
                 self.buf = touched;
-                return;
+                return Ok(());
             }
-            // A ring too large for the costs' spread: forget the search, use the loop.
-            self.g.fill(f64::INFINITY);
-            self.rhs.fill(f64::INFINITY);
+            // Only the touched nodes have a g or an rhs; the queue is still empty.
+            for &u in &touched {
+                self.g[u as usize] = f64::INFINITY;
+                self.rhs[u as usize] = f64::INFINITY;
+            }
             self.buf = touched;
+            if let Settled::Cancelled = settled {
+                self.seed_due = true;
+                return Err(DStarError::Cancelled);
+            }
+            // A ring too large for the costs' spread: use the loop.
         }
         self.rhs[self.goal as usize] = 0.0;
         let key = self.key(space, self.goal);
         self.heap.set(self.goal, key, stats);
+        Ok(())
     }
 
     /// The L\* search from the goal over the reversed edges, as D\* Lite's loop would do it
@@ -95,9 +117,18 @@ impl DStarLite {
         open.push(goal, f0, 0.0, &mut work);
         let (g, rhs) = (&mut self.g, &mut self.rhs);
         let (mut settled, mut generated) = (0u64, 0u64);
+        let (every, cancel) = (self.poll, self.cancel.as_deref());
+        let mut poll = every;
         while let Some(u) = open.pop(&mut work) {
             if open.overflowed() {
-                return None;
+                return Settled::Overflowed;
+            }
+            poll -= 1;
+            if poll == 0 {
+                poll = every;
+                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    return Settled::Cancelled;
+                }
             }
             let gu = rhs[u as usize];
             g[u as usize] = gu;
@@ -128,7 +159,7 @@ impl DStarLite {
                 break;
             }
         }
-        Some((settled, generated))
+        Settled::Done(settled, generated)
     }
 
     /// Queues the inconsistent `touched` nodes: the open ones (`g = ∞`) and any settled node
