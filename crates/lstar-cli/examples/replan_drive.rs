@@ -144,7 +144,7 @@ fn drive(
         let t = Clock::start();
         planner.move_start(at).unwrap();
         planner.update_cells(&changes).unwrap();
-        let result: ReplanStep = planner.replan();
+        let result: ReplanStep = planner.replan().unwrap();
         let replan = t.ms();
         let (l, lstar) = fresh(&LStar::default(), planner, goal, &mut scratch);
         let (a, astar) = fresh(&AStar::default(), planner, goal, &mut scratch);
@@ -234,7 +234,7 @@ fn main() {
     let mut planner = Replanner::new(space, from, to)
         .unwrap()
         .with_fresh_search(how);
-    let first = planner.replan();
+    let first = planner.replan().unwrap();
     let (wall, cpu) = t.ms();
     println!(
         "{side}² DEM, start {from:?}, goal {to:?}, searches from scratch {how:?}: first plan {wall:.1} ms wall, {cpu:.1} ms CPU, {} nodes touched",

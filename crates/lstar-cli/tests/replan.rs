@@ -435,7 +435,7 @@ fn replan_on_map(file: &Path, rng: &mut lstar_core::rng::SplitMix64) -> usize {
     let to = free[index_below(rng, free.len())];
     let goal = space.node(to.0, to.1).unwrap();
     let mut planner = Replanner::new(space, from, to).unwrap();
-    let mut step = planner.replan();
+    let mut step = planner.replan().unwrap();
     let mut checked = 0;
     for _ in 0..12 {
         let Some(path) = step.path.clone() else { break };
@@ -444,7 +444,7 @@ fn replan_on_map(file: &Path, rng: &mut lstar_core::rng::SplitMix64) -> usize {
         let centre = planner.space().cell(path[index_below(rng, path.len())]);
         let changes = obstacles_near(rng, centre, (dem.width(), dem.height()), [at, to]);
         planner.update_cells(&changes).unwrap();
-        step = planner.replan();
+        step = planner.replan().unwrap();
         let start = planner.start();
         let l = LStar::default()
             .search(planner.space(), start, goal)

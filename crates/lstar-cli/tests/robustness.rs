@@ -1177,6 +1177,46 @@ fn sigint_during_plan_exits_130_and_leaves_no_output() {
 }
 
 #[test]
+fn sigint_during_replan_exits_130_and_leaves_no_output() {
+    let dir = tempdir();
+    let side = 2500;
+    let input = dir.path().join("big.npy");
+    write_big_npy(&input, side, side);
+    let gj = dir.path().join("paths.geojson");
+    let log = dir.path().join("found.csv");
+    let to = format!("{},{}", side - 1, side - 1);
+    let (code, latency, stderr) = interrupt_after(
+        &[
+            "replan",
+            input.to_str().unwrap(),
+            "--from",
+            "0,0",
+            "--to",
+            &to,
+            "--rover",
+            // Climbs cost far more than the heuristic's distance: the first replan is a
+            // long search (≈ 1 s here), where the signal lands.
+            "--uphill-weight",
+            "100",
+            "--geojson",
+            gj.to_str().unwrap(),
+            "--write-changes",
+            log.to_str().unwrap(),
+        ],
+        Duration::from_millis(1000),
+    );
+    assert_eq!(code, Some(130), "{stderr}");
+    assert!(stderr.contains("lstar: interrupted"), "{stderr}");
+    // Reading and building the space are not interruptible; a replan stops within 1,024
+    // expansions of the flag.
+    assert!(
+        latency < Duration::from_secs(30),
+        "took {latency:?} to stop"
+    );
+    assert_eq!(leftovers(dir.path(), &["big.npy"]), Vec::<String>::new());
+}
+
+#[test]
 fn sigint_during_scen_exits_130() {
     let dir = tempdir();
     generated_scenarios(dir.path(), 4, 10, 400);

@@ -1,6 +1,9 @@
 //! The facade's [`Planner`] for any cost function, behind one object-safe trait, so that the
 //! Python class is not generic: one virtual call per search, monomorphised moves inside.
 
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
 use lstar::{Builder, Config, Endpoint, Error, Plan, Planner, Raster, Scratch};
 use lstar_core::{CostField, NodeId};
 use lstar_terrain::functions::{CostFunction, CostVisitor};
@@ -169,12 +172,16 @@ pub trait Replanning: Send {
     /// # Errors
     /// As [`Replanner::move_start`].
     fn move_start(&mut self, cell: (usize, usize)) -> Result<(), ReplanError>;
-    /// As [`Replanner::replan`], the path measured on the terrain as it is now.
+    /// As [`Replanner::replan`] with `cancel` as its cancel flag, the path measured on the
+    /// terrain as it is now; `None` if `cancel` was set.
     ///
     /// # Errors
     /// The path does not follow accepted moves of the terrain (a defect, never expected).
-    fn replan(&mut self) -> Result<(ReplanStep, Option<PathMetrics>), TerrainError>;
+    fn replan(&mut self, cancel: &Arc<AtomicBool>) -> Result<Option<Replanned>, TerrainError>;
 }
+
+/// A replan's answer and its path's measures.
+pub type Replanned = (ReplanStep, Option<PathMetrics>);
 
 impl<C: MoveCost + 'static> Replanning for Replanner<'static, C> {
     fn update(&mut self, changes: &[CellChange]) -> Result<usize, ReplanError> {
@@ -185,14 +192,21 @@ impl<C: MoveCost + 'static> Replanning for Replanner<'static, C> {
         Replanner::move_start(self, cell)
     }
 
-    fn replan(&mut self) -> Result<(ReplanStep, Option<PathMetrics>), TerrainError> {
+    fn replan(&mut self, cancel: &Arc<AtomicBool>) -> Result<Option<Replanned>, TerrainError> {
+        self.set_cancel(Some(Arc::clone(cancel)));
         let step = Replanner::replan(self);
+        self.set_cancel(None);
+        let step = match step {
+            Ok(step) => step,
+            Err(ReplanError::Cancelled) => return Ok(None),
+            Err(e) => unreachable!("a replan refuses nothing, it is only cancelled: {e}"),
+        };
         let metrics = step
             .path
             .as_ref()
             .map(|nodes| PathMetrics::compute(self.space(), nodes))
             .transpose()?;
-        Ok((step, metrics))
+        Ok(Some((step, metrics)))
     }
 }
 

@@ -1,16 +1,18 @@
 //! `lstar._lstar.Replanner`: a terrain, a goal and a moving start, replanned with D* Lite as
-//! cells change (a robot discovering its terrain), the GIL released.
+//! cells change (a robot discovering its terrain), the GIL released; Ctrl-C stops a replan.
 
-use std::sync::Mutex;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use lstar_terrain::{CellChange, Change};
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::errors;
+use crate::interrupt;
 use crate::prepared::Replanning;
 use crate::terrain::{cells_inside, inside, route_tuple, stats_dict};
 
@@ -84,12 +86,19 @@ impl Replanner {
 
     /// The least-cost route from the current start to the goal on the terrain as it is now:
     /// the tuple `Terrain.plan` returns, with algorithm "dstar_lite" and `fresh` (whether the
-    /// replan searched from scratch) among the stats.
+    /// replan searched from scratch) among the stats. Ctrl-C raises `KeyboardInterrupt` (once
+    /// another thread's replan of this replanner, if one runs, is done); the replanner keeps
+    /// what the replan did and the next one gives the exact route.
     fn replan<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let t = Instant::now();
-        let (step, metrics) = py
-            .detach(|| self.with(|r| r.replan()))?
+        // A flag per call: Ctrl-C stops this replan, not one another thread runs.
+        let cancel = Arc::new(AtomicBool::new(false));
+        let done = interrupt::run(py, &cancel, || self.with(|r| r.replan(&cancel)))??
             .map_err(|e| PyRuntimeError::new_err(format!("lstar: internal error: {e}")))?;
+        let Some((step, metrics)) = done else {
+            // Only `interrupt::run` sets the flag, and it returns the signal's exception then.
+            return Err(PyKeyboardInterrupt::new_err("replan cancelled"));
+        };
         let stats = stats_dict(py, &step.stats, t.elapsed().as_secs_f64() * 1e3)?;
         stats.set_item("algorithm", "dstar_lite")?;
         stats.set_item("fresh", step.fresh)?;

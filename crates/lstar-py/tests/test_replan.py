@@ -2,6 +2,9 @@
 lstar.plan gives on a copy of the DEM changed the same way (blocked cells as NaN)."""
 
 import math
+import subprocess
+import sys
+import textwrap
 
 import numpy as np
 import pytest
@@ -111,3 +114,50 @@ def test_bad_replanner_input(jdem):
     heights = jdem.array.copy()
     heights[30, 21] = np.nan
     check(robot.replan(), fresh(jdem, heights, A, B), A)
+
+
+def test_ctrl_c_interrupts_a_replan_and_the_replanner_stays_exact():
+    # A smooth 2500 x 2500 DEM where climbs cost 100 times their height: the first replan is a
+    # long search (about a second), interrupted 0.2 s in as Ctrl-C does.
+    code = """
+        import _thread, threading, time
+        import numpy as np
+        import lstar
+        n = 2500
+        c = np.arange(n, dtype=np.float32)
+        dem = (np.sin(c * 0.01)[None, :] * 0.3 + np.cos(c * 0.013)[:, None] * 0.3).astype(np.float32)
+        options = dict(cell_size=1.0, uphill_weight=100.0)
+        robot = lstar.Terrain(dem, **options).replanner((0, 0), (n - 1, n - 1))
+        fired = []
+        def ctrl_c():
+            fired.append(time.perf_counter())
+            _thread.interrupt_main()
+        threading.Timer(0.2, ctrl_c).start()
+        try:
+            robot.replan()
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted after", time.perf_counter() - fired[0])
+        t = time.perf_counter()
+        route = robot.replan()
+        print("replanned in", time.perf_counter() - t)
+        print("costs", route.cost, lstar.plan(dem, (0, 0), (n - 1, n - 1), **options).cost)
+        mid = tuple(int(v) for v in route.cells[len(route.cells) // 2])
+        robot.set_blocked([mid])
+        walled = dem.copy()
+        walled[mid[1], mid[0]] = np.nan
+        fresh = lstar.plan(walled, (0, 0), (n - 1, n - 1), **options).cost
+        print("repaired", robot.replan().cost, fresh)
+    """
+    proc = subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0].startswith("interrupted after"), proc.stdout
+    assert float(lines[0].split()[-1]) < 1.0
+    # The full replan takes longer than the delay: the interrupt came during the search.
+    assert float(lines[1].split()[-1]) > 0.2, proc.stdout
+    for line in lines[2:4]:
+        got, want = (float(v) for v in line.split()[1:])
+        assert math.isclose(got, want, rel_tol=1e-9), line

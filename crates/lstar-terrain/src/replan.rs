@@ -1,6 +1,9 @@
 //! [`Replanner`]: a terrain, a goal and a moving start, replanned as cells change.
 
-use lstar_core::{DStarLite, FreshSearch, NodeId, Stats};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use lstar_core::{DStarError, DStarLite, FreshSearch, NodeId, Stats};
 
 mod height_free;
 use height_free::HeightFree;
@@ -41,6 +44,10 @@ pub enum ReplanError {
         /// Its row.
         row: usize,
     },
+    /// The cancel flag ([`Replanner::with_cancel`]) was set during the replan. The replanner
+    /// keeps the work done; the next replan (the flag cleared) gives the exact answer.
+    #[error("the replan was cancelled")]
+    Cancelled,
 }
 
 /// One replan's answer.
@@ -87,13 +94,13 @@ pub struct ReplanStep {
 /// let dem = Raster::new(5, 3, vec![0.0f32; 15]).unwrap();
 /// let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
 /// let mut planner = Replanner::new(space, (0, 1), (4, 1)).unwrap();
-/// assert_eq!(planner.replan().cost, Some(4.0));
+/// assert_eq!(planner.replan().unwrap().cost, Some(4.0));
 ///
 /// // A wall appears at column 2, except at the top row.
 /// let wall = [1, 2].map(|row| CellChange { col: 2, row, change: Change::Obstacle(true) });
 /// planner.update_cells(&wall).unwrap();
 /// planner.move_start((1, 1)).unwrap();
-/// let step = planner.replan();
+/// let step = planner.replan().unwrap();
 /// let fresh = LStar::default().search(planner.space(), step.path.as_ref().unwrap()[0],
 ///                                     planner.space().node(4, 1).unwrap()).unwrap();
 /// assert_eq!(step.cost, fresh.cost());
@@ -156,6 +163,36 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
         self.full_work = 0;
         self.pending = 0;
         self
+    }
+
+    /// Stops replans with [`ReplanError::Cancelled`] soon after `flag` is set (see
+    /// [`DStarLite::with_cancel`]: read when a replan starts and every 1,024 expansions).
+    ///
+    /// # Example
+    /// ```
+    /// use std::sync::atomic::{AtomicBool, Ordering};
+    /// use std::sync::Arc;
+    /// use lstar_terrain::{CostModel, Neighbourhood, Raster, ReplanError, Replanner, TerrainSpace};
+    ///
+    /// let dem = Raster::new(5, 3, vec![0.0f32; 15]).unwrap();
+    /// let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
+    /// let flag = Arc::new(AtomicBool::new(true)); // Ctrl-C came
+    /// let mut planner = Replanner::new(space, (0, 1), (4, 1)).unwrap().with_cancel(Arc::clone(&flag));
+    /// assert_eq!(planner.replan(), Err(ReplanError::Cancelled));
+    /// flag.store(false, Ordering::Relaxed);
+    /// assert_eq!(planner.replan().unwrap().cost, Some(4.0));
+    /// ```
+    #[must_use]
+    pub fn with_cancel(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.dstar.set_cancel(Some(flag));
+        self
+    }
+
+    /// Replaces the cancel flag (`None`: never cancelled); see [`with_cancel`].
+    ///
+    /// [`with_cancel`]: Replanner::with_cancel
+    pub fn set_cancel(&mut self, flag: Option<Arc<AtomicBool>>) {
+        self.dstar.set_cancel(flag);
     }
 
     /// The terrain as it is now.
@@ -223,31 +260,39 @@ impl<'a, C: MoveCost> Replanner<'a, C> {
 
     /// The least-cost path from the current start to the goal on the terrain as it is now.
     ///
+    /// # Errors
+    /// [`ReplanError::Cancelled`] if the cancel flag ([`with_cancel`]) is set: the changes
+    /// since the last finished replan stay pending, and the next replan (the flag cleared)
+    /// decides again whether to start from scratch and gives the exact answer.
+    ///
+    /// [`with_cancel`]: Replanner::with_cancel
+    ///
     /// # Panics
     /// Never: the planner's nodes and space are its own and keep their size.
-    pub fn replan(&mut self) -> ReplanStep {
+    pub fn replan(&mut self) -> Result<ReplanStep, ReplanError> {
         let fresh = self.restarts();
         if fresh {
             self.dstar.reset(&HeightFree(&self.space));
         }
-        let done = self
-            .dstar
-            .replan(&HeightFree(&self.space))
-            .expect("the planner's own space");
+        let done = match self.dstar.replan(&HeightFree(&self.space)) {
+            Ok(done) => done,
+            Err(DStarError::Cancelled) => return Err(ReplanError::Cancelled),
+            Err(e) => panic!("the planner's own space: {e}"),
+        };
         let stats = done.stats;
         if fresh {
             self.full_work = done.stats.expansions.max(1);
         }
         self.pending = 0;
         self.bounds_changed = false;
-        ReplanStep {
+        Ok(ReplanStep {
             path: done
                 .cost
                 .and_then(|_| self.dstar.path(&HeightFree(&self.space))),
             cost: done.cost,
             stats,
             fresh,
-        }
+        })
     }
 }
 

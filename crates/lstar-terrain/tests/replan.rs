@@ -147,7 +147,7 @@ fn check(setup: &Setup, planner: &mut Replanner<'static>) -> Result<(), TestCase
     }
     prop_assert!(space.lower_bound_factor() <= fresh.lower_bound_factor());
     let (start, goal) = (planner.start(), planner.goal());
-    let step = planner.replan();
+    let step = planner.replan().unwrap();
     let dijkstra = Dijkstra.search(&fresh, start, goal).unwrap().cost();
     let lstar = LStar::default().search(&fresh, start, goal).unwrap().cost();
     match (step.cost, dijkstra, lstar) {
@@ -264,7 +264,7 @@ proptest! {
             .with_fresh_search(how);
         check(&setup, &mut planner)?;
         for op in ops {
-            let path = planner.replan().path;
+            let path = planner.replan().unwrap().path;
             apply(&mut setup, &mut planner, op, path.as_deref());
             check(&setup, &mut planner)?;
         }
@@ -286,7 +286,7 @@ fn bad_changes_and_starts_are_refused_and_the_planner_stays_usable() {
         }
     );
     let mut planner = Replanner::new(space, (0, 0), (3, 2)).unwrap();
-    let before = planner.replan().cost;
+    let before = planner.replan().unwrap().cost;
     let bad = [
         CellChange {
             col: 1,
@@ -320,7 +320,7 @@ fn bad_changes_and_starts_are_refused_and_the_planner_stays_usable() {
         }
     );
     assert!(planner.move_start((9, 9)).is_err());
-    let after = planner.replan();
+    let after = planner.replan().unwrap();
     assert_eq!(planner.start(), 0);
     assert!(after.cost.unwrap() > before.unwrap());
 }
@@ -330,7 +330,7 @@ fn a_goal_walled_in_is_unreachable_then_reachable_again() {
     let dem = Raster::new(5, 5, vec![0.0f32; 25]).unwrap();
     let space = TerrainSpace::new(&dem, Neighbourhood::Sixteen, CostModel::slope_rule()).unwrap();
     let mut planner = Replanner::new(space, (0, 0), (4, 4)).unwrap();
-    assert!(planner.replan().cost.is_some());
+    assert!(planner.replan().unwrap().cost.is_some());
     let ring: Vec<CellChange> = [(2, 2), (3, 2), (4, 2), (2, 3), (2, 4)]
         .into_iter()
         .map(|(col, row)| CellChange {
@@ -340,7 +340,7 @@ fn a_goal_walled_in_is_unreachable_then_reachable_again() {
         })
         .collect();
     planner.update_cells(&ring).unwrap();
-    let cut = planner.replan();
+    let cut = planner.replan().unwrap();
     assert_eq!((cut.cost, cut.path), (None, None));
     planner
         .update_cells(&[CellChange {
@@ -349,7 +349,7 @@ fn a_goal_walled_in_is_unreachable_then_reachable_again() {
             change: Change::Obstacle(false),
         }])
         .unwrap();
-    let cost = planner.replan().cost.unwrap();
+    let cost = planner.replan().unwrap().cost.unwrap();
     let fresh = fresh_cost(&planner, 0, 24);
     assert!((cost - fresh).abs() <= TOL * fresh);
 }
@@ -447,7 +447,7 @@ fn a_lower_friction_restarts_the_replanner_and_its_cost_stays_exact() {
     let mut planner = Replanner::new(space, (0, 2), (7, 2))
         .unwrap()
         .with_restart_share(f64::INFINITY);
-    assert_eq!(planner.replan().cost, Some(14.0));
+    assert_eq!(planner.replan().unwrap().cost, Some(14.0));
     // A cheap row 0, and a costlier middle row: the path moves up.
     let mut changes: Vec<CellChange> = (0..8)
         .map(|col| CellChange {
@@ -463,7 +463,7 @@ fn a_lower_friction_restarts_the_replanner_and_its_cost_stays_exact() {
     }));
     planner.update_cells(&changes).unwrap();
     assert_eq!(planner.space().lower_bound_factor(), 0.5);
-    let step = planner.replan();
+    let step = planner.replan().unwrap();
     assert!(step.fresh, "a lower bound fell: the replan starts over");
     let fresh = fresh_cost(&planner, 16, 23);
     assert!((step.cost.unwrap() - fresh).abs() <= TOL * fresh);
@@ -476,8 +476,52 @@ fn a_lower_friction_restarts_the_replanner_and_its_cost_stays_exact() {
             change: Change::Friction(f32::NAN),
         }])
         .unwrap();
-    let step = planner.replan();
+    let step = planner.replan().unwrap();
     assert!(!step.fresh);
     let fresh = fresh_cost(&planner, 16, 23);
     assert!((step.cost.unwrap() - fresh).abs() <= TOL * fresh);
+}
+
+#[test]
+fn a_cancelled_replan_keeps_its_changes_pending_and_the_next_one_is_exact() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    let z: Vec<f32> = (0..40 * 30).map(|i| ((i * 37) % 11) as f32 * 0.2).collect();
+    let dem = Raster::new(40, 30, z).unwrap();
+    let space = TerrainSpace::new(&dem, Neighbourhood::Eight, CostModel::slope_rule()).unwrap();
+    let flag = Arc::new(AtomicBool::new(true));
+    let mut planner = Replanner::new(space, (1, 1), (38, 28))
+        .unwrap()
+        .with_cancel(Arc::clone(&flag));
+    let goal = planner.goal();
+    assert_eq!(planner.replan(), Err(ReplanError::Cancelled));
+    flag.store(false, Ordering::Relaxed);
+    let first = planner.replan().unwrap();
+    assert!(first.fresh);
+    let want = fresh_cost(&planner, planner.start(), goal);
+    assert!((first.cost.unwrap() - want).abs() <= TOL * want);
+    // A small wall on the path: a repair, cancelled, then more of the wall, then done.
+    let path = first.path.unwrap();
+    let wall = |k: usize| {
+        let (col, row) = planner.space().cell(path[k]);
+        CellChange {
+            col,
+            row,
+            change: Change::Obstacle(true),
+        }
+    };
+    let (a, b) = (wall(20), wall(21));
+    planner.update_cells(&[a]).unwrap();
+    flag.store(true, Ordering::Relaxed);
+    assert_eq!(planner.replan(), Err(ReplanError::Cancelled));
+    planner.update_cells(&[b]).unwrap();
+    planner.move_start(planner.space().cell(path[3])).unwrap();
+    flag.store(false, Ordering::Relaxed);
+    let step = planner.replan().unwrap();
+    assert!(!step.fresh, "two cells of a long path: a repair");
+    let want = fresh_cost(&planner, planner.start(), goal);
+    assert!((step.cost.unwrap() - want).abs() <= TOL * want);
+    planner.set_cancel(None);
+    flag.store(true, Ordering::Relaxed);
+    assert!(planner.replan().is_ok());
 }

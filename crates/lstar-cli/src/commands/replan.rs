@@ -24,7 +24,8 @@ use lstar_core::rng::SplitMix64;
 use lstar_io::export::{to_geojson, GeoJsonOptions, SearchLabel};
 use lstar_terrain::functions::CostVisitor;
 use lstar_terrain::{
-    CellChange, Change, MoveCost, PathMetrics, Raster, ReplanStep, Replanner, TerrainSpace,
+    CellChange, Change, MoveCost, PathMetrics, Raster, ReplanError, ReplanStep, Replanner,
+    TerrainSpace,
 };
 use serde_json::{json, Value};
 
@@ -32,6 +33,7 @@ use crate::cli::{Cli, ModelArgs};
 use crate::config::{parse_pair, ModelConfig};
 use crate::exit::Exit;
 use crate::generate::{fractal, FractalSpec};
+use crate::interrupt;
 use crate::output::write_atomic;
 
 /// The `--help` epilogue: the changes format and the exit codes.
@@ -48,7 +50,8 @@ Exit codes:
   0    a path at the last step
   1    no path at the last step (the goal became unreachable)
   2    bad input or usage (a cell outside the raster, a start on an obstacle,
-       a bad line in the changes file: its number is named)";
+       a bad line in the changes file: its number is named)
+  130  interrupted (Ctrl-C): the steps so far are printed, no file is written";
 
 /// `lstar replan`.
 #[derive(Debug, Args)]
@@ -340,6 +343,8 @@ impl Source {
 /// # Errors
 /// Bad flags or input files (exit 2).
 pub fn run(args: &ReplanArgs, cli: &Cli) -> Result<Exit> {
+    // From here on Ctrl-C sets the flag (and exits 130) rather than killing the process.
+    interrupt::flag();
     check_output_paths(args)?;
     let model = ModelConfig::from_args(&args.model, cli.max_cells)?;
     let raster = match &args.map {
@@ -394,8 +399,14 @@ impl CostVisitor<Result<Exit>> for Drive<'_> {
     fn visit<C: MoveCost + 'static>(mut self, cost: C) -> Result<Exit> {
         let space = super::cost::space_with(self.raster, self.model, cost)?;
         let (from, to) = self.ends;
-        let mut planner = Replanner::new(space, from, to).context("replan")?;
-        drive(self.args, &mut planner, &mut self.source, from)
+        let mut planner = Replanner::new(space, from, to)
+            .context("replan")?
+            .with_cancel(interrupt::flag());
+        let exit = drive(self.args, &mut planner, &mut self.source, from)?;
+        Ok(exit.unwrap_or_else(|| {
+            eprintln!("lstar: interrupted");
+            Exit::Interrupted
+        }))
     }
 }
 
@@ -410,13 +421,17 @@ fn change_line(step: usize, c: &CellChange) -> String {
     format!("{step},{},{},{kind}", c.col, c.row)
 }
 
+/// The drive, step by step; `None` if Ctrl-C stopped it (nothing is written then).
 fn drive<C: MoveCost>(
     args: &ReplanArgs,
     planner: &mut Replanner<'_, C>,
     source: &mut Source,
     from: (usize, usize),
-) -> Result<Exit> {
-    let mut records = vec![timed(planner, 0, from, 0)?];
+) -> Result<Option<Exit>> {
+    let Some(first) = timed(planner, 0, from, 0)? else {
+        return Ok(None);
+    };
+    let mut records = vec![first];
     print_step(&records[0]);
     let mut log = String::from("step,col,row,kind,value\n");
     while records
@@ -442,7 +457,9 @@ fn drive<C: MoveCost>(
         for c in &next.changes {
             let _ = writeln!(log, "{}", change_line(next.step, c));
         }
-        let mut record = timed(planner, next.step, start, changed)?;
+        let Some(mut record) = timed(planner, next.step, start, changed)? else {
+            return Ok(None);
+        };
         record.changed = changed;
         print_step(&record);
         let arrived = start == planner.space().cell(planner.goal());
@@ -451,33 +468,41 @@ fn drive<C: MoveCost>(
             break;
         }
     }
+    if interrupt::interrupted() {
+        return Ok(None);
+    }
     write_outputs(args, &records, &log)?;
     let last = records.last().expect("one record at least");
-    Ok(if last.result.cost.is_some() {
+    Ok(Some(if last.result.cost.is_some() {
         Exit::Ok
     } else {
         Exit::NoPath
-    })
+    }))
 }
 
+/// One replan, timed, with its GeoJSON feature; `None` if Ctrl-C cancelled it.
 fn timed<C: MoveCost>(
     planner: &mut Replanner<'_, C>,
     step: usize,
     start: (usize, usize),
     changed: usize,
-) -> Result<StepRecord> {
+) -> Result<Option<StepRecord>> {
     let t = Instant::now();
-    let result = planner.replan();
+    let result = match planner.replan() {
+        Ok(result) => result,
+        Err(ReplanError::Cancelled) => return Ok(None),
+        Err(e) => return Err(e).context(format!("step {step}")),
+    };
     let ms = t.elapsed().as_secs_f64() * 1e3;
     let feature = feature_of(planner.space(), step, &result)?;
-    Ok(StepRecord {
+    Ok(Some(StepRecord {
         step,
         start,
         result,
         changed,
         ms,
         feature,
-    })
+    }))
 }
 
 fn print_step(r: &StepRecord) {
