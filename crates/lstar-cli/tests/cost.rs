@@ -494,7 +494,7 @@ fn a_raster_of_sources_allocates_its_values() {
 
 /// Rasters of sources `cost` refuses (words naming files of [`bad_source_files`]), with what
 /// each refusal says.
-const BAD_SOURCES: [(&str, &str); 7] = [
+const BAD_SOURCES: [(&str, &str); 8] = [
     (
         "--sources HOLES",
         "all its 2 source cells are obstacles (nodata, masked or a barrier), the first at cell (5, 0)",
@@ -507,6 +507,12 @@ const BAD_SOURCES: [(&str, &str); 7] = [
     (
         "--sources HALF --allocation ALLOC",
         "cell (1, 1) of the raster of sources: value 0.5 is not a whole number from 1 to 4294967295",
+    ),
+    // A zone of 16777217 in an int32 file reads as 16777216 in float32: from 2^24 on, a zone
+    // may not be the file's.
+    (
+        "--sources BIG --allocation ALLOC",
+        "cell (1, 1) of the raster of sources: value 16777216 is 16777216 (2^24) or more",
     ),
     (
         "--sources GOOD --from 5,5 --allocation ALLOC",
@@ -545,6 +551,10 @@ fn bad_source_files(dir: &Path) -> BTreeMap<&'static str, String> {
             sources_raster(dir, "empty.tif", vec![0.0; W * H], 0.0),
         ),
         ("GOOD", sources_raster(dir, "good.tif", one_at(4.0), 0.0)),
+        (
+            "BIG",
+            sources_raster(dir, "big.tif", one_at(16_777_216.0), 0.0),
+        ),
         ("HOLES", sources_raster(dir, "holes.tif", holes, 0.0)),
         ("ALL", sources_raster(dir, "all.tif", vec![1.0; W * H], 0.0)),
         ("SMALL", small),

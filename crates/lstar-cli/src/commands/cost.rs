@@ -729,6 +729,16 @@ fn allocation_zones(args: &SurfaceArgs, sources: &[Source]) -> Result<Option<Vec
                 s.label()
             );
         };
+        // Rasters are read as float32, whose whole numbers have gaps from 2^24 on: a zone
+        // there may have been rounded to its neighbour's.
+        if v >= FLOAT32_EXACT_BELOW {
+            bail!(
+                "{}: value {v} is {FLOAT32_EXACT_BELOW} (2^24) or more, where a raster read as \
+                 float32 no longer holds every whole number, so --allocation cannot trust it as \
+                 the zone: number the zones below {FLOAT32_EXACT_BELOW}",
+                s.label()
+            );
+        }
         zone_of(v).with_context(|| {
             format!(
                 "{}: value {v} is not {ZONE_EXPECTED}, so --allocation cannot write it as the \
@@ -739,6 +749,9 @@ fn allocation_zones(args: &SurfaceArgs, sources: &[Source]) -> Result<Option<Vec
     };
     sources.iter().map(zone).collect::<Result<_>>().map(Some)
 }
+
+/// Every whole number below it is a float32.
+const FLOAT32_EXACT_BELOW: f64 = 16_777_216.0;
 
 /// Prints the report as JSON, or as text with the cost of each `--to` target (or that it was
 /// not reached).
