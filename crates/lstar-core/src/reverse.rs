@@ -3,7 +3,7 @@
 
 use core::cell::Cell;
 
-use crate::space::{NodeId, Space};
+use crate::space::{counted_above, NodeId, Space};
 
 /// A space that can also list the edges entering a node.
 ///
@@ -70,11 +70,7 @@ pub trait ReverseSpace: Space {
         visit: F,
     ) -> u32 {
         let mut tested = 0;
-        let above = |prev: NodeId| {
-            tested += 1;
-            costs.get(prev as usize).is_some_and(|g| bar < g.get())
-        };
-        self.for_each_predecessor_if(node, above, visit);
+        self.for_each_predecessor_if(node, counted_above(&mut tested, costs, bar), visit);
         tested
     }
 }

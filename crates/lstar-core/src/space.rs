@@ -112,11 +112,7 @@ pub trait Space {
         visit: F,
     ) -> u32 {
         let mut tested = 0;
-        let above = |next: NodeId| {
-            tested += 1;
-            costs.get(next as usize).is_some_and(|g| bar < g.get())
-        };
-        self.for_each_successor_if(node, above, visit);
+        self.for_each_successor_if(node, counted_above(&mut tested, costs, bar), visit);
         tested
     }
 
@@ -214,6 +210,20 @@ pub trait Space {
     /// keeps its plain bucket loop.
     fn id_reach(&self) -> Option<usize> {
         None
+    }
+}
+
+/// The test of [`Space::for_each_successor_above`]'s default (and its reverse twin's), one node
+/// at a time: whether the node's entry of `costs` is above `bar`, counted in `tested`.
+#[inline]
+pub(crate) fn counted_above<'a>(
+    tested: &'a mut u32,
+    costs: &'a [Cell<f64>],
+    bar: f64,
+) -> impl FnMut(NodeId) -> bool + 'a {
+    move |node| {
+        *tested += 1;
+        costs.get(node as usize).is_some_and(|g| bar < g.get())
     }
 }
 

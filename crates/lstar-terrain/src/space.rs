@@ -597,13 +597,29 @@ impl<'a, C: MoveCost> TerrainSpace<'a, C> {
         self.expand_moves(node, bits, wanted, visit);
     }
 
+    /// [`costs_above`](Self::costs_above) for this space's neighbourhood.
+    #[allow(clippy::inline_always)] // the hot loop of the cost field
+    #[inline(always)]
+    pub(crate) fn neighbours_above<const BACK: bool>(
+        &self,
+        costs: &[Cell<f64>],
+        i: usize,
+        bar: f64,
+    ) -> u32 {
+        match self.neighbourhood {
+            Neighbourhood::Four => self.costs_above::<4, BACK>(costs, i, bar),
+            Neighbourhood::Eight => self.costs_above::<8, BACK>(costs, i, bar),
+            Neighbourhood::Sixteen => self.costs_above::<16, BACK>(costs, i, bar),
+        }
+    }
+
     /// Bit `d` set: the cost of the `d`-th neighbour of cell `i` (the cell move `d` leads to,
     /// or with `BACK` the cell it comes from) is above `bar`, for the `K` neighbours of the
     /// neighbourhood, tested without a branch. A bit of a move leaving the raster is
     /// meaningless (the move mask has it clear), and clear when its id is beyond `costs`.
     #[allow(clippy::inline_always)] // the hot loop of the cost field
     #[inline(always)]
-    pub(crate) fn costs_above<const K: usize, const BACK: bool>(
+    fn costs_above<const K: usize, const BACK: bool>(
         &self,
         costs: &[Cell<f64>],
         i: usize,
@@ -791,7 +807,8 @@ pub(crate) fn bits_of<const K: usize>(
 }
 
 /// The number of moves in a mask: `count_ones` by a table of bytes, which the baseline x86-64
-/// target (no `popcnt`) otherwise computes in 15 instructions.
+/// target (no `popcnt`) otherwise computes in 15 instructions (and a counter in the loop, one
+/// per move).
 #[inline]
 pub(crate) fn moves_in(bits: u32) -> u32 {
     const ONES: [u8; 256] = {
@@ -805,7 +822,8 @@ pub(crate) fn moves_in(bits: u32) -> u32 {
         ones
     };
     debug_assert!(bits >> 16 == 0, "a mask of 16 moves");
-    u32::from(ONES[bits as usize & 255]) + u32::from(ONES[bits as usize >> 8 & 255])
+    // At most 8 + 8: the sum fits the byte.
+    u32::from(ONES[bits as usize & 255] + ONES[bits as usize >> 8 & 255])
 }
 
 impl<C: MoveCost> Space for TerrainSpace<'_, C> {
@@ -843,11 +861,7 @@ impl<C: MoveCost> Space for TerrainSpace<'_, C> {
             return 0;
         };
         let bits = u32::from(moves);
-        let above = match self.neighbourhood {
-            Neighbourhood::Four => self.costs_above::<4, false>(costs, i, bar),
-            Neighbourhood::Eight => self.costs_above::<8, false>(costs, i, bar),
-            Neighbourhood::Sixteen => self.costs_above::<16, false>(costs, i, bar),
-        };
+        let above = self.neighbours_above::<false>(costs, i, bar);
         self.expand_moves(node, bits & above, |_| true, visit);
         moves_in(bits)
     }

@@ -18,7 +18,7 @@ use lstar_core::{
 };
 use pieces::{GridLimits, Step};
 
-use super::{Heuristic, TerrainSpace};
+use super::{moves_in, Heuristic, TerrainSpace};
 use crate::move_cost::MoveCost;
 use crate::neighbourhood::{Neighbourhood, OFFSETS};
 
@@ -181,26 +181,6 @@ fn planar_tables(
             .collect()
     };
     (planar, table(width, c2, a), table(height, r2, b))
-}
-
-/// Set bits of each byte: x86-64 without `popcnt` counts a mask's moves in two loads, where
-/// `count_ones` takes a dozen instructions and a counter in the loop one per move.
-const ONES: [u8; 256] = {
-    let mut t = [0u8; 256];
-    let mut b = 0;
-    while b < 256 {
-        #[allow(clippy::cast_possible_truncation)] // at most 8
-        let ones = (b as u8).count_ones() as u8;
-        t[b] = ones;
-        b += 1;
-    }
-    t
-};
-
-/// The number of moves in a 16-bit mask.
-#[inline]
-fn ones(bits: u32) -> u8 {
-    ONES[(bits & 0xFF) as usize] + ONES[(bits >> 8 & 0xFF) as usize]
 }
 
 /// [`Grid::floor`] of a space.
@@ -477,7 +457,7 @@ impl<'g, 'a, C: MoveCost> Grid<'g, 'a, C> {
             return 0;
         }
         let back = u32::from(back);
-        let count = u64::from(ones(bits));
+        let count = u64::from(moves_in(bits));
         debug_assert!(
             bits & back == 0 || {
                 let parent = i.wrapping_add_signed(self.offsets[back.trailing_zeros() as usize]);

@@ -57,11 +57,7 @@ impl<C: MoveCost> ReverseSpace for TerrainSpace<'_, C> {
         visit: F,
     ) -> u32 {
         let i = node as usize;
-        let above = match self.neighbourhood {
-            Neighbourhood::Four => self.costs_above::<4, true>(costs, i, bar),
-            Neighbourhood::Eight => self.costs_above::<8, true>(costs, i, bar),
-            Neighbourhood::Sixteen => self.costs_above::<16, true>(costs, i, bar),
-        };
+        let above = self.neighbours_above::<true>(costs, i, bar);
         let entering = self.entering(node);
         self.visit_entering(node, entering & above, |_| true, visit);
         super::moves_in(entering)
